@@ -141,6 +141,14 @@ void readMaterials(const YamlReader& in, const YAML::Node& node, std::vector<Mat
   }
 }
 
+std::string knownSurface(const YamlReader& in, const YAML::Node& node, const std::string& key,
+                         const ModelDescription& model) {
+  const std::string name = in.text(node, key);
+  if (std::none_of(model.surfaces.begin(), model.surfaces.end(), [&](const SurfaceSpec& s) { return s.name == name; }))
+    in.fail(node, key, "no surface named '" + name + "'");
+  return name;
+}
+
 VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::string& key,
                       const ModelDescription& model) {
   in.requireMap(node, key, {"name", "level", "surfaces", "material", "muscle"});
@@ -152,10 +160,7 @@ VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::s
   if (!surfaces.IsSequence() || surfaces.size() == 0)
     in.fail(surfaces, key + ".surfaces", "expected a non-empty list of surface names");
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
-    const std::string name = in.text(surfaces[s], fmt::format("{}.surfaces[{}]", key, s));
-    const bool known = std::any_of(model.surfaces.begin(), model.surfaces.end(),
-                                   [&](const SurfaceSpec& spec) { return spec.name == name; });
-    if (!known) in.fail(surfaces[s], fmt::format("{}.surfaces[{}]", key, s), "no surface named '" + name + "'");
+    const std::string name = knownSurface(in, surfaces[s], fmt::format("{}.surfaces[{}]", key, s), model);
     if (std::count(volume.surfaces.begin(), volume.surfaces.end(), name))
       in.fail(surfaces[s], fmt::format("{}.surfaces[{}]", key, s), "surface '" + name + "' listed twice");
     volume.surfaces.push_back(name);
@@ -213,11 +218,7 @@ LayersSpec readLayers(const YamlReader& in, const YAML::Node& node, const ModelD
     in.fail(volume, "layers.volume",
             fmt::format("volume '{}' is on level {}; layers are carried by a level-0 volume", spec.volume,
                         model.volumes[std::size_t(v)].level));
-  const YAML::Node surface = in.required(node, "outer_surface", "layers");
-  spec.outerSurface = in.text(surface, "layers.outer_surface");
-  if (std::none_of(model.surfaces.begin(), model.surfaces.end(),
-                   [&](const SurfaceSpec& s) { return s.name == spec.outerSurface; }))
-    in.fail(surface, "layers.outer_surface", "no surface named '" + spec.outerSurface + "'");
+  spec.outerSurface = knownSurface(in, in.required(node, "outer_surface", "layers"), "layers.outer_surface", model);
   if (node["epidermis"]) {
     const YAML::Node epidermis = node["epidermis"];
     in.requireMap(epidermis, "layers.epidermis", {"material", "thickness"});
@@ -244,6 +245,112 @@ LayersSpec readLayers(const YamlReader& in, const YAML::Node& node, const ModelD
     spec.layers.push_back(std::move(layer));
   }
   return spec;
+}
+
+RestrictionSpec readRestriction(const YamlReader& in, const YAML::Node& node, const std::string& key,
+                                const ModelDescription& model) {
+  in.requireMap(node, key, {"surface", "kind", "placement", "max_angle"});
+  RestrictionSpec spec;
+  spec.surface = knownSurface(in, in.required(node, "surface", key), key + ".surface", model);
+  const YAML::Node kind = in.required(node, "kind", key);
+  const std::string kindName = in.text(kind, key + ".kind");
+  if (kindName == "rigid") spec.kind = RestrictionKind::Rigid;
+  else if (kindName == "sliding") spec.kind = RestrictionKind::Sliding;
+  else in.fail(kind, key + ".kind", "unknown kind '" + kindName + "' (known: rigid, sliding)");
+  const YAML::Node placement = in.required(node, "placement", key);
+  const std::string placementName = in.text(placement, key + ".placement");
+  if (placementName == "internal") spec.placement = RestrictionPlacement::Internal;
+  else if (placementName == "external") spec.placement = RestrictionPlacement::External;
+  else in.fail(placement, key + ".placement", "unknown placement '" + placementName + "' (known: internal, external)");
+  if (node["max_angle"]) {
+    if (spec.placement == RestrictionPlacement::Internal)
+      in.fail(node["max_angle"], key + ".max_angle", "only external surfaces have an angle threshold");
+    spec.maxAngleDegrees = in.number(node["max_angle"], key + ".max_angle");
+    if (!(spec.maxAngleDegrees > 0 && spec.maxAngleDegrees < 180))
+      in.fail(node["max_angle"], key + ".max_angle",
+              fmt::format("must lie in (0, 180) degrees, got {}", spec.maxAngleDegrees));
+  }
+  return spec;
+}
+
+RigidRegionSpec readRigidRegion(const YamlReader& in, const YAML::Node& node, const std::string& key,
+                                const ModelDescription& model) {
+  in.requireMap(node, key, {"name", "box", "outside_box", "surface"});
+  RigidRegionSpec spec;
+  spec.name = in.text(in.required(node, "name", key), key + ".name");
+  const int shapes = int(bool(node["box"])) + int(bool(node["outside_box"])) + int(bool(node["surface"]));
+  if (shapes != 1) in.fail(node, key, "give exactly one of box, outside_box, surface");
+  if (node["surface"]) {
+    spec.shape = RigidRegionSpec::Shape::InsideSurface;
+    spec.surface = knownSurface(in, node["surface"], key + ".surface", model);
+    return spec;
+  }
+  const bool inside = bool(node["box"]);
+  spec.shape = inside ? RigidRegionSpec::Shape::InsideBox : RigidRegionSpec::Shape::OutsideBox;
+  const std::string boxKey = key + (inside ? ".box" : ".outside_box");
+  const YAML::Node box = inside ? node["box"] : node["outside_box"];
+  in.requireMap(box, boxKey, {"min", "max"});
+  spec.boxMin = in.triple(in.required(box, "min", boxKey), boxKey + ".min");
+  spec.boxMax = in.triple(in.required(box, "max", boxKey), boxKey + ".max");
+  for (int a = 0; a < 3; ++a)
+    if (!(spec.boxMin[a] < spec.boxMax[a]))
+      in.fail(box, boxKey, fmt::format("min[{0}] = {1} must be below max[{0}] = {2}", a, spec.boxMin[a], spec.boxMax[a]));
+  return spec;
+}
+
+BoundarySpec readBoundary(const YamlReader& in, const YAML::Node& node, const ModelDescription& model) {
+  in.requireMap(node, "boundary", {"surfaces", "rigid_regions"});
+  BoundarySpec spec;
+  if (const YAML::Node surfaces = node["surfaces"]) {
+    if (!surfaces.IsSequence()) in.fail(surfaces, "boundary.surfaces", "expected a list of restricting surfaces");
+    for (std::size_t s = 0; s < surfaces.size(); ++s) {
+      const std::string key = fmt::format("boundary.surfaces[{}]", s);
+      RestrictionSpec restriction = readRestriction(in, surfaces[s], key, model);
+      if (std::any_of(spec.restrictions.begin(), spec.restrictions.end(),
+                      [&](const RestrictionSpec& o) { return o.surface == restriction.surface; }))
+        in.fail(surfaces[s]["surface"], key + ".surface", "surface '" + restriction.surface + "' restricts twice");
+      spec.restrictions.push_back(std::move(restriction));
+    }
+    const auto sliding = std::count_if(spec.restrictions.begin(), spec.restrictions.end(),
+                                       [](const RestrictionSpec& r) { return r.kind == RestrictionKind::Sliding; });
+    if (sliding > 16) in.fail(surfaces, "boundary.surfaces", "at most 16 sliding surfaces");
+  }
+  if (const YAML::Node regions = node["rigid_regions"]) {
+    if (!regions.IsSequence()) in.fail(regions, "boundary.rigid_regions", "expected a list of rigid regions");
+    if (regions.size() > 31) in.fail(regions, "boundary.rigid_regions", "at most 31 rigid regions");
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const std::string key = fmt::format("boundary.rigid_regions[{}]", r);
+      RigidRegionSpec region = readRigidRegion(in, regions[r], key, model);
+      if (std::any_of(spec.rigidRegions.begin(), spec.rigidRegions.end(),
+                      [&](const RigidRegionSpec& o) { return o.name == region.name; }))
+        in.fail(regions[r]["name"], key + ".name", "duplicate rigid region name '" + region.name + "'");
+      spec.rigidRegions.push_back(std::move(region));
+    }
+  }
+  return spec;
+}
+
+std::vector<std::string> readVisualSurfaces(const YamlReader& in, const YAML::Node& node, const ModelDescription& model) {
+  if (!node.IsSequence() || node.size() == 0)
+    in.fail(node, "visual_surfaces", "expected a non-empty list of surface names");
+  std::vector<std::string> names;
+  for (std::size_t s = 0; s < node.size(); ++s) {
+    const std::string key = fmt::format("visual_surfaces[{}]", s);
+    std::string name = knownSurface(in, node[s], key, model);
+    if (std::count(names.begin(), names.end(), name)) in.fail(node[s], key, "surface '" + name + "' listed twice");
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
+std::vector<std::string> defaultVisualSurfaces(const ModelDescription& model) {
+  if (model.layers) return {model.layers->outerSurface};
+  std::vector<std::string> names;
+  for (const auto& volume : model.volumes)
+    if (volume.level == 0)
+      for (const auto& surface : volume.surfaces)
+        if (!std::count(names.begin(), names.end(), surface)) names.push_back(surface);
+  return names;
 }
 
 }  // namespace
@@ -285,7 +392,7 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
   ModelDescription model;
   model.file = file;
   model.materials = defaultTissueMaterials();
-  in.requireMap(root, "", {"units", "surfaces", "materials", "volumes", "grid", "layers"});
+  in.requireMap(root, "", {"units", "surfaces", "materials", "volumes", "grid", "layers", "boundary", "visual_surfaces"});
   readUnits(in, in.required(root, "units", ""));
 
   const YAML::Node surfaces = in.required(root, "surfaces", "");
@@ -320,6 +427,9 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
 
   model.grid = readGrid(in, in.required(root, "grid", ""));
   if (root["layers"]) model.layers = readLayers(in, root["layers"], model);
+  if (root["boundary"]) model.boundary = readBoundary(in, root["boundary"], model);
+  model.visualSurfaces =
+      root["visual_surfaces"] ? readVisualSurfaces(in, root["visual_surfaces"], model) : defaultVisualSurfaces(model);
   return model;
 }
 

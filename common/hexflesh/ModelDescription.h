@@ -64,6 +64,38 @@ struct LayersSpec {
   std::vector<LayerSpec> layers;  ///< at most 64
 };
 
+/// How a restricting surface holds the nodes it restricts (paper section 4.4).
+enum class RestrictionKind { Rigid, Sliding };
+
+/// Where a restricting surface lies: inside a level-0 volume (an attachment area) or on the
+/// model's boundary (the skull, the cut edges of a partial face).
+enum class RestrictionPlacement { Internal, External };
+
+/// One restricting surface of the `boundary:` section.
+struct RestrictionSpec {
+  std::string surface;  ///< a surface name
+  RestrictionKind kind = RestrictionKind::Sliding;
+  RestrictionPlacement placement = RestrictionPlacement::External;
+  double maxAngleDegrees = 90;  ///< external only: the node-normal test's threshold, in (0, 180)
+};
+
+/// A region whose nodes are rigid: a box (nodes inside it, boundary included), the outside of a box
+/// (nodes strictly outside it), or a closed surface (nodes inside it). Its name is the rigid group
+/// that a scenario's prescribed-displacement curve drives.
+struct RigidRegionSpec {
+  enum class Shape { InsideBox, OutsideBox, InsideSurface };
+  std::string name;
+  Shape shape = Shape::InsideBox;
+  std::array<double, 3> boxMin{}, boxMax{};  ///< mm, for the box shapes
+  std::string surface;                       ///< for InsideSurface
+};
+
+/// The `boundary:` section: restricting surfaces and rigid regions (docs/model-format.md).
+struct BoundarySpec {
+  std::vector<RestrictionSpec> restrictions;  ///< at most 16 sliding surfaces
+  std::vector<RigidRegionSpec> rigidRegions;  ///< at most 31
+};
+
 /// model.yaml, parsed and validated (docs/model-format.md).
 struct ModelDescription {
   std::filesystem::path file;
@@ -72,6 +104,10 @@ struct ModelDescription {
   std::vector<VolumeSpec> volumes;  ///< in file order; a volume's index is its position here
   GridSpec grid;
   std::optional<LayersSpec> layers;  ///< the `layers:` section, if any
+  std::optional<BoundarySpec> boundary;  ///< the `boundary:` section, if any
+  /// Surfaces bound to the hex mesh for display (`visual_surfaces:`); default: the layers' outer
+  /// surface if there is one, else the surfaces of the level-0 volumes. Never empty after loading.
+  std::vector<std::string> visualSurfaces;
 
   const SurfaceSpec& surface(const std::string& name) const;
   const Material& material(const std::string& name) const;

@@ -107,6 +107,66 @@ TEST(ModelDescription, ErrorsNameFileLineAndKey) {
   }
 }
 
+const char* kBoundarySection = R"(boundary:
+  surfaces:
+    - {surface: muscle, kind: sliding, placement: external, max_angle: 60}
+    - {surface: skin, kind: rigid, placement: internal}
+  rigid_regions:
+    - {name: edges, outside_box: {min: [0.5, 0.5, -1], max: [3.5, 3.5, 5]}}
+    - {name: jaw, box: {min: [0, 0, 0], max: [1, 1, 1]}}
+    - {name: core, surface: muscle}
+visual_surfaces: [skin, muscle]
+)";
+
+TEST(ModelDescription, ReadsBoundaryAndVisualSurfaces) {
+  const ModelDescription model = loadModelDescription(modelFolder(std::string(kValidModel) + kBoundarySection));
+  ASSERT_TRUE(model.boundary);
+  ASSERT_EQ(model.boundary->restrictions.size(), 2u);
+  EXPECT_EQ(model.boundary->restrictions[0].surface, "muscle");
+  EXPECT_EQ(model.boundary->restrictions[0].kind, RestrictionKind::Sliding);
+  EXPECT_EQ(model.boundary->restrictions[0].placement, RestrictionPlacement::External);
+  EXPECT_DOUBLE_EQ(model.boundary->restrictions[0].maxAngleDegrees, 60);
+  EXPECT_EQ(model.boundary->restrictions[1].kind, RestrictionKind::Rigid);
+  EXPECT_EQ(model.boundary->restrictions[1].placement, RestrictionPlacement::Internal);
+  ASSERT_EQ(model.boundary->rigidRegions.size(), 3u);
+  EXPECT_EQ(model.boundary->rigidRegions[0].shape, RigidRegionSpec::Shape::OutsideBox);
+  EXPECT_EQ(model.boundary->rigidRegions[0].boxMax, (std::array<double, 3>{3.5, 3.5, 5}));
+  EXPECT_EQ(model.boundary->rigidRegions[1].shape, RigidRegionSpec::Shape::InsideBox);
+  EXPECT_EQ(model.boundary->rigidRegions[2].shape, RigidRegionSpec::Shape::InsideSurface);
+  EXPECT_EQ(model.boundary->rigidRegions[2].surface, "muscle");
+  EXPECT_EQ(model.visualSurfaces, (std::vector<std::string>{"skin", "muscle"}));
+}
+
+TEST(ModelDescription, VisualSurfacesDefaultToTheLevelZeroSurfaces) {
+  const ModelDescription model = loadModelDescription(modelFolder(kValidModel));
+  EXPECT_FALSE(model.boundary);
+  EXPECT_EQ(model.visualSurfaces, (std::vector<std::string>{"skin"}));
+}
+
+TEST(ModelDescription, BoundaryErrorsNameTheKey) {
+  struct Case {
+    std::string from, to, expected;
+  };
+  const Case cases[] = {
+      {"surface: muscle, kind: sliding", "surface: skull, kind: sliding", "boundary.surfaces[0].surface: no surface named 'skull'"},
+      {"kind: sliding", "kind: glued", "boundary.surfaces[0].kind: unknown kind 'glued'"},
+      {"placement: internal", "placement: inside", "boundary.surfaces[1].placement: unknown placement 'inside'"},
+      {"max_angle: 60", "max_angle: 180", "boundary.surfaces[0].max_angle: must lie in (0, 180) degrees, got 180"},
+      {"max_angle: 60", "max_angle: 0", "must lie in (0, 180) degrees, got 0"},
+      {"placement: internal}", "placement: internal, max_angle: 30}", "only external surfaces have an angle threshold"},
+      {"surface: skin, kind: rigid", "surface: muscle, kind: rigid", "boundary.surfaces[1].surface: surface 'muscle' restricts twice"},
+      {"name: jaw", "name: edges", "boundary.rigid_regions[1].name: duplicate rigid region name 'edges'"},
+      {"max: [1, 1, 1]", "max: [1, 0, 1]", "boundary.rigid_regions[1].box: min[1] = 0 must be below max[1] = 0"},
+      {"{name: core, surface: muscle}", "{name: core}", "boundary.rigid_regions[2]: give exactly one of box, outside_box, surface"},
+      {"visual_surfaces: [skin, muscle]", "visual_surfaces: [face]", "visual_surfaces[0]: no surface named 'face'"},
+      {"visual_surfaces: [skin, muscle]", "visual_surfaces: []", "visual_surfaces: expected a non-empty list"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = loadError(replaced(std::string(kValidModel) + kBoundarySection, c.from, c.to));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << message;
+  }
+}
+
 TEST(ModelDescription, MalformedYamlNamesTheLine) {
   const std::string message = loadError(replaced(kValidModel, "surfaces:\n  skin", "surfaces:\n skin: [\n  skin"));
   EXPECT_NE(message.find("model.yaml:"), std::string::npos) << message;
