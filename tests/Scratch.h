@@ -42,6 +42,13 @@ inline std::string executable(const std::string& stage, const std::string& name)
   return std::string(HEXFLESH_BINARY_DIR) + "/stages/" + stage + "/" + name;
 }
 
+/// Copies every file of the shipped example `data/small/<example>` into `folder`, so that a test
+/// can change one of them.
+inline void copyExample(const std::string& example, const std::filesystem::path& folder) {
+  std::filesystem::copy(std::filesystem::path(HEXFLESH_SOURCE_DIR) / "data/small" / example, folder,
+                        std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+}
+
 inline void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
 
 }  // namespace hexflesh::test

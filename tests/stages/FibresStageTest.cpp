@@ -94,8 +94,7 @@ TEST(FibresStage, MissingVoxelisationOrNurbsFailsClearly) {
   std::ifstream in(kSkinBlock);
   std::string yaml((std::istreambuf_iterator<char>(in)), {});
   yaml.replace(yaml.find(", nurbs: muscle.nurbs"), 21, "");
-  for (const char* file : {"skin.ply", "skin_top.ply", "muscle.ply"})
-    std::filesystem::copy_file(std::filesystem::path(kSkinBlock).parent_path() / file, folder / file);
+  test::copyExample("skin_block", folder);
   test::writeText(folder / "model.yaml", yaml);
   const auto noNurbs = runCommand(stage("fibres", folder / "work", "", (folder / "model.yaml").string()));
   EXPECT_NE(noNurbs.exitCode, 0);

@@ -86,8 +86,7 @@ TEST(VoxeliseStage, SkinBlockGivesThePapersCountsAndACompleteReport) {
 
 TEST(VoxeliseStage, SecondRunIsSkippedUntilForcedOrAnInputChanges) {
   const auto folder = scratchFolder();
-  for (const char* file : {"model.yaml", "skin.ply", "skin_top.ply", "muscle.ply", "muscle.nurbs"})
-    std::filesystem::copy_file(std::filesystem::path(kSkinBlock).parent_path() / file, folder / file);
+  test::copyExample("skin_block", folder);
   const std::string model = (folder / "model.yaml").string();
   const auto work = folder / "work";
   ASSERT_EQ(runCommand(voxeliseCommand(model, work)).exitCode, 0);

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes the skin block of the paper's Figure 2: a 60 x 60 x 4.5 mm block of soft tissue (skin.ply,
-level 0) with one sausage-shaped muscle inside it (muscle.ply, level 1), and the block's outer skin
-surface, its top face alone (skin_top.ply, an open square the layers' depths are measured from), in mm.
+level 0) with one sausage-shaped muscle inside it (muscle.ply, level 1), the block's outer skin
+surface, its top face alone (skin_top.ply, an open square the layers' depths are measured from and
+the visual surface the simulation moves, in 0.5 mm squares), and the skull the block slides over
+(skull.ply, a closed slab whose top face lies 0.2 mm under the block), in mm.
 
 ASCII PLY rather than OBJ: assimp's OBJ reader zeroes a 16 MB stream buffer for every file, which
 costs more than voxelising the whole block.
@@ -36,10 +38,18 @@ def box(low, high):
     return vertices, triangles
 
 
-def square(low, high, z):
-    """An open square at height z, facing +z (out of the block), split along its low-high diagonal."""
-    vertices = [(low[0], low[1], z), (high[0], low[1], z), (high[0], high[1], z), (low[0], high[1], z)]
-    return vertices, [(0, 1, 2), (0, 2, 3)]
+def square(low, high, z, cells):
+    """An open square at height z, facing +z (out of the block), in cells x cells squares, each split
+    along its low-high diagonal."""
+    vertices = [(low[0] + (high[0] - low[0]) * i / cells, low[1] + (high[1] - low[1]) * j / cells, z)
+                for j in range(cells + 1) for i in range(cells + 1)]
+    vertex = lambda i, j: j * (cells + 1) + i
+    triangles = []
+    for j in range(cells):
+        for i in range(cells):
+            triangles += [(vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1)),
+                          (vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1))]
+    return vertices, triangles
 
 
 def capsule(start_x, end_x, y, z, radius, around=32, cap_rings=8, body_rings=40):
@@ -76,7 +86,8 @@ def capsule(start_x, end_x, y, z, radius, around=32, cap_rings=8, body_rings=40)
 def main():
     folder = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).parent)
     write_ply(folder / "skin.ply", *box((0, 0, 0), (60, 60, 4.5)), "skin block, 60 x 60 x 4.5 mm")
-    write_ply(folder / "skin_top.ply", *square((0, 0), (60, 60), 4.5), "outer skin surface: the block's top face")
+    write_ply(folder / "skin_top.ply", *square((0, 0), (60, 60), 4.5, 120), "outer skin surface: the block's top face")
+    write_ply(folder / "skull.ply", *box((-10, -10, -5.2), (70, 70, -0.2)), "skull: a slab 0.2 mm under the block")
     # The muscle lies in the hypodermis: axis 1.5 mm above the block's base, radius 1 mm, 40 mm long.
     write_ply(folder / "muscle.ply", *capsule(10.0, 50.0, 30.0, 1.5, 1.0), "muscle, capsule of radius 1 mm")
 

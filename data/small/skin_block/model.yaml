@@ -6,6 +6,7 @@ surfaces:
   skin: skin.ply
   muscle: muscle.ply
   skin_top: skin_top.ply
+  skull: skull.ply
 
 volumes:
   - name: skin
@@ -32,3 +33,11 @@ layers:
   epidermis: {material: stratum_corneum, thickness: 0.02}
   layers:
     - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}
+
+# The block slides over the skull under it (section 4.4); its four side faces are rigid, standing in
+# for the tissue around it. The visual surface is the outer skin surface (the default).
+boundary:
+  surfaces:
+    - {surface: skull, kind: sliding, placement: external, max_angle: 90}
+  rigid_regions:
+    - {name: edges, outside_box: {min: [0.1, 0.1, -1], max: [59.9, 59.9, 10]}}
