@@ -1,0 +1,27 @@
+#include "hexflesh/BindInputs.h"
+
+#include <tbb/parallel_for.h>
+
+#include "hexflesh/Hash.h"
+#include "hexflesh/Version.h"
+#include "hexflesh/VoxeliseInputs.h"
+
+namespace hexflesh {
+
+std::vector<SurfaceMesh> loadVisualSurfaces(const ModelDescription& model) {
+  std::vector<SurfaceMesh> meshes(model.visualSurfaces.size());
+  tbb::parallel_for(std::size_t{0}, meshes.size(), [&](std::size_t s) {
+    const std::string& name = model.visualSurfaces[s];
+    meshes[s] = loadSurfaceMesh(model.surface(name).file, name);
+  });
+  return meshes;
+}
+
+std::string hashBindInputs(const ModelDescription& model) {
+  Hasher hasher;
+  hasher.text("bind").text(kVersion).text(hashVoxeliseInputs(model, ChunkSpec{}));
+  for (const auto& name : model.visualSurfaces) hasher.text(name).text(hashFile(model.surface(name).file));
+  return hasher.hex();
+}
+
+}  // namespace hexflesh

@@ -1,0 +1,103 @@
+#include "hexflesh/BindingFile.h"
+
+#include <fmt/core.h>
+
+#include "hexflesh/Error.h"
+#include "hexflesh/GridFrameFile.h"
+#include "hexflesh/TableFile.h"
+
+namespace hexflesh {
+namespace {
+
+constexpr const char* kFormat = "hexflesh-binding";
+constexpr std::int64_t kFormatVersion = 1;
+
+static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "positions are contiguous rows");
+
+/// Reads a #rows × 3 table into rows of T3 (std::array or Eigen::Vector3d); `rows` 0 takes any count.
+template <typename Row, typename T>
+std::vector<Row> readRows(const TableFile& file, const std::string& name, std::size_t rows) {
+  std::vector<std::uint64_t> shape;
+  const std::vector<T> flat = file.read<T>(name, &shape);
+  if (shape.size() != 2 || shape[1] != 3 || (rows && shape[0] != rows))
+    throw Error(fmt::format("{}: '{}' should be {} x 3", file.path().string(), name, rows ? std::to_string(rows) : "V"));
+  std::vector<Row> out(shape[0]);
+  for (std::size_t r = 0; r < out.size(); ++r)
+    for (int c = 0; c < 3; ++c) out[r][c] = flat[3 * r + std::size_t(c)];
+  return out;
+}
+
+}  // namespace
+
+void writeBinding(const std::filesystem::path& path, const Binding& binding, const Provenance& provenance) {
+  TableFile file(path, TableFile::Mode::Create);
+  file.setAttribute("/", "format", std::string(kFormat));
+  file.setAttribute("/", "format_version", kFormatVersion);
+  writeProvenance(file, provenance);
+  writeGridFrame(file, "grid", binding.frame);
+  std::vector<std::string> names;
+  for (const auto& surface : binding.surfaces) names.push_back(surface.mesh.name);
+  file.createGroup("surfaces");
+  file.writeStrings("surfaces/names", names);
+  for (std::size_t b = 0; b < binding.surfaces.size(); ++b) {
+    const BoundSurface& surface = binding.surfaces[b];
+    const std::string group = "surfaces/" + std::to_string(b);
+    const std::uint64_t v = surface.mesh.vertices.size(), t = surface.mesh.triangles.size();
+    file.createGroup(group);
+    file.write(group + "/positions", v ? surface.mesh.vertices.front().data() : nullptr, 3 * v, {v, 3});
+    file.write(group + "/triangles", t ? surface.mesh.triangles.front().data() : nullptr, 3 * t, {t, 3});
+    file.write(group + "/element", surface.element, {v});
+    file.write(group + "/weights", v ? surface.weights.front().data() : nullptr, 3 * v, {v, 3});
+  }
+  file.close();
+}
+
+Binding readBinding(const std::filesystem::path& path, Provenance* provenance) {
+  const TableFile file(path, TableFile::Mode::Read);
+  if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != kFormat)
+    throw Error(fmt::format("{}: not a binding table of the bind stage", path.string()));
+  if (file.intAttribute("/", "format_version").at(0) != kFormatVersion)
+    throw Error(fmt::format("{}: format version {} is not {}", path.string(),
+                            file.intAttribute("/", "format_version").at(0), kFormatVersion));
+  if (provenance) *provenance = readProvenance(file);
+  Binding binding;
+  binding.frame = readGridFrame(file, "grid");
+  const std::vector<std::string> names = file.readStrings("surfaces/names");
+  for (std::size_t b = 0; b < names.size(); ++b) {
+    const std::string group = "surfaces/" + std::to_string(b);
+    BoundSurface surface;
+    surface.mesh.name = names[b];
+    surface.mesh.file = path;
+    surface.mesh.vertices = readRows<Eigen::Vector3d, double>(file, group + "/positions", 0);
+    const std::size_t v = surface.mesh.vertices.size();
+    surface.mesh.triangles = readRows<std::array<std::int32_t, 3>, std::int32_t>(file, group + "/triangles", 0);
+    surface.element = file.read<std::int32_t>(group + "/element");
+    surface.weights = readRows<std::array<double, 3>, double>(file, group + "/weights", v);
+    if (surface.element.size() != v)
+      throw Error(fmt::format("{}: '{}/element' has {} values for {} vertices", path.string(), group,
+                              surface.element.size(), v));
+    for (const auto& triangle : surface.mesh.triangles)
+      for (const std::int32_t id : triangle)
+        if (id < 0 || std::size_t(id) >= v)
+          throw Error(fmt::format("{}: '{}/triangles' names vertex {} of {}", path.string(), group, id, v));
+    for (const std::int32_t e : surface.element)
+      if (e < 0) throw Error(fmt::format("{}: '{}/element' holds the negative element id {}", path.string(), group, e));
+    binding.surfaces.push_back(std::move(surface));
+  }
+  return binding;
+}
+
+Binding readCurrentBinding(const std::filesystem::path& folder, const std::string& bindKey) {
+  const std::filesystem::path file = folder / "binding.h5";
+  if (!std::filesystem::exists(file))
+    throw Error(fmt::format("{}: missing; run hexflesh-bind with the same --model and --work first", file.string()));
+  Provenance provenance;
+  Binding binding = readBinding(file, &provenance);
+  if (provenance.inputHash != bindKey)
+    throw Error(fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
+                            "hexflesh-bind again",
+                            file.string()));
+  return binding;
+}
+
+}  // namespace hexflesh

@@ -1,0 +1,124 @@
+// hexflesh-bind: binds the visual surfaces to the hex mesh (paper §4.5, equation 6).
+//
+//   hexflesh-bind --model data/small/skin_block/model.yaml --work work/skin_block
+//
+// Reads the voxelise stage's elements.h5 from the work folder and the surfaces of `visual_surfaces:`
+// (default the layers' outer surface), and writes binding.h5 and bind.report.json beside it; does
+// nothing if they are up to date. Binding works on the whole model: chunks are merged before it.
+#include <CLI/CLI.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/BindInputs.h"
+#include "hexflesh/BindSurface.h"
+#include "hexflesh/BindingFile.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/Log.h"
+#include "hexflesh/NearestElement.h"
+#include "hexflesh/RunMain.h"
+#include "hexflesh/StageCache.h"
+#include "hexflesh/StageOptions.h"
+#include "hexflesh/StageReport.h"
+#include "hexflesh/Version.h"
+#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/VoxeliseInputs.h"
+
+namespace hexflesh {
+namespace {
+
+int runBind(const StageOptions& options) {
+  Stopwatch total;
+  if (!options.chunk.empty())
+    throw Error(fmt::format("--chunk {}: hexflesh-bind binds to the whole model; merge the chunks first and run it "
+                            "without --chunk",
+                            options.chunk));
+  const auto threadLimit = options.limitThreads();
+
+  const ModelDescription description = loadModelDescription(options.model);
+  const std::filesystem::path& folder = options.work;
+  const StageCache cache(folder, "bind", hashBindInputs(description));
+  if (cache.skipRun(options.force)) return 0;
+
+  Stopwatch readClock;
+  const VoxelModel model =
+      readCurrentVoxelModel(folder, hashVoxeliseInputs(description, ChunkSpec{}), VoxelTables::WithoutNodes);
+  if (model.elements.voxel.empty())
+    throw Error(fmt::format("{}: has no elements to bind the visual surfaces to", (folder / "elements.h5").string()));
+  std::vector<std::array<std::int32_t, 3>> elementIndex;
+  elementIndex.reserve(model.elements.voxel.size());
+  for (const std::int32_t row : model.elements.voxel) elementIndex.push_back(model.voxels.index[std::size_t(row)]);
+  const double readSeconds = readClock.seconds();
+
+  Stopwatch loadClock;
+  std::vector<SurfaceMesh> meshes = loadVisualSurfaces(description);
+  const double loadSeconds = loadClock.seconds();
+
+  Stopwatch indexClock;
+  const NearestElement nearest(model.frame, elementIndex);
+  const double indexSeconds = indexClock.seconds();
+
+  Stopwatch bindClock;
+  Binding binding{model.frame, {}};
+  nlohmann::json surfaceReport = nlohmann::json::array();
+  for (const SurfaceMesh& mesh : meshes) {
+    binding.surfaces.push_back(bindSurface(model.frame, elementIndex, nearest, mesh));
+    const BindStatistics stats = bindStatistics(binding.surfaces.back());
+    surfaceReport.push_back({{"name", mesh.name},
+                             {"file", mesh.file.string()},
+                             {"vertices", stats.vertices},
+                             {"triangles", mesh.triangles.size()},
+                             {"extrapolated_vertices", stats.extrapolated},
+                             {"largest_weight_excursion", stats.largestExcursion}});
+  }
+  meshes.clear();
+  const double bindSeconds = bindClock.seconds();
+
+  Stopwatch writeClock;
+  std::filesystem::create_directories(folder);
+  cache.invalidate();
+  AtomicOutput output;
+  writeBinding(output.add(folder / "binding.h5"), binding, Provenance{"bind", kVersion, cache.key(), ""});
+
+  nlohmann::json report = {{"stage", "bind"},
+                           {"program_version", kVersion},
+                           {"input_hash", cache.key()},
+                           {"chunk", ""},
+                           {"elements", model.elements.voxel.size()},
+                           {"surfaces", surfaceReport},
+                           {"seconds",
+                            {{"read_elements", readSeconds},
+                             {"load_surfaces", loadSeconds},
+                             {"index", indexSeconds},
+                             {"bind", bindSeconds},
+                             {"write", 0.0},
+                             {"total", 0.0}}},
+                           {"peak_rss_bytes", 0},
+                           {"threads", options.threads}};
+  report["seconds"]["write"] = writeClock.seconds();
+  report["seconds"]["total"] = total.seconds();
+  report["peak_rss_bytes"] = peakResidentBytes();
+  writeStageReport(output, folder / "bind.report.json", report);
+  output.commit();
+  cache.record({"binding.h5", "bind.report.json"});
+  for (const auto& surface : surfaceReport)
+    logInfo("surface '{}': {} vertices bound, {} outside the model (largest weight excursion {:.3g})",
+            surface["name"].get<std::string>(), surface["vertices"].get<long>(),
+            surface["extrapolated_vertices"].get<long>(), surface["largest_weight_excursion"].get<double>());
+  logInfo("{} elements; {:.3f} s; peak memory {:.0f} MB; wrote {}", model.elements.voxel.size(), total.seconds(),
+          peakResidentBytes() / 1e6, (folder / "binding.h5").string());
+  return 0;
+}
+
+}  // namespace
+}  // namespace hexflesh
+
+int main(int argc, char** argv) {
+  hexflesh::StageOptions options;
+  CLI::App app{"Binds the vertices of the visual surfaces to the hex mesh (paper section 4.5, equation 6).\n"
+               "Reads elements.h5 of hexflesh-voxelise; writes binding.h5 and bind.report.json.\n"
+               "Works on the whole model: --chunk is refused (merge the chunks first)."};
+  options.addTo(app);
+  CLI11_PARSE(app, argc, argv);
+  return hexflesh::runMain("hexflesh-bind", [&] { return hexflesh::runBind(options); });
+}
