@@ -1,0 +1,60 @@
+#include "hexflesh/BoundaryInputs.h"
+
+#include <tbb/parallel_for.h>
+
+#include "hexflesh/Error.h"
+#include "hexflesh/Hash.h"
+#include "hexflesh/Version.h"
+#include "hexflesh/VoxeliseInputs.h"
+
+namespace hexflesh {
+namespace {
+
+const BoundarySpec& boundaryOf(const ModelDescription& model) {
+  if (!model.boundary) throw Error(model.file.string() + ": no boundary: section (docs/model-format.md)");
+  return *model.boundary;
+}
+
+}  // namespace
+
+BoundaryInputs loadBoundaryInputs(const ModelDescription& model) {
+  const BoundarySpec& spec = boundaryOf(model);
+  BoundaryInputs inputs;
+  inputs.restrictions.resize(spec.restrictions.size());
+  inputs.regions.resize(spec.rigidRegions.size());
+  const std::size_t restrictions = spec.restrictions.size();
+  tbb::parallel_for(std::size_t{0}, restrictions + spec.rigidRegions.size(), [&](std::size_t n) {
+    if (n < restrictions) {
+      const std::string& name = spec.restrictions[n].surface;
+      inputs.restrictions[n] = loadSurfaceMesh(model.surface(name).file, name);
+      return;
+    }
+    const RigidRegionSpec& region = spec.rigidRegions[n - restrictions];
+    if (region.shape != RigidRegionSpec::Shape::InsideSurface) return;
+    SurfaceMesh& mesh = inputs.regions[n - restrictions];
+    mesh = loadSurfaceMesh(model.surface(region.surface).file, region.surface);
+    requireClosed(mesh);
+  });
+  return inputs;
+}
+
+std::string hashBoundaryInputs(const ModelDescription& model, const ChunkSpec& chunk) {
+  const BoundarySpec& spec = boundaryOf(model);
+  Hasher hasher;
+  hasher.text("boundary").text(kVersion).text(hashVoxeliseInputs(model, chunk));
+  for (const auto& r : spec.restrictions)
+    hasher.text(r.surface)
+        .number(std::int64_t(r.kind))
+        .number(std::int64_t(r.placement))
+        .number(r.maxAngleDegrees)
+        .text(hashFile(model.surface(r.surface).file));
+  for (const auto& g : spec.rigidRegions) {
+    hasher.text(g.name).number(std::int64_t(g.shape));
+    for (int a = 0; a < 3; ++a) hasher.number(g.boxMin[a]).number(g.boxMax[a]);
+    hasher.text(g.surface);
+    if (g.shape == RigidRegionSpec::Shape::InsideSurface) hasher.text(hashFile(model.surface(g.surface).file));
+  }
+  return hasher.hex();
+}
+
+}  // namespace hexflesh

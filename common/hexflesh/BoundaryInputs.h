@@ -1,0 +1,29 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "hexflesh/ModelDescription.h"
+#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/TileBox.h"
+
+namespace hexflesh {
+
+/// The meshes of a model's `boundary:` section, loaded and checked.
+struct BoundaryInputs {
+  std::vector<SurfaceMesh> restrictions;  ///< #R, one per boundary.surfaces entry, in model.yaml order (open allowed)
+  std::vector<SurfaceMesh> regions;       ///< #G, one per boundary.rigid_regions entry: the closed surface of a
+                                          ///< `surface:` region, an empty mesh for the box shapes
+};
+
+/// Loads (in parallel) the restricting surfaces and the surfaces of the rigid regions; a rigid
+/// region's surface must be closed. Throws Error naming the model file when it has no `boundary:`
+/// section, and the surface, its file and the defect when a mesh cannot be used.
+BoundaryInputs loadBoundaryInputs(const ModelDescription& model);
+
+/// The boundary stage's cache key: the voxelise stage's key (hashVoxeliseInputs: the grid, the
+/// volumes, their meshes and the chunk), the program version, every restriction (surface, kind,
+/// placement, angle threshold) and rigid region (name, shape, box, surface) in file order, and the
+/// content of their mesh files. Another stage calls it to check that boundary.h5 is current.
+std::string hashBoundaryInputs(const ModelDescription& model, const ChunkSpec& chunk);
+
+}  // namespace hexflesh

@@ -1,0 +1,210 @@
+// hexflesh-boundary: rigid and sliding nodes from restricting surfaces and rigid regions (paper §4.4,
+// Figure 8).
+//
+//   hexflesh-boundary --model data/small/skin_block/model.yaml --work work/skin_block
+//
+// Reads the voxelise stage's elements.h5 from the work folder (or <work>/chunk-K-of-N/ with --chunk)
+// and writes boundary.h5, one <surface>.sdf.vdb per sliding surface and boundary.report.json beside
+// it; does nothing if they are up to date.
+#include <CLI/CLI.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/BoundaryFile.h"
+#include "hexflesh/BoundaryInputs.h"
+#include "hexflesh/Log.h"
+#include "hexflesh/RestrictNodes.h"
+#include "hexflesh/RunMain.h"
+#include "hexflesh/SlidingDistanceGrid.h"
+#include "hexflesh/StageCache.h"
+#include "hexflesh/StageOptions.h"
+#include "hexflesh/StageReport.h"
+#include "hexflesh/Version.h"
+#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/VoxeliseInputs.h"
+
+namespace hexflesh {
+namespace {
+
+const char* kindName(RestrictionKind kind) { return kind == RestrictionKind::Rigid ? "rigid" : "sliding"; }
+const char* placementName(RestrictionPlacement placement) {
+  return placement == RestrictionPlacement::External ? "external" : "internal";
+}
+const char* shapeName(RigidRegionSpec::Shape shape) {
+  switch (shape) {
+    case RigidRegionSpec::Shape::InsideBox: return "box";
+    case RigidRegionSpec::Shape::OutsideBox: return "outside_box";
+    case RigidRegionSpec::Shape::InsideSurface: return "surface";
+  }
+  return "";
+}
+
+/// The warnings of one restricting surface: it restricts nothing, or its normals seem to face away
+/// from the tissue (a closed surface enclosing negative volume; an external surface most of whose
+/// box hits face along its normals rather than against them).
+std::vector<std::string> restrictionWarnings(const RestrictionSpec& spec, const RestrictionCounts& counts,
+                                             const SurfaceProximity& proximity) {
+  std::vector<std::string> warnings;
+  if (counts.claimed == 0)
+    warnings.push_back(fmt::format("surface '{}' restricts no node ({} candidate nodes, {} box hits): it misses the model",
+                                   spec.surface, counts.candidates, counts.boxHits));
+  if (analyseTopology(proximity.mesh()).closed() && proximity.signedVolume() < 0)
+    warnings.push_back(fmt::format("surface '{}' ({}) is closed but encloses a negative volume ({:.6g} mm³): its "
+                                   "normals point inward; reverse its triangles",
+                                   spec.surface, proximity.mesh().file.string(), proximity.signedVolume()));
+  if (spec.placement == RestrictionPlacement::External && counts.boxHits > 0 && 2 * counts.facingAlong > counts.boxHits)
+    warnings.push_back(fmt::format("surface '{}': {} of the {} nodes whose box it meets face along its normals instead "
+                                   "of against them: its normals seem to point away from the tissue",
+                                   spec.surface, counts.facingAlong, counts.boxHits));
+  return warnings;
+}
+
+int runBoundary(const StageOptions& options) {
+  Stopwatch total;
+  const ChunkSpec chunk = options.chunkSpec();
+  const auto threadLimit = options.limitThreads();
+
+  const ModelDescription description = loadModelDescription(options.model);
+  const std::filesystem::path folder = options.folder();
+  const StageCache cache(folder, "boundary", hashBoundaryInputs(description, chunk));
+  if (cache.skipRun(options.force)) return 0;
+  const BoundarySpec& spec = *description.boundary;
+
+  Stopwatch readClock;
+  const VoxelModel model = readCurrentVoxelModel(folder, hashVoxeliseInputs(description, chunk));
+  const double readSeconds = readClock.seconds();
+
+  Stopwatch prepareClock;
+  const BoundaryInputs inputs = loadBoundaryInputs(description);
+  std::vector<std::unique_ptr<SurfaceProximity>> proximity;
+  std::vector<const SurfaceProximity*> proximityPointers;
+  for (const auto& mesh : inputs.restrictions) {
+    proximity.push_back(std::make_unique<SurfaceProximity>(mesh));
+    proximityPointers.push_back(proximity.back().get());
+  }
+  const double prepareSeconds = prepareClock.seconds();
+
+  Stopwatch restrictClock;
+  BoundaryStatistics stats;
+  const BoundaryNodes nodes = restrictNodes(model, spec, inputs, proximityPointers, &stats);
+  const double restrictSeconds = restrictClock.seconds();
+
+  Stopwatch gridClock;
+  const double band = slidingBandWidth(model.frame);
+  std::vector<std::pair<std::size_t, openvdb::FloatGrid::Ptr>> grids;
+  for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
+    if (spec.restrictions[r].kind == RestrictionKind::Sliding)
+      grids.emplace_back(r, computeSlidingDistanceGrid(*proximity[r], model.frame, model.box, band));
+  const double gridSeconds = gridClock.seconds();
+
+  nlohmann::json surfaces = nlohmann::json::array();
+  for (std::size_t r = 0; r < spec.restrictions.size(); ++r) {
+    const RestrictionSpec& restriction = spec.restrictions[r];
+    const RestrictionCounts& c = stats.restrictions[r];
+    const auto warnings = restrictionWarnings(restriction, c, *proximity[r]);
+    for (const auto& warning : warnings) logWarning("{}", warning);
+    nlohmann::json entry = {{"surface", restriction.surface},
+                            {"kind", kindName(restriction.kind)},
+                            {"placement", placementName(restriction.placement)},
+                            {"triangles", inputs.restrictions[r].triangles.size()},
+                            {"candidates", c.candidates},
+                            {"claimed", c.claimed},
+                            {"restricted", c.restricted},
+                            {"largest_distance_mm", c.largestDistance},
+                            {"warnings", warnings}};
+    if (restriction.placement == RestrictionPlacement::External) {
+      entry["max_angle_degrees"] = restriction.maxAngleDegrees;
+      entry["outermost_tested"] = c.candidates;
+      entry["box_hits"] = c.boxHits;
+      entry["angle_rejections"] = c.angleRejections;
+      entry["facing_along_normals"] = c.facingAlong;
+      entry["zero_normals"] = c.zeroNormals;
+    } else {
+      entry["intersected_elements"] = c.intersectedElements;
+      entry["behind"] = c.behind;
+    }
+    for (const auto& [index, grid] : grids)
+      if (index == r)
+        entry["distance_grid"] = {{"file", restriction.surface + ".sdf.vdb"}, {"active_voxels", grid->activeVoxelCount()}};
+    surfaces.push_back(entry);
+  }
+  nlohmann::json regions = nlohmann::json::array();
+  for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g) {
+    const RigidRegionSpec& region = spec.rigidRegions[g];
+    std::vector<std::string> warnings;
+    if (stats.regions[g].held == 0) warnings.push_back(fmt::format("rigid region '{}' holds no node", region.name));
+    for (const auto& warning : warnings) logWarning("{}", warning);
+    regions.push_back({{"name", region.name},
+                       {"shape", shapeName(region.shape)},
+                       {"claimed", stats.regions[g].claimed},
+                       {"held", stats.regions[g].held},
+                       {"warnings", warnings}});
+  }
+
+  Stopwatch writeClock;
+  std::filesystem::create_directories(folder);
+  cache.invalidate();
+  AtomicOutput output;
+  const Provenance provenance{"boundary", kVersion, cache.key(), chunk.whole() ? "" : options.chunk};
+  writeBoundaryNodes(output.add(folder / "boundary.h5"), model, spec, nodes, provenance);
+  std::vector<std::string> outputs = {"boundary.h5"};
+  for (const auto& [index, grid] : grids) {
+    const std::string name = spec.restrictions[index].surface + ".sdf.vdb";
+    writeSlidingDistanceGrid(output.add(folder / name), *grid, cache.key(), band);
+    outputs.push_back(name);
+  }
+
+  nlohmann::json report = {{"stage", "boundary"},
+                           {"program_version", kVersion},
+                           {"input_hash", cache.key()},
+                           {"chunk", chunk.whole() ? "" : options.chunk},
+                           {"surfaces", surfaces},
+                           {"rigid_regions", regions},
+                           {"distance_band_mm", band},
+                           {"counts",
+                            {{"nodes", model.nodeIndex.size()},
+                             {"owned_nodes", stats.ownedNodes},
+                             {"outermost_nodes", stats.outermostNodes},
+                             {"free", stats.freeNodes},
+                             {"rigid", stats.rigidNodes},
+                             {"sliding", stats.slidingNodes}}},
+                           {"seconds",
+                            {{"read_elements", readSeconds},
+                             {"prepare", prepareSeconds},
+                             {"restrict", restrictSeconds},
+                             {"distance_grids", gridSeconds},
+                             {"write", 0.0},
+                             {"total", 0.0}}},
+                           {"peak_rss_bytes", 0},
+                           {"threads", options.threads}};
+  report["seconds"]["write"] = writeClock.seconds();
+  report["seconds"]["total"] = total.seconds();
+  report["peak_rss_bytes"] = peakResidentBytes();
+  writeStageReport(output, folder / "boundary.report.json", report);
+  outputs.push_back("boundary.report.json");
+  output.commit();
+  cache.record(outputs);
+  for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
+    logInfo("surface '{}' ({} {}): {} nodes restricted", spec.restrictions[r].surface, kindName(spec.restrictions[r].kind),
+            placementName(spec.restrictions[r].placement), stats.restrictions[r].restricted);
+  for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g)
+    logInfo("rigid region '{}': {} nodes", spec.rigidRegions[g].name, stats.regions[g].held);
+  logInfo("{} owned nodes: {} free, {} rigid, {} sliding, in {:.3f} s; peak memory {:.0f} MB; wrote {}", stats.ownedNodes,
+          stats.freeNodes, stats.rigidNodes, stats.slidingNodes, total.seconds(), peakResidentBytes() / 1e6,
+          folder.string());
+  return 0;
+}
+
+}  // namespace
+}  // namespace hexflesh
+
+int main(int argc, char** argv) {
+  hexflesh::StageOptions options;
+  CLI::App app{"Rigid and sliding nodes from the restricting surfaces and rigid regions of model.yaml's boundary:\n"
+               "section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes boundary.h5, one\n"
+               "<surface>.sdf.vdb per sliding surface and boundary.report.json."};
+  options.addTo(app);
+  CLI11_PARSE(app, argc, argv);
+  return hexflesh::runMain("hexflesh-boundary", [&] { return hexflesh::runBoundary(options); });
+}
