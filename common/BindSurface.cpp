@@ -9,24 +9,23 @@
 
 namespace hexflesh {
 
-BoundSurface bindSurface(const GridFrame& frame, const std::vector<std::array<std::int32_t, 3>>& elementIndex,
-                         const NearestElement& nearest, const SurfaceMesh& mesh) {
-  if (elementIndex.empty())
+BoundSurface bindSurface(const NearestElement& nearest, SurfaceMesh mesh) {
+  if (nearest.elementCount() == 0)
     throw Error(fmt::format("{}: surface '{}' has no element to be bound to (the model has no elements)",
                             mesh.file.string(), mesh.name));
-  BoundSurface bound{mesh, std::vector<std::int32_t>(mesh.vertices.size()),
-                     std::vector<std::array<double, 3>>(mesh.vertices.size())};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertices.size(), 1024),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t v = range.begin(); v != range.end(); ++v) {
-                        const Eigen::Vector3d& p = mesh.vertices[v];
-                        const std::int32_t e = nearest.find(p);
-                        const auto& index = elementIndex[std::size_t(e)];
-                        bound.element[v] = e;
-                        for (int a = 0; a < 3; ++a)
-                          bound.weights[v][a] = 1.0 - (p[a] - frame.planeCoordinate(a, index[a])) / frame.voxelSize[a];
-                      }
-                    });
+  const std::size_t count = mesh.vertices.size();
+  BoundSurface bound{std::move(mesh), std::vector<std::int32_t>(count), std::vector<std::array<double, 3>>(count)};
+  const GridFrame& frame = nearest.frame();
+  const std::vector<Eigen::Vector3d>& vertices = bound.mesh.vertices;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      const Eigen::Vector3d& p = vertices[v];
+      const NearestElement::Found found = nearest.find(p);
+      bound.element[v] = found.element;
+      for (int a = 0; a < 3; ++a)
+        bound.weights[v][a] = 1.0 - (p[a] - frame.planeCoordinate(a, found.voxel[a])) / frame.voxelSize[a];
+    }
+  });
   return bound;
 }
 

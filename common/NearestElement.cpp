@@ -21,27 +21,34 @@ double centre(const GridFrame& frame, int axis, std::int64_t index) {
 
 struct NearestElement::Best {
   double squaredDistance = std::numeric_limits<double>::infinity();
-  std::int32_t element = -1;
-  void offer(double d2, std::int32_t id) {
-    if (d2 < squaredDistance || (d2 == squaredDistance && id < element)) {
+  Found found;
+  void offer(double d2, std::int32_t id, std::int64_t i, std::int64_t j, std::int64_t k) {
+    if (d2 < squaredDistance || (d2 == squaredDistance && id < found.element)) {
       squaredDistance = d2;
-      element = id;
+      found = {id, {std::int32_t(i), std::int32_t(j), std::int32_t(k)}};
     }
   }
 };
 
-NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::array<std::int32_t, 3>>& elementIndex)
+NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::int32_t>& elementIndex)
     : frame_(frame) {
   for (int a = 0; a < 3; ++a) tiles_[a] = frame.tiles(a);
   tileBlock_.assign(std::size_t(tiles_[0]) * tiles_[1] * tiles_[2], -1);
-  if (!elementIndex.empty()) {
-    lo_ = {std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max(),
-           std::numeric_limits<std::int64_t>::max()};
-    hi_ = {std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::min(),
-           std::numeric_limits<std::int64_t>::min()};
+  if (elementIndex.size() % 3)
+    throw Error(fmt::format("element grid indices: {} values are no rows of 3", elementIndex.size()));
+  const std::size_t count = count_ = elementIndex.size() / 3;
+  if (count > 0) {
+    lo_.fill(std::numeric_limits<std::int64_t>::max());
+    hi_.fill(std::numeric_limits<std::int64_t>::min());
   }
-  for (std::size_t e = 0; e < elementIndex.size(); ++e) {
-    const auto& v = elementIndex[e];
+  const auto tileOf = [&](const std::int32_t* v) -> std::int32_t& {
+    return tileBlock_[(std::size_t(v[0] / kTileSize) * tiles_[1] + v[1] / kTileSize) * tiles_[2] + v[2] / kTileSize];
+  };
+  // Blocks are numbered in the order their tiles first appear, and allocated once: growing the block
+  // store tile by tile would copy it over and over.
+  std::int32_t blocks = 0;
+  for (std::size_t e = 0; e < count; ++e) {
+    const std::int32_t* v = &elementIndex[3 * e];
     for (int a = 0; a < 3; ++a) {
       if (v[a] < 0 || v[a] >= frame.voxels[a])
         throw Error(fmt::format("element {} at voxel ({}, {}, {}) lies outside the grid of {} x {} x {} voxels", e, v[0],
@@ -49,13 +56,13 @@ NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::ar
       lo_[a] = std::min<std::int64_t>(lo_[a], v[a]);
       hi_[a] = std::max<std::int64_t>(hi_[a], v[a]);
     }
-    std::int32_t& block =
-        tileBlock_[(std::size_t(v[0] / kTileSize) * tiles_[1] + v[1] / kTileSize) * tiles_[2] + v[2] / kTileSize];
-    if (block < 0) {
-      block = std::int32_t(blocks_.size() / kTileVoxels);
-      blocks_.resize(blocks_.size() + kTileVoxels, -1);
-    }
-    std::int32_t& slot = blocks_[std::size_t(block) * kTileVoxels +
+    std::int32_t& block = tileOf(v);
+    if (block < 0) block = blocks++;
+  }
+  blocks_.assign(std::size_t(blocks) * kTileVoxels, -1);
+  for (std::size_t e = 0; e < count; ++e) {
+    const std::int32_t* v = &elementIndex[3 * e];
+    std::int32_t& slot = blocks_[std::size_t(tileOf(v)) * kTileVoxels +
                                  ((v[0] % kTileSize) * kTileSize + v[1] % kTileSize) * kTileSize + v[2] % kTileSize];
     if (slot >= 0)
       throw Error(fmt::format("elements {} and {} share voxel ({}, {}, {})", slot, e, v[0], v[1], v[2]));
@@ -88,15 +95,15 @@ void NearestElement::visitBox(const Eigen::Vector3d& point, std::array<std::int6
               const std::int32_t id = row[k % kTileSize];
               if (id < 0) continue;
               const double dz = centre(frame_, 2, k) - point.z();
-              best.offer(dx * dx + dy * dy + dz * dz, id);
+              best.offer(dx * dx + dy * dy + dz * dz, id, i, j, k);
             }
           }
         }
       }
 }
 
-std::int32_t NearestElement::find(const Eigen::Vector3d& point) const {
-  if (blocks_.empty()) return -1;
+NearestElement::Found NearestElement::find(const Eigen::Vector3d& point) const {
+  if (count_ == 0) return {};
   // The first shell is the voxel holding the point, or the nearest voxel of the elements' bounds to it:
   // the stopping test below holds for any start voxel, and a far point then starts where elements are.
   std::array<std::int64_t, 3> start;
@@ -144,7 +151,7 @@ std::int32_t NearestElement::find(const Eigen::Vector3d& point) const {
         }
         bound = std::min(bound, d2);
       }
-    if (!unvisited || bound > best.squaredDistance) return best.element;
+    if (!unvisited || bound > best.squaredDistance) return best.found;
   }
 }
 

@@ -75,13 +75,36 @@ void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model,
   file.close();
 }
 
+namespace {
+
+void requireFormat(const TableFile& file) {
+  if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != kFormat)
+    throw Error(fmt::format("{}: not an elements table of the voxelise stage", file.path().string()));
+  if (file.intAttribute("/", "format_version").at(0) != kFormatVersion)
+    throw Error(fmt::format("{}: format version {} is not {}", file.path().string(),
+                            file.intAttribute("/", "format_version").at(0), kFormatVersion));
+}
+
+/// `folder`/elements.h5, which must exist; the error tells the user what to run.
+std::filesystem::path existingElementsFile(const std::filesystem::path& folder) {
+  const std::filesystem::path file = folder / "elements.h5";
+  if (!std::filesystem::exists(file))
+    throw Error(fmt::format("{}: missing; run hexflesh-voxelise with the same --model and --work first", file.string()));
+  return file;
+}
+
+void requireInputs(const std::filesystem::path& file, const Provenance& provenance, const std::string& voxeliseKey) {
+  if (provenance.inputHash != voxeliseKey)
+    throw Error(fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
+                            "hexflesh-voxelise again",
+                            file.string()));
+}
+
+}  // namespace
+
 VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provenance, VoxelTables tables) {
   const TableFile file(path, TableFile::Mode::Read);
-  if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != kFormat)
-    throw Error(fmt::format("{}: not an elements table of the voxelise stage", path.string()));
-  if (file.intAttribute("/", "format_version").at(0) != kFormatVersion)
-    throw Error(fmt::format("{}: format version {} is not {}", path.string(),
-                            file.intAttribute("/", "format_version").at(0), kFormatVersion));
+  requireFormat(file);
   if (provenance) *provenance = readProvenance(file);
   VoxelModel model;
   model.frame = readGridFrame(file, "grid");
@@ -111,16 +134,24 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
 
 VoxelModel readCurrentVoxelModel(const std::filesystem::path& folder, const std::string& voxeliseKey,
                                  VoxelTables tables) {
-  const std::filesystem::path file = folder / "elements.h5";
-  if (!std::filesystem::exists(file))
-    throw Error(fmt::format("{}: missing; run hexflesh-voxelise with the same --model and --work first", file.string()));
+  const std::filesystem::path file = existingElementsFile(folder);
   Provenance provenance;
   VoxelModel model = readVoxelModel(file, &provenance, tables);
-  if (provenance.inputHash != voxeliseKey)
-    throw Error(fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
-                            "hexflesh-voxelise again",
-                            file.string()));
+  requireInputs(file, provenance, voxeliseKey);
   return model;
+}
+
+std::vector<std::int32_t> readCurrentElementIndex(const std::filesystem::path& folder, const std::string& voxeliseKey,
+                                                  GridFrame& frame) {
+  const TableFile file(existingElementsFile(folder), TableFile::Mode::Read);
+  requireFormat(file);
+  requireInputs(file.path(), readProvenance(file), voxeliseKey);
+  frame = readGridFrame(file, "grid");
+  std::vector<std::uint64_t> shape;
+  std::vector<std::int32_t> index = file.read<std::int32_t>("elements/index", &shape);
+  if (shape.size() != 2 || shape[1] != 3)
+    throw Error(fmt::format("{}: 'elements/index' should be E x 3", file.path().string()));
+  return index;
 }
 
 }  // namespace hexflesh

@@ -3,7 +3,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/GridFrame.h"
 #include "hexflesh/NearestElement.h"
 #include "hexflesh/SurfaceMesh.h"
 
@@ -26,13 +25,10 @@ struct BoundSurface {
 /// from the element's corner 0, x = origin + index ∘ voxelSize, with e the voxel edges. Weights
 /// outside [0, 1] (vertices outside the model, the paper's extrapolation) are kept. Parallel over
 /// vertices (TBB); the result does not depend on the thread count.
-/// @param[in] frame         the grid frame
-/// @param[in] elementIndex  #E voxel grid indices of the elements, row e for element id e
-/// @param[in] nearest       the index built from `frame` and `elementIndex`
-/// @param[in] mesh          the visual surface
+/// @param[in] nearest  the elements, indexed (its frame is the grid frame of the weights)
+/// @param[in] mesh     the visual surface, taken over as the result's mesh
 /// Throws Error naming the surface if there are no elements to bind to.
-BoundSurface bindSurface(const GridFrame& frame, const std::vector<std::array<std::int32_t, 3>>& elementIndex,
-                         const NearestElement& nearest, const SurfaceMesh& mesh);
+BoundSurface bindSurface(const NearestElement& nearest, SurfaceMesh mesh);
 
 /// What bind.report.json tells of one bound surface.
 struct BindStatistics {

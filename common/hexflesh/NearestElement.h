@@ -26,13 +26,21 @@ namespace hexflesh {
 class NearestElement {
  public:
   /// @param[in] frame         the grid frame of the elements
-  /// @param[in] elementIndex  #E voxel grid indices of the elements, row e for element id e; each
-  ///                          inside the frame's voxels and each voxel at most once
-  /// Throws Error for an index outside the frame or a voxel given twice.
-  NearestElement(const GridFrame& frame, const std::vector<std::array<std::int32_t, 3>>& elementIndex);
+  /// @param[in] elementIndex  #E × 3 voxel grid indices of the elements, row e for element id e (as
+  ///                          elements.h5 stores them); each inside the frame's voxels, each voxel
+  ///                          at most once
+  /// Throws Error for an index outside the frame, a voxel given twice or a size not a multiple of 3.
+  NearestElement(const GridFrame& frame, const std::vector<std::int32_t>& elementIndex);
 
-  /// The id of the element with the closest centre to `point` (mm), or −1 if there are no elements.
-  std::int32_t find(const Eigen::Vector3d& point) const;
+  struct Found {
+    std::int32_t element = -1;            ///< the element id, −1 if there are no elements
+    std::array<std::int32_t, 3> voxel{};  ///< its voxel grid index
+  };
+  /// The element with the closest centre to `point` (mm).
+  Found find(const Eigen::Vector3d& point) const;
+
+  const GridFrame& frame() const { return frame_; }
+  std::size_t elementCount() const { return count_; }
 
  private:
   struct Best;
@@ -41,6 +49,7 @@ class NearestElement {
                 Best& best) const;
 
   GridFrame frame_;
+  std::size_t count_ = 0;
   std::array<std::int32_t, 3> tiles_{0, 0, 0};
   std::array<std::int64_t, 3> lo_{0, 0, 0}, hi_{-1, -1, -1};  ///< voxel bounds of the elements, inclusive
   std::vector<std::int32_t> tileBlock_;  ///< per tile (x-major), its block in blocks_, or −1 if it has no element

@@ -25,4 +25,10 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
 VoxelModel readCurrentVoxelModel(const std::filesystem::path& folder, const std::string& voxeliseKey,
                                  VoxelTables tables = VoxelTables::All);
 
+/// Only the grid frame and the elements' voxel grid indices (`/elements/index`, #E × 3, row e for
+/// element id e) of `folder`/elements.h5, with the checks of readCurrentVoxelModel: for a stage that
+/// needs nothing else of the table, whose whole reading would cost more than its own work.
+std::vector<std::int32_t> readCurrentElementIndex(const std::filesystem::path& folder, const std::string& voxeliseKey,
+                                                  GridFrame& frame);
+
 }  // namespace hexflesh

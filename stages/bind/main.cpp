@@ -7,7 +7,10 @@
 // nothing if they are up to date. Binding works on the whole model: chunks are merged before it.
 #include <CLI/CLI.hpp>
 
+#include <tbb/parallel_invoke.h>
+
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "hexflesh/AtomicOutput.h"
 #include "hexflesh/BindInputs.h"
@@ -40,38 +43,45 @@ int runBind(const StageOptions& options) {
   const StageCache cache(folder, "bind", hashBindInputs(description));
   if (cache.skipRun(options.force)) return 0;
 
-  Stopwatch readClock;
-  const VoxelModel model =
-      readCurrentVoxelModel(folder, hashVoxeliseInputs(description, ChunkSpec{}), VoxelTables::WithoutNodes);
-  if (model.elements.voxel.empty())
+  // The elements and the surfaces are independent inputs, so they are read side by side.
+  GridFrame frame;
+  std::optional<NearestElement> nearest;
+  std::vector<SurfaceMesh> meshes;
+  double readSeconds = 0, indexSeconds = 0, loadSeconds = 0;
+  Stopwatch inputClock;
+  tbb::parallel_invoke(
+      [&] {
+        Stopwatch readClock;
+        const std::vector<std::int32_t> index =
+            readCurrentElementIndex(folder, hashVoxeliseInputs(description, ChunkSpec{}), frame);
+        readSeconds = readClock.seconds();
+        Stopwatch indexClock;
+        nearest.emplace(frame, index);
+        indexSeconds = indexClock.seconds();
+      },
+      [&] {
+        Stopwatch loadClock;
+        meshes = loadVisualSurfaces(description);
+        loadSeconds = loadClock.seconds();
+      });
+  const double inputSeconds = inputClock.seconds();
+  if (nearest->elementCount() == 0)
     throw Error(fmt::format("{}: has no elements to bind the visual surfaces to", (folder / "elements.h5").string()));
-  std::vector<std::array<std::int32_t, 3>> elementIndex;
-  elementIndex.reserve(model.elements.voxel.size());
-  for (const std::int32_t row : model.elements.voxel) elementIndex.push_back(model.voxels.index[std::size_t(row)]);
-  const double readSeconds = readClock.seconds();
-
-  Stopwatch loadClock;
-  std::vector<SurfaceMesh> meshes = loadVisualSurfaces(description);
-  const double loadSeconds = loadClock.seconds();
-
-  Stopwatch indexClock;
-  const NearestElement nearest(model.frame, elementIndex);
-  const double indexSeconds = indexClock.seconds();
 
   Stopwatch bindClock;
-  Binding binding{model.frame, {}};
+  Binding binding{frame, {}};
   nlohmann::json surfaceReport = nlohmann::json::array();
-  for (const SurfaceMesh& mesh : meshes) {
-    binding.surfaces.push_back(bindSurface(model.frame, elementIndex, nearest, mesh));
-    const BindStatistics stats = bindStatistics(binding.surfaces.back());
-    surfaceReport.push_back({{"name", mesh.name},
-                             {"file", mesh.file.string()},
+  for (SurfaceMesh& mesh : meshes) {
+    binding.surfaces.push_back(bindSurface(*nearest, std::move(mesh)));
+    const BoundSurface& bound = binding.surfaces.back();
+    const BindStatistics stats = bindStatistics(bound);
+    surfaceReport.push_back({{"name", bound.mesh.name},
+                             {"file", bound.mesh.file.string()},
                              {"vertices", stats.vertices},
-                             {"triangles", mesh.triangles.size()},
+                             {"triangles", bound.mesh.triangles.size()},
                              {"extrapolated_vertices", stats.extrapolated},
                              {"largest_weight_excursion", stats.largestExcursion}});
   }
-  meshes.clear();
   const double bindSeconds = bindClock.seconds();
 
   Stopwatch writeClock;
@@ -84,12 +94,13 @@ int runBind(const StageOptions& options) {
                            {"program_version", kVersion},
                            {"input_hash", cache.key()},
                            {"chunk", ""},
-                           {"elements", model.elements.voxel.size()},
+                           {"elements", nearest->elementCount()},
                            {"surfaces", surfaceReport},
                            {"seconds",
                             {{"read_elements", readSeconds},
-                             {"load_surfaces", loadSeconds},
                              {"index", indexSeconds},
+                             {"load_surfaces", loadSeconds},
+                             {"inputs", inputSeconds},
                              {"bind", bindSeconds},
                              {"write", 0.0},
                              {"total", 0.0}}},
@@ -105,7 +116,7 @@ int runBind(const StageOptions& options) {
     logInfo("surface '{}': {} vertices bound, {} outside the model (largest weight excursion {:.3g})",
             surface["name"].get<std::string>(), surface["vertices"].get<long>(),
             surface["extrapolated_vertices"].get<long>(), surface["largest_weight_excursion"].get<double>());
-  logInfo("{} elements; {:.3f} s; peak memory {:.0f} MB; wrote {}", model.elements.voxel.size(), total.seconds(),
+  logInfo("{} elements; {:.3f} s; peak memory {:.0f} MB; wrote {}", nearest->elementCount(), total.seconds(),
           peakResidentBytes() / 1e6, (folder / "binding.h5").string());
   return 0;
 }

@@ -1,0 +1,129 @@
+// bench_bind: the bind stage alone, on the skin block's top face (14,641 vertices) and on the
+// face-scale scene with a 100,489-vertex skin surface (its outer cap re-tessellated at 316 x 316
+// cells, about 0.35 mm), median of several runs, 1 thread and all cores; phase times from the report.
+//
+//   ./build/bench/bind/bench_bind [--runs 5] [--work /tmp/hexflesh-bench]
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "BenchRunner.h"
+#include "BenchScenes.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/RunMain.h"
+#include "hexflesh/SurfaceMesh.h"
+
+namespace hexflesh::bench {
+namespace {
+
+/// The face-scale scene's outer cap (writeFaceScene: the sphere of radius 90 mm over x, y in
+/// [−55, 55]) as a grid of `cells` x `cells` squares, two triangles each, facing out.
+SurfaceMesh fineOuterCap(int cells) {
+  constexpr double kSkinRadius = 90.0, kHalfWidth = 55.0;
+  SurfaceMesh mesh;
+  mesh.name = "skin_fine";
+  for (int r = 0; r <= cells; ++r)
+    for (int c = 0; c <= cells; ++c) {
+      const double x = -kHalfWidth + 2 * kHalfWidth * c / cells, y = -kHalfWidth + 2 * kHalfWidth * r / cells;
+      mesh.vertices.emplace_back(x, y, std::sqrt(kSkinRadius * kSkinRadius - x * x - y * y));
+    }
+  const auto vertex = [&](int r, int c) { return std::int32_t(r * (cells + 1) + c); };
+  for (int r = 0; r < cells; ++r)
+    for (int c = 0; c < cells; ++c) {
+      mesh.triangles.push_back({vertex(r, c), vertex(r, c + 1), vertex(r + 1, c + 1)});
+      mesh.triangles.push_back({vertex(r, c), vertex(r + 1, c + 1), vertex(r + 1, c)});
+    }
+  return mesh;
+}
+
+/// Binary little-endian PLY, float coordinates: shares welded vertices, so it is a third the size of
+/// the same surface as STL and loads without welding every corner.
+void writeBinaryPly(const SurfaceMesh& mesh, const std::filesystem::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\nelement vertex " << mesh.vertices.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh.triangles.size()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : mesh.vertices) {
+    const float xyz[3] = {float(p.x()), float(p.y()), float(p.z())};
+    out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  }
+  for (const auto& t : mesh.triangles) {
+    const unsigned char three = 3;
+    out.write(reinterpret_cast<const char*>(&three), 1);
+    out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(std::int32_t));
+  }
+  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
+}
+
+/// The face scene's model.yaml with the fine cap as a further surface and the only visual surface,
+/// written beside it (its mesh paths are relative to that folder). The voxelise inputs are unchanged.
+std::filesystem::path writeFaceBindScene(const std::filesystem::path& folder) {
+  const std::filesystem::path face = writeFaceScene(folder);
+  writeBinaryPly(fineOuterCap(316), folder / "skin_fine.ply");
+  std::ifstream in(face);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string surfaces = "\nsurfaces:\n";
+  const std::size_t at = text.find(surfaces);
+  if (at == std::string::npos) throw Error(fmt::format("{}: no top-level 'surfaces:' line", face.string()));
+  text.insert(at + surfaces.size(), "  skin_fine: skin_fine.ply\n");
+  text += "visual_surfaces: [skin_fine]\n";
+  const std::filesystem::path model = folder / "model-bind.yaml";
+  std::ofstream(model) << text;
+  return model;
+}
+
+int runBenchmark(int runs, const std::filesystem::path& work) {
+  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
+      {"skin block top", skinBlockModel()}, {"face-scale fine skin", writeFaceBindScene(work / "face-bind")}};
+  const int cores = int(std::thread::hardware_concurrency());
+  fmt::print("bind stage, median of {} runs; {}\n\n", runs, machineDescription());
+  fmt::print("| scene | threads | elements | vertices | outside | wall s | read s | load s | index s | bind s | write s | "
+             "peak MB | target |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, model] : scenes) {
+    const auto out = work / "out-bind" / name;
+    runStage(fmt::format("{} --model '{}' --work '{}'", stageExecutable("voxelise"), model.string(), out.string()),
+             out / "voxelise.report.json");
+    for (int threads : {1, cores}) {
+      std::vector<double> wall, read, load, index, bind, write, peak;
+      nlohmann::json last;
+      for (int r = 0; r < runs; ++r) {
+        const StageRun run = runStage(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable("bind"),
+                                                  model.string(), out.string(), threads),
+                                      out / "bind.report.json");
+        wall.push_back(run.wallSeconds);
+        read.push_back(run.report["seconds"]["read_elements"]);
+        load.push_back(run.report["seconds"]["load_surfaces"]);
+        index.push_back(run.report["seconds"]["index"]);
+        bind.push_back(run.report["seconds"]["bind"]);
+        write.push_back(run.report["seconds"]["write"]);
+        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
+        last = run.report;
+      }
+      const bool face = name.rfind("face", 0) == 0;
+      fmt::print("| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", name,
+                 threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
+                 last["surfaces"][0]["extrapolated_vertices"].get<long>(), median(wall), median(read), median(load),
+                 median(index), median(bind), median(write), median(peak),
+                 face && threads == cores ? "≤ 0.2 s" : "");
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace hexflesh::bench
+
+int main(int argc, char** argv) {
+  int runs = 5;
+  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  CLI::App app{"Benchmark of the bind stage on the skin block and a 100,000-vertex skin on the face-scale scene."};
+  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
+  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  CLI11_PARSE(app, argc, argv);
+  return hexflesh::runMain("bench_bind", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+}
