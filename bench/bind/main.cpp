@@ -80,21 +80,22 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
       {"skin block top", skinBlockModel()}, {"face-scale fine skin", writeFaceBindScene(work / "face-bind")}};
   const int cores = int(std::thread::hardware_concurrency());
   fmt::print("bind stage, median of {} runs; {}\n\n", runs, machineDescription());
-  fmt::print("| scene | threads | elements | vertices | outside | wall s | read s | load s | index s | bind s | write s | "
-             "peak MB | target |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  fmt::print("| scene | threads | elements | vertices | outside | wall s | stage total s | read s | load s | index s | bind s | "
+             "write s | peak MB | target |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [name, model] : scenes) {
     const auto out = work / "out-bind" / name;
     runStage(fmt::format("{} --model '{}' --work '{}'", stageExecutable("voxelise"), model.string(), out.string()),
              out / "voxelise.report.json");
     for (int threads : {1, cores}) {
-      std::vector<double> wall, read, load, index, bind, write, peak;
+      std::vector<double> wall, total, read, load, index, bind, write, peak;
       nlohmann::json last;
       for (int r = 0; r < runs; ++r) {
         const StageRun run = runStage(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable("bind"),
                                                   model.string(), out.string(), threads),
                                       out / "bind.report.json");
         wall.push_back(run.wallSeconds);
+        total.push_back(run.report["seconds"]["total"]);
         read.push_back(run.report["seconds"]["read_elements"]);
         load.push_back(run.report["seconds"]["load_surfaces"]);
         index.push_back(run.report["seconds"]["index"]);
@@ -104,9 +105,9 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
         last = run.report;
       }
       const bool face = name.rfind("face", 0) == 0;
-      fmt::print("| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", name,
-                 threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
-                 last["surfaces"][0]["extrapolated_vertices"].get<long>(), median(wall), median(read), median(load),
+      fmt::print("| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
+                 name, threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
+                 last["surfaces"][0]["extrapolated_vertices"].get<long>(), median(wall), median(total), median(read), median(load),
                  median(index), median(bind), median(write), median(peak),
                  face && threads == cores ? "≤ 0.2 s" : "");
       std::fflush(stdout);
