@@ -187,6 +187,12 @@ layers:
   epidermis: {material: stratum_corneum, thickness: 0.02}
   layers:
     - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}
+# The tissue slides over the skull; the cut edges of the shell (within 0.1 mm of x, y = ±55) are rigid.
+boundary:
+  surfaces:
+    - {surface: skull, kind: sliding, placement: external, max_angle: 90}
+  rigid_regions:
+    - {name: edges, outside_box: {min: [-54.9, -54.9, 0], max: [54.9, 54.9, 100]}}
 )");
   return folder / "model.yaml";
 }

@@ -1,0 +1,72 @@
+// bench_boundary: the boundary stage alone on the skin block and the face-scale scene (the skull
+// sliding, the cut edges rigid), median of several runs, 1 thread and all cores; phase times and
+// node counts from the stage's report.
+//
+//   ./build/bench/boundary/bench_boundary [--runs 5] [--work /tmp/hexflesh-bench]
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <thread>
+
+#include "BenchRunner.h"
+#include "BenchScenes.h"
+#include "hexflesh/RunMain.h"
+
+namespace hexflesh::bench {
+namespace {
+
+int runBenchmark(int runs, const std::filesystem::path& work) {
+  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
+      {"skin block 0.5 mm", skinBlockModel()}, {"face-scale 0.5 mm", writeFaceScene(work / "face")}};
+  const int cores = int(std::thread::hardware_concurrency());
+  fmt::print("boundary stage, median of {} runs; {}\n\n", runs, machineDescription());
+  fmt::print("| scene | threads | nodes | outermost | sliding | rigid | sdf voxels | wall s | read s | prepare s | "
+             "restrict s | distance grids s | write s | peak MB | target |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, model] : scenes) {
+    const auto out = work / "out-boundary" / name;
+    runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
+             out / "voxelise.report.json");
+    for (int threads : {1, cores}) {
+      std::vector<double> wall, read, prepare, restrict, grids, write, peak;
+      nlohmann::json last;
+      for (int r = 0; r < runs; ++r) {
+        const StageRun run = runStage(fmt::format("{} --model {} --work '{}' --threads {} --force",
+                                                  stageExecutable("boundary"), model.string(), out.string(), threads),
+                                      out / "boundary.report.json");
+        wall.push_back(run.wallSeconds);
+        read.push_back(run.report["seconds"]["read_elements"]);
+        prepare.push_back(run.report["seconds"]["prepare"]);
+        restrict.push_back(run.report["seconds"]["restrict"]);
+        grids.push_back(run.report["seconds"]["distance_grids"]);
+        write.push_back(run.report["seconds"]["write"]);
+        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
+        last = run.report;
+      }
+      long voxels = 0;
+      for (const auto& surface : last["surfaces"])
+        if (surface.contains("distance_grid")) voxels += surface["distance_grid"]["active_voxels"].get<long>();
+      const bool face = name.rfind("face", 0) == 0;
+      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
+                 name, threads, last["counts"]["nodes"].get<long>(), last["counts"]["outermost_nodes"].get<long>(),
+                 last["counts"]["sliding"].get<long>(), last["counts"]["rigid"].get<long>(), voxels, median(wall),
+                 median(read), median(prepare), median(restrict), median(grids), median(write), median(peak),
+                 threads == cores && face ? "≤ 0.5 s" : "");
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace hexflesh::bench
+
+int main(int argc, char** argv) {
+  int runs = 5;
+  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  CLI::App app{"Benchmark of the boundary stage on the skin block and the face-scale scene."};
+  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
+  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  CLI11_PARSE(app, argc, argv);
+  return hexflesh::runMain("bench_boundary", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+}
