@@ -45,15 +45,21 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
     SurfacePoint closest;
     if (!surface.closestPoint(centre, bandWidth + leafReach, closest)) return;
     const double centreDistance = closest.distance;
+    std::int32_t seed = closest.triangle;
     auto leaf = std::make_unique<Leaf>(openvdb::Coord(origin[0], origin[1], origin[2]), float(bandWidth), false);
     bool any = false;
     for (int x = std::max(origin[0], first[0]); x <= std::min(origin[0] + 7, last[0]); ++x)
       for (int y = std::max(origin[1], first[1]); y <= std::min(origin[1] + 7, last[1]); ++y)
         for (int z = std::max(origin[2], first[2]); z <= std::min(origin[2] + 7, last[2]); ++z) {
           const Eigen::Vector3d c(centreOf(0, x), centreOf(1, y), centreOf(2, z));
-          // The leaf centre's closest point bounds this voxel's distance (triangle inequality).
-          const double bound = std::min(bandWidth, centreDistance + (c - centre).norm());
+          // Both the leaf centre's distance plus the offset from it (triangle inequality) and the
+          // distance to the last voxel's closest triangle bound this voxel's distance; the tighter
+          // bound keeps the query to the few triangles that can be closer.
+          // (The slack keeps the seed itself inside the bound despite the rounding of its square.)
+          const double bound = std::min({bandWidth, centreDistance + (c - centre).norm(),
+                                         surface.triangleDistance(c, seed) * (1 + 1e-12) + 1e-12});
           if (!surface.closestPoint(c, bound, closest)) continue;
+          seed = closest.triangle;
           leaf->setValueOn(openvdb::Coord(x, y, z), float(closest.signedDistance));
           any = true;
         }

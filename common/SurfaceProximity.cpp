@@ -126,6 +126,7 @@ bool testBox(RTCPointQueryFunctionArguments* args) {
 
 struct ClosestQuery {
   const SurfaceMesh* mesh;
+  const std::vector<Eigen::Vector3d>* faceNormal;
   Eigen::Vector3d query;
   double padding;
   double bestSquared;
@@ -137,6 +138,9 @@ bool testClosest(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<ClosestQuery*>(args->userPtr);
   const auto& t = q->mesh->triangles[args->primID];
   const auto& v = q->mesh->vertices;
+  // The distance to the triangle's plane bounds the distance to the triangle from below.
+  const double plane = (q->query - v[std::size_t(t[0])]).dot((*q->faceNormal)[args->primID]);
+  if (plane * plane > q->bestSquared) return false;
   const auto vdb = [](const Eigen::Vector3d& p) { return openvdb::Vec3d(p.x(), p.y(), p.z()); };
   openvdb::Vec3d uvw;
   const openvdb::Vec3d point = openvdb::math::closestPointOnTriangleToPoint(
@@ -155,6 +159,16 @@ bool testClosest(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
+double SurfaceProximity::triangleDistance(const Eigen::Vector3d& query, std::int32_t triangle) const {
+  const auto& t = mesh_.triangles[std::size_t(triangle)];
+  const auto vdb = [](const Eigen::Vector3d& p) { return openvdb::Vec3d(p.x(), p.y(), p.z()); };
+  openvdb::Vec3d uvw;
+  const openvdb::Vec3d point = openvdb::math::closestPointOnTriangleToPoint(
+      vdb(mesh_.vertices[std::size_t(t[0])]), vdb(mesh_.vertices[std::size_t(t[1])]), vdb(mesh_.vertices[std::size_t(t[2])]),
+      vdb(query), uvw);
+  return (point - vdb(query)).length();
+}
+
 bool SurfaceProximity::overlapsBox(const Eigen::Vector3d& centre, const Eigen::Vector3d& halfSize) const {
   BoxQuery box{&mesh_, centre, halfSize};
   RTCPointQuery query;
@@ -170,7 +184,7 @@ bool SurfaceProximity::overlapsBox(const Eigen::Vector3d& centre, const Eigen::V
 }
 
 bool SurfaceProximity::closestPoint(const Eigen::Vector3d& query, double maxDistance, SurfacePoint& out) const {
-  ClosestQuery closest{&mesh_, query, padding_, maxDistance * maxDistance, std::numeric_limits<std::uint32_t>::max(), {}, {}};
+  ClosestQuery closest{&mesh_, &impl_->faceNormal, query, padding_, maxDistance * maxDistance, std::numeric_limits<std::uint32_t>::max(), {}, {}};
   RTCPointQuery point;
   point.x = float(query.x());
   point.y = float(query.y());

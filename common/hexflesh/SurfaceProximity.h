@@ -47,6 +47,9 @@ class SurfaceProximity {
   /// Thread-safe.
   bool closestPoint(const Eigen::Vector3d& query, double maxDistance, SurfacePoint& out) const;
 
+  /// Distance from `query` to triangle `triangle` (an index into the mesh), mm.
+  double triangleDistance(const Eigen::Vector3d& query, std::int32_t triangle) const;
+
   /// Signed volume enclosed by the surface (divergence theorem), mm³: positive when a closed
   /// surface's normals point out of it. Meaningless for an open surface.
   double signedVolume() const { return signedVolume_; }
