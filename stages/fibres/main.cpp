@@ -10,7 +10,7 @@
 #include "hexflesh/AtomicOutput.h"
 #include "hexflesh/Error.h"
 #include "hexflesh/FibresFile.h"
-#include "hexflesh/Hash.h"
+#include "hexflesh/FibresInputs.h"
 #include "hexflesh/Log.h"
 #include "hexflesh/NurbsFile.h"
 #include "hexflesh/RunMain.h"
@@ -25,7 +25,7 @@ namespace hexflesh {
 namespace {
 
 struct FibresOptions : StageOptions {
-  double tolerance = 1e-6;  ///< mm, Newton's tolerance on |x − V(u)|
+  double tolerance = kDefaultFibresTolerance;  ///< mm, Newton's tolerance on |x − V(u)|
 };
 
 int runFibres(const FibresOptions& options) {
@@ -40,18 +40,7 @@ int runFibres(const FibresOptions& options) {
   const std::filesystem::path folder = options.folder();
   const std::string voxeliseKey = hashVoxeliseInputs(description, chunk);
 
-  Hasher hasher;
-  hasher.text("fibres").text(kVersion).text(voxeliseKey).number(options.tolerance);
-  for (std::size_t v = 0; v < description.volumes.size(); ++v) {
-    const VolumeSpec& volume = description.volumes[v];
-    if (!volume.muscle) continue;
-    if (volume.muscle->nurbs.empty())
-      throw Error(fmt::format("{}: volumes[{}].muscle.nurbs: muscle '{}' has no NURBS surface; make one with "
-                              "hexflesh-fit-muscle",
-                              description.file.string(), v, volume.name));
-    hasher.text(volume.name).number(volume.muscle->maxActiveStress).text(hashFile(volume.muscle->nurbs));
-  }
-  const StageCache cache(folder, "fibres", hasher.hex());
+  const StageCache cache(folder, "fibres", hashFibresInputs(description, chunk, options.tolerance));
   if (cache.skipRun(options.force)) return 0;
 
   Stopwatch readClock;

@@ -13,9 +13,9 @@
 
 #include "hexflesh/AtomicOutput.h"
 #include "hexflesh/Error.h"
-#include "hexflesh/Hash.h"
 #include "hexflesh/LayerMaterials.h"
 #include "hexflesh/LayerMaterialsFile.h"
+#include "hexflesh/LayersInputs.h"
 #include "hexflesh/Log.h"
 #include "hexflesh/RunMain.h"
 #include "hexflesh/StageCache.h"
@@ -40,15 +40,7 @@ int runLayers(const StageOptions& options) {
   const std::string voxeliseKey = hashVoxeliseInputs(description, chunk);
   const std::filesystem::path outerFile = description.surface(spec.outerSurface).file;
 
-  Hasher hasher;
-  hasher.text("layers").text(kVersion).text(voxeliseKey).text(spec.volume).text(spec.outerSurface).text(hashFile(outerFile));
-  for (const auto& material : layers.materials)
-    hasher.text(material.name).number(material.youngsModulus).number(material.poissonRatio).number(material.density);
-  for (const int m : layers.volumeMaterial) hasher.number(std::int64_t{m});
-  for (const auto& layer : layers.layers)
-    hasher.text(layer.name).number(std::int64_t{layer.material}).number(layer.startDepth).number(layer.endDepth);
-  hasher.number(std::int64_t{layers.epidermisMaterial}).number(layers.epidermisThickness);
-  const StageCache cache(folder, "layers", hasher.hex());
+  const StageCache cache(folder, "layers", hashLayersInputs(description, chunk));
   if (cache.skipRun(options.force)) return 0;
 
   Stopwatch readClock;
