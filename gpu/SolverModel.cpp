@@ -247,6 +247,11 @@ SolverModel readModel(const std::filesystem::path& path) {
 
 void writeModel(const std::filesystem::path& path, const SolverModel& model) {
   TableFile file(path, TableFile::Mode::Create);
+  writeModel(file, model);
+  file.close();
+}
+
+void writeModel(TableFile& file, const SolverModel& model) {
   file.setAttribute("/", "format", std::string(kFormatName));
   file.setAttribute("/", "formatVersion", kFormatVersion);
   file.setAttribute("/", "gridOrigin", std::vector<double>(model.frame.origin.begin(), model.frame.origin.end()));
@@ -326,7 +331,6 @@ void writeModel(const std::filesystem::path& path, const SolverModel& model) {
     }
     file.writeStrings("surfaces/names", names);
   }
-  file.close();
 }
 
 std::array<double, 3> boundVertexRestPosition(const SolverModel& model, const BoundSurface& surface, std::size_t v) {

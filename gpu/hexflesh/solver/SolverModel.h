@@ -8,6 +8,10 @@
 
 #include "hexflesh/GridFrame.h"
 
+namespace hexflesh {
+class TableFile;
+}
+
 namespace hexflesh::solver {
 
 /// Node kinds as stored in nodes/kind.
@@ -86,6 +90,9 @@ SolverModel readModel(const std::filesystem::path& path);
 /// Writes `model` in the layout readModel reads (used by tests, the benchmark's synthetic scenes and
 /// available to the assemble stage).
 void writeModel(const std::filesystem::path& path, const SolverModel& model);
+/// The same into a file opened for writing, which the caller may add further datasets and root
+/// attributes to (readModel ignores what it does not know) before closing it.
+void writeModel(TableFile& file, const SolverModel& model);
 
 /// Position of bound vertex `v` of `surface` in the undeformed model.
 std::array<double, 3> boundVertexRestPosition(const SolverModel& model, const BoundSurface& surface, std::size_t v);
