@@ -1,13 +1,15 @@
 #include "hexflesh/SkinDistance.h"
 
 #include <fmt/core.h>
-#include <openvdb/tools/MeshToVolume.h>
-#include <openvdb/tree/LeafManager.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <unordered_map>
+#include <vector>
 
 #include "hexflesh/Error.h"
 #include "hexflesh/VoxelGridFile.h"
@@ -39,80 +41,361 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
 
 }  // namespace
 
+namespace {
+
+/// Voxels of the distance grid are handled in blocks of 8³, laid out like OpenVDB leaves (offset
+/// 64 x + 8 y + z), so that a finished block becomes a leaf by copying.
+constexpr int kBlockSide = 8;
+constexpr int kBlockVoxels = kBlockSide * kBlockSide * kBlockSide;
+
+std::uint64_t blockKey(const openvdb::Coord& block) {
+  constexpr std::int64_t kBias = 1 << 20;  // block coordinates within ±2²⁰ (±8.4 million voxels)
+  return (std::uint64_t(block[0] + kBias) << 42) | (std::uint64_t(block[1] + kBias) << 21) |
+         std::uint64_t(block[2] + kBias);
+}
+
+openvdb::Coord blockOf(const openvdb::Coord& voxel) { return {voxel[0] >> 3, voxel[1] >> 3, voxel[2] >> 3}; }
+
+int offsetInBlock(const openvdb::Coord& voxel) { return ((voxel[0] & 7) << 6) | ((voxel[1] & 7) << 3) | (voxel[2] & 7); }
+
+/// The narrow band of distances to a surface, grown outward from the voxels next to it.
+///
+/// Round 1 (seeds): every voxel whose centre lies within one voxel edge of a triangle gets the exact
+/// distance to the closest triangle, from all triangles within that reach. Round r > 1: every voxel
+/// not yet set, next to a voxel set in round r − 1, takes the closest of the triangles that its set
+/// neighbours found closest (the surface's closest point moves little from one voxel to the next),
+/// improved by walking the mesh to a vertex-adjacent triangle while that is closer (triangles smaller
+/// than a voxel would otherwise be skipped where the closest points of neighbouring voxels spread
+/// apart, inside a convex surface), and joins the band if it lies within the band on its side of the
+/// surface. Each round reads only earlier rounds, so the band is the same for any thread count.
+class DistanceBand {
+ public:
+  DistanceBand(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing, double insideWidth,
+               double outsideWidth)
+      : surface_(surface), origin_(origin), spacing_(spacing), insideWidth_(insideWidth), outsideWidth_(outsideWidth) {
+    indexTriangleRings();
+    seed();
+    for (std::uint8_t round = 2; round < 255 && grow(round); ++round) {
+    }
+  }
+
+  /// The band as an OpenVDB grid: signed distances, negative on the side the triangles face away from.
+  openvdb::FloatGrid::Ptr toGrid(float background) const {
+    auto grid = openvdb::FloatGrid::create(background);
+    auto& tree = grid->tree();
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const Block& block = blocks_[b];
+      if (!block.setCount) continue;
+      auto* leaf = tree.touchLeaf(openvdb::Coord(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8));
+      for (int v = 0; v < kBlockVoxels; ++v)
+        if (block.round[v]) leaf->setValueOn(openvdb::Index(v), block.value[v]);
+    }
+    tree.prune();
+    return grid;
+  }
+
+ private:
+  struct Block {
+    openvdb::Coord origin;  ///< block coordinate (voxel coordinate / 8)
+    std::int32_t setCount = 0;
+    std::int32_t lastRoundCount = 0;  ///< voxels set in the latest round
+    float value[kBlockVoxels];
+    std::int32_t triangle[kBlockVoxels];
+    std::uint8_t round[kBlockVoxels];  ///< 0: not in the band (yet); r: joined in round r
+  };
+  struct Candidate {
+    int offset;
+    float value;
+    std::int32_t triangle;
+  };
+
+  Eigen::Vector3d centre(const openvdb::Coord& voxel) const {
+    return {origin_[0] + (voxel[0] + 0.5) * spacing_, origin_[1] + (voxel[1] + 0.5) * spacing_,
+            origin_[2] + (voxel[2] + 0.5) * spacing_};
+  }
+
+  /// Squared distance from `point` to triangle t.
+  double squaredDistance(const Eigen::Vector3d& point, std::int32_t t) const {
+    const auto& tri = surface_.triangles[std::size_t(t)];
+    return (point - closestPointOnTriangle(point, surface_.vertices[std::size_t(tri[0])], surface_.vertices[std::size_t(tri[1])],
+                                           surface_.vertices[std::size_t(tri[2])]))
+        .squaredNorm();
+  }
+
+  /// −1 if `point` lies behind triangle t (the side its normal points away from), else 1.
+  double side(const Eigen::Vector3d& point, std::int32_t t) const {
+    const auto& tri = surface_.triangles[std::size_t(t)];
+    const Eigen::Vector3d& a = surface_.vertices[std::size_t(tri[0])];
+    const Eigen::Vector3d& b = surface_.vertices[std::size_t(tri[1])];
+    const Eigen::Vector3d& c = surface_.vertices[std::size_t(tri[2])];
+    return (point - closestPointOnTriangle(point, a, b, c)).dot((b - a).cross(c - a)) < 0 ? -1.0 : 1.0;
+  }
+
+  std::int32_t blockIndex(const openvdb::Coord& block) const {
+    const auto it = index_.find(blockKey(block));
+    return it == index_.end() ? -1 : it->second;
+  }
+
+  /// For every triangle, the other triangles that share a vertex with it, ascending.
+  void indexTriangleRings() {
+    const std::size_t vertexCount = surface_.vertices.size();
+    std::vector<std::int32_t> vertexStart(vertexCount + 1, 0);
+    for (const auto& t : surface_.triangles)
+      for (const auto v : t) ++vertexStart[std::size_t(v) + 1];
+    for (std::size_t v = 0; v < vertexCount; ++v) vertexStart[v + 1] += vertexStart[v];
+    std::vector<std::int32_t> vertexTriangles(std::size_t(vertexStart.back()));
+    std::vector<std::int32_t> next(vertexStart.begin(), vertexStart.end() - 1);
+    for (std::size_t t = 0; t < surface_.triangles.size(); ++t)
+      for (const auto v : surface_.triangles[t]) vertexTriangles[std::size_t(next[std::size_t(v)]++)] = std::int32_t(t);
+    ringStart_.assign(1, 0);
+    std::vector<std::int32_t> ring;
+    for (std::size_t t = 0; t < surface_.triangles.size(); ++t) {
+      ring.clear();
+      for (const auto v : surface_.triangles[t])
+        ring.insert(ring.end(), vertexTriangles.begin() + vertexStart[std::size_t(v)],
+                    vertexTriangles.begin() + vertexStart[std::size_t(v) + 1]);
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      ring.erase(std::remove(ring.begin(), ring.end(), std::int32_t(t)), ring.end());
+      rings_.insert(rings_.end(), ring.begin(), ring.end());
+      ringStart_.push_back(std::int32_t(rings_.size()));
+    }
+  }
+
+  /// Walks from triangle `best` to a triangle of its ring while one is strictly closer to `point`.
+  void walkToClosest(const Eigen::Vector3d& point, std::int32_t& best, double& squared) const {
+    for (std::int32_t from = -1; from != best;) {
+      from = best;
+      for (std::int32_t i = ringStart_[std::size_t(from)]; i < ringStart_[std::size_t(from) + 1]; ++i) {
+        const std::int32_t t = rings_[std::size_t(i)];
+        const double candidate = squaredDistance(point, t);
+        if (candidate < squared || (candidate == squared && t < best)) {
+          best = t;
+          squared = candidate;
+        }
+      }
+    }
+  }
+
+  /// Adds the blocks of `keys` (sorted, unique) that do not exist yet.
+  void addBlocks(const std::vector<std::pair<std::uint64_t, openvdb::Coord>>& keys) {
+    for (const auto& [key, coord] : keys) {
+      if (index_.count(key)) continue;
+      index_.emplace(key, std::int32_t(blocks_.size()));
+      Block& block = blocks_.emplace_back();
+      block.origin = coord;
+      std::fill(std::begin(block.round), std::end(block.round), std::uint8_t{0});
+    }
+  }
+
+  void seed() {
+    // Bin the triangles into the blocks that hold voxel centres within one edge of them.
+    const auto& triangles = surface_.triangles;
+    std::vector<std::pair<std::uint64_t, std::int32_t>> binned;
+    std::vector<std::pair<std::uint64_t, openvdb::Coord>> keys;
+    std::vector<std::pair<openvdb::Coord, openvdb::Coord>> reach(triangles.size());
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      Eigen::Vector3d low = surface_.vertices[std::size_t(triangles[t][0])], high = low;
+      for (int corner = 1; corner < 3; ++corner) {
+        low = low.cwiseMin(surface_.vertices[std::size_t(triangles[t][corner])]);
+        high = high.cwiseMax(surface_.vertices[std::size_t(triangles[t][corner])]);
+      }
+      openvdb::Coord lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::int32_t(std::ceil((low[a] - origin_[a]) / spacing_ - 0.5 - 1.0));
+        hi[a] = std::int32_t(std::floor((high[a] - origin_[a]) / spacing_ - 0.5 + 1.0));
+      }
+      reach[t] = {lo, hi};
+      const openvdb::Coord blo = blockOf(lo), bhi = blockOf(hi);
+      for (std::int32_t x = blo[0]; x <= bhi[0]; ++x)
+        for (std::int32_t y = blo[1]; y <= bhi[1]; ++y)
+          for (std::int32_t z = blo[2]; z <= bhi[2]; ++z) {
+            const openvdb::Coord block(x, y, z);
+            binned.emplace_back(blockKey(block), std::int32_t(t));
+            keys.emplace_back(blockKey(block), block);
+          }
+    }
+    std::sort(binned.begin(), binned.end());
+    std::sort(keys.begin(), keys.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    keys.erase(std::unique(keys.begin(), keys.end(), [](const auto& l, const auto& r) { return l.first == r.first; }),
+               keys.end());
+    addBlocks(keys);
+    // binned is sorted by block, then triangle: each block takes its triangles in ascending order, so
+    // ties between equally close triangles go to the lowest index.
+    std::vector<std::size_t> starts;
+    for (std::size_t i = 0; i < binned.size(); ++i)
+      if (i == 0 || binned[i].first != binned[i - 1].first) starts.push_back(i);
+    starts.push_back(binned.size());
+    const double reachSquared = spacing_ * spacing_;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, starts.size() - 1), [&](const tbb::blocked_range<std::size_t>& range) {
+      std::vector<double> best(kBlockVoxels);
+      for (std::size_t s = range.begin(); s != range.end(); ++s) {
+        Block& block = blocks_[std::size_t(index_.at(binned[starts[s]].first))];
+        std::fill(best.begin(), best.end(), std::numeric_limits<double>::infinity());
+        const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
+        for (std::size_t i = starts[s]; i < starts[s + 1]; ++i) {
+          const std::int32_t t = binned[i].second;
+          const auto& [lo, hi] = reach[std::size_t(t)];
+          for (std::int32_t x = std::max(lo[0], first[0]); x <= std::min(hi[0], first[0] + 7); ++x)
+            for (std::int32_t y = std::max(lo[1], first[1]); y <= std::min(hi[1], first[1] + 7); ++y)
+              for (std::int32_t z = std::max(lo[2], first[2]); z <= std::min(hi[2], first[2] + 7); ++z) {
+                const openvdb::Coord voxel(x, y, z);
+                const Eigen::Vector3d point = centre(voxel);
+                const double squared = squaredDistance(point, t);
+                const int v = offsetInBlock(voxel);
+                if (squared > reachSquared || !(squared < best[std::size_t(v)])) continue;
+                best[std::size_t(v)] = squared;
+                block.value[v] = float(side(point, t) * std::sqrt(squared));
+                block.triangle[v] = t;
+                block.round[v] = 1;
+              }
+        }
+        block.setCount = block.lastRoundCount = std::int32_t(std::count_if(
+            std::begin(block.round), std::end(block.round), [](std::uint8_t r) { return r != 0; }));
+      }
+    });
+  }
+
+  /// One round of growth; false if no voxel joined.
+  bool grow(std::uint8_t round) {
+    // Blocks next to voxels set in the last round must exist before the parallel pass.
+    std::vector<std::pair<std::uint64_t, openvdb::Coord>> keys;
+    for (const Block& block : blocks_) {
+      if (!block.lastRoundCount) continue;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const openvdb::Coord c = block.origin.offsetBy(dx, dy, dz);
+            keys.emplace_back(blockKey(c), c);
+          }
+    }
+    std::sort(keys.begin(), keys.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    keys.erase(std::unique(keys.begin(), keys.end(), [](const auto& l, const auto& r) { return l.first == r.first; }),
+               keys.end());
+    addBlocks(keys);
+
+    const std::uint8_t previous = std::uint8_t(round - 1);
+    std::vector<std::vector<Candidate>> joined(blocks_.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+      // The block and a one-voxel rim of its neighbours: rounds and closest triangles.
+      constexpr int kPadded = kBlockSide + 2;
+      std::uint8_t rounds[kPadded][kPadded][kPadded];
+      std::int32_t closest[kPadded][kPadded][kPadded];
+      for (std::size_t b = range.begin(); b != range.end(); ++b) {
+        const Block& block = blocks_[b];
+        std::int32_t neighbours[3][3][3];
+        bool near = false;
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz) {
+              const std::int32_t n = blockIndex(block.origin.offsetBy(dx, dy, dz));
+              neighbours[dx + 1][dy + 1][dz + 1] = n;
+              near = near || (n >= 0 && blocks_[std::size_t(n)].lastRoundCount > 0);
+            }
+        if (!near || block.setCount == kBlockVoxels) continue;
+        // Copy the rounds and triangles of the block and its rim; note the voxels of the last round.
+        int freshCount = 0;
+        std::array<std::int8_t, 3> fresh[kPadded * kPadded * kPadded];
+        for (int x = 0; x < kPadded; ++x)
+          for (int y = 0; y < kPadded; ++y)
+            for (int z = 0; z < kPadded; ++z) {
+              const int gx = x - 1, gy = y - 1, gz = z - 1;  // voxel offset from the block's first voxel
+              const int bx = gx < 0 ? 0 : gx < kBlockSide ? 1 : 2, by = gy < 0 ? 0 : gy < kBlockSide ? 1 : 2,
+                        bz = gz < 0 ? 0 : gz < kBlockSide ? 1 : 2;
+              const std::int32_t n = neighbours[bx][by][bz];
+              if (n < 0) {
+                rounds[x][y][z] = 0;
+                continue;
+              }
+              const Block& other = blocks_[std::size_t(n)];
+              const int v = ((gx & 7) << 6) | ((gy & 7) << 3) | (gz & 7);
+              const std::uint8_t r = other.round[v];
+              rounds[x][y][z] = r;
+              if (!r) continue;
+              closest[x][y][z] = other.triangle[v];
+              if (r == previous) fresh[freshCount++] = {std::int8_t(x), std::int8_t(y), std::int8_t(z)};
+            }
+        // The voxels of the block next to a voxel of the last round, in offset order.
+        bool marked[kBlockSide][kBlockSide][kBlockSide] = {};
+        for (int f = 0; f < freshCount; ++f)
+          for (int x = std::max(1, fresh[f][0] - 1); x <= std::min(kBlockSide, fresh[f][0] + 1); ++x)
+            for (int y = std::max(1, fresh[f][1] - 1); y <= std::min(kBlockSide, fresh[f][1] + 1); ++y)
+              for (int z = std::max(1, fresh[f][2] - 1); z <= std::min(kBlockSide, fresh[f][2] + 1); ++z)
+                marked[x - 1][y - 1][z - 1] = true;
+        const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
+        std::int32_t candidates[26];
+        for (int x = 1; x <= kBlockSide; ++x)
+          for (int y = 1; y <= kBlockSide; ++y)
+            for (int z = 1; z <= kBlockSide; ++z) {
+              if (!marked[x - 1][y - 1][z - 1] || rounds[x][y][z]) continue;
+              int count = 0;
+              for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy)
+                  for (int dz = -1; dz <= 1; ++dz) {
+                    if (!rounds[x + dx][y + dy][z + dz]) continue;
+                    const std::int32_t t = closest[x + dx][y + dy][z + dz];
+                    if (std::find(candidates, candidates + count, t) == candidates + count) candidates[count++] = t;
+                  }
+              std::sort(candidates, candidates + count);  // ties go to the lowest triangle index
+              const openvdb::Coord voxel = first.offsetBy(x - 1, y - 1, z - 1);
+              const Eigen::Vector3d point = centre(voxel);
+              double best = std::numeric_limits<double>::infinity();
+              std::int32_t bestTriangle = -1;
+              for (int c = 0; c < count; ++c) {
+                const double squared = squaredDistance(point, candidates[c]);
+                if (squared < best) {
+                  best = squared;
+                  bestTriangle = candidates[c];
+                }
+              }
+              walkToClosest(point, bestTriangle, best);
+              const double sign = side(point, bestTriangle);
+              const double width = sign < 0 ? insideWidth_ : outsideWidth_;
+              if (best > width * width) continue;
+              joined[b].push_back({offsetInBlock(voxel), float(sign * std::sqrt(best)), bestTriangle});
+            }
+      }
+    });
+    bool any = false;
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      Block& block = blocks_[b];
+      block.lastRoundCount = std::int32_t(joined[b].size());
+      block.setCount += block.lastRoundCount;
+      any = any || block.lastRoundCount > 0;
+      for (const Candidate& c : joined[b]) {
+        block.value[c.offset] = c.value;
+        block.triangle[c.offset] = c.triangle;
+        block.round[c.offset] = round;
+      }
+    }
+    return any;
+  }
+
+  const SurfaceMesh& surface_;
+  std::array<double, 3> origin_;
+  double spacing_, insideWidth_, outsideWidth_;
+  std::vector<std::int32_t> ringStart_, rings_;  // the triangles around each triangle
+  std::deque<Block> blocks_;  // a deque: adding blocks keeps references to the others valid
+  std::unordered_map<std::uint64_t, std::int32_t> index_;
+};
+
+}  // namespace
+
 SkinDistance::SkinDistance(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing,
-                           double bandWidth)
+                           double bandWidth, double outsideWidth)
     : origin_(origin), spacing_(spacing), bandWidth_(bandWidth) {
   if (!(spacing > 0) || !(bandWidth > 0))
     throw Error(fmt::format("surface '{}': distance grid spacing and band width must be positive", surface.name));
   initialiseOpenVdb();
+  bandWidth_ = std::ceil(bandWidth / spacing) * spacing;
+  const DistanceBand band(surface, origin, spacing, bandWidth_, outsideWidth > 0 ? outsideWidth : 2.0 * spacing);
+  grid_ = band.toGrid(float(bandWidth_));
   // Index space: distance voxel (i, j, k) is centred at origin + (i + ½) · spacing.
   auto transform = openvdb::math::Transform::createLinearTransform(spacing);
   transform->postTranslate(openvdb::Vec3d(origin[0], origin[1], origin[2]) + openvdb::Vec3d(0.5 * spacing));
-  std::vector<openvdb::Vec3d> points;
-  points.reserve(surface.vertices.size());
-  for (const auto& p : surface.vertices) points.push_back(transform->worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z())));
-  std::vector<openvdb::Vec3I> triangles;
-  triangles.reserve(surface.triangles.size());
-  for (const auto& t : surface.triangles)
-    triangles.emplace_back(openvdb::Index32(t[0]), openvdb::Index32(t[1]), openvdb::Index32(t[2]));
-  const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3d, openvdb::Vec3I> mesh(points, triangles);
-  const float band = float(std::ceil(bandWidth / spacing));
-  openvdb::Int32Grid closest;
-  grid_ = openvdb::tools::meshToVolume<openvdb::FloatGrid>(mesh, *transform, band, band,
-                                                           openvdb::tools::UNSIGNED_DISTANCE_FIELD, &closest);
+  grid_->setTransform(transform);
   grid_->setName("outer_distance");
   grid_->setGridClass(openvdb::GRID_UNKNOWN);
-  bandWidth_ = band * spacing;
-
-  // OpenVDB widens the band by handing each voxel a neighbour's closest triangle, which is not always
-  // the closest one: recompute each value as the exact distance to the best of the closest triangles
-  // of the voxel and its 26 neighbours, and sign it by the side of that triangle. Voxels on the
-  // outer side farther than two voxels from the surface are switched off: no interpolation cell of
-  // a point on the tissue side reaches them. Each leaf reads only
-  // the closest-triangle grid, so any thread count gives the same grid.
-  const double outsideReach = 2.0 * spacing;
-  openvdb::tree::LeafManager<openvdb::FloatTree> leaves(grid_->tree());
-  leaves.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, std::size_t) {
-    auto closestAccessor = closest.getConstAccessor();
-    std::int32_t candidates[27];
-    for (auto voxel = leaf.beginValueOn(); voxel; ++voxel) {
-      const openvdb::Coord ijk = voxel.getCoord();
-      int count = 0;
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            std::int32_t triangle = -1;
-            if (!closestAccessor.probeValue(ijk.offsetBy(dx, dy, dz), triangle)) continue;
-            if (triangle < 0 || std::size_t(triangle) >= surface.triangles.size()) continue;
-            if (std::find(candidates, candidates + count, triangle) == candidates + count) candidates[count++] = triangle;
-          }
-      if (!count) continue;
-      std::sort(candidates, candidates + count);  // ties go to the lowest triangle index
-      const openvdb::Vec3d w = transform->indexToWorld(ijk);
-      const Eigen::Vector3d centre(w[0], w[1], w[2]);
-      double best = std::numeric_limits<double>::infinity();
-      bool inside = false;
-      for (int c = 0; c < count; ++c) {
-        const auto& t = surface.triangles[std::size_t(candidates[c])];
-        const Eigen::Vector3d& a = surface.vertices[std::size_t(t[0])];
-        const Eigen::Vector3d& b = surface.vertices[std::size_t(t[1])];
-        const Eigen::Vector3d& cc = surface.vertices[std::size_t(t[2])];
-        const Eigen::Vector3d offset = centre - closestPointOnTriangle(centre, a, b, cc);
-        const double distanceSquared = offset.squaredNorm();
-        if (distanceSquared < best) {
-          best = distanceSquared;
-          inside = offset.dot((b - a).cross(cc - a)) < 0;
-        }
-      }
-      // Outside the tissue only the voxels next to the surface take part in interpolation.
-      if (!inside && best > outsideReach * outsideReach) {
-        voxel.setValueOff();
-        continue;
-      }
-      const float value = float(std::sqrt(best));
-      voxel.setValue(inside ? -value : value);
-    }
-  });
 }
 
 double SkinDistance::Cursor::depth(const Eigen::Vector3d& point) {

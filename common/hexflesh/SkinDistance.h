@@ -11,23 +11,29 @@
 
 namespace hexflesh {
 
-/// Distance below the outer skin surface, from an OpenVDB narrow-band distance grid of the surface.
+/// Distance below the outer skin surface, from a narrow-band distance grid of the surface.
 ///
 /// The grid's voxels are cubes of edge `spacing`, placed so that their centres are the points
-/// origin + (i + ½) · spacing (with spacing equal to the element edge, the element centres). OpenVDB
-/// computes the exact unsigned distance to the mesh at every voxel within `bandWidth` of it
-/// (tools::meshToVolume with the closest-polygon grid); each value is then given the sign of its side
-/// of its closest triangle (negative on the side the triangle's normal points away from, the tissue
-/// side of an outward-facing surface), so that the field is smooth across the surface and trilinear
-/// interpolation does not round off the kink |d| has there. The surface may be open (e.g. only the
-/// top face of a block). Values beyond the band are ±bandWidth.
+/// origin + (i + ½) · spacing (with spacing equal to the element edge, the element centres). Each
+/// value is the exact distance to the closest of the triangles that the voxel's neighbours found
+/// closest (the band grows outward from the voxels within one edge of the surface, which take the
+/// closest of all triangles within that reach), signed by the side of that triangle (negative on the
+/// side the triangle's normal points away from, the tissue side of an outward-facing surface), so
+/// that the field is smooth across the surface and trilinear interpolation does not round off the
+/// kink |d| has there. The band is one-sided: it reaches `bandWidth` into the tissue and
+/// `outsideWidth` out of it, where only interpolation cells of points next to the surface need it.
+/// The surface may be open (e.g. only the top face of a block). Values beyond the band are
+/// ±bandWidth; the same grid for any thread count.
 class SkinDistance {
  public:
   /// @param[in] surface    the outer surface, triangles counter-clockwise seen from outside
   /// @param[in] origin     a point that is a corner of the distance voxels, mm
   /// @param[in] spacing    distance voxel edge, mm, > 0
-  /// @param[in] bandWidth  half-width of the narrow band, mm, > 0: depths up to it are resolved
-  SkinDistance(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing, double bandWidth);
+  /// @param[in] bandWidth  depth of the band on the tissue side, mm, > 0 (rounded up to whole
+  ///                       voxels): depths up to it are resolved
+  /// @param[in] outsideWidth  reach of the band on the other side, mm; 0: two voxel edges
+  SkinDistance(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing, double bandWidth,
+               double outsideWidth = 0);
 
   /// Reads depths for one thread: an accessor and the eight values of the last cell it read, so that
   /// consecutive samples along a line read the grid once per cell.

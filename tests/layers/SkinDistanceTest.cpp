@@ -1,6 +1,8 @@
 // Depths from the distance grid against analytic distances: a sphere, and a plane.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 
 #include "TestMeshes.h"
@@ -34,6 +36,53 @@ TEST(SkinDistance, SphereDepthsMatchTheAnalyticDistance) {
   EXPECT_LT(worst, 0.012);
   // Beyond the band every depth reads as the band's width.
   EXPECT_DOUBLE_EQ(cursor.depth({0, 0, 0}), distance.bandWidth());
+}
+
+/// Distance from p to segment ab.
+double segmentDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
+  const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * (b - a))).norm();
+}
+
+/// Distance from p to triangle abc the plain way: the plane distance where p projects inside the
+/// triangle (all three edge tests agree), else the nearest edge.
+double triangleDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  const Vector3d n = (b - a).cross(c - a).normalized();
+  const Vector3d q = p - n * n.dot(p - a);
+  const bool inside = (b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 && (a - c).cross(q - c).dot(n) >= 0;
+  if (inside) return std::abs(n.dot(p - a));
+  return std::min({segmentDistance(p, a, b), segmentDistance(p, b, c), segmentDistance(p, c, a)});
+}
+
+// Every voxel of the band holds the exact distance to the closest triangle (against a brute-force
+// search over all triangles), signed negative inside; and every voxel centre within the band on the
+// inner side (or within two voxels outside) is in the band. The sphere's triangles are smaller than
+// a voxel, so the closest points of neighbouring voxels skip triangles as the band grows inward.
+TEST(SkinDistance, TheBandHoldsExactDistancesAndEveryVoxelWithinIt) {
+  const double radius = 5, h = 0.5, band = 2.0;
+  const SurfaceMesh sphere = test::makeSphere({0, 0, 0}, radius, 4, "skin");
+  const SkinDistance distance(sphere, {-6, -6, -6}, h, band);
+  auto accessor = distance.grid().getConstAccessor();
+  int checked = 0;
+  for (int i = 11; i < 25; ++i)  // one octant: the rest is the same by symmetry
+    for (int j = 11; j < 25; ++j)
+      for (int k = 11; k < 25; ++k) {
+        const Vector3d centre(-6 + (i + 0.5) * h, -6 + (j + 0.5) * h, -6 + (k + 0.5) * h);
+        double exact = std::numeric_limits<double>::infinity();
+        for (const auto& t : sphere.triangles)
+          exact = std::min(exact, triangleDistance(centre, sphere.vertices[t[0]], sphere.vertices[t[1]], sphere.vertices[t[2]]));
+        const bool inside = centre.norm() < radius - 0.01;
+        float value = 0;
+        const bool active = accessor.probeValue(openvdb::Coord(i, j, k), value);
+        // Voxels right at the band's edge may go either way by rounding.
+        if (std::abs(exact - (inside ? band : 2 * h)) < 1e-6) continue;
+        const bool expected = inside ? exact < band : exact < 2 * h;
+        ASSERT_EQ(active, expected) << "voxel " << i << " " << j << " " << k << " at distance " << exact;
+        if (!active) continue;
+        EXPECT_NEAR(value, inside ? -exact : exact, 1e-5) << "voxel " << i << " " << j << " " << k;
+        ++checked;
+      }
+  EXPECT_GT(checked, 600);
 }
 
 // A plane's signed distance is linear, so trilinear interpolation is exact up to float storage,
