@@ -10,6 +10,7 @@ packages=(
   libembree-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libxxhash-dev libgtest-dev libgmock-dev
+  calculix-ccx
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -1,0 +1,283 @@
+#include "hexflesh/AssembleModel.h"
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hexflesh/BindInputs.h"
+#include "hexflesh/BindingFile.h"
+#include "hexflesh/BoundaryInputs.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/LayersInputs.h"
+#include "hexflesh/Log.h"
+#include "hexflesh/SampleSlidingSurface.h"
+#include "hexflesh/StageTables.h"
+#include "hexflesh/TableFile.h"
+#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/VoxeliseInputs.h"
+
+namespace hexflesh {
+namespace {
+
+bool hasMuscles(const ModelDescription& description) {
+  return std::any_of(description.volumes.begin(), description.volumes.end(),
+                     [](const VolumeSpec& volume) { return volume.muscle.has_value(); });
+}
+
+/// Without a `layers:` section every element's materials are its volumes' materials, weighted by the
+/// volume weights of elements.h5 and blended linearly, as the layers stage blends.
+void blendVolumeMaterials(const ModelDescription& description, const VoxelModel& voxels, AssembledModel& model) {
+  const std::size_t m = description.materials.size(), volumes = voxels.volumeCount();
+  for (const Material& material : description.materials) {
+    model.materialNames.push_back(material.name);
+    model.materialMu.push_back(material.shearModulus());
+    model.materialKappa.push_back(material.bulkModulus());
+    model.materialDensity.push_back(material.density);
+  }
+  std::vector<std::size_t> column(volumes);
+  for (std::size_t v = 0; v < volumes; ++v) {
+    const std::string& name = description.volumes.at(v).material;
+    column[v] = std::size_t(&description.material(name) - description.materials.data());
+  }
+  const std::size_t count = voxels.elements.voxel.size();
+  model.materialWeights.assign(count * m, 0.0);
+  model.solver.mu.resize(count);
+  model.solver.kappa.resize(count);
+  model.solver.density.resize(count);
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t e) {
+    const double* w = &voxels.voxels.volumeWeights[std::size_t(voxels.elements.voxel[e]) * volumes];
+    double* row = &model.materialWeights[e * m];
+    for (std::size_t v = 0; v < volumes; ++v) row[column[v]] += w[v];
+    double mu = 0, kappa = 0, density = 0;
+    for (std::size_t c = 0; c < m; ++c) {
+      mu += row[c] * model.materialMu[c];
+      kappa += row[c] * model.materialKappa[c];
+      density += row[c] * model.materialDensity[c];
+    }
+    model.solver.mu[e] = mu;
+    model.solver.kappa[e] = kappa;
+    model.solver.density[e] = density;
+  });
+  model.epidermisType.assign(count, 0);
+}
+
+void takeLayerMaterials(MaterialTable table, AssembledModel& model) {
+  model.materialNames = std::move(table.names);
+  model.materialMu = std::move(table.shearModulus);
+  model.materialKappa = std::move(table.bulkModulus);
+  model.materialDensity = std::move(table.density);
+  model.materialWeights = std::move(table.weights);
+  model.layerNames = std::move(table.layerNames);
+  model.layerMaterial = std::move(table.layerMaterial);
+  model.epidermisType = std::move(table.epidermisType);
+  model.solver.mu = std::move(table.elementMu);
+  model.solver.kappa = std::move(table.elementKappa);
+  model.solver.density = std::move(table.elementDensity);
+}
+
+void takeFibres(const FibreTable& table, std::size_t elements, AssembledModel& model) {
+  const std::size_t u = table.muscles.size();
+  model.muscleWeights.assign(elements * u, 0.0);
+  model.fibreDirection.assign(elements * 3, 0.0);
+  std::vector<solver::ElementFibre>& fibres = model.solver.fibres;
+  for (std::size_t m = 0; m < u; ++m) {
+    const FibreTable::Muscle& muscle = table.muscles[m];
+    model.solver.muscles.push_back({muscle.name, muscle.maxActiveStress});
+    for (std::size_t k = 0; k < muscle.element.size(); ++k) {
+      const std::size_t e = std::size_t(muscle.element[k]);
+      model.muscleWeights[e * u + m] = muscle.weight[k];
+      // A pair without a direction (fibres.h5 source 2) can pull along nothing: it stays passive.
+      if (muscle.source[k] == 2) {
+        ++model.fibresWithoutDirection;
+        continue;
+      }
+      fibres.push_back({std::int32_t(e), std::int32_t(m), muscle.weight[k], muscle.direction[k]});
+    }
+  }
+  std::stable_sort(fibres.begin(), fibres.end(),
+                   [](const solver::ElementFibre& a, const solver::ElementFibre& b) { return a.element < b.element; });
+  // The display direction is that of the heaviest muscle with a direction; pairs are in element order,
+  // muscles ascending within an element, so the first of equal weights wins.
+  std::vector<double> best(elements, -1.0);
+  for (const solver::ElementFibre& fibre : fibres) {
+    const std::size_t e = std::size_t(fibre.element);
+    if (fibre.weight > best[e]) {
+      best[e] = fibre.weight;
+      std::copy(fibre.direction.begin(), fibre.direction.end(), &model.fibreDirection[e * 3]);
+    }
+  }
+}
+
+void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& table, const AssembleOptions& options,
+                  AssembledModel& model) {
+  solver::SolverModel& s = model.solver;
+  const std::size_t nodes = s.nodeCount();
+  s.rigidGroupNames = table.rigidRegionNames;
+  model.restrictionNames = table.restrictionNames;
+  model.nodeRestriction = table.nodeRestriction;
+  // The solver's sliding surfaces are the sliding restrictions that hold some node, in file order.
+  std::vector<std::int32_t> slidingIndex(table.restrictionNames.size(), -1);
+  std::vector<std::vector<std::array<double, 3>>> slidingPoints;
+  for (std::size_t n = 0; n < nodes; ++n)
+    if (table.nodeKind[n] == 2) {
+      std::int32_t& index = slidingIndex[std::size_t(table.nodeRestriction[n])];
+      if (index < 0) {
+        index = std::int32_t(slidingPoints.size());
+        slidingPoints.emplace_back();
+      }
+    }
+  std::vector<std::string> slidingNames(slidingPoints.size());
+  for (std::size_t r = 0; r < slidingIndex.size(); ++r)
+    if (slidingIndex[r] >= 0) slidingNames[std::size_t(slidingIndex[r])] = table.restrictionNames[r];
+  s.nodeKind.resize(nodes);
+  s.rigidGroup.assign(nodes, -1);
+  s.slidingSurface.assign(nodes, -1);
+  s.slidingDistance.assign(nodes, 0.0);
+  for (std::size_t n = 0; n < nodes; ++n) {
+    s.nodeKind[n] = static_cast<solver::NodeKindCode>(table.nodeKind[n]);
+    if (table.nodeKind[n] == 1) s.rigidGroup[n] = table.nodeRigidRegion[n];
+    if (table.nodeKind[n] == 2) {
+      const std::int32_t surface = slidingIndex[std::size_t(table.nodeRestriction[n])];
+      s.slidingSurface[n] = surface;
+      s.slidingDistance[n] = table.signedDistance[n];
+      slidingPoints[std::size_t(surface)].push_back(model.nodePosition[n]);
+    }
+  }
+  const auto& size = s.frame.voxelSize;
+  const double edge = std::min({size[0], size[1], size[2]});
+  for (std::size_t i = 0; i < slidingPoints.size(); ++i)
+    s.slidingSurfaces.push_back(sampleSlidingSurface(folder / (slidingNames[i] + ".sdf.vdb"), model.keys.boundary,
+                                                     slidingNames[i], slidingPoints[i], options.slidingSpacing * edge,
+                                                     options.slidingMargin * edge));
+}
+
+void takeBindings(const ModelDescription& description, const std::filesystem::path& folder, AssembledModel& model) {
+  const Binding binding = readCurrentBinding(folder, model.keys.bind);
+  const std::string file = (folder / "binding.h5").string();
+  const auto& f = binding.frame;
+  const auto& own = model.solver.frame;
+  if (f.origin != own.origin || f.voxelSize != own.voxelSize || f.voxels != own.voxels)
+    throw Error(fmt::format("{}: its grid frame differs from elements.h5's; run hexflesh-bind again", file));
+  std::vector<std::string> names;
+  for (const BoundSurface& surface : binding.surfaces) names.push_back(surface.mesh.name);
+  if (names != description.visualSurfaces)
+    throw Error(
+        fmt::format("{}: binds the surfaces [{}], but model.yaml's visual_surfaces are [{}]; run hexflesh-bind "
+                    "again",
+                    file, fmt::format("{}", fmt::join(names, ", ")),
+                    fmt::format("{}", fmt::join(description.visualSurfaces, ", "))));
+  const std::int32_t elements = std::int32_t(model.solver.elementCount());
+  for (const BoundSurface& surface : binding.surfaces) {
+    for (std::size_t v = 0; v < surface.element.size(); ++v)
+      if (surface.element[v] < 0 || surface.element[v] >= elements)
+        throw Error(fmt::format("{}: surface '{}' binds vertex {} to element {}, but the model has {} elements", file,
+                                surface.mesh.name, v, surface.element[v], elements));
+    model.solver.boundSurfaces.push_back({surface.mesh.name, surface.element, surface.weights, surface.mesh.triangles});
+  }
+}
+
+}  // namespace
+
+void AssembleOptions::check() const {
+  if (!(fibresTolerance > 0)) throw Error(fmt::format("--fibres-tolerance must be > 0 (mm), not {}", fibresTolerance));
+  if (!(slidingSpacing > 0 && slidingSpacing <= 1))
+    throw Error(fmt::format("--sliding-spacing must be in (0, 1] voxel edges, not {}", slidingSpacing));
+  if (!(slidingMargin >= 1 && slidingMargin <= 4))
+    throw Error(fmt::format("--sliding-margin must be in [1, 4] voxel edges, not {}", slidingMargin));
+  for (double g : gravity)
+    if (!std::isfinite(g)) throw Error("--gravity must be finite");
+}
+
+StageKeys currentStageKeys(const ModelDescription& description, const AssembleOptions& options) {
+  StageKeys keys;
+  const ChunkSpec whole;
+  keys.voxelise = hashVoxeliseInputs(description, whole);
+  if (description.layers) keys.layers = hashLayersInputs(description, whole);
+  if (hasMuscles(description)) keys.fibres = hashFibresInputs(description, whole, options.fibresTolerance);
+  if (description.boundary) keys.boundary = hashBoundaryInputs(description, whole);
+  keys.bind = hashBindInputs(description);
+  return keys;
+}
+
+AssembledModel assembleModel(const ModelDescription& description, const std::filesystem::path& folder,
+                             const AssembleOptions& options, const StageKeys& keys) {
+  AssembledModel model;
+  model.keys = keys;
+  const VoxelModel voxels = readCurrentVoxelModel(folder, model.keys.voxelise);
+  if (voxels.elements.voxel.empty())
+    throw Error(fmt::format("{}: has no elements; nothing to assemble", (folder / "elements.h5").string()));
+  solver::SolverModel& s = model.solver;
+  s.frame = voxels.frame;
+  s.nodeIjk = voxels.nodeIndex;
+  s.elementNodes = voxels.elements.nodes;
+  const std::size_t elements = voxels.elements.voxel.size(), nodes = voxels.nodeIndex.size();
+  s.elementIjk.resize(elements);
+  for (std::size_t e = 0; e < elements; ++e)
+    s.elementIjk[e] = voxels.voxels.index[std::size_t(voxels.elements.voxel[e])];
+  model.nodePosition.resize(nodes);
+  for (std::size_t n = 0; n < nodes; ++n)
+    for (int a = 0; a < 3; ++a) model.nodePosition[n][a] = s.frame.planeCoordinate(a, s.nodeIjk[n][a]);
+
+  if (description.layers)
+    takeLayerMaterials(readCurrentMaterials(folder, model.keys.layers, voxels), model);
+  else
+    blendVolumeMaterials(description, voxels, model);
+  const std::size_t m = model.materialNames.size();
+  model.dominantMaterial.resize(elements);
+  for (std::size_t e = 0; e < elements; ++e) {
+    const double* row = &model.materialWeights[e * m];
+    model.dominantMaterial[e] = std::int32_t(std::max_element(row, row + m) - row);
+  }
+
+  if (hasMuscles(description)) takeFibres(readCurrentFibres(folder, model.keys.fibres, voxels), elements, model);
+  if (model.fibresWithoutDirection > 0)
+    logWarning("{} (element, muscle) pairs of fibres.h5 have no fibre direction (source 2); they stay passive",
+               model.fibresWithoutDirection);
+
+  if (description.boundary)
+    takeBoundary(folder, readCurrentBoundary(folder, model.keys.boundary, voxels), options, model);
+  else
+    model.nodeRestriction.assign(nodes, -1);
+  takeBindings(description, folder, model);
+  solver::validateModel(s, (folder / "model.h5").string());
+  return model;
+}
+
+void writeAssembledModel(const std::filesystem::path& path, const AssembledModel& model, const Provenance& provenance,
+                         const std::string& parametersJson) {
+  TableFile file(path, TableFile::Mode::Create);
+  const solver::SolverModel& s = model.solver;
+  solver::writeModel(file, s);
+  writeProvenance(file, provenance);
+  const std::pair<const char*, const std::string*> keys[] = {{"voxelise_input_hash", &model.keys.voxelise},
+                                                             {"layers_input_hash", &model.keys.layers},
+                                                             {"fibres_input_hash", &model.keys.fibres},
+                                                             {"boundary_input_hash", &model.keys.boundary},
+                                                             {"bind_input_hash", &model.keys.bind}};
+  for (const auto& [name, key] : keys) file.setAttribute("/", name, *key);
+  file.setAttribute("/", "parameters", parametersJson);
+
+  const std::uint64_t e = s.elementCount(), n = s.nodeCount(), m = model.materialNames.size(), u = s.muscles.size();
+  file.write("display/nodes/position", model.nodePosition.front().data(), n * 3, {n, 3});
+  file.write("display/nodes/restriction", model.nodeRestriction, {n});
+  file.writeStrings("display/restrictions/names", model.restrictionNames);
+  file.writeStrings("display/materials/names", model.materialNames);
+  file.write("display/materials/shear_modulus", model.materialMu, {m});
+  file.write("display/materials/bulk_modulus", model.materialKappa, {m});
+  file.write("display/materials/density", model.materialDensity, {m});
+  file.writeStrings("display/layers/names", model.layerNames);
+  file.write("display/layers/material", model.layerMaterial, {model.layerMaterial.size()});
+  file.write("display/elements/material_weights", model.materialWeights, {e, m});
+  file.write("display/elements/dominant_material", model.dominantMaterial, {e});
+  file.write("display/elements/epidermis_type", model.epidermisType, {e});
+  if (u > 0) {
+    file.write("display/elements/muscle_weights", model.muscleWeights, {e, u});
+    file.write("display/elements/fibre_direction", model.fibreDirection, {e, 3});
+  }
+  file.close();
+}
+
+}  // namespace hexflesh

@@ -1,0 +1,118 @@
+#include "hexflesh/ModelXdmf.h"
+
+#include <fmt/core.h>
+
+#include <fstream>
+
+#include "hexflesh/Error.h"
+
+namespace hexflesh {
+namespace {
+
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+/// An HDF5 dataset as an XDMF data item: its shape and the element type (NumberType, Precision).
+struct Dataset {
+  std::string path;
+  std::string shape;
+  const char* type;
+  int precision;
+};
+
+std::string dataItem(const std::string& h5, const Dataset& d, const char* indent) {
+  return fmt::format(
+      "{}<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}</DataItem>\n", indent,
+      d.shape, d.type, d.precision, h5, d.path);
+}
+
+std::string attribute(const std::string& h5, const std::string& name, const char* type, const char* centre,
+                      const Dataset& d) {
+  return fmt::format("      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n{}      </Attribute>\n",
+                     escaped(name), type, centre, dataItem(h5, d, "        "));
+}
+
+/// Column `column` of a rows × columns table, as a scalar cell attribute.
+std::string columnAttribute(const std::string& h5, const std::string& name, const Dataset& table, std::uint64_t rows,
+                            std::uint64_t column) {
+  return fmt::format(
+      "      <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+      "        <DataItem ItemType=\"HyperSlab\" Dimensions=\"{} 1\" Type=\"HyperSlab\">\n"
+      "          <DataItem Dimensions=\"3 2\" Format=\"XML\">0 {} 1 1 {} 1</DataItem>\n"
+      "{}"
+      "        </DataItem>\n"
+      "      </Attribute>\n",
+      escaped(name), rows, column, rows, dataItem(h5, table, "          "));
+}
+
+}  // namespace
+
+void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name, const AssembledModel& model) {
+  const solver::SolverModel& s = model.solver;
+  const std::uint64_t e = s.elementCount(), n = s.nodeCount(), m = model.materialNames.size(), u = s.muscles.size();
+  const std::string h5 = escaped(h5Name);
+  const auto rows = [](std::uint64_t r) { return fmt::format("{}", r); };
+  const auto table = [](std::uint64_t r, std::uint64_t c) { return fmt::format("{} {}", r, c); };
+
+  std::string xml =
+      "<?xml version=\"1.0\" ?>\n<!-- hexflesh model (docs/assemble.md): open in ParaView; the data is in " + h5 +
+      " -->\n<Xdmf Version=\"3.0\">\n  <Domain>\n    <Grid Name=\"hexflesh model\" GridType=\"Uniform\">\n";
+  xml += fmt::format("      <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"{}\">\n", e);
+  xml += dataItem(h5, {"/elements/nodes", table(e, 8), "Int", 4}, "        ");
+  xml += "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
+  xml += dataItem(h5, {"/display/nodes/position", table(n, 3), "Float", 8}, "        ");
+  xml += "      </Geometry>\n";
+
+  xml += attribute(h5, "mu", "Scalar", "Cell", {"/elements/mu", rows(e), "Float", 8});
+  xml += attribute(h5, "kappa", "Scalar", "Cell", {"/elements/kappa", rows(e), "Float", 8});
+  xml += attribute(h5, "density", "Scalar", "Cell", {"/elements/density", rows(e), "Float", 8});
+  xml +=
+      attribute(h5, "dominant_material", "Scalar", "Cell", {"/display/elements/dominant_material", rows(e), "Int", 4});
+  xml += attribute(h5, "epidermis_type", "Scalar", "Cell", {"/display/elements/epidermis_type", rows(e), "UChar", 1});
+  const Dataset materialWeights{"/display/elements/material_weights", table(e, m), "Float", 8};
+  for (std::uint64_t c = 0; c < m; ++c)
+    xml += columnAttribute(h5, "material_weight:" + model.materialNames[c], materialWeights, e, c);
+  for (std::size_t l = 0; l < model.layerNames.size(); ++l)
+    xml += columnAttribute(h5, "layer_weight:" + model.layerNames[l], materialWeights, e,
+                           std::uint64_t(model.layerMaterial[l]));
+  if (u > 0) {
+    const Dataset muscleWeights{"/display/elements/muscle_weights", table(e, u), "Float", 8};
+    for (std::uint64_t k = 0; k < u; ++k)
+      xml += columnAttribute(h5, "muscle_weight:" + s.muscles[k].name, muscleWeights, e, k);
+    xml += attribute(h5, "fibre_direction", "Vector", "Cell",
+                     {"/display/elements/fibre_direction", table(e, 3), "Float", 8});
+  }
+
+  xml += attribute(h5, "node_kind", "Scalar", "Node", {"/nodes/kind", rows(n), "UChar", 1});
+  xml += attribute(h5, "rigid_group", "Scalar", "Node", {"/nodes/rigidGroup", rows(n), "Int", 4});
+  xml += attribute(h5, "sliding_surface", "Scalar", "Node", {"/nodes/slidingSurface", rows(n), "Int", 4});
+  xml += attribute(h5, "sliding_distance", "Scalar", "Node", {"/nodes/slidingDistance", rows(n), "Float", 8});
+  xml += attribute(h5, "restriction", "Scalar", "Node", {"/display/nodes/restriction", rows(n), "Int", 4});
+  xml += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+
+  std::ofstream out(path);
+  out << xml;
+  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
+}
+
+}  // namespace hexflesh

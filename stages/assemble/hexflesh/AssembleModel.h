@@ -1,0 +1,74 @@
+#pragma once
+// Gathers the stage tables of one work folder into the simulation model (model.h5, docs/solver.md)
+// plus what the viewers need (docs/assemble.md).
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hexflesh/FibresInputs.h"
+#include "hexflesh/ModelDescription.h"
+#include "hexflesh/Provenance.h"
+#include "hexflesh/solver/SolverModel.h"
+
+namespace hexflesh {
+
+/// The parameters of assembling.
+struct AssembleOptions {
+  double fibresTolerance = kDefaultFibresTolerance;  ///< mm, the --tolerance fibres.h5 was made with
+  double slidingSpacing = 0.25;  ///< sliding-surface sample spacing, in smallest voxel edges (docs/solver.md)
+  /// Margin of the sampled box around the sliding nodes, in smallest voxel edges. The boundary stage's
+  /// band reaches |voxel size| + 4 edges from the surface and its sliding nodes lie within |voxel size|
+  /// of it, so up to 4 edges every sample reads an exact distance.
+  double slidingMargin = 3;
+  std::array<double, 3> gravity{0, 0, -9.81e-3};  ///< mm/ms², the gravity of model.inp's step
+
+  /// Throws Error naming the option that is out of range.
+  void check() const;
+};
+
+/// The cache keys of the stages a model is made by ("" for a stage the model has no part for: layers
+/// without a `layers:` section, fibres without muscles, boundary without a `boundary:` section).
+struct StageKeys {
+  std::string voxelise, layers, fibres, boundary, bind;
+};
+
+/// Recomputes every stage key from model.yaml and the files it names.
+StageKeys currentStageKeys(const ModelDescription& description, const AssembleOptions& options);
+
+/// The assembled model: the solver's model and, for display and export, the per-element material
+/// weights and muscle weights it was blended from. E elements, N nodes, M materials, U muscles.
+struct AssembledModel {
+  solver::SolverModel solver;                                      ///< validated (every optional per-node array filled)
+  std::vector<std::array<double, 3>> nodePosition;                 ///< N, mm
+  std::vector<std::string> materialNames;                          ///< M
+  std::vector<double> materialMu, materialKappa, materialDensity;  ///< M, MPa, MPa, g/mm³
+  std::vector<double> materialWeights;                             ///< E × M, rows sum to 1
+  std::vector<std::int32_t> dominantMaterial;  ///< E, the column of the largest weight (first of ties)
+  std::vector<std::string> layerNames;         ///< layers of the `layers:` section
+  std::vector<std::int32_t> layerMaterial;     ///< their material columns
+  std::vector<std::uint8_t> epidermisType;     ///< E, 0 none, 1, 3 (docs/model-format.md); 0 without layers
+  std::vector<double> muscleWeights;           ///< E × U, 0 where a muscle owns nothing of the element
+  std::vector<double> fibreDirection;          ///< E × 3, the direction of the element's heaviest muscle, else 0
+  std::vector<std::string> restrictionNames;   ///< boundary.h5's restricting surfaces
+  std::vector<std::int32_t> nodeRestriction;   ///< N, the surface restricting each node, or −1
+  std::int64_t fibresWithoutDirection = 0;     ///< (element, muscle) pairs left passive: no direction found
+  StageKeys keys;
+};
+
+/// Reads elements.h5, materials.h5 (or, without a `layers:` section, blends the volumes' materials by
+/// the volume weights), fibres.h5 (if a volume is a muscle), boundary.h5 and the sliding surfaces'
+/// level sets (with a `boundary:` section; otherwise every node is free) and binding.h5 from `folder`,
+/// checks each against its stage key in `keys` (currentStageKeys), and builds the model. Throws Error
+/// naming the file and the stage to rerun when a table is missing, malformed or made from other inputs.
+AssembledModel assembleModel(const ModelDescription& description, const std::filesystem::path& folder,
+                             const AssembleOptions& options, const StageKeys& keys);
+
+/// Writes model.h5: solver::writeModel's layout (its `inputHash` is model.solver.inputHash), the provenance (`stage`,
+/// `program_version`, `input_hash`, `chunk`), each stage key as `<stage>_input_hash`, `parameters` (the options as
+/// JSON), and the display datasets under `display/` (docs/solver.md).
+void writeAssembledModel(const std::filesystem::path& path, const AssembledModel& model, const Provenance& provenance,
+                         const std::string& parametersJson);
+
+}  // namespace hexflesh

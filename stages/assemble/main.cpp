@@ -1,0 +1,186 @@
+// hexflesh-assemble: the simulation model from the stage tables, and its exports (docs/assemble.md).
+//
+//   hexflesh-assemble --model data/small/skin_block/model.yaml --work work/skin_block
+//
+// Reads elements.h5, materials.h5, fibres.h5, boundary.h5 (+ <surface>.sdf.vdb) and binding.h5 from
+// the work folder, each checked against the stage key recomputed from model.yaml, and writes model.h5
+// (docs/solver.md), model.xdmf, model.inp, assemble.report.json, summary.json and summary.md beside
+// them; prints the summary (the paper's Table 2). Does nothing if the outputs are up to date.
+#include <CLI/CLI.hpp>
+#include <tbb/task_group.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "hexflesh/AssembleModel.h"
+#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/Hash.h"
+#include "hexflesh/Log.h"
+#include "hexflesh/ModelInp.h"
+#include "hexflesh/ModelXdmf.h"
+#include "hexflesh/RunMain.h"
+#include "hexflesh/StageCache.h"
+#include "hexflesh/StageOptions.h"
+#include "hexflesh/StageReport.h"
+#include "hexflesh/StageSummary.h"
+#include "hexflesh/Version.h"
+#include "hexflesh/solver/SolverData.h"
+
+namespace hexflesh {
+namespace {
+
+struct AssembleStageOptions : StageOptions {
+  AssembleOptions assemble;
+};
+
+nlohmann::json parameters(const AssembleOptions& options) {
+  return {{"fibres_tolerance_mm", options.fibresTolerance},
+          {"sliding_spacing_voxels", options.slidingSpacing},
+          {"sliding_margin_voxels", options.slidingMargin},
+          {"gravity_mm_per_ms2", options.gravity}};
+}
+
+int runAssemble(const AssembleStageOptions& options) {
+  Stopwatch total;
+  if (!options.chunk.empty())
+    throw Error("--chunk: assemble builds the whole model; merge the chunks' tables first and run it without --chunk");
+  const auto threadLimit = options.limitThreads();
+  options.assemble.check();
+  const ModelDescription description = loadModelDescription(options.model);
+  const std::filesystem::path folder = options.folder();
+  const nlohmann::json params = parameters(options.assemble);
+
+  const StageKeys keys = currentStageKeys(description, options.assemble);
+  Hasher hasher;
+  hasher.text("assemble").text(kVersion).text(params.dump());
+  for (const std::string* key : {&keys.voxelise, &keys.layers, &keys.fibres, &keys.boundary, &keys.bind})
+    hasher.text(*key);
+  const StageCache cache(folder, "assemble", hasher.hex());
+  if (cache.skipRun(options.force)) return 0;
+
+  Stopwatch readClock;
+  AssembledModel model = assembleModel(description, folder, options.assemble, keys);
+  model.solver.inputHash = cache.key();
+  const double readSeconds = readClock.seconds();
+  const solver::TimeStepEstimate step = solver::estimateCriticalTimeStep(model.solver);
+
+  Stopwatch writeClock;
+  cache.invalidate();
+  AtomicOutput output;
+  const std::filesystem::path h5 = output.add(folder / "model.h5"), inp = output.add(folder / "model.inp");
+  // model.h5 (HDF5, one thread, mostly deflate) and model.inp (text, formatted in parallel blocks) go
+  // to disk side by side.
+  InpStatistics inpStats;
+  double h5Seconds = 0, inpSeconds = 0;
+  tbb::task_group writers;
+  writers.run([&] {
+    Stopwatch clock;
+    writeAssembledModel(h5, model, {"assemble", kVersion, cache.key(), ""}, params.dump());
+    h5Seconds = clock.seconds();
+  });
+  {
+    Stopwatch clock;
+    inpStats = writeModelInp(
+        inp, model, options.assemble.gravity,
+        fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), cache.key()));
+    inpSeconds = clock.seconds();
+  }
+  writers.wait();
+  writeModelXdmf(output.add(folder / "model.xdmf"), "model.h5", model);
+
+  const solver::SolverModel& s = model.solver;
+  std::int64_t rigid = 0, sliding = 0, vertices = 0;
+  for (const auto kind : s.nodeKind) {
+    rigid += kind == solver::NodeKindCode::Rigid;
+    sliding += kind == solver::NodeKindCode::Sliding;
+  }
+  for (const auto& surface : s.boundSurfaces) vertices += std::int64_t(surface.element.size());
+  nlohmann::json report = {{"stage", "assemble"},
+                           {"program_version", kVersion},
+                           {"input_hash", cache.key()},
+                           {"chunk", ""},
+                           {"stage_keys",
+                            {{"voxelise", keys.voxelise},
+                             {"layers", keys.layers},
+                             {"fibres", keys.fibres},
+                             {"boundary", keys.boundary},
+                             {"bind", keys.bind}}},
+                           {"parameters", params},
+                           {"counts",
+                            {{"nodes", s.nodeCount()},
+                             {"elements", s.elementCount()},
+                             {"materials", model.materialNames.size()},
+                             {"inp_materials", inpStats.materials},
+                             {"muscles", s.muscles.size()},
+                             {"fibres", s.fibres.size()},
+                             {"fibres_without_direction", model.fibresWithoutDirection},
+                             {"rigid_nodes", rigid},
+                             {"sliding_nodes", sliding},
+                             {"sliding_surfaces", s.slidingSurfaces.size()},
+                             {"bound_surfaces", s.boundSurfaces.size()},
+                             {"bound_vertices", vertices}}},
+                           {"critical_time_step_ms", step.criticalStep},
+                           {"inp_bytes", inpStats.bytes},
+                           {"seconds",
+                            {{"read", readSeconds},
+                             {"write_h5", h5Seconds},
+                             {"write_inp", inpSeconds},
+                             {"write", writeClock.seconds()},
+                             {"total", total.seconds()}}},
+                           {"peak_rss_bytes", peakResidentBytes()},
+                           {"threads", options.threads}};
+
+  std::vector<std::string> stages = {"voxelise"};
+  if (!keys.layers.empty()) stages.push_back("layers");
+  if (!keys.fibres.empty()) stages.push_back("fibres");
+  if (description.boundary) stages.push_back("boundary");
+  stages.push_back("bind");
+  stages.push_back("assemble");
+  const ModelFigures figures{std::filesystem::absolute(folder).lexically_normal().filename().string(),
+                             std::int64_t(s.nodeCount()),
+                             std::int64_t(s.elementCount()),
+                             s.frame.voxelSize,
+                             s.frame.samplesPerAxis,
+                             step.criticalStep};
+  const nlohmann::json summary = summariseStages(folder, stages, figures, report);
+  const std::string table = summaryMarkdown(summary);
+  writeStageReport(output, folder / "assemble.report.json", report);
+  writeStageReport(output, folder / "summary.json", summary);
+  {
+    std::ofstream out(output.add(folder / "summary.md"));
+    out << table;
+    if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.md").string()));
+  }
+  output.commit();
+  cache.record({"model.h5", "model.xdmf", "model.inp", "assemble.report.json", "summary.json", "summary.md"});
+  logInfo(
+      "{} nodes ({} rigid, {} sliding), {} elements, {} fibres, {} bound vertices in {:.3f} s; peak memory {:.0f} MB; "
+      "wrote {}",
+      s.nodeCount(), rigid, sliding, s.elementCount(), s.fibres.size(), vertices, total.seconds(),
+      peakResidentBytes() / 1e6, folder.string());
+  fmt::print("{}", table);
+  return 0;
+}
+
+}  // namespace
+}  // namespace hexflesh
+
+int main(int argc, char** argv) {
+  hexflesh::AssembleStageOptions options;
+  CLI::App app{
+      "The simulation model from the generation stages' tables (model.h5, docs/solver.md), the same model\n"
+      "for ParaView (model.xdmf) and CalculiX/Abaqus (model.inp), and the Table 2 summary.\n"
+      "Reads elements.h5, materials.h5, fibres.h5, boundary.h5 (+ <surface>.sdf.vdb) and binding.h5."};
+  options.addTo(app);
+  auto& a = options.assemble;
+  app.add_option("--fibres-tolerance", a.fibresTolerance, "the --tolerance hexflesh-fibres ran with, mm")
+      ->capture_default_str();
+  app.add_option("--sliding-spacing", a.slidingSpacing, "sliding-surface sample spacing, in smallest voxel edges")
+      ->capture_default_str();
+  app.add_option("--sliding-margin", a.slidingMargin, "sampled margin around the sliding nodes, in voxel edges")
+      ->capture_default_str();
+  app.add_option("--gravity", a.gravity, "gravity of model.inp's step, mm/ms^2 (x y z)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  return hexflesh::runMain("hexflesh-assemble", [&] { return hexflesh::runAssemble(options); });
+}
