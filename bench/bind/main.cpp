@@ -88,27 +88,16 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
     runStage(fmt::format("{} --model '{}' --work '{}'", stageExecutable("voxelise"), model.string(), out.string()),
              out / "voxelise.report.json");
     for (int threads : {1, cores}) {
-      std::vector<double> wall, total, read, load, index, bind, write, peak;
-      nlohmann::json last;
-      for (int r = 0; r < runs; ++r) {
-        const StageRun run = runStage(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable("bind"),
-                                                  model.string(), out.string(), threads),
-                                      out / "bind.report.json");
-        wall.push_back(run.wallSeconds);
-        total.push_back(run.report["seconds"]["total"]);
-        read.push_back(run.report["seconds"]["read_elements"]);
-        load.push_back(run.report["seconds"]["load_surfaces"]);
-        index.push_back(run.report["seconds"]["index"]);
-        bind.push_back(run.report["seconds"]["bind"]);
-        write.push_back(run.report["seconds"]["write"]);
-        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
-        last = run.report;
-      }
+      const RepeatedStageRuns run(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable("bind"),
+                                              model.string(), out.string(), threads),
+                                  out / "bind.report.json", runs);
+      const nlohmann::json& last = run.lastReport();
       const bool face = name.rfind("face", 0) == 0;
       fmt::print("| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
                  name, threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
-                 last["surfaces"][0]["extrapolated_vertices"].get<long>(), median(wall), median(total), median(read), median(load),
-                 median(index), median(bind), median(write), median(peak),
+                 last["surfaces"][0]["extrapolated_vertices"].get<long>(), run.wallSeconds(), run.median("/seconds/total"),
+                 run.median("/seconds/read_elements"), run.median("/seconds/load_surfaces"), run.median("/seconds/index"),
+                 run.median("/seconds/bind"), run.median("/seconds/write"), run.peakMegabytes(),
                  face && threads == cores ? "≤ 0.2 s" : "");
       std::fflush(stdout);
     }
@@ -120,11 +109,9 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
 }  // namespace hexflesh::bench
 
 int main(int argc, char** argv) {
-  int runs = 5;
-  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  hexflesh::bench::BenchOptions options;
   CLI::App app{"Benchmark of the bind stage on the skin block and a 100,000-vertex skin on the face-scale scene."};
-  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
-  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_bind", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+  return hexflesh::runMain("bench_bind", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
 }

@@ -28,29 +28,19 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
     runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
              out / "voxelise.report.json");
     for (int threads : {1, cores}) {
-      std::vector<double> wall, read, prepare, restrict, grids, write, peak;
-      nlohmann::json last;
-      for (int r = 0; r < runs; ++r) {
-        const StageRun run = runStage(fmt::format("{} --model {} --work '{}' --threads {} --force",
-                                                  stageExecutable("boundary"), model.string(), out.string(), threads),
-                                      out / "boundary.report.json");
-        wall.push_back(run.wallSeconds);
-        read.push_back(run.report["seconds"]["read_elements"]);
-        prepare.push_back(run.report["seconds"]["prepare"]);
-        restrict.push_back(run.report["seconds"]["restrict"]);
-        grids.push_back(run.report["seconds"]["distance_grids"]);
-        write.push_back(run.report["seconds"]["write"]);
-        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
-        last = run.report;
-      }
+      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force",
+                                              stageExecutable("boundary"), model.string(), out.string(), threads),
+                                  out / "boundary.report.json", runs);
+      const nlohmann::json& last = run.lastReport();
       long voxels = 0;
       for (const auto& surface : last["surfaces"])
         if (surface.contains("distance_grid")) voxels += surface["distance_grid"]["active_voxels"].get<long>();
       const bool face = name.rfind("face", 0) == 0;
       fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
                  name, threads, last["counts"]["nodes"].get<long>(), last["counts"]["outermost_nodes"].get<long>(),
-                 last["counts"]["sliding"].get<long>(), last["counts"]["rigid"].get<long>(), voxels, median(wall),
-                 median(read), median(prepare), median(restrict), median(grids), median(write), median(peak),
+                 last["counts"]["sliding"].get<long>(), last["counts"]["rigid"].get<long>(), voxels, run.wallSeconds(),
+                 run.median("/seconds/read_elements"), run.median("/seconds/prepare"), run.median("/seconds/restrict"),
+                 run.median("/seconds/distance_grids"), run.median("/seconds/write"), run.peakMegabytes(),
                  threads == cores && face ? "≤ 0.5 s" : "");
       std::fflush(stdout);
     }
@@ -62,11 +52,9 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
 }  // namespace hexflesh::bench
 
 int main(int argc, char** argv) {
-  int runs = 5;
-  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  hexflesh::bench::BenchOptions options;
   CLI::App app{"Benchmark of the boundary stage on the skin block and the face-scale scene."};
-  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
-  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_boundary", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+  return hexflesh::runMain("bench_boundary", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
 }

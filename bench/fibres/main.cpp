@@ -27,18 +27,10 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
     runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
              out / "voxelise.report.json");
     for (int threads : {1, cores}) {
-      std::vector<double> wall, compute, rate, peak;
-      nlohmann::json last;
-      for (int r = 0; r < runs; ++r) {
-        const StageRun run = runStage(fmt::format("{} --model {} --work '{}' --threads {} --force", stageExecutable("fibres"),
-                                                  model.string(), out.string(), threads),
-                                      out / "fibres.report.json");
-        wall.push_back(run.wallSeconds);
-        compute.push_back(run.report["seconds"]["fibres"]);
-        rate.push_back(run.report["inversions_per_second"]);
-        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
-        last = run.report;
-      }
+      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force",
+                                              stageExecutable("fibres"), model.string(), out.string(), threads),
+                                  out / "fibres.report.json", runs);
+      const nlohmann::json& last = run.lastReport();
       long elements = 0, inversions = 0, outside = 0, failed = 0;
       double iterations = 0;
       for (const auto& muscle : last["muscles"]) {
@@ -49,8 +41,8 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
         iterations += muscle["mean_newton_iterations"].get<double>() * muscle["inversions"].get<double>();
       }
       fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3g} | {:.2f} | {} | {} | {:.0f} | {} |\n", name, threads, elements,
-                 inversions, median(wall), median(compute), median(rate), inversions ? iterations / inversions : 0.0,
-                 outside, failed, median(peak), threads == cores && name.rfind("face", 0) == 0 ? "≤ 1.0 s" : "");
+                 inversions, run.wallSeconds(), run.median("/seconds/fibres"), run.median("/inversions_per_second"), inversions ? iterations / inversions : 0.0,
+                 outside, failed, run.peakMegabytes(), threads == cores && name.rfind("face", 0) == 0 ? "≤ 1.0 s" : "");
       std::fflush(stdout);
     }
   }
@@ -61,11 +53,9 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
 }  // namespace hexflesh::bench
 
 int main(int argc, char** argv) {
-  int runs = 5;
-  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  hexflesh::bench::BenchOptions options;
   CLI::App app{"Benchmark of the fibres stage on the skin block and the face-scale scene."};
-  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
-  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_fibres", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+  return hexflesh::runMain("bench_fibres", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
 }

@@ -28,26 +28,17 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
     runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
              out / "voxelise.report.json");
     for (int threads : {1, cores}) {
-      std::vector<double> wall, distance, intersect, layers, write, peak;
-      nlohmann::json last;
-      for (int r = 0; r < runs; ++r) {
-        const StageRun run = runStage(fmt::format("{} --model {} --work '{}' --threads {} --force", stageExecutable("layers"),
-                                                  model.string(), out.string(), threads),
-                                      out / "layers.report.json");
-        wall.push_back(run.wallSeconds);
-        distance.push_back(run.report["seconds"]["distance"]);
-        intersect.push_back(run.report["seconds"]["intersect"]);
-        layers.push_back(run.report["seconds"]["layers"]);
-        write.push_back(run.report["seconds"]["write"]);
-        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
-        last = run.report;
-      }
+      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force", stageExecutable("layers"),
+                                              model.string(), out.string(), threads),
+                                  out / "layers.report.json", runs);
+      const nlohmann::json& last = run.lastReport();
       const bool face = name.rfind("face", 0) == 0;
       fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", name,
                  threads, last["counts"]["elements"].get<long>(), last["outer_triangles"].get<long>(),
                  last["counts"]["depth_queries"].get<long>(), last["counts"]["epidermis_type_1"].get<long>(),
-                 last["counts"]["epidermis_type_3"].get<long>(), median(wall), median(distance), median(intersect),
-                 median(layers), median(write), median(peak),
+                 last["counts"]["epidermis_type_3"].get<long>(), run.wallSeconds(), run.median("/seconds/distance"),
+                 run.median("/seconds/intersect"), run.median("/seconds/layers"), run.median("/seconds/write"),
+                 run.peakMegabytes(),
                  threads == cores ? (face ? "≤ 1.0 s, ≤ 400 MB" : "≤ 0.2 s") : "");
       std::fflush(stdout);
     }
@@ -59,11 +50,9 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
 }  // namespace hexflesh::bench
 
 int main(int argc, char** argv) {
-  int runs = 5;
-  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  hexflesh::bench::BenchOptions options;
   CLI::App app{"Benchmark of the layers stage on the skin block and the face-scale scene."};
-  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
-  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_layers", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+  return hexflesh::runMain("bench_layers", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
 }

@@ -33,6 +33,26 @@ double median(std::vector<double> values) {
   return values.size() % 2 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
 }
 
+RepeatedStageRuns::RepeatedStageRuns(const std::string& command, const std::filesystem::path& reportPath, int runs) {
+  for (int r = 0; r < std::max(1, runs); ++r) runs_.push_back(runStage(command, reportPath));
+}
+
+double RepeatedStageRuns::wallSeconds() const {
+  std::vector<double> values;
+  for (const auto& run : runs_) values.push_back(run.wallSeconds);
+  return bench::median(values);
+}
+
+double RepeatedStageRuns::median(const std::string& pointer) const {
+  std::vector<double> values;
+  const nlohmann::json::json_pointer at(pointer);
+  for (const auto& run : runs_) {
+    if (!run.report.contains(at)) throw Error(fmt::format("benchmark: the stage report has no '{}'", pointer));
+    values.push_back(run.report.at(at).get<double>());
+  }
+  return bench::median(values);
+}
+
 std::string machineDescription() {
   std::string cpu = "unknown CPU";
   std::ifstream info("/proc/cpuinfo");

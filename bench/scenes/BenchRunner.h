@@ -1,5 +1,7 @@
 #pragma once
 // Running stage executables repeatedly and summarising their reports.
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -17,6 +19,33 @@ struct StageRun {
 StageRun runStage(const std::string& command, const std::filesystem::path& reportPath);
 
 double median(std::vector<double> values);
+
+/// `runs` runs of one stage command, summarised: medians of the wall time and of report values.
+class RepeatedStageRuns {
+ public:
+  RepeatedStageRuns(const std::string& command, const std::filesystem::path& reportPath, int runs);
+  /// Median wall time seen from outside, s.
+  double wallSeconds() const;
+  /// Median of a number in the reports, named by a JSON pointer ("/seconds/trace").
+  double median(const std::string& pointer) const;
+  /// Median peak resident memory the reports give, MB.
+  double peakMegabytes() const { return median("/peak_rss_bytes") / 1e6; }
+  /// The report of the last run (for counts, which do not vary).
+  const nlohmann::json& lastReport() const { return runs_.back().report; }
+
+ private:
+  std::vector<StageRun> runs_;
+};
+
+/// The options every stage benchmark takes: --runs and --work.
+struct BenchOptions {
+  int runs = 5;
+  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  void addTo(CLI::App& app) {
+    app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
+    app.add_option("--work", work, "scratch folder for scenes and outputs");
+  }
+};
 
 /// "CPU model, N cores, M GiB, date" of this machine, for the figures' header.
 std::string machineDescription();

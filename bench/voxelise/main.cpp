@@ -33,28 +33,19 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Scene& scene : scenes) {
     for (int threads : {1, cores}) {
-      std::vector<double> wall, trace, number, write, rate, peak;
-      nlohmann::json last;
       const auto out = work / "out" / scene.name;
-      for (int r = 0; r < runs; ++r) {
-        const StageRun run = runStage(fmt::format("{} --model {} --work '{}' --threads {} --force", stageExecutable("voxelise"),
-                                                  scene.model.string(), out.string(), threads),
-                                      out / "voxelise.report.json");
-        wall.push_back(run.wallSeconds);
-        trace.push_back(run.report["seconds"]["trace"]);
-        number.push_back(run.report["seconds"]["number"]);
-        write.push_back(run.report["seconds"]["write"]);
-        rate.push_back(run.report["samples_per_second"]);
-        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
-        last = run.report;
-      }
+      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force",
+                                              stageExecutable("voxelise"), scene.model.string(), out.string(), threads),
+                                  out / "voxelise.report.json", runs);
+      const nlohmann::json& last = run.lastReport();
       const std::string target =
           threads == cores ? fmt::format("≤ {} s{}", scene.targetSeconds,
                                          scene.targetMegabytes > 0 ? fmt::format(", ≤ {} MB", scene.targetMegabytes) : "")
                            : "";
       fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3g} | {:.0f} | {} | {} |\n", scene.name,
-                 threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(), median(wall),
-                 median(trace), median(number), median(write), median(rate), median(peak), target, scene.paper);
+                 threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(), run.wallSeconds(),
+                 run.median("/seconds/trace"), run.median("/seconds/number"), run.median("/seconds/write"),
+                 run.median("/samples_per_second"), run.peakMegabytes(), target, scene.paper);
       std::fflush(stdout);
     }
   }
@@ -65,11 +56,9 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
 }  // namespace hexflesh::bench
 
 int main(int argc, char** argv) {
-  int runs = 5;
-  std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  hexflesh::bench::BenchOptions options;
   CLI::App app{"Benchmark of the voxelise stage on the skin block, the armadillo and the face-scale scene."};
-  app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
-  app.add_option("--work", work, "scratch folder for scenes and outputs");
+  options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_voxelise", [&] { return hexflesh::bench::runBenchmark(runs, work); });
+  return hexflesh::runMain("bench_voxelise", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
 }
