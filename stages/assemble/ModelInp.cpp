@@ -1,6 +1,7 @@
 #include "hexflesh/ModelInp.h"
 
 #include <fmt/core.h>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -39,7 +40,7 @@ std::vector<fmt::memory_buffer> formatBlocks(std::size_t count, const Line& line
 /// `ids` (0-based) as 1-based data lines of 16.
 void appendIds(fmt::memory_buffer& out, const std::vector<std::int32_t>& ids) {
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    fmt::format_to(std::back_inserter(out), "{}{}", ids[i] + 1,
+    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}{}"), ids[i] + 1,
                    (i + 1) % kIdsPerLine == 0 || i + 1 == ids.size() ? "\n" : ", ");
   }
 }
@@ -87,13 +88,13 @@ InpStatistics writeModelInp(const std::filesystem::path& path, const AssembledMo
                   n, e, heading));
   for (const auto& block : formatBlocks(n, [&](std::size_t i, fmt::memory_buffer&b) {
          const auto& p = model.nodePosition[i];
-         fmt::format_to(std::back_inserter(b), "{}, {}, {}, {}\n", i + 1, p[0], p[1], p[2]);
+         fmt::format_to(std::back_inserter(b), FMT_COMPILE("{}, {}, {}, {}\n"), i + 1, p[0], p[1], p[2]);
        }))
     out.put(block);
   out.put(std::string("*ELEMENT, TYPE=C3D8R, ELSET=EALL\n"));
   for (const auto& block : formatBlocks(e, [&](std::size_t i, fmt::memory_buffer&b) {
          const auto& c = s.elementNodes[i];
-         fmt::format_to(std::back_inserter(b), "{}, {}, {}, {}, {}, {}, {}, {}, {}\n", i + 1, c[0] + 1, c[1] + 1,
+         fmt::format_to(std::back_inserter(b), FMT_COMPILE("{}, {}, {}, {}, {}, {}, {}, {}, {}\n"), i + 1, c[0] + 1, c[1] + 1,
                         c[2] + 1, c[3] + 1, c[4] + 1, c[5] + 1, c[6] + 1, c[7] + 1);
        }))
     out.put(block);

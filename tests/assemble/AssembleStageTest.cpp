@@ -122,7 +122,7 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
   // The skull's top face z = −0.2 is a plane over the whole sampled box, whose distance trilinear
   // interpolation reproduces (to float precision); the box covers the sliding nodes and 3 voxels more.
   const solver::SlidingSurfaceGrid& skull = model.slidingSurfaces[0];
-  EXPECT_DOUBLE_EQ(skull.spacing[0], 0.125);
+  EXPECT_DOUBLE_EQ(skull.spacing[0], 0.25);
   EXPECT_LE(skull.origin[2], -1.5 + 1e-12);
   EXPECT_GE(skull.origin[2] + (skull.counts[2] - 1) * skull.spacing[2], 1.5 - 1e-12);
   for (std::size_t n = 0; n < model.nodeCount(); ++n)

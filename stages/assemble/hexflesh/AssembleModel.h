@@ -17,7 +17,10 @@ namespace hexflesh {
 /// The parameters of assembling.
 struct AssembleOptions {
   double fibresTolerance = kDefaultFibresTolerance;  ///< mm, the --tolerance fibres.h5 was made with
-  double slidingSpacing = 0.25;  ///< sliding-surface sample spacing, in smallest voxel edges (docs/solver.md)
+  /// Sliding-surface sample spacing, in smallest voxel edges: half an edge keeps a sliding node within
+  /// 1e-4 mm of a surface of 80 mm radius or more (error spacing² / (8 radius), docs/solver.md) at an
+  /// eighth of the samples of a quarter edge, which the dense box of a curved skull needs.
+  double slidingSpacing = 0.5;
   /// Margin of the sampled box around the sliding nodes, in smallest voxel edges. The boundary stage's
   /// band reaches |voxel size| + 4 edges from the surface and its sliding nodes lie within |voxel size|
   /// of it, so up to 4 edges every sample reads an exact distance.
