@@ -1,0 +1,505 @@
+#include "hexflesh/MergeChunks.h"
+
+#include <fmt/core.h>
+#include <openvdb/openvdb.h>
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+
+#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/BoundaryFile.h"
+#include "hexflesh/BoundaryInputs.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/FibresFile.h"
+#include "hexflesh/FibresInputs.h"
+#include "hexflesh/GridFrameFile.h"
+#include "hexflesh/LayerMaterialsFile.h"
+#include "hexflesh/LayersInputs.h"
+#include "hexflesh/Log.h"
+#include "hexflesh/StageCache.h"
+#include "hexflesh/TableFile.h"
+#include "hexflesh/Version.h"
+#include "hexflesh/VoxelGridFile.h"
+#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/VoxeliseInputs.h"
+
+namespace hexflesh {
+namespace {
+
+using Index3 = std::array<std::int32_t, 3>;
+
+std::uint64_t packIndex(const Index3& v) {
+  return (std::uint64_t(std::uint32_t(v[0])) << 42) | (std::uint64_t(std::uint32_t(v[1])) << 21) |
+         std::uint64_t(std::uint32_t(v[2]));
+}
+
+/// Row of every grid index in a list of them (element or node indices of the merged model).
+std::unordered_map<std::uint64_t, std::int32_t> rowsByIndex(const std::vector<Index3>& indices) {
+  std::unordered_map<std::uint64_t, std::int32_t> rows;
+  rows.reserve(indices.size());
+  for (std::size_t r = 0; r < indices.size(); ++r) rows.emplace(packIndex(indices[r]), std::int32_t(r));
+  return rows;
+}
+
+std::vector<Index3> elementIndices(const VoxelModel& model) {
+  std::vector<Index3> indices;
+  indices.reserve(model.elements.voxel.size());
+  for (const std::int32_t row : model.elements.voxel) indices.push_back(model.voxels.index[std::size_t(row)]);
+  return indices;
+}
+
+/// One chunk of a stage being merged: where it is and the key its run must have recorded.
+struct ChunkInput {
+  ChunkSpec spec;
+  std::filesystem::path folder;
+  std::string key;
+  std::string label;  ///< "chunk K/N of stage S (<folder>)", for messages
+};
+
+/// The chunk folders of `stage`, each checked to hold a complete run made from these inputs.
+std::vector<ChunkInput> chunkInputs(const ModelDescription& model, ChunkedStage stage, const MergeRequest& request) {
+  // More chunks than tiles is a mistake of the request, not of a chunk: say so before naming a
+  // missing chunk folder (the voxelise stage refuses such a --chunk too). Any chunk's grid frame will do.
+  for (int k = 0; k < request.chunks; ++k) {
+    const std::filesystem::path elements = request.work / ChunkSpec{k, request.chunks}.name() / "elements.h5";
+    if (!std::filesystem::exists(elements)) continue;
+    try {
+      splitIntoChunks(readGridFrame(TableFile(elements, TableFile::Mode::Read), "grid"), request.chunks);
+    } catch (const Error& error) {
+      throw Error(fmt::format("stage {}, --chunks {}: {}", stageName(stage), request.chunks, error.what()));
+    }
+    break;
+  }
+  std::vector<ChunkInput> chunks;
+  for (int k = 0; k < request.chunks; ++k) {
+    ChunkInput chunk;
+    chunk.spec = ChunkSpec{k, request.chunks};
+    chunk.folder = request.work / chunk.spec.name();
+    chunk.key = chunkedStageKey(model, stage, chunk.spec, request.fibresTolerance);
+    const std::string name = stageName(stage);
+    chunk.label = fmt::format("chunk {}/{} of stage {} ({})", k, request.chunks, name, chunk.folder.string());
+    if (!std::filesystem::is_directory(chunk.folder))
+      throw Error(fmt::format("{}: the chunk folder is missing; run hexflesh-{} --chunk {}/{} first", chunk.label,
+                              name, k, request.chunks));
+    if (!StageCache(chunk.folder, name, chunk.key).upToDate())
+      throw Error(fmt::format("{}: no complete run of these inputs (the manifest {}.manifest.json is missing, lists "
+                              "a missing output, or was made from another model description, chunk count or "
+                              "program version); run hexflesh-{} --chunk {}/{} again",
+                              chunk.label, name, name, k, request.chunks));
+    chunks.push_back(std::move(chunk));
+  }
+  return chunks;
+}
+
+/// Opens a chunk's table and checks that its `input_hash` is the chunk's key (the manifest could be
+/// current while the table was replaced by hand).
+TableFile openChunkTable(const ChunkInput& chunk, const std::string& name) {
+  TableFile file(chunk.folder / name, TableFile::Mode::Read);
+  if (readProvenance(file).inputHash != chunk.key)
+    throw Error(fmt::format("{}: {} was made from other inputs (its input_hash is not this chunk's key)", chunk.label,
+                            name));
+  return file;
+}
+
+template <typename T>
+std::vector<T> readColumn(const TableFile& file, const ChunkInput& chunk, const std::string& name,
+                          std::uint64_t rows, std::uint64_t width) {
+  std::vector<std::uint64_t> shape;
+  std::vector<T> values = file.read<T>(name, &shape);
+  if (shape.empty() || shape[0] != rows || values.size() != rows * width)
+    throw Error(fmt::format("{}: {}: '{}' has {} values, expected {} rows of {}", chunk.label, file.path().filename().string(),
+                            name, values.size(), rows, width));
+  return values;
+}
+
+std::vector<Index3> readIndices(const TableFile& file, const ChunkInput& chunk, const std::string& name) {
+  const std::vector<std::uint64_t> shape = file.shape(name);
+  if (shape.size() != 2 || shape[1] != 3)
+    throw Error(fmt::format("{}: {}: '{}' should be rows x 3", chunk.label, file.path().filename().string(), name));
+  const std::vector<std::int32_t> flat = readColumn<std::int32_t>(file, chunk, name, shape[0], 3);
+  std::vector<Index3> indices(shape[0]);
+  for (std::size_t r = 0; r < indices.size(); ++r) indices[r] = {flat[3 * r], flat[3 * r + 1], flat[3 * r + 2]};
+  return indices;
+}
+
+/// Merges the chunks' versions of one float grid file: a leaf only one chunk holds is taken whole
+/// (its inactive values too), a leaf several hold gets every chunk's active values, which agree where
+/// chunks overlap because each value is a function of its voxel alone. Metadata comes from chunk 0,
+/// with `input_hash` replaced by the whole-grid key.
+openvdb::GridPtrVec mergeFloatGrids(const std::vector<ChunkInput>& chunks, const std::string& name,
+                                    const std::string& key) {
+  initialiseOpenVdb();
+  std::vector<openvdb::FloatGrid::Ptr> merged;
+  for (const ChunkInput& chunk : chunks) {
+    const std::filesystem::path path = chunk.folder / name;
+    openvdb::GridPtrVecPtr grids;
+    try {
+      openvdb::io::File file(path.string());
+      file.open();
+      grids = file.getGrids();
+      file.close();
+    } catch (const openvdb::Exception& error) {
+      throw Error(fmt::format("{}: cannot read {}: {}", chunk.label, name, error.what()));
+    }
+    if (merged.empty()) {
+      for (const auto& base : *grids) {
+        auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+        if (!grid) throw Error(fmt::format("{}: {}: grid '{}' is not a float grid", chunk.label, name, base->getName()));
+        grid->insertMeta("input_hash", openvdb::StringMetadata(key));
+        merged.push_back(grid);
+      }
+      continue;
+    }
+    if (grids->size() != merged.size())
+      throw Error(fmt::format("{}: {} holds {} grids, chunk 0 holds {}", chunk.label, name, grids->size(), merged.size()));
+    for (std::size_t g = 0; g < merged.size(); ++g) {
+      auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>((*grids)[g]);
+      if (!grid || grid->getName() != merged[g]->getName())
+        throw Error(fmt::format("{}: {}: grid {} is not the float grid '{}' of chunk 0", chunk.label, name, g,
+                                merged[g]->getName()));
+      openvdb::FloatTree& target = merged[g]->tree();
+      for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+        openvdb::FloatTree::LeafNodeType* existing = target.probeLeaf(leaf->origin());
+        if (!existing) {
+          target.addLeaf(new openvdb::FloatTree::LeafNodeType(*leaf));
+          continue;
+        }
+        for (auto value = leaf->cbeginValueOn(); value; ++value) existing->setValueOn(value.pos(), *value);
+      }
+    }
+  }
+  return openvdb::GridPtrVec(merged.begin(), merged.end());
+}
+
+void writeFloatGrids(const std::filesystem::path& path, const openvdb::GridPtrVec& grids) {
+  try {
+    openvdb::io::File file(path.string());
+    file.write(grids);
+    file.close();
+  } catch (const openvdb::Exception& error) {
+    throw Error(fmt::format("{}: cannot write the merged grids: {}", path.string(), error.what()));
+  }
+}
+
+/// The merged elements.h5 the later stages' merges map their rows through.
+VoxelModel mergedVoxelModel(const ModelDescription& model, const MergeRequest& request) {
+  try {
+    return readCurrentVoxelModel(request.work, hashVoxeliseInputs(model, ChunkSpec{}));
+  } catch (const Error& error) {
+    throw Error(fmt::format("{} (merge the voxelise stage first: hexflesh-merge --stage voxelise)", error.what()));
+  }
+}
+
+/// Fills each merged row once from the chunk that owns it, so that a gap (a row no chunk owns) or an
+/// overlap is caught instead of written.
+class RowCoverage {
+ public:
+  explicit RowCoverage(std::size_t rows) : chunk_(rows, -1) {}
+  /// True the first time `row` is claimed; false if `chunk` claims it again after another chunk.
+  bool claim(std::size_t row, int chunk) {
+    if (chunk_[row] >= 0) return false;
+    chunk_[row] = chunk;
+    return true;
+  }
+  int owner(std::size_t row) const { return chunk_[row]; }
+  void requireComplete(const std::string& stage, const std::string& what, const std::vector<Index3>& indices) const {
+    const auto gap = std::find(chunk_.begin(), chunk_.end(), -1);
+    if (gap == chunk_.end()) return;
+    const Index3& v = indices[std::size_t(gap - chunk_.begin())];
+    throw Error(fmt::format("stage {}: {} {} of {} (grid index {}, {}, {}) is owned by no chunk", stage,
+                            std::count(chunk_.begin(), chunk_.end(), -1), what, chunk_.size(), v[0], v[1], v[2]));
+  }
+
+ private:
+  std::vector<int> chunk_;
+};
+
+/// Where `chunk`'s row of element `index` goes in the merged model; throws if the merged model lacks it.
+std::int32_t mergedRow(const std::unordered_map<std::uint64_t, std::int32_t>& rows, const Index3& index,
+                       const ChunkInput& chunk, const char* what) {
+  const auto found = rows.find(packIndex(index));
+  if (found == rows.end())
+    throw Error(fmt::format("{}: {} ({}, {}, {}) is not in the merged elements.h5", chunk.label, what, index[0],
+                            index[1], index[2]));
+  return found->second;
+}
+
+void mergeVoxelise(const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output,
+                   const std::filesystem::path& work) {
+  std::vector<VoxelModel> models;
+  for (const ChunkInput& chunk : chunks) {
+    try {
+      models.push_back(readCurrentVoxelModel(chunk.folder, chunk.key, VoxelTables::WithoutNodes));
+    } catch (const Error& error) {
+      throw Error(fmt::format("{}: {}", chunk.label, error.what()));
+    }
+  }
+  VoxelModel merged;
+  try {
+    merged = mergeVoxelModels(models);
+  } catch (const Error& error) {
+    throw Error(fmt::format("stage voxelise, {} chunks in {}: {}", chunks.size(), work.string(), error.what()));
+  }
+  models.clear();
+  const Provenance provenance{"voxelise", kVersion, key, ""};
+  writeVoxelModel(output.add(work / "elements.h5"), merged, provenance);
+  writeVoxelGrids(output.add(work / "voxels.vdb"), merged, key);
+  logInfo("voxelise: {} elements, {} nodes from {} chunks", merged.elements.voxel.size(), merged.nodeIndex.size(),
+          chunks.size());
+}
+
+void mergeLayers(const ModelDescription& description, const MergeRequest& request,
+                 const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output) {
+  const VoxelModel model = mergedVoxelModel(description, request);
+  const LayerMaterialSetup setup = makeLayerMaterialSetup(description);
+  const std::vector<Index3> indices = elementIndices(model);
+  const auto rows = rowsByIndex(indices);
+  const std::size_t count = indices.size(), m = setup.materials.size();
+  LayerMaterials materials;
+  materials.weights.resize(count * m);
+  materials.epidermisType.resize(count);
+  for (auto* column : {&materials.shearModulus, &materials.bulkModulus, &materials.density, &materials.youngsModulus,
+                       &materials.poissonRatio})
+    column->resize(count);
+  RowCoverage coverage(count);
+  for (const ChunkInput& chunk : chunks) {
+    const TableFile file = openChunkTable(chunk, "materials.h5");
+    const std::vector<Index3> index = readIndices(file, chunk, "elements/index");
+    const std::uint64_t n = index.size();
+    const auto owned = readColumn<std::uint8_t>(file, chunk, "elements/owned", n, 1);
+    const auto weights = readColumn<double>(file, chunk, "elements/material_weights", n, m);
+    const auto mu = readColumn<double>(file, chunk, "elements/shear_modulus", n, 1);
+    const auto kappa = readColumn<double>(file, chunk, "elements/bulk_modulus", n, 1);
+    const auto rho = readColumn<double>(file, chunk, "elements/density", n, 1);
+    const auto e = readColumn<double>(file, chunk, "elements/youngs_modulus", n, 1);
+    const auto nu = readColumn<double>(file, chunk, "elements/poisson_ratio", n, 1);
+    const auto type = readColumn<std::uint8_t>(file, chunk, "elements/epidermis_type", n, 1);
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!owned[r]) continue;
+      const std::size_t row = std::size_t(mergedRow(rows, index[r], chunk, "element"));
+      if (!coverage.claim(row, chunk.spec.index))
+        throw Error(fmt::format("{}: element ({}, {}, {}) is also owned by chunk {}", chunk.label, index[r][0],
+                                index[r][1], index[r][2], coverage.owner(row)));
+      std::copy_n(weights.begin() + r * m, m, materials.weights.begin() + row * m);
+      materials.shearModulus[row] = mu[r];
+      materials.bulkModulus[row] = kappa[r];
+      materials.density[row] = rho[r];
+      materials.youngsModulus[row] = e[r];
+      materials.poissonRatio[row] = nu[r];
+      materials.epidermisType[row] = static_cast<EpidermisType>(type[r]);
+    }
+  }
+  coverage.requireComplete("layers", "element(s)", indices);
+  const Provenance provenance{"layers", kVersion, key, ""};
+  writeLayerMaterials(output.add(request.work / "materials.h5"), model, setup, materials, provenance);
+  writeFloatGrids(output.add(request.work / "skin.sdf.vdb"), mergeFloatGrids(chunks, "skin.sdf.vdb", key));
+  logInfo("layers: {} elements from {} chunks", count, chunks.size());
+}
+
+void mergeFibres(const ModelDescription& description, const MergeRequest& request,
+                 const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output) {
+  const VoxelModel model = mergedVoxelModel(description, request);
+  const auto rows = rowsByIndex(elementIndices(model));
+  const std::vector<TileBox> owned = splitIntoChunks(model.frame, request.chunks);
+
+  std::vector<MuscleVolume> muscles;
+  std::vector<MuscleFibres> fibres;
+  for (const ChunkInput& chunk : chunks) {
+    const TableFile file = openChunkTable(chunk, "fibres.h5");
+    const std::vector<std::string> names = file.readStrings("muscles/names");
+    const auto volumes = readColumn<std::int32_t>(file, chunk, "muscles/volume", names.size(), 1);
+    const auto stresses = readColumn<double>(file, chunk, "muscles/max_active_stress", names.size(), 1);
+    if (muscles.empty()) {
+      for (std::size_t m = 0; m < names.size(); ++m) {
+        MuscleVolume muscle;
+        muscle.name = names[m];
+        muscle.volume = volumes[m];
+        muscle.maxActiveStress = stresses[m];
+        muscles.push_back(std::move(muscle));
+      }
+      fibres.resize(muscles.size());
+    }
+    if (names.size() != muscles.size())
+      throw Error(fmt::format("{}: fibres.h5 lists {} muscles, chunk 0 lists {}", chunk.label, names.size(),
+                              muscles.size()));
+    const TileBox& box = owned[std::size_t(chunk.spec.index)];
+    for (std::size_t m = 0; m < muscles.size(); ++m) {
+      if (names[m] != muscles[m].name)
+        throw Error(fmt::format("{}: fibres.h5 muscle {} is '{}', chunk 0 has '{}'", chunk.label, m, names[m],
+                                muscles[m].name));
+      const std::string group = "muscles/" + names[m];
+      const std::vector<Index3> index = readIndices(file, chunk, group + "/element_index");
+      const std::uint64_t n = index.size();
+      const auto weight = readColumn<double>(file, chunk, group + "/weight", n, 1);
+      const auto direction = readColumn<double>(file, chunk, group + "/direction", n, 3);
+      const auto source = readColumn<std::uint8_t>(file, chunk, group + "/source", n, 1);
+      const auto samples = readColumn<std::int32_t>(file, chunk, group + "/samples", n, 1);
+      const auto converged = readColumn<std::int32_t>(file, chunk, group + "/converged_samples", n, 1);
+      MuscleFibres& muscle = fibres[m];
+      for (std::size_t r = 0; r < n; ++r) {
+        const Index3& v = index[r];
+        if (!box.containsTile(v[0] / kTileSize, v[1] / kTileSize, v[2] / kTileSize)) continue;
+        muscle.element.push_back(mergedRow(rows, v, chunk, "element"));
+        muscle.weight.push_back(weight[r]);
+        muscle.direction.emplace_back(direction[3 * r], direction[3 * r + 1], direction[3 * r + 2]);
+        muscle.source.push_back(static_cast<FibreSource>(source[r]));
+        muscle.samples.push_back(samples[r]);
+        muscle.converged.push_back(converged[r]);
+      }
+    }
+  }
+  // Owned boxes are disjoint, so each element comes once; the chunks' rows only need putting back
+  // into ascending element id.
+  for (MuscleFibres& muscle : fibres) {
+    std::vector<std::size_t> order(muscle.element.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return muscle.element[a] < muscle.element[b]; });
+    MuscleFibres sorted;
+    for (const std::size_t r : order) {
+      sorted.element.push_back(muscle.element[r]);
+      sorted.weight.push_back(muscle.weight[r]);
+      sorted.direction.push_back(muscle.direction[r]);
+      sorted.source.push_back(muscle.source[r]);
+      sorted.samples.push_back(muscle.samples[r]);
+      sorted.converged.push_back(muscle.converged[r]);
+    }
+    muscle = std::move(sorted);
+  }
+  const Provenance provenance{"fibres", kVersion, key, ""};
+  writeMuscleFibres(output.add(request.work / "fibres.h5"), model, muscles, fibres, provenance);
+  logInfo("fibres: {} muscles from {} chunks", muscles.size(), chunks.size());
+}
+
+std::vector<std::string> slidingGridFiles(const BoundarySpec& spec) {
+  std::vector<std::string> files;
+  for (const auto& restriction : spec.restrictions)
+    if (restriction.kind == RestrictionKind::Sliding) files.push_back(restriction.surface + ".sdf.vdb");
+  return files;
+}
+
+void mergeBoundary(const ModelDescription& description, const MergeRequest& request,
+                   const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output,
+                   std::vector<std::string>& outputs) {
+  const VoxelModel model = mergedVoxelModel(description, request);
+  const auto rows = rowsByIndex(model.nodeIndex);
+  const std::size_t count = model.nodeIndex.size();
+  BoundaryNodes nodes;
+  nodes.owned.assign(count, 1);  // every node of the whole model belongs to an owned element
+  nodes.kind.resize(count);
+  nodes.restriction.resize(count);
+  nodes.rigidRegion.resize(count);
+  nodes.signedDistance.resize(count);
+  RowCoverage coverage(count);
+  for (const ChunkInput& chunk : chunks) {
+    const TableFile file = openChunkTable(chunk, "boundary.h5");
+    const std::vector<Index3> index = readIndices(file, chunk, "nodes/index");
+    const std::uint64_t n = index.size();
+    const auto owned = readColumn<std::uint8_t>(file, chunk, "nodes/owned", n, 1);
+    const auto kind = readColumn<std::uint8_t>(file, chunk, "nodes/kind", n, 1);
+    const auto restriction = readColumn<std::int32_t>(file, chunk, "nodes/restriction", n, 1);
+    const auto region = readColumn<std::int32_t>(file, chunk, "nodes/rigid_region", n, 1);
+    const auto distance = readColumn<double>(file, chunk, "nodes/signed_distance", n, 1);
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!owned[r]) continue;
+      const std::size_t row = std::size_t(mergedRow(rows, index[r], chunk, "node"));
+      if (coverage.claim(row, chunk.spec.index)) {
+        nodes.kind[row] = static_cast<NodeKind>(kind[r]);
+        nodes.restriction[row] = restriction[r];
+        nodes.rigidRegion[row] = region[r];
+        nodes.signedDistance[row] = distance[r];
+      } else if (nodes.kind[row] != static_cast<NodeKind>(kind[r]) || nodes.restriction[row] != restriction[r] ||
+                 nodes.rigidRegion[row] != region[r] || nodes.signedDistance[row] != distance[r]) {
+        // Both chunks own an element around this node; the row is a function of the node's index
+        // and the inputs, so a difference means the chunks were not computed alike.
+        throw Error(fmt::format("{}: node ({}, {}, {}) differs from chunk {}'s row for it", chunk.label, index[r][0],
+                                index[r][1], index[r][2], coverage.owner(row)));
+      }
+    }
+  }
+  coverage.requireComplete("boundary", "node(s)", model.nodeIndex);
+  const Provenance provenance{"boundary", kVersion, key, ""};
+  writeBoundaryNodes(output.add(request.work / "boundary.h5"), model, *description.boundary, nodes, provenance);
+  for (const std::string& name : slidingGridFiles(*description.boundary)) {
+    writeFloatGrids(output.add(request.work / name), mergeFloatGrids(chunks, name, key));
+    outputs.push_back(name);
+  }
+  logInfo("boundary: {} nodes from {} chunks", count, chunks.size());
+}
+
+}  // namespace
+
+std::string stageName(ChunkedStage stage) {
+  switch (stage) {
+    case ChunkedStage::Voxelise: return "voxelise";
+    case ChunkedStage::Layers: return "layers";
+    case ChunkedStage::Fibres: return "fibres";
+    case ChunkedStage::Boundary: return "boundary";
+  }
+  throw Error("unknown chunked stage");
+}
+
+ChunkedStage parseChunkedStage(const std::string& name) {
+  for (const ChunkedStage stage : kChunkedStages)
+    if (stageName(stage) == name) return stage;
+  throw Error(fmt::format("'{}' is not a chunked stage (voxelise, layers, fibres, boundary)", name));
+}
+
+bool stageApplies(const ModelDescription& model, ChunkedStage stage) {
+  switch (stage) {
+    case ChunkedStage::Voxelise: return true;
+    case ChunkedStage::Layers: return model.layers.has_value();
+    case ChunkedStage::Fibres:
+      return std::any_of(model.volumes.begin(), model.volumes.end(), [](const VolumeSpec& v) { return v.muscle.has_value(); });
+    case ChunkedStage::Boundary: return model.boundary.has_value();
+  }
+  throw Error("unknown chunked stage");
+}
+
+std::string chunkedStageKey(const ModelDescription& model, ChunkedStage stage, const ChunkSpec& chunk,
+                            double fibresTolerance) {
+  switch (stage) {
+    case ChunkedStage::Voxelise: return hashVoxeliseInputs(model, chunk);
+    case ChunkedStage::Layers: return hashLayersInputs(model, chunk);
+    case ChunkedStage::Fibres: return hashFibresInputs(model, chunk, fibresTolerance);
+    case ChunkedStage::Boundary: return hashBoundaryInputs(model, chunk);
+  }
+  throw Error("unknown chunked stage");
+}
+
+void mergeChunks(const ModelDescription& model, ChunkedStage stage, const MergeRequest& request) {
+  const std::string name = stageName(stage);
+  if (request.chunks < 1) throw Error(fmt::format("stage {}: --chunks must be at least 1, not {}", name, request.chunks));
+  const std::string key = chunkedStageKey(model, stage, ChunkSpec{}, request.fibresTolerance);
+  const StageCache cache(request.work, name, key);
+  if (!request.force && cache.upToDate()) {
+    logInfo("{}: merged outputs in {} are up to date (inputs unchanged); nothing to do", name, request.work.string());
+    return;
+  }
+  const std::vector<ChunkInput> chunks = chunkInputs(model, stage, request);
+  cache.invalidate();
+  AtomicOutput output;
+  std::vector<std::string> outputs;
+  switch (stage) {
+    case ChunkedStage::Voxelise:
+      mergeVoxelise(chunks, key, output, request.work);
+      outputs = {"elements.h5", "voxels.vdb"};
+      break;
+    case ChunkedStage::Layers:
+      mergeLayers(model, request, chunks, key, output);
+      outputs = {"materials.h5", "skin.sdf.vdb"};
+      break;
+    case ChunkedStage::Fibres:
+      mergeFibres(model, request, chunks, key, output);
+      outputs = {"fibres.h5"};
+      break;
+    case ChunkedStage::Boundary:
+      outputs = {"boundary.h5"};
+      mergeBoundary(model, request, chunks, key, output, outputs);
+      break;
+  }
+  output.commit();
+  cache.record(outputs);
+}
+
+}  // namespace hexflesh
