@@ -11,6 +11,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libxxhash-dev libgtest-dev libgmock-dev
   calculix-ccx
+  snakemake slurm-wlm munge
 )
 
 if [ "$(id -u)" -ne 0 ]; then
