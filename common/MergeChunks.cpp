@@ -136,7 +136,7 @@ openvdb::GridPtrVec mergeFloatGrids(const std::vector<ChunkInput>& chunks, const
     openvdb::GridPtrVecPtr grids;
     try {
       openvdb::io::File file(path.string());
-      file.open();
+      file.open(/*delayLoad=*/false);  // leaves are copied and changed after the file is closed
       grids = file.getGrids();
       file.close();
     } catch (const openvdb::Exception& error) {
