@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -106,7 +108,8 @@ class MergeChunks : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     openvdb::initialize();
-    root_ = fs::temp_directory_path() / "hexflesh-tests" / "MergeChunks";
+    // ctest runs each test in its own process, maybe side by side: one unchunked run per process.
+    root_ = fs::temp_directory_path() / "hexflesh-tests" / ("MergeChunks-" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_ / "model");
     copyExample("skin_block", root_ / "model");
@@ -115,6 +118,7 @@ class MergeChunks : public ::testing::Test {
       ASSERT_EQ(result.exitCode, 0) << result.output;
     }
   }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
   static fs::path modelFile() { return root_ / "model" / "model.yaml"; }
   static fs::path wholeWork() { return root_ / "whole"; }
 
