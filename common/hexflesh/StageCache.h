@@ -25,6 +25,8 @@ class StageCache {
   void record(const std::vector<std::string>& outputs) const;
 
   const std::string& key() const { return key_; }
+  const std::string& stage() const { return stage_; }
+  const std::filesystem::path& folder() const { return folder_; }
   std::filesystem::path manifestPath() const;
 
  private:

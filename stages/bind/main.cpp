@@ -101,17 +101,9 @@ int runBind(const StageOptions& options) {
                              {"index", indexSeconds},
                              {"load_surfaces", loadSeconds},
                              {"inputs", inputSeconds},
-                             {"bind", bindSeconds},
-                             {"write", 0.0},
-                             {"total", 0.0}}},
-                           {"peak_rss_bytes", 0},
+                             {"bind", bindSeconds}}},
                            {"threads", options.threads}};
-  report["seconds"]["write"] = writeClock.seconds();
-  report["seconds"]["total"] = total.seconds();
-  report["peak_rss_bytes"] = peakResidentBytes();
-  writeStageReport(output, folder / "bind.report.json", report);
-  output.commit();
-  cache.record({"binding.h5", "bind.report.json"});
+  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), {"binding.h5"});
   for (const auto& surface : surfaceReport)
     logInfo("surface '{}': {} vertices bound, {} outside the model (largest weight excursion {:.3g})",
             surface["name"].get<std::string>(), surface["vertices"].get<long>(),

@@ -173,18 +173,9 @@ int runBoundary(const StageOptions& options) {
                             {{"read_elements", readSeconds},
                              {"prepare", prepareSeconds},
                              {"restrict", restrictSeconds},
-                             {"distance_grids", gridSeconds},
-                             {"write", 0.0},
-                             {"total", 0.0}}},
-                           {"peak_rss_bytes", 0},
+                             {"distance_grids", gridSeconds}}},
                            {"threads", options.threads}};
-  report["seconds"]["write"] = writeClock.seconds();
-  report["seconds"]["total"] = total.seconds();
-  report["peak_rss_bytes"] = peakResidentBytes();
-  writeStageReport(output, folder / "boundary.report.json", report);
-  outputs.push_back("boundary.report.json");
-  output.commit();
-  cache.record(outputs);
+  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), outputs);
   for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
     logInfo("surface '{}' ({} {}): {} nodes restricted", spec.restrictions[r].surface, kindName(spec.restrictions[r].kind),
             placementName(spec.restrictions[r].placement), stats.restrictions[r].restricted);

@@ -89,10 +89,7 @@ int runFibres(const FibresOptions& options) {
                            {"seconds",
                             {{"read_elements", readSeconds},
                              {"prepare", prepareSeconds},
-                             {"fibres", fibreSeconds},
-                             {"write", 0.0},
-                             {"total", 0.0}}},
-                           {"peak_rss_bytes", 0}};
+                             {"fibres", fibreSeconds}}}};
   std::int64_t inversions = 0;
   for (std::size_t m = 0; m < muscles.size(); ++m) {
     const FibreStatistics& s = stats[m];
@@ -116,12 +113,7 @@ int runFibres(const FibresOptions& options) {
             s.inversions ? double(s.newtonIterations) / s.inversions : 0.0);
   }
   report["inversions_per_second"] = fibreSeconds > 0 ? inversions / fibreSeconds : 0.0;
-  report["seconds"]["write"] = writeClock.seconds();
-  report["seconds"]["total"] = total.seconds();
-  report["peak_rss_bytes"] = peakResidentBytes();
-  writeStageReport(output, folder / "fibres.report.json", report);
-  output.commit();
-  cache.record({"fibres.h5", "fibres.report.json"});
+  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), {"fibres.h5"});
   logInfo("{} muscles, {} inversions in {:.3f} s ({:.2g} per second); peak memory {:.0f} MB; wrote {}", muscles.size(),
           inversions, total.seconds(), fibreSeconds > 0 ? inversions / fibreSeconds : 0.0, peakResidentBytes() / 1e6,
           folder.string());

@@ -123,17 +123,9 @@ int runLayers(const StageOptions& options) {
                              {"prepare", prepareSeconds},
                              {"distance", distanceSeconds},
                              {"intersect", epidermisSeconds},
-                             {"layers", layerSeconds},
-                             {"write", 0.0},
-                             {"total", 0.0}}},
-                           {"peak_rss_bytes", 0},
+                             {"layers", layerSeconds}}},
                            {"threads", options.threads}};
-  report["seconds"]["write"] = writeClock.seconds();
-  report["seconds"]["total"] = total.seconds();
-  report["peak_rss_bytes"] = peakResidentBytes();
-  writeStageReport(output, folder / "layers.report.json", report);
-  output.commit();
-  cache.record({"materials.h5", "skin.sdf.vdb", "layers.report.json"});
+  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), {"materials.h5", "skin.sdf.vdb"});
   logInfo("{} elements ({} type 1, {} type 3 epidermis; {} type-2 voxels), {} depth queries in {:.3f} s; peak "
           "memory {:.0f} MB; wrote {}",
           model.elements.voxel.size(), stats.typeOne, stats.typeThree, stats.typeTwo, stats.depthQueries,
