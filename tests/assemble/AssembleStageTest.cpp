@@ -2,6 +2,7 @@
 // (read back through the solver's readModel), model.xdmf against model.h5, model.inp's materials and
 // rigid nodes, the summary, threads, the stage cache and bad inputs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <map>
@@ -40,7 +41,8 @@ std::string readText(const std::filesystem::path& path) {
 class AssembleSkinBlock : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    work_ = std::filesystem::temp_directory_path() / "hexflesh-tests" / "AssembleSkinBlock";
+    // ctest runs each test in a process of its own, in parallel: each process makes its own tables.
+    work_ = std::filesystem::temp_directory_path() / "hexflesh-tests" / ("AssembleSkinBlock-" + std::to_string(getpid()));
     std::filesystem::remove_all(work_);
     std::filesystem::create_directories(work_);
     for (const char* name : {"voxelise", "layers", "fibres", "boundary", "bind"}) {
@@ -57,6 +59,7 @@ class AssembleSkinBlock : public ::testing::Test {
       std::filesystem::remove(folder / output);
     return folder;
   }
+  static void TearDownTestSuite() { std::filesystem::remove_all(work_); }
   static std::filesystem::path work_;
 };
 std::filesystem::path AssembleSkinBlock::work_;
