@@ -131,6 +131,37 @@ TEST_F(Pipeline, FourChunksGiveTheUnchunkedModel) {
   }
 }
 
+TEST_F(Pipeline, FailedChunkStopsTheRunIsNamedAndResumesFromThere) {
+  const fs::path work = folder_ / "work";
+  ASSERT_EQ(runCommand(run(model(), work, "--chunks 2")).exitCode, 0);
+  // A thicker dermis reruns the layers of both chunks; chunk 1's elements.h5, swapped for something
+  // that is no table (with its time kept, so that nothing else reruns), makes that job fail.
+  const fs::path elements = work / "chunk-1-of-2" / "elements.h5";
+  const auto elementsTime = fs::last_write_time(elements);
+  fs::copy_file(elements, folder_ / "elements.h5");
+  writeText(elements, "not an HDF5 file");
+  fs::last_write_time(elements, elementsTime);
+  replaceInFile(model(), "thickness: 1.8", "thickness: 1.5");
+  const CommandResult failed = runCommand(run(model(), work, "--chunks 2"));
+  EXPECT_NE(failed.exitCode, 0);
+  EXPECT_NE(failed.output.find("Error in rule layers_chunk"), std::string::npos) << failed.output;
+  EXPECT_NE(failed.output.find("k=1"), std::string::npos) << failed.output;
+  EXPECT_FALSE(fs::exists(work / "chunk-1-of-2" / "materials.h5"));
+
+  // With the table back, the next run redoes chunk 1's layers only, then what follows.
+  fs::remove(elements);
+  fs::copy_file(folder_ / "elements.h5", elements);
+  fs::last_write_time(elements, elementsTime);
+  const CommandResult dry = runCommand(run(model(), work, "--chunks 2 --dry-run"));
+  ASSERT_EQ(dry.exitCode, 0) << dry.output;
+  const std::map<std::string, int> expected = {
+      {"layers_chunk", 1}, {"merge_layers", 1}, {"assemble", 1}, {"simulate", 1}, {"all", 1}};
+  EXPECT_EQ(jobCounts(dry.output), expected) << dry.output;
+  EXPECT_EQ(dry.output.find("k=0"), std::string::npos) << dry.output;
+  const CommandResult resumed = runCommand(run(model(), work, "--chunks 2"));
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+}
+
 TEST_F(Pipeline, KilledStageResumesToTheSameResults) {
   const fs::path work = folder_ / "work";
   // SIGKILL the run (snakemake, then the stage it is running) while the layers stage computes, then
