@@ -17,6 +17,7 @@
 #include "hexflesh/StageTables.h"
 #include "hexflesh/TableFile.h"
 #include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/solver/DistanceGrid.h"
 #include "hexflesh/VoxeliseInputs.h"
 
 namespace hexflesh {
@@ -111,6 +112,20 @@ void takeFibres(const FibreTable& table, std::size_t elements, AssembledModel& m
   }
 }
 
+/// The sliding field's trilinear value at `position` (mm), as the solver interpolates it.
+double fieldDistanceAt(const solver::SlidingSurfaceGrid& grid, const std::array<double, 3>& position) {
+  solver::DistanceGridView view;
+  solver::Vec3 point;
+  for (int axis = 0; axis < 3; ++axis) {
+    view.origin[axis] = static_cast<float>(grid.origin[axis]);
+    view.spacing[axis] = static_cast<float>(grid.spacing[axis]);
+    view.counts[axis] = grid.counts[axis];
+    point[axis] = static_cast<float>(position[axis]);
+  }
+  view.values = grid.values.data();
+  return solver::sampleDistance(view, point, nullptr);
+}
+
 void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& table, const AssembleOptions& options,
                   AssembledModel& model) {
   solver::SolverModel& s = model.solver;
@@ -152,6 +167,13 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
     s.slidingSurfaces.push_back(sampleSlidingSurface(folder / (slidingNames[i] + ".sdf.vdb"), model.keys.boundary,
                                                      slidingNames[i], slidingPoints[i], options.slidingSpacing * edge,
                                                      options.slidingMargin * edge));
+  // Each sliding node keeps the distance the solver's interpolated field gives at its rest position,
+  // not the exact one of boundary.h5: where the field's interpolation errs (near a curved surface's
+  // kinks, by up to a fifth of a millimetre on the face-scale skull) the exact value would make the
+  // first step pull the node onto another level set, which tears the thin elements around it.
+  for (std::size_t n = 0; n < nodes; ++n)
+    if (s.slidingSurface[n] >= 0)
+      s.slidingDistance[n] = fieldDistanceAt(s.slidingSurfaces[std::size_t(s.slidingSurface[n])], model.nodePosition[n]);
 }
 
 void takeBindings(const ModelDescription& description, const std::filesystem::path& folder, AssembledModel& model) {
