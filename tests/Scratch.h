@@ -42,6 +42,15 @@ inline std::string executable(const std::string& stage, const std::string& name)
   return std::string(HEXFLESH_BINARY_DIR) + "/stages/" + stage + "/" + name;
 }
 
+/// The shipped skin block's model description.
+inline const std::string kSkinBlockModel = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml";
+
+/// The command line of stage `name` on `model` (default the skin block) with outputs in `work`.
+inline std::string stageCommand(const std::string& name, const std::filesystem::path& work, const std::string& extra = "",
+                                const std::string& model = kSkinBlockModel) {
+  return executable(name, "hexflesh-" + name) + " --model " + model + " --work " + work.string() + " " + extra;
+}
+
 /// Copies every file of the shipped example `data/small/<example>` into `folder`, so that a test
 /// can change one of them.
 inline void copyExample(const std::string& example, const std::filesystem::path& folder) {

@@ -21,14 +21,11 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
+using test::stageCommand;
 
-const std::string kSkinBlock = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml";
+const std::string& kSkinBlock = test::kSkinBlockModel;
 constexpr double kSkullTop = -0.2;  // the skull slab's top face (data/small/skin_block/generate.py)
 
-std::string stage(const std::string& name, const std::filesystem::path& work, const std::string& extra = "",
-                  const std::string& model = kSkinBlock) {
-  return test::executable(name, "hexflesh-" + name) + " --model " + model + " --work " + work.string() + " " + extra;
-}
 
 std::string readText(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -46,7 +43,7 @@ class AssembleSkinBlock : public ::testing::Test {
     std::filesystem::remove_all(work_);
     std::filesystem::create_directories(work_);
     for (const char* name : {"voxelise", "layers", "fibres", "boundary", "bind"}) {
-      const auto run = runCommand(stage(name, work_));
+      const auto run = runCommand(stageCommand(name, work_));
       ASSERT_EQ(run.exitCode, 0) << name << ": " << run.output;
     }
   }
@@ -66,7 +63,7 @@ std::filesystem::path AssembleSkinBlock::work_;
 
 TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
   const auto work = copyOfTables();
-  const auto run = runCommand(stage("assemble", work));
+  const auto run = runCommand(stageCommand("assemble", work));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   const solver::SolverModel model = solver::readModel(work / "model.h5");
   const VoxelModel voxels = readVoxelModel(work / "elements.h5");
@@ -167,7 +164,7 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
 
 TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
   const auto work = copyOfTables();
-  ASSERT_EQ(runCommand(stage("assemble", work)).exitCode, 0);
+  ASSERT_EQ(runCommand(stageCommand("assemble", work)).exitCode, 0);
   // An XML parser lists every data item: HDF ones as "hdf path dims type precision", hyperslabs as
   // "slab dims start stride count" followed by their HDF item.
   const std::string script =
@@ -305,7 +302,7 @@ Deck readDeck(const std::filesystem::path& path) {
 
 TEST_F(AssembleSkinBlock, InpHasEveryElementsNeoHookeanParametersAndTheRigidNodes) {
   const auto work = copyOfTables();
-  ASSERT_EQ(runCommand(stage("assemble", work)).exitCode, 0);
+  ASSERT_EQ(runCommand(stageCommand("assemble", work)).exitCode, 0);
   const solver::SolverModel model = solver::readModel(work / "model.h5");
   const Deck deck = readDeck(work / "model.inp");
   EXPECT_EQ(deck.nodes, 146410);
@@ -345,7 +342,7 @@ TEST_F(AssembleSkinBlock, InpHasEveryElementsNeoHookeanParametersAndTheRigidNode
 
 TEST_F(AssembleSkinBlock, SummaryHasTable2AndEveryStage) {
   const auto work = copyOfTables();
-  const auto run = runCommand(stage("assemble", work));
+  const auto run = runCommand(stageCommand("assemble", work));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   const auto summary = nlohmann::json::parse(readText(work / "summary.json"));
   EXPECT_EQ(summary["nodes"], 146410);
@@ -373,15 +370,15 @@ TEST_F(AssembleSkinBlock, SummaryHasTable2AndEveryStage) {
 
 TEST_F(AssembleSkinBlock, OneAndTwoThreadsGiveTheSameModel) {
   const auto work = copyOfTables();
-  ASSERT_EQ(runCommand(stage("assemble", work, "--threads 1")).exitCode, 0);
+  ASSERT_EQ(runCommand(stageCommand("assemble", work, "--threads 1")).exitCode, 0);
   std::filesystem::rename(work / "model.h5", work / "one.h5");
   std::filesystem::rename(work / "model.inp", work / "one.inp");
-  ASSERT_EQ(runCommand(stage("assemble", work, "--threads 2 --force")).exitCode, 0);
+  ASSERT_EQ(runCommand(stageCommand("assemble", work, "--threads 2 --force")).exitCode, 0);
   const auto diff = runCommand("h5diff " + (work / "one.h5").string() + " " + (work / "model.h5").string());
   EXPECT_EQ(diff.exitCode, 0) << diff.output;
   EXPECT_EQ(readText(work / "one.inp"), readText(work / "model.inp"));
   // Unchanged inputs: the stage cache skips the run.
-  const auto again = runCommand(stage("assemble", work));
+  const auto again = runCommand(stageCommand("assemble", work));
   EXPECT_EQ(again.exitCode, 0);
   EXPECT_NE(again.output.find("up to date"), std::string::npos) << again.output;
 }
@@ -389,7 +386,7 @@ TEST_F(AssembleSkinBlock, OneAndTwoThreadsGiveTheSameModel) {
 /// Runs assemble on `work` and expects a failure whose message holds every one of `words`, and no output.
 void expectRefused(const std::filesystem::path& work, const std::vector<std::string>& words,
                    const std::string& model = kSkinBlock) {
-  const auto run = runCommand(stage("assemble", work, "", model));
+  const auto run = runCommand(stageCommand("assemble", work, "", model));
   EXPECT_NE(run.exitCode, 0) << run.output;
   for (const auto& word : words) EXPECT_NE(run.output.find(word), std::string::npos) << word << " in: " << run.output;
   for (const char* output : {"model.h5", "model.xdmf", "model.inp", "assemble.manifest.json", "summary.json"})
@@ -434,7 +431,7 @@ TEST_F(AssembleSkinBlock, RefusesTablesMadeFromOtherInputs) {
   expectRefused(work, {"boundary.h5", "other inputs", "hexflesh-boundary again"}, (work / "model/model.yaml").string());
 
   // Another fibres tolerance than the one fibres.h5 was made with.
-  const auto run = runCommand(stage("assemble", work, "--fibres-tolerance 1e-5"));
+  const auto run = runCommand(stageCommand("assemble", work, "--fibres-tolerance 1e-5"));
   EXPECT_NE(run.exitCode, 0);
   EXPECT_NE(run.output.find("fibres.h5: made from other inputs"), std::string::npos) << run.output;
 
@@ -478,7 +475,7 @@ TEST_F(AssembleSkinBlock, RefusesABoundaryTableOfOtherNodes) {
 
 TEST(AssembleStage, RefusesAChunkAndShowsHelp) {
   const auto work = test::scratchFolder();
-  const auto run = runCommand(stage("assemble", work, "--chunk 0/2"));
+  const auto run = runCommand(stageCommand("assemble", work, "--chunk 0/2"));
   EXPECT_NE(run.exitCode, 0);
   EXPECT_NE(run.output.find("--chunk"), std::string::npos) << run.output;
   const auto help = runCommand(test::executable("assemble", "hexflesh-assemble") + " --help");

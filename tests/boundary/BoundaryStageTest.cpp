@@ -17,15 +17,12 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
+using test::stageCommand;
 using test::scratchFolder;
 
 const std::string kData = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/";
 const std::string kSkinBlock = kData + "model.yaml";
 
-std::string stage(const std::string& name, const std::filesystem::path& work, const std::string& extra = "",
-                  const std::string& model = kSkinBlock) {
-  return test::executable(name, "hexflesh-" + name) + " --model " + model + " --work " + work.string() + " " + extra;
-}
 
 struct Nodes {
   std::vector<std::int32_t> index, restriction, region;
@@ -48,8 +45,8 @@ nlohmann::json readJson(const std::filesystem::path& path) {
 
 TEST(BoundaryStage, SkinBlockSlidesOnItsSkullWithRigidSideFaces) {
   const auto work = scratchFolder();
-  ASSERT_EQ(runCommand(stage("voxelise", work)).exitCode, 0);
-  const auto run = runCommand(stage("boundary", work));
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+  const auto run = runCommand(stageCommand("boundary", work));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   const Nodes nodes = readNodes(work / "boundary.h5");
   ASSERT_EQ(nodes.kind.size(), 146410u);
@@ -102,7 +99,7 @@ TEST(BoundaryStage, SkinBlockSlidesOnItsSkullWithRigidSideFaces) {
     }
   }
   // Unchanged inputs: nothing to do.
-  const auto again = runCommand(stage("boundary", work));
+  const auto again = runCommand(stageCommand("boundary", work));
   EXPECT_EQ(again.exitCode, 0);
   EXPECT_NE(again.output.find("up to date"), std::string::npos) << again.output;
 }
@@ -111,8 +108,8 @@ TEST(BoundaryStage, ThreadsAndChunksWriteTheSameNodes) {
   const auto folder = scratchFolder();
   for (const char* threads : {"1", "2"}) {
     const auto work = folder / threads;
-    ASSERT_EQ(runCommand(stage("voxelise", work)).exitCode, 0);
-    const auto run = runCommand(stage("boundary", work, std::string("--threads ") + threads));
+    ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+    const auto run = runCommand(stageCommand("boundary", work, std::string("--threads ") + threads));
     ASSERT_EQ(run.exitCode, 0) << run.output;
   }
   EXPECT_EQ(runCommand("h5diff " + (folder / "1/boundary.h5").string() + " " + (folder / "2/boundary.h5").string()).exitCode, 0);
@@ -122,8 +119,8 @@ TEST(BoundaryStage, ThreadsAndChunksWriteTheSameNodes) {
   std::vector<bool> seen(whole.kind.size(), false);
   for (int c = 0; c < 3; ++c) {
     const std::string spec = "--chunk " + std::to_string(c) + "/3";
-    ASSERT_EQ(runCommand(stage("voxelise", folder / "1", spec)).exitCode, 0);
-    const auto run = runCommand(stage("boundary", folder / "1", spec));
+    ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "1", spec)).exitCode, 0);
+    const auto run = runCommand(stageCommand("boundary", folder / "1", spec));
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const Nodes chunk = readNodes(folder / "1" / ("chunk-" + std::to_string(c) + "-of-3") / "boundary.h5");
     for (std::size_t n = 0; n < chunk.kind.size(); ++n) {
@@ -163,8 +160,8 @@ TEST(BoundaryStage, ASurfaceThatMissesAndOneFacingInwardAreReported) {
                                 "    - {surface: far, kind: rigid, placement: external}\n"
                                 "    - {surface: inward, kind: sliding, placement: external}\n",
                                 "  far: " + (folder / "far.obj").string() + "\n  inward: " + (folder / "inward.obj").string() + "\n");
-  ASSERT_EQ(runCommand(stage("voxelise", folder / "work", "", model.string())).exitCode, 0);
-  const auto run = runCommand(stage("boundary", folder / "work", "", model.string()));
+  ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model.string())).exitCode, 0);
+  const auto run = runCommand(stageCommand("boundary", folder / "work", "", model.string()));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("warning: surface 'far' restricts no node"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("warning: surface 'inward' restricts no node"), std::string::npos) << run.output;
@@ -217,14 +214,14 @@ TEST(BoundaryStage, BadInputFailsNamingTheCulpritAndWritesNothing) {
   // Every case has the same volumes and grid, so one voxelise run serves them all.
   const auto work = folder / "work";
   const auto model = writeModel(folder, head + "{surface: skull, kind: sliding, placement: external}\n");
-  ASSERT_EQ(runCommand(stage("voxelise", work, "", model.string())).exitCode, 0);
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work, "", model.string())).exitCode, 0);
   for (const auto& c : cases) {
     const auto bad = writeModel(folder, c.boundary);
-    expectFailureNaming(stage("boundary", work, "", bad.string()), work, c.culprits);
+    expectFailureNaming(stageCommand("boundary", work, "", bad.string()), work, c.culprits);
   }
   // Without the voxelise stage's output.
   writeModel(folder, head + "{surface: skull, kind: sliding, placement: external}\n");
-  expectFailureNaming(stage("boundary", folder / "empty", "", model.string()), folder / "empty",
+  expectFailureNaming(stageCommand("boundary", folder / "empty", "", model.string()), folder / "empty",
                       {"elements.h5", "hexflesh-voxelise"});
   const auto help = runCommand(test::executable("boundary", "hexflesh-boundary") + " --help");
   EXPECT_EQ(help.exitCode, 0);

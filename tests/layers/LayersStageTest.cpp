@@ -12,15 +12,12 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
+using test::stageCommand;
 using test::scratchFolder;
 
 const std::string kData = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/";
 const std::string kSkinBlock = kData + "model.yaml";
 
-std::string stage(const std::string& name, const std::filesystem::path& work, const std::string& extra = "",
-                  const std::string& model = kSkinBlock) {
-  return test::executable(name, "hexflesh-" + name) + " --model " + model + " --work " + work.string() + " " + extra;
-}
 
 struct Materials {
   std::vector<std::string> names;
@@ -48,8 +45,8 @@ Materials readMaterials(const std::filesystem::path& path) {
 
 TEST(LayersStage, SkinBlockHasThePapersLayers) {
   const auto work = scratchFolder();
-  ASSERT_EQ(runCommand(stage("voxelise", work)).exitCode, 0);
-  const auto run = runCommand(stage("layers", work));
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+  const auto run = runCommand(stageCommand("layers", work));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   ASSERT_TRUE(std::filesystem::exists(work / "skin.sdf.vdb"));
   ASSERT_TRUE(std::filesystem::exists(work / "layers.report.json"));
@@ -92,7 +89,7 @@ TEST(LayersStage, SkinBlockHasThePapersLayers) {
     EXPECT_NEAR(m.nu[e], 0.49, 1e-12);  // every material has ν = 0.49, so the blend has too
   }
   // Unchanged inputs: nothing to do.
-  const auto again = runCommand(stage("layers", work));
+  const auto again = runCommand(stageCommand("layers", work));
   EXPECT_EQ(again.exitCode, 0);
   EXPECT_NE(again.output.find("up to date"), std::string::npos) << again.output;
 }
@@ -101,8 +98,8 @@ TEST(LayersStage, ThreadsAndChunksGiveTheSameTables) {
   const auto folder = scratchFolder();
   for (const char* threads : {"1", "2"}) {
     const auto work = folder / threads;
-    ASSERT_EQ(runCommand(stage("voxelise", work)).exitCode, 0);
-    const auto run = runCommand(stage("layers", work, std::string("--threads ") + threads));
+    ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+    const auto run = runCommand(stageCommand("layers", work, std::string("--threads ") + threads));
     ASSERT_EQ(run.exitCode, 0) << run.output;
   }
   const Materials one = readMaterials(folder / "1/materials.h5"), two = readMaterials(folder / "2/materials.h5");
@@ -116,8 +113,8 @@ TEST(LayersStage, ThreadsAndChunksGiveTheSameTables) {
   std::size_t compared = 0;
   for (int c = 0; c < 3; ++c) {
     const std::string spec = "--chunk " + std::to_string(c) + "/3";
-    ASSERT_EQ(runCommand(stage("voxelise", folder / "1", spec)).exitCode, 0);
-    const auto run = runCommand(stage("layers", folder / "1", spec));
+    ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "1", spec)).exitCode, 0);
+    const auto run = runCommand(stageCommand("layers", folder / "1", spec));
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const Materials chunk = readMaterials(folder / "1" / ("chunk-" + std::to_string(c) + "-of-3") / "materials.h5");
     for (std::size_t e = 0; e < chunk.type.size(); ++e) {
@@ -168,7 +165,7 @@ TEST(LayersStage, BadLayersAreErrorsNamingFileLineAndKey) {
   };
   for (const auto& c : cases) {
     const auto model = writeModel(folder, c.layers);
-    const auto run = runCommand(stage("layers", folder / "work", "", model.string()));
+    const auto run = runCommand(stageCommand("layers", folder / "work", "", model.string()));
     EXPECT_EQ(run.exitCode, 1) << c.layers;
     EXPECT_NE(run.output.find(c.expected), std::string::npos) << run.output;
   }
@@ -180,8 +177,8 @@ TEST(LayersStage, ALayerDeeperThanTheTissueIsAWarningNamingIt) {
                                 "layers:\n  volume: skin\n  outer_surface: skin_top\n  layers:\n"
                                 "    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n"
                                 "    - {name: fascia, material: tendon, start_depth: 6.0, thickness: 1.0}\n");
-  ASSERT_EQ(runCommand(stage("voxelise", folder / "work", "", model.string())).exitCode, 0);
-  const auto run = runCommand(stage("layers", folder / "work", "", model.string()));
+  ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model.string())).exitCode, 0);
+  const auto run = runCommand(stageCommand("layers", folder / "work", "", model.string()));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("warning: layer 'fascia'"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("layer 'dermis'"), std::string::npos) << run.output;

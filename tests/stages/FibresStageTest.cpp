@@ -11,14 +11,11 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
+using test::stageCommand;
 using test::scratchFolder;
 
-const std::string kSkinBlock = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml";
+const std::string& kSkinBlock = test::kSkinBlockModel;
 
-std::string stage(const std::string& name, const std::filesystem::path& work, const std::string& extra = "",
-                  const std::string& model = kSkinBlock) {
-  return test::executable(name, "hexflesh-" + name) + " --model " + model + " --work " + work.string() + " " + extra;
-}
 
 struct Fibres {
   std::vector<std::int32_t> index;  ///< K × 3 element grid indices
@@ -34,8 +31,8 @@ Fibres readFibres(const std::filesystem::path& path) {
 
 TEST(FibresStage, StraightTubeFibresLieWithinATenthOfADegreeOfItsAxis) {
   const auto work = scratchFolder();
-  ASSERT_EQ(runCommand(stage("voxelise", work)).exitCode, 0);
-  const auto run = runCommand(stage("fibres", work));
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+  const auto run = runCommand(stageCommand("fibres", work));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   const Fibres fibres = readFibres(work / "fibres.h5");
   const VoxelModel model = readVoxelModel(work / "elements.h5");
@@ -58,8 +55,8 @@ TEST(FibresStage, ThreadsAndChunksGiveTheSameFibres) {
   const auto folder = scratchFolder();
   for (const char* threads : {"1", "2"}) {
     const auto work = folder / threads;
-    ASSERT_EQ(runCommand(stage("voxelise", work)).exitCode, 0);
-    ASSERT_EQ(runCommand(stage("fibres", work, std::string("--threads ") + threads)).exitCode, 0);
+    ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+    ASSERT_EQ(runCommand(stageCommand("fibres", work, std::string("--threads ") + threads)).exitCode, 0);
   }
   const Fibres one = readFibres(folder / "1/fibres.h5"), two = readFibres(folder / "2/fibres.h5");
   EXPECT_EQ(one.direction, two.direction);
@@ -72,8 +69,8 @@ TEST(FibresStage, ThreadsAndChunksGiveTheSameFibres) {
   std::size_t compared = 0;
   for (int c = 0; c < 3; ++c) {
     const std::string spec = "--chunk " + std::to_string(c) + "/3";
-    ASSERT_EQ(runCommand(stage("voxelise", folder / "1", spec)).exitCode, 0);
-    const auto run = runCommand(stage("fibres", folder / "1", spec));
+    ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "1", spec)).exitCode, 0);
+    const auto run = runCommand(stageCommand("fibres", folder / "1", spec));
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const Fibres chunk = readFibres(folder / "1" / ("chunk-" + std::to_string(c) + "-of-3") / "fibres.h5");
     for (std::size_t k = 0; k < chunk.weight.size(); ++k) {
@@ -88,7 +85,7 @@ TEST(FibresStage, ThreadsAndChunksGiveTheSameFibres) {
 
 TEST(FibresStage, MissingVoxelisationOrNurbsFailsClearly) {
   const auto folder = scratchFolder();
-  const auto missing = runCommand(stage("fibres", folder / "empty"));
+  const auto missing = runCommand(stageCommand("fibres", folder / "empty"));
   EXPECT_NE(missing.exitCode, 0);
   EXPECT_NE(missing.output.find("elements.h5: missing; run hexflesh-voxelise"), std::string::npos) << missing.output;
   std::ifstream in(kSkinBlock);
@@ -96,7 +93,7 @@ TEST(FibresStage, MissingVoxelisationOrNurbsFailsClearly) {
   yaml.replace(yaml.find(", nurbs: muscle.nurbs"), 21, "");
   test::copyExample("skin_block", folder);
   test::writeText(folder / "model.yaml", yaml);
-  const auto noNurbs = runCommand(stage("fibres", folder / "work", "", (folder / "model.yaml").string()));
+  const auto noNurbs = runCommand(stageCommand("fibres", folder / "work", "", (folder / "model.yaml").string()));
   EXPECT_NE(noNurbs.exitCode, 0);
   EXPECT_NE(noNurbs.output.find("muscle 'muscle' has no NURBS surface"), std::string::npos) << noNurbs.output;
   EXPECT_FALSE(std::filesystem::exists(folder / "work" / "fibres.h5"));
