@@ -1,0 +1,4 @@
+hexflesh_add_test(test_wrinkles
+  SOURCES WrinkleMeasureTest.cpp WrinklesStageTest.cpp
+  LIBS hexflesh_common)
+add_dependencies(test_wrinkles hexflesh-wrinkles)

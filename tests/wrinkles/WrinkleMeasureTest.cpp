@@ -1,0 +1,299 @@
+// The wrinkle measure on sheets with known furrows: analytic signals through the high-pass and the dip
+// finder, then flat and curved sheets with horizontal or vertical sinusoidal furrows, smooth bulges, rigid
+// motions and furrows too shallow to count.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "WrinkleSheets.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/WrinkleMeasure.h"
+
+namespace hexflesh {
+namespace {
+
+using test::flatSheet;
+using test::makeSheet;
+
+constexpr double kStep = 0.5;  // mm between sheet vertices
+constexpr double kSize = 60;   // mm, the sheet's side
+
+/// The analytic fraction of a sinusoid of wavelength λ that the high-pass keeps: 1 − exp(−2π²σ²/λ²).
+double keptFraction(double wavelength, const WrinkleOptions& options) {
+  const double sigma = options.lowPassSigma();
+  return 1 - std::exp(-2 * M_PI * M_PI * sigma * sigma / (wavelength * wavelength));
+}
+
+/// Furrows along s (horizontal): crests at t = 0, λ, 2λ …, troughs between, 2A from crest to trough.
+std::function<double(double, double)> horizontalFurrows(double amplitude, double wavelength) {
+  return [=](double, double t) { return amplitude * std::cos(2 * M_PI * t / wavelength); };
+}
+
+int furrowCount(const WrinkleProfile& profile) { return int(profile.furrows.size()); }
+
+TEST(WrinkleFrame, UpLosesItsOutwardPartAndAcrossCompletesTheFrame) {
+  WrinkleOptions options;
+  options.outward = {0, -2, 0};
+  options.up = {0, 1, 1};
+  const WrinkleFrame frame = makeWrinkleFrame(options);
+  EXPECT_TRUE(frame.outward.isApprox(Eigen::Vector3d(0, -1, 0)));
+  EXPECT_TRUE(frame.up.isApprox(Eigen::Vector3d(0, 0, 1)));
+  EXPECT_TRUE(frame.across.isApprox(Eigen::Vector3d(1, 0, 0)));
+}
+
+TEST(WrinkleFrame, ZeroOrParallelDirectionsNameTheOption) {
+  WrinkleOptions options;
+  options.outward = {0, 0, 0};
+  EXPECT_THROW(
+      {
+        try {
+          makeWrinkleFrame(options);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("--outward"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+  options.outward = {0, -1, 0};
+  options.up = {0, 3, 0};
+  try {
+    makeWrinkleFrame(options);
+    ADD_FAILURE() << "parallel directions accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("parallel"), std::string::npos) << e.what();
+  }
+  options.up = {0, 0, 1};
+  options.window = 0.5;  // below 4 × the 0.25 mm spacing
+  EXPECT_THROW(options.check(), Error);
+}
+
+TEST(HighPass, ALinearTrendLeavesNothingEvenAtTheEnds) {
+  std::vector<double> arc, values;
+  for (int i = 0; i <= 200; ++i) {
+    arc.push_back(0.25 * i + 0.001 * i * i);  // uneven spacing, as on a curved profile
+    values.push_back(3.0 - 0.4 * arc.back());
+  }
+  const std::vector<double> residual = highPassProfile(arc, values, WrinkleOptions{}.lowPassSigma());
+  for (double r : residual) EXPECT_NEAR(r, 0.0, 1e-9);
+}
+
+TEST(HighPass, KeepsTheGaussianTransferFunctionsShareOfASinusoid) {
+  const WrinkleOptions options;  // 10 mm window
+  for (double wavelength : {2.5, 5.0, 10.0, 20.0}) {
+    std::vector<double> arc, values;
+    for (int i = 0; i <= 800; ++i) {
+      arc.push_back(0.25 * i);
+      values.push_back(std::cos(2 * M_PI * arc.back() / wavelength));
+    }
+    const std::vector<double> residual = highPassProfile(arc, values, options.lowPassSigma());
+    const double kept = keptFraction(wavelength, options);
+    for (std::size_t i = 0; i < arc.size(); ++i)
+      if (arc[i] > 30 && arc[i] < 170) {
+        ASSERT_NEAR(residual[i], kept * values[i], 1e-4) << wavelength << " at " << arc[i];
+      }
+  }
+  EXPECT_NEAR(keptFraction(options.window, options), 0.5, 1e-12);  // the window's definition
+}
+
+TEST(ProfileDips, ProminenceIsTheDepthBelowTheLowerNeighbouringCrest) {
+  const std::vector<double> values = {0, -1, 0.5, -0.2, 1, -2, 0.3};
+  const std::vector<ProfileDip> dips = findProfileDips(values, 0.0);
+  ASSERT_EQ(dips.size(), 3u);
+  EXPECT_EQ(dips[0].sample, 1);
+  EXPECT_DOUBLE_EQ(dips[0].depth, 1.0);  // the profile's start (0) is the lower crest
+  EXPECT_EQ(dips[1].sample, 3);
+  EXPECT_DOUBLE_EQ(dips[1].depth, 0.7);  // left crest 0.5: the walk stops at −1, lower than −0.2
+  EXPECT_EQ(dips[2].sample, 5);
+  EXPECT_DOUBLE_EQ(dips[2].depth, 2.3);  // right crest 0.3, the profile's end
+  const std::vector<ProfileDip> deep = findProfileDips(values, 0.8);
+  ASSERT_EQ(deep.size(), 2u);
+  EXPECT_EQ(deep[1].sample, 5);
+}
+
+TEST(ProfileDips, FlatMinimaCountOnceAtTheirMiddleAndEndsAreNeverDips) {
+  const std::vector<ProfileDip> flat = findProfileDips({1, 0, 0, 0, 2}, 0.0);
+  ASSERT_EQ(flat.size(), 1u);
+  EXPECT_EQ(flat[0].sample, 2);
+  EXPECT_DOUBLE_EQ(flat[0].depth, 1.0);
+  EXPECT_TRUE(findProfileDips({1, 0, 0}, 0.0).empty());
+  EXPECT_TRUE(findProfileDips({-1, 0, 1, 2}, 0.0).empty());
+}
+
+/// Every profile of `direction` has `count` furrows of depth `depth` ± `tolerance`, at t (or s) =
+/// first + k·wavelength within a sample.
+void expectFurrows(const WrinkleDirection& direction, int count, double depth, double tolerance, double first,
+                   double wavelength) {
+  EXPECT_EQ(direction.sampledProfiles, int(direction.profiles.size()));
+  for (const WrinkleProfile& profile : direction.profiles) {
+    ASSERT_EQ(furrowCount(profile), count) << "profile at " << profile.position;
+    for (int k = 0; k < count; ++k) {
+      EXPECT_NEAR(profile.furrows[k].depth, depth, tolerance) << "profile at " << profile.position << ", furrow " << k;
+      EXPECT_NEAR(profile.furrows[k].at, first + k * wavelength, 0.26) << "profile at " << profile.position;
+    }
+  }
+  EXPECT_DOUBLE_EQ(direction.shareWithFurrow, count > 0 ? 1.0 : 0.0);
+}
+
+TEST(WrinkleMeasure, HorizontalFurrowsCountOnVerticalProfilesOnly) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const double amplitude = 0.1, wavelength = 5;
+  const SurfaceMesh deformed = makeSheet(kSize, kStep, flatSheet, horizontalFurrows(amplitude, wavelength));
+  const WrinkleOptions options;
+  const WrinkleMeasurement m = measureWrinkles(rest, deformed, options);
+  // The default region is the sheet less 5 mm each side: t in [5, 55] starts and ends on a crest, and
+  // holds troughs at 7.5, 12.5, …, 52.5.
+  EXPECT_DOUBLE_EQ(m.upLow, 5);
+  EXPECT_DOUBLE_EQ(m.upHigh, 55);
+  const double depth = 2 * amplitude * keptFraction(wavelength, options);
+  expectFurrows(m.vertical, 10, depth, 0.02 * depth, 7.5, wavelength);
+  expectFurrows(m.horizontal, 0, 0, 0, 0, 0);
+  ASSERT_TRUE(m.vertical.meanSpacing);
+  EXPECT_NEAR(*m.vertical.meanSpacing, wavelength, 0.01);
+  EXPECT_NEAR(m.vertical.maxDepth, depth, 0.02 * depth);
+  EXPECT_EQ(m.verdict, "horizontal_furrows");
+}
+
+TEST(WrinkleMeasure, AWindowFarAboveTheWavelengthReadsTheFullDepth) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const SurfaceMesh deformed = makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.1, 5));
+  WrinkleOptions options;
+  options.window = 40;
+  const WrinkleMeasurement m = measureWrinkles(rest, deformed, options);
+  expectFurrows(m.vertical, 10, 0.2, 0.004, 7.5, 5);
+  EXPECT_EQ(m.horizontal.furrows, 0);
+}
+
+TEST(WrinkleMeasure, VerticalFurrowsCountOnHorizontalProfilesOnly) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const SurfaceMesh deformed =
+      makeSheet(kSize, kStep, flatSheet, [](double s, double) { return 0.1 * std::cos(2 * M_PI * s / 5); });
+  const WrinkleOptions options;
+  const WrinkleMeasurement m = measureWrinkles(rest, deformed, options);
+  const double depth = 0.2 * keptFraction(5, options);
+  expectFurrows(m.horizontal, 10, depth, 0.02 * depth, 7.5, 5);
+  expectFurrows(m.vertical, 0, 0, 0, 0, 0);
+  EXPECT_EQ(m.verdict, "vertical_furrows");
+}
+
+TEST(WrinkleMeasure, FlatSheetAndSmoothBulgeHaveNoFurrows) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const WrinkleOptions options;
+  const WrinkleMeasurement still = measureWrinkles(rest, rest, options);
+  EXPECT_EQ(still.vertical.furrows + still.horizontal.furrows, 0);
+  EXPECT_EQ(still.verdict, "no_furrows");
+
+  // A 3 mm bulge of 15 mm standard deviation: far wider than the window.
+  const SurfaceMesh bulge = makeSheet(kSize, kStep, flatSheet, [](double s, double t) {
+    return 3.0 * std::exp(-((s - 30) * (s - 30) + (t - 30) * (t - 30)) / (2 * 15.0 * 15.0));
+  });
+  const WrinkleMeasurement m = measureWrinkles(rest, bulge, options);
+  EXPECT_EQ(m.vertical.furrows + m.horizontal.furrows, 0);
+  EXPECT_NEAR(m.vertical.profiles[4].maxNormalDisplacement, 3.0, 0.01);  // the bulge was seen, and removed
+  EXPECT_EQ(m.verdict, "no_furrows");
+}
+
+SurfaceMesh moved(SurfaceMesh mesh, const Eigen::Isometry3d& motion) {
+  for (auto& p : mesh.vertices) p = motion * p;
+  return mesh;
+}
+
+TEST(WrinkleMeasure, RigidMotionsMakeNoFurrows) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const WrinkleOptions options;
+  Eigen::Isometry3d translation = Eigen::Isometry3d::Identity();
+  translation.translate(Eigen::Vector3d(3, -2, 5));
+  Eigen::Isometry3d rotation = Eigen::Isometry3d::Identity();
+  rotation.translate(Eigen::Vector3d(1, 2, -3));
+  rotation.rotate(Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d(1, 2, 3).normalized()));
+  for (const auto& motion : {translation, rotation}) {
+    const WrinkleMeasurement m = measureWrinkles(rest, moved(rest, motion), options);
+    EXPECT_EQ(m.vertical.furrows + m.horizontal.furrows, 0);
+    EXPECT_GT(m.vertical.profiles[0].maxNormalDisplacement, 1.0);  // it did move
+  }
+  // On the curved sheet too, where a rigid motion's normal displacement varies along the profiles.
+  const SurfaceMesh curved = makeSheet(kSize, kStep, test::cylinderSheet(40));
+  const WrinkleMeasurement m = measureWrinkles(curved, moved(curved, rotation), options);
+  EXPECT_EQ(m.vertical.furrows + m.horizontal.furrows, 0);
+}
+
+TEST(WrinkleMeasure, FurrowsShallowerThanTheMinimumDepthAreNotCounted) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const WrinkleOptions options;  // 0.05 mm
+  // 2A = 0.04 mm (0.0375 after the high-pass): none; 2A = 0.06 mm (0.05625): all ten.
+  const WrinkleMeasurement shallow = measureWrinkles(rest, makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.02, 5)), options);
+  EXPECT_EQ(shallow.vertical.furrows + shallow.horizontal.furrows, 0);
+  const WrinkleMeasurement deeper = measureWrinkles(rest, makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.03, 5)), options);
+  EXPECT_EQ(deeper.vertical.furrows, 10 * options.profiles);
+}
+
+TEST(WrinkleMeasure, FurrowsOnACurvedSheetFollowItsArcLength) {
+  // A cylinder patch of radius 40 mm (curved along up, as a forehead is) with furrows every 5 mm of arc;
+  // the region spans arc 5 … 55 mm, crest to crest.
+  const double radius = 40, amplitude = 0.1, wavelength = 5;
+  const auto place = test::cylinderSheet(radius);
+  const SurfaceMesh rest = makeSheet(kSize, 0.25, place);
+  const SurfaceMesh deformed = makeSheet(kSize, 0.25, place, horizontalFurrows(amplitude, wavelength));
+  WrinkleOptions options;
+  options.region = WrinkleRegion{{5, -100, place(0, 5).position.z()}, {55, 100, place(0, 55).position.z()}};
+  const WrinkleMeasurement m = measureWrinkles(rest, deformed, options);
+  const double depth = 2 * amplitude * keptFraction(wavelength, options);
+  for (const WrinkleProfile& profile : m.vertical.profiles) {
+    ASSERT_EQ(furrowCount(profile), 10) << "profile at " << profile.position;
+    for (int k = 0; k < 10; ++k) {
+      EXPECT_NEAR(profile.furrows[k].depth, depth, 0.04 * depth) << "furrow " << k;
+      EXPECT_NEAR(profile.furrows[k].point.z(), place(0, 7.5 + k * wavelength).position.z(), 0.2) << "furrow " << k;
+    }
+  }
+  EXPECT_NEAR(*m.vertical.meanSpacing, wavelength, 0.05);  // along the arc, not its projection
+  EXPECT_EQ(m.horizontal.furrows, 0);
+  EXPECT_EQ(m.verdict, "horizontal_furrows");
+}
+
+TEST(WrinkleMeasure, EitherOrientationOfTheMeshReadsTheSame) {
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const SurfaceMesh deformed = makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.1, 5));
+  SurfaceMesh flippedRest = rest, flippedDeformed = deformed;
+  for (auto* mesh : {&flippedRest, &flippedDeformed})
+    for (auto& t : mesh->triangles) std::swap(t[1], t[2]);
+  const WrinkleMeasurement a = measureWrinkles(rest, deformed, {}), b = measureWrinkles(flippedRest, flippedDeformed, {});
+  ASSERT_EQ(a.vertical.furrows, b.vertical.furrows);
+  for (std::size_t p = 0; p < a.vertical.profiles.size(); ++p)
+    for (std::size_t k = 0; k < a.vertical.profiles[p].furrows.size(); ++k)
+      EXPECT_NEAR(a.vertical.profiles[p].furrows[k].depth, b.vertical.profiles[p].furrows[k].depth, 1e-12);
+}
+
+TEST(WrinkleMeasure, BadInputsAreRefused) {
+  SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet, {}, "rest");
+  rest.file = "rest.obj";
+  SurfaceMesh smaller = makeSheet(30, kStep, flatSheet);
+  smaller.file = "small.obj";
+  const auto message = [](const auto& run) {
+    try {
+      run();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string sizes = message([&] { measureWrinkles(rest, smaller, {}); });
+  EXPECT_NE(sizes.find("rest.obj"), std::string::npos) << sizes;
+  EXPECT_NE(sizes.find("small.obj"), std::string::npos) << sizes;
+  EXPECT_NE(sizes.find("vertices"), std::string::npos) << sizes;
+
+  SurfaceMesh shuffled = rest;
+  std::swap(shuffled.triangles[7][0], shuffled.triangles[7][1]);
+  EXPECT_NE(message([&] { measureWrinkles(rest, shuffled, {}); }).find("triangle 7"), std::string::npos);
+  EXPECT_NE(message([&] { measureWrinkles(shuffled, shuffled, {}); }).find("consistently oriented"), std::string::npos);
+
+  WrinkleOptions away;
+  away.region = WrinkleRegion{{100, -1, 100}, {120, 1, 120}};
+  EXPECT_NE(message([&] { measureWrinkles(rest, rest, away); }).find("no profile hits"), std::string::npos);
+  WrinkleOptions backwards;
+  backwards.outward = {0, 0, 1};  // looking down on the sheet edge-on
+  backwards.up = {1, 0, 0};
+  EXPECT_NE(message([&] { measureWrinkles(rest, rest, backwards); }).find("rest.obj"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hexflesh

@@ -1,0 +1,98 @@
+// hexflesh-wrinkles end to end: OBJ files written here in, the JSON and the table out, and the bad inputs
+// it must refuse without leaving an output behind.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "Scratch.h"
+#include "TestMeshes.h"
+#include "WrinkleSheets.h"
+
+namespace hexflesh {
+namespace {
+
+using test::runCommand;
+using test::scratchFolder;
+
+const std::string kWrinkles = test::executable("wrinkles", "hexflesh-wrinkles");
+
+struct Files {
+  std::filesystem::path rest, deformed, small, output;
+};
+
+Files writeSheets(const std::filesystem::path& folder) {
+  Files files{folder / "rest.obj", folder / "deformed.obj", folder / "small.obj", folder / "out" / "wrinkles.json"};
+  test::writeObj(test::makeSheet(60, 0.5, test::flatSheet), files.rest.string());
+  test::writeObj(test::makeSheet(60, 0.5, test::flatSheet, [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
+                 files.deformed.string());
+  test::writeObj(test::makeSheet(30, 0.5, test::flatSheet), files.small.string());
+  return files;
+}
+
+TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
+  const Files files = writeSheets(scratchFolder());
+  const auto result = runCommand(kWrinkles + " --rest " + files.rest.string() + " --deformed " + files.deformed.string() +
+                                 " --outward 0,-1,0 --up 0,0,1 --profiles 5 --output " + files.output.string());
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("verdict: horizontal furrows"), std::string::npos) << result.output;
+  std::ifstream in(files.output);
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["verdict"], "horizontal_furrows");
+  EXPECT_EQ(report["rest"], files.rest.string());
+  EXPECT_EQ(report["options"]["profiles"], 5);
+  EXPECT_DOUBLE_EQ(report["options"]["window"].get<double>(), 10.0);
+  ASSERT_EQ(report["vertical"]["profiles"].size(), 5u);
+  const double kept = 1 - std::exp(-2 * M_PI * M_PI * std::pow(report["options"]["low_pass_sigma"].get<double>(), 2) / 25);
+  for (const auto& profile : report["vertical"]["profiles"]) {
+    ASSERT_EQ(profile["furrow_count"], 10);
+    EXPECT_NEAR(profile["furrows"][0]["up"].get<double>(), 7.5, 0.26);
+    EXPECT_NEAR(profile["furrows"][3]["depth"].get<double>(), 0.2 * kept, 0.004);
+  }
+  EXPECT_EQ(report["vertical"]["furrows"], 50);
+  EXPECT_EQ(report["horizontal"]["furrows"], 0);
+  EXPECT_DOUBLE_EQ(report["horizontal"]["share_with_furrow"].get<double>(), 0.0);
+  EXPECT_TRUE(report["horizontal"]["mean_spacing"].is_null());
+
+  // The same inputs give the same file.
+  const auto again = files.output.parent_path() / "again.json";
+  ASSERT_EQ(runCommand(kWrinkles + " --rest " + files.rest.string() + " --deformed " + files.deformed.string() +
+                       " --profiles 5 --output " + again.string())
+                .exitCode,
+            0);
+  std::ifstream first(files.output), second(again);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(first), {}), std::string(std::istreambuf_iterator<char>(second), {}));
+}
+
+TEST(WrinklesStage, RefusesBadInputsNamingTheFileOrOption) {
+  const Files files = writeSheets(scratchFolder());
+  const std::string base = kWrinkles + " --rest " + files.rest.string() + " --output " + files.output.string();
+  struct Case {
+    std::string arguments, expected;
+  };
+  const Case cases[] = {
+      {" --deformed " + files.small.string(), files.small.string()},
+      {" --deformed " + files.deformed.string() + " --outward 0,0,0", "--outward"},
+      {" --deformed " + files.deformed.string() + " --up 0,2,0", "parallel"},
+      {" --deformed " + files.deformed.string() + " --outward 0,-1", "--outward 0,-1: expected 3"},
+      {" --deformed " + files.deformed.string() + " --up 0,x,1", "'x' is not a number"},
+      {" --deformed " + files.deformed.string() + " --region 100,-1,100,120,1,120", "no profile hits"},
+      {" --deformed " + files.deformed.string() + " --region 10,-1,10,5,1,50", "--region"},
+      {" --deformed " + files.deformed.string() + " --min-depth 0", "--min-depth"},
+      {" --deformed " + files.deformed.string() + " --margin 40", "--margin 40"},
+  };
+  for (const Case& c : cases) {
+    const auto result = runCommand(base + c.arguments);
+    EXPECT_NE(result.exitCode, 0) << c.arguments;
+    EXPECT_NE(result.output.find(c.expected), std::string::npos) << c.arguments << "\n" << result.output;
+    EXPECT_NE(result.output.find("error"), std::string::npos) << result.output;
+    EXPECT_FALSE(std::filesystem::exists(files.output)) << c.arguments;
+  }
+  const auto help = runCommand(kWrinkles + " --help");
+  EXPECT_EQ(help.exitCode, 0);
+  EXPECT_NE(help.output.find("--min-depth"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hexflesh
