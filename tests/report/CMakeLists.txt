@@ -1,0 +1,10 @@
+# hexflesh-report: its choices (cut, camera, glyphs, stress on the skin, layers) and the executable end to
+# end on a coarse skin block. Built only where the report is (VTK, found GLOBAL by stages/report).
+if(NOT TARGET hexflesh_report)
+  return()
+endif()
+hexflesh_add_test(test_report
+  SOURCES ReportViewsTest.cpp ReportStageTest.cpp
+  LIBS hexflesh_report VTK::IOImage VTK::CommonDataModel)
+add_dependencies(test_report hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary hexflesh-bind
+                 hexflesh-assemble hexflesh-simulate hexflesh-report)

@@ -1,0 +1,237 @@
+// hexflesh-report end to end on the skin block at 1 mm voxels, through every stage and a short
+// simulation: every picture decodes at the requested size, is not one flat colour, the cut shows each
+// material its plane crosses in the legend's colour, and report.html links exactly the files written
+// and carries the summary's counts.
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+
+#include <fmt/core.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "Scratch.h"
+#include "hexflesh/TableFile.h"
+#include "hexflesh/report/ReportHtml.h"
+#include "hexflesh/report/ReportInputs.h"
+#include "hexflesh/report/ReportPictures.h"
+#include "hexflesh/solver/SolverModel.h"
+#include "hexflesh/solver/SyntheticModels.h"
+
+namespace hexflesh {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runCommand;
+
+const std::string kReport = test::executable("report", "hexflesh-report");
+constexpr int kWidth = 640, kHeight = 480;
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool haveXvfb() { return runCommand("command -v xvfb-run").exitCode == 0; }
+
+/// The report's command line, under xvfb-run (the machine may have no display).
+std::string reportCommand(const std::string& arguments) { return "xvfb-run -a " + kReport + " " + arguments; }
+
+struct Image {
+  int width = 0, height = 0;
+  std::map<std::array<int, 3>, int> pixels;  ///< RGB → pixel count
+};
+
+Image readPng(const fs::path& path) {
+  vtkNew<vtkPNGReader> reader;
+  EXPECT_TRUE(reader->CanReadFile(path.string().c_str())) << path;
+  reader->SetFileName(path.string().c_str());
+  reader->Update();
+  vtkImageData* data = reader->GetOutput();
+  Image image;
+  int dims[3];
+  data->GetDimensions(dims);
+  image.width = dims[0];
+  image.height = dims[1];
+  const int components = data->GetNumberOfScalarComponents();
+  if (image.width <= 0 || components < 3) return image;
+  const auto* bytes = static_cast<const unsigned char*>(data->GetScalarPointer());
+  for (int p = 0; p < image.width * image.height; ++p)
+    ++image.pixels[{bytes[p * components], bytes[p * components + 1], bytes[p * components + 2]}];
+  return image;
+}
+
+/// Pixels within 2 of `rgb` in every channel.
+int pixelsNear(const Image& image, const std::array<int, 3>& rgb) {
+  int count = 0;
+  for (const auto& [colour, n] : image.pixels)
+    if (std::abs(colour[0] - rgb[0]) <= 2 && std::abs(colour[1] - rgb[1]) <= 2 && std::abs(colour[2] - rgb[2]) <= 2)
+      count += n;
+  return count;
+}
+
+/// The skin block at 1 mm voxels through every stage and 40 steps of its contraction, once for the suite.
+class ReportSkinBlock : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = fs::temp_directory_path() / "hexflesh-tests" / ("ReportSkinBlock-" + std::to_string(getpid()));
+    fs::remove_all(folder_);
+    fs::create_directories(folder_ / "model");
+    test::copyExample("skin_block", folder_ / "model");
+    std::string yaml = readText(folder_ / "model" / "model.yaml");
+    yaml.replace(yaml.find("voxel_size: 0.5"), 15, "voxel_size: 1.0");
+    test::writeText(folder_ / "model" / "model.yaml", yaml);
+    const std::string model = (folder_ / "model" / "model.yaml").string();
+    work_ = folder_ / "work";
+    for (const char* stage : {"voxelise", "layers", "fibres", "boundary", "bind", "assemble"}) {
+      const auto run = runCommand(test::stageCommand(stage, work_, "", model));
+      ASSERT_EQ(run.exitCode, 0) << stage << ": " << run.output;
+    }
+    // As the pipeline does: the solver's log in logs/simulate.log, which holds the ms per step.
+    fs::create_directories(work_ / "logs");
+    const auto simulate = runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " +
+                                     (work_ / "model.h5").string() + " --work " + (work_ / "sim").string() +
+                                     " --scenario " + (folder_ / "model" / "contraction.json").string() +
+                                     " --backend cpu --steps 40 > " + (work_ / "logs" / "simulate.log").string());
+    ASSERT_EQ(simulate.exitCode, 0) << simulate.output << readText(work_ / "logs" / "simulate.log");
+  }
+  static void TearDownTestSuite() { fs::remove_all(folder_); }
+  void SetUp() override {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian xvfb): report tests skipped";
+  }
+  static fs::path folder_, work_;
+};
+fs::path ReportSkinBlock::folder_, ReportSkinBlock::work_;
+
+TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
+  const fs::path out = test::scratchFolder();
+  const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + out.string() + " --width " +
+                                            std::to_string(kWidth) + " --height " + std::to_string(kHeight)));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const std::set<std::string> pictures{"cut.png", "cut-layers.png", "fibres.png", "boundary.png", "skin-before.png",
+                                       "skin-after.png"};
+  std::set<std::string> files;
+  for (const auto& entry : fs::directory_iterator(out)) files.insert(entry.path().filename().string());
+  std::set<std::string> expected = pictures;
+  expected.insert("report.html");
+  EXPECT_EQ(files, expected);  // nothing else, no temporary files left
+  for (const std::string& name : pictures) {
+    const Image image = readPng(out / name);
+    EXPECT_EQ(image.width, kWidth) << name;
+    EXPECT_EQ(image.height, kHeight) << name;
+    // White background, text, and the picture's own colours: far more than a flat image has.
+    std::size_t common = 0;
+    for (const auto& [colour, n] : image.pixels) common += n >= 20;
+    EXPECT_GE(common, 6u) << name << ": " << image.pixels.size() << " colours";
+  }
+
+  // The cut: each material that is dominant in an element of the plane x = 30 (found here by
+  // brute force over model.h5) covers pixels of its legend colour.
+  const TableFile model(work_ / "model.h5", TableFile::Mode::Read);
+  const auto names = model.readStrings("display/materials/names");
+  const auto dominant = model.read<std::int32_t>("display/elements/dominant_material");
+  const auto nodes = model.read<std::int32_t>("elements/nodes");
+  const auto positions = model.read<double>("display/nodes/position");
+  std::set<std::string> cutMaterials, modelMaterials;
+  for (std::size_t e = 0; e < dominant.size(); ++e) {
+    modelMaterials.insert(names[dominant[e]]);
+    const double x0 = positions[3 * nodes[8 * e]];
+    if (x0 <= 30.0 && 30.0 < x0 + 1.0) cutMaterials.insert(names[dominant[e]]);
+  }
+  EXPECT_EQ(cutMaterials, modelMaterials);  // the centre cut crosses every tissue of the block
+  EXPECT_GE(cutMaterials.size(), 3u);       // dermis, hypodermis and muscle at 1 mm
+  const report::ReportInputs inputs = report::readReportInputs(work_);
+  const auto colours = report::categoryColours(inputs.materials);
+  const Image cut = readPng(out / "cut.png");
+  for (const std::string& material : cutMaterials) {
+    const auto at = std::find(inputs.materials.names.begin(), inputs.materials.names.end(), material);
+    ASSERT_NE(at, inputs.materials.names.end()) << material;
+    const auto& c = colours[at - inputs.materials.names.begin()];
+    const std::array<int, 3> rgb{int(255 * c[0]), int(255 * c[1]), int(255 * c[2])};
+    EXPECT_GE(pixelsNear(cut, rgb), 30) << material << " does not show in cut.png";
+  }
+  // Skin: at rest nothing is stressed (one colour, the scale's bottom); at the last frame the
+  // contracting muscle stresses the skin above it (more colours).
+  const Image before = readPng(out / "skin-before.png"), after = readPng(out / "skin-after.png");
+  EXPECT_NE(before.pixels, after.pixels);
+
+  const std::string html = readText(out / "report.html");
+  std::set<std::string> linked;
+  const std::regex image(R"re(<img src="([^"]+)")re");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), image); it != std::sregex_iterator(); ++it)
+    linked.insert((*it)[1].str());
+  EXPECT_EQ(linked, pictures);
+  std::ifstream summaryFile(work_ / "summary.json");
+  const auto summary = nlohmann::json::parse(summaryFile);
+  const std::string elements = report::groupedDigits(summary["elements"].get<std::int64_t>());
+  const std::string nodeCount = report::groupedDigits(summary["nodes"].get<std::int64_t>());
+  EXPECT_NE(html.find("<th>Elements</th><td>" + elements + "</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<th>Nodes</th><td>" + nodeCount + "</td>"), std::string::npos) << html;
+  ASSERT_TRUE(inputs.simulation && inputs.simulation->msPerStep);
+  EXPECT_NE(html.find(fmt::format("{:.4g} (wall time", *inputs.simulation->msPerStep)), std::string::npos) << html;
+}
+
+TEST_F(ReportSkinBlock, WithoutASimulationSkipsTheSkinAndRemovesAnEarlierRunsPictures) {
+  const fs::path out = test::scratchFolder();
+  const fs::path work = out / "work";
+  fs::copy(work_, work, fs::copy_options::recursive);
+  const std::string command = reportCommand("--work " + work.string() + " --width 320 --height 240");
+  ASSERT_EQ(runCommand(command).exitCode, 0);
+  ASSERT_TRUE(fs::exists(work / "report" / "skin-after.png"));
+  fs::remove_all(work / "sim");
+  const auto run = runCommand(command);
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_FALSE(fs::exists(work / "report" / "skin-before.png"));
+  EXPECT_FALSE(fs::exists(work / "report" / "skin-after.png"));
+  EXPECT_TRUE(fs::exists(work / "report" / "cut.png"));
+  const std::string html = readText(work / "report" / "report.html");
+  EXPECT_NE(html.find("No skin pictures: the work folder has no simulation"), std::string::npos) << html;
+  EXPECT_EQ(html.find("skin-after.png"), std::string::npos);
+}
+
+TEST_F(ReportSkinBlock, MissingOrIncompleteWorkFoldersAndNoDisplayFailClearly) {
+  const fs::path out = test::scratchFolder();
+  const auto missing = runCommand(reportCommand("--work " + (out / "nowhere").string()));
+  EXPECT_NE(missing.exitCode, 0);
+  EXPECT_NE(missing.output.find("no such work folder"), std::string::npos) << missing.output;
+  fs::create_directories(out / "empty");
+  const auto empty = runCommand(reportCommand("--work " + (out / "empty").string()));
+  EXPECT_NE(empty.exitCode, 0);
+  EXPECT_NE(empty.output.find("model.h5: missing; run hexflesh-assemble"), std::string::npos) << empty.output;
+  // A simulation of another model is refused (its modelFileHash is not model.h5's).
+  const fs::path work = out / "work";
+  fs::copy(work_, work, fs::copy_options::recursive);
+  solver::writeModel(out / "other.h5", solver::makeSkinBlockModel({4, 4, 2}, 1.0));
+  fs::remove_all(work / "sim");
+  ASSERT_EQ(runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " + (out / "other.h5").string() +
+                       " --work " + (work / "sim").string() + " --backend cpu --steps 1")
+                .exitCode,
+            0);
+  const auto otherModel = runCommand(reportCommand("--work " + work.string()));
+  EXPECT_NE(otherModel.exitCode, 0);
+  EXPECT_NE(otherModel.output.find("simulates another model than"), std::string::npos) << otherModel.output;
+  test::writeText(work / "summary.json", "{\"model\": 1");
+  const auto badSummary = runCommand(reportCommand("--work " + work.string()));
+  EXPECT_NE(badSummary.exitCode, 0);
+  EXPECT_NE(badSummary.output.find("summary.json: not a JSON object"), std::string::npos) << badSummary.output;
+  EXPECT_FALSE(fs::exists(work / "report" / "report.html"));
+  const auto noDisplay = runCommand("env -u DISPLAY " + kReport + " --work " + work_.string() + " --output " +
+                                    (out / "nodisplay").string());
+  EXPECT_NE(noDisplay.exitCode, 0);
+  EXPECT_NE(noDisplay.output.find("xvfb-run -a"), std::string::npos) << noDisplay.output;
+  EXPECT_FALSE(fs::exists(out / "nodisplay" / "report.html"));
+  const auto help = runCommand(kReport + " --help");
+  EXPECT_EQ(help.exitCode, 0);
+  EXPECT_NE(help.output.find("--cut-axis"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hexflesh
