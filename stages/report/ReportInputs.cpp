@@ -135,7 +135,8 @@ ElementCategories dominantLayers(const std::vector<double>& materialWeights, con
     shareMaterial.push_back(epidermisMaterial);
   }
   for (std::size_t l = 0; l < layerNames.size(); ++l) {
-    categories.names.push_back(layerNames[l] + " (" + materialNames.at(layerMaterials.at(l)) + ")");
+    const std::string& material = materialNames.at(layerMaterials.at(l));
+    categories.names.push_back(layerNames[l] == material ? material : layerNames[l] + " (" + material + ")");
     categories.colourKeys.push_back(materialNames.at(layerMaterials[l]));
     shareMaterial.push_back(layerMaterials[l]);
   }

@@ -235,44 +235,19 @@ void addLights(vtkRenderer* renderer) {
 
 std::string millimetres(double value) { return fmt::format("{:.4g} mm", value); }
 
-/// A scale bar of a round length (1, 2 or 5 × 10ⁿ mm, about a fifth of `visibleWidth`) drawn in
-/// world coordinates at `start` along `along`, with its label below it (`down`).
-void addScaleBar(vtkRenderer* renderer, const Vec3& start, const Vec3& along, const Vec3& down, double visibleWidth) {
-  const double target = visibleWidth / 5;
+/// A scale bar of a round length (1, 2 or 5 × 10ⁿ mm, about a fifth of the visible width) at the
+/// right of a caption strip under a panel that shows `pixelsPerMm`, with its length beside it.
+void addScaleBar(vtkRenderer* strip, double pixelsPerMm, double stripWidthPixels, double stripHeightPixels) {
+  const double visible = stripWidthPixels / pixelsPerMm;
+  const double target = visible / 5;
   const double decade = std::pow(10.0, std::floor(std::log10(target)));
   double length = decade;
   for (double step : {2.0, 5.0, 10.0})
     if (step * decade <= target) length = step * decade;
-  vtkNew<vtkPoints> points;
-  const Vec3 end{start[0] + length * along[0], start[1] + length * along[1], start[2] + length * along[2]};
-  points->InsertNextPoint(start.data());
-  points->InsertNextPoint(end.data());
-  vtkNew<vtkCellArray> lines;
-  const vtkIdType segment[2] = {0, 1};
-  lines->InsertNextCell(2, segment);
-  vtkNew<vtkPolyData> bar;
-  bar->SetPoints(points);
-  bar->SetLines(lines);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(bar);
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(kInk[0], kInk[1], kInk[2]);
-  actor->GetProperty()->SetLineWidth(4);
-  actor->GetProperty()->LightingOff();
-  renderer->AddActor(actor);
-  vtkNew<vtkTextActor> label;
-  label->SetInput(millimetres(length).c_str());
-  label->GetTextProperty()->SetFontSize(15);
-  label->GetTextProperty()->SetColor(kInk[0], kInk[1], kInk[2]);
-  label->GetTextProperty()->SetJustificationToCentered();
-  label->GetTextProperty()->SetVerticalJustificationToTop();
-  label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
-  const Vec3 middle{(start[0] + end[0]) / 2 + 0.02 * visibleWidth * down[0],
-                    (start[1] + end[1]) / 2 + 0.02 * visibleWidth * down[1],
-                    (start[2] + end[2]) / 2 + 0.02 * visibleWidth * down[2]};
-  label->GetPositionCoordinate()->SetValue(middle[0], middle[1], middle[2]);
-  renderer->AddActor2D(label);
+  const double right = 0.97, left = right - length * pixelsPerMm / stripWidthPixels;
+  const double thickness = 4.0 / stripHeightPixels;
+  addSwatch(strip, left, 0.5 - thickness / 2, right, 0.5 + thickness / 2, kInk);
+  addText(strip, millimetres(length), left - 0.01, 0.5 - 7.0 / stripHeightPixels, 15, false, 2, false);
 }
 
 /// The outline of a rectangle in the cut plane (the detail window on the whole view).
@@ -423,23 +398,23 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
   };
   std::vector<Panel> panels;
   const double zoom = 4;
-  // A panel's world window: the content (w × h around hc, vc) with a 10% margin, and a strip below
-  // it, a fifth of the window, for the scale bar.
+  // A panel's world window: the content (w × h around hc, vc) with a 10% margin; under the panel a
+  // caption strip (y0 − strip … y0) for its label and scale bar.
+  const double strip = 0.05;
   const auto window2d = [&](double x0, double y0, double x1, double y1, double hc, double vc, double w, double h,
                             const std::string& label) {
     const double aspect = (x1 - x0) * size.width / ((y1 - y0) * size.height);
-    const double contentHalf = 0.55 * std::max(h, w / (aspect / 0.8));
-    const double height = 2 * contentHalf / 0.8, halfW = height * aspect / 2;
-    panels.push_back({x0, y0, x1, y1, hc - halfW, vc + contentHalf - height, hc + halfW, vc + contentHalf, label});
+    const double halfH = 0.55 * std::max(h, w / aspect), halfW = halfH * aspect;
+    panels.push_back({x0, y0, x1, y1, hc - halfW, vc - halfH, hc + halfW, vc + halfH, label});
   };
   if (stacked) {
-    window2d(0, 0.62, legendLeft, 0.92, hMid, vMid, cutWidth, cutHeight, "whole cut");
-    window2d(0, 0.02, legendLeft, 0.58, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
+    window2d(0, 0.66, legendLeft, 0.92, hMid, vMid, cutWidth, cutHeight, "whole cut");
+    window2d(0, 0.07, legendLeft, 0.59, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
              fmt::format("detail (x{:g})", zoom));
   } else {
     const double half = legendLeft / 2;
-    window2d(0, 0.02, half, 0.92, hMid, vMid, cutWidth, cutHeight, "whole cut");
-    window2d(half, 0.02, legendLeft, 0.92, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
+    window2d(0, 0.07, half - 0.005, 0.92, hMid, vMid, cutWidth, cutHeight, "whole cut");
+    window2d(half + 0.005, 0.07, legendLeft, 0.92, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
              fmt::format("detail (x{:g})", zoom));
   }
   // The camera looks along e_vertical × e_horizontal, so that horizontal is right and vertical up.
@@ -489,18 +464,13 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
       const Panel& detail = panels[1];
       addRectangle(renderer, cut, detail.h0, detail.v0, detail.h1, detail.v1);
     }
-    // The scale bar under the lower-left of the visible window.
-    Vec3 start{};
-    start[cut.axis] = cut.at;
-    start[cut.horizontal] = panel.h0 + 0.04 * (panel.h1 - panel.h0);
-    start[cut.vertical] = panel.v0 + 0.13 * (panel.v1 - panel.v0);
-    Vec3 down{};
-    down[cut.vertical] = -1;
-    addScaleBar(renderer, start, eh, down, panel.h1 - panel.h0);
-    addText(renderer,
+    auto caption = addRenderer(window, panel.x0, panel.y0 - strip, panel.x1, panel.y0);
+    addText(caption,
             fmt::format("{}: {} across, {} up", panel.label, std::string(1, "xyz"[cut.horizontal]),
                         std::string(1, "xyz"[cut.vertical])),
-            0.01, 0.99, 15, false, 0, true);
+            0.01, 0.5 - 7.0 / (strip * size.height), 15, false, 0, false);
+    const double widthPixels = (panel.x1 - panel.x0) * size.width;
+    addScaleBar(caption, widthPixels / (panel.h1 - panel.h0), widthPixels, strip * size.height);
   }
   writePng(window, png);
 }

@@ -53,7 +53,8 @@ struct ReportInputs {
 /// inputs than model.h5 (its input hash), a simulation of another model.
 ReportInputs readReportInputs(const std::filesystem::path& work);
 
-/// The dominant layer of every element. Categories: the epidermis (if any), each layer, the carrying
+/// The dominant layer of every element. Categories: the epidermis (if any), each layer (named
+/// "layer (material)" where the two differ), the carrying
 /// volume below its layers, and "other volumes" (elements mostly outside the carrying volume).
 /// A layer's share of an element is the weight of the layer's material, capped by what is left of the
 /// carrying volume's weight (a material several layers share counts for the first of them).
