@@ -18,61 +18,14 @@ for p in slurm-wlm munge; do
 done
 
 scratch="$(mktemp -d /tmp/hexflesh-slurm-XXXXXX)"
-conf="$scratch/etc"
-mkdir -p "$conf" "$scratch/state" "$scratch/spool" "$scratch/log" "$scratch/munge" "$scratch/model"
-host="$(hostname -s)"
-cpus="$(nproc)"
-memory=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 / 2 ))
-cat > "$conf/slurm.conf" <<CONF
-ClusterName=hexflesh-test
-SlurmctldHost=$host
-AuthType=auth/munge
-SlurmUser=root
-SlurmctldPort=16817
-SlurmdPort=16818
-StateSaveLocation=$scratch/state
-SlurmdSpoolDir=$scratch/spool
-SlurmctldPidFile=$scratch/slurmctld.pid
-SlurmdPidFile=$scratch/slurmd.pid
-SlurmctldLogFile=$scratch/log/slurmctld.log
-SlurmdLogFile=$scratch/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core_Memory
-ReturnToService=2
-MpiDefault=none
-JobAcctGatherType=jobacct_gather/none
-NodeName=$host CPUs=$cpus RealMemory=$memory State=UNKNOWN
-PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
-CONF
-export SLURM_CONF="$conf/slurm.conf"
-
-munge_key="$scratch/munge/munge.key"
-dd if=/dev/urandom of="$munge_key" bs=1024 count=1 status=none
-chmod 400 "$munge_key"
-munge_socket="$scratch/munge/munge.socket"
+mkdir -p "$scratch/model"
+source "$source_dir/pipelines/local-slurm.sh"
 shutdown() {
-  set +e
-  scancel --full --quiet --user=root 2> /dev/null
-  [ -f "$scratch/slurmd.pid" ] && kill "$(cat "$scratch/slurmd.pid")"
-  [ -f "$scratch/slurmctld.pid" ] && kill "$(cat "$scratch/slurmctld.pid")"
-  [ -f "$scratch/munged.pid" ] && kill "$(cat "$scratch/munged.pid")"
-  sleep 1
-  echo "slurm test cluster shut down; logs in $scratch/log"
+  local_slurm_stop "$scratch/cluster"
+  echo "slurm test cluster shut down; logs in $scratch/cluster/log"
 }
 trap shutdown EXIT
-munged --force --key-file="$munge_key" --socket="$munge_socket" --pid-file="$scratch/munged.pid" \
-  --log-file="$scratch/log/munged.log" --seed-file="$scratch/munge/seed"
-# Slurm's auth/munge plugin finds the daemon's socket through this option.
-echo "AuthInfo=socket=$munge_socket" >> "$conf/slurm.conf"
-slurmctld -f "$conf/slurm.conf"
-slurmd -f "$conf/slurm.conf"
-for _ in $(seq 60); do
-  sinfo -h -o '%T' 2> /dev/null | grep -qE '^(idle|mixed)' && break
-  sleep 1
-done
-sinfo -h -o '%T' | grep -qE '^(idle|mixed)' || { echo "the test cluster's node did not come up:"; sinfo; cat "$scratch/log/slurmd.log"; exit 1; }
+local_slurm_start "$scratch/cluster"
 
 cp -r "$source_dir/data/small/skin_block/." "$scratch/model/"
 driver=("$source_dir/pipelines/hexflesh" run "$scratch/model/model.yaml" --stages "$build_dir/stages" --steps 2)
