@@ -12,6 +12,7 @@ packages=(
   libxxhash-dev libgtest-dev libgmock-dev
   calculix-ccx
   snakemake slurm-wlm munge
+  libvtk9-dev xvfb xauth libgl1-mesa-dri
 )
 
 if [ "$(id -u)" -ne 0 ]; then

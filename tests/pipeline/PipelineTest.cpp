@@ -57,6 +57,13 @@ void replaceInFile(const fs::path& path, const std::string& from, const std::str
   writeText(path, text);
 }
 
+/// The jobs of a run that ends at the simulation, plus the report where hexflesh-report is built
+/// (the workflow leaves it out elsewhere).
+std::map<std::string, int> withReport(std::map<std::string, int> jobs) {
+  if (fs::exists(executable("report", "hexflesh-report"))) jobs["report"] = 1;
+  return jobs;
+}
+
 class Pipeline : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -79,7 +86,7 @@ TEST_F(Pipeline, DryRunListsEveryStageAndChunk) {
       {"voxelise_chunk", 4}, {"layers_chunk", 4}, {"fibres_chunk", 4}, {"boundary_chunk", 4},
       {"merge_voxelise", 1}, {"merge_layers", 1}, {"merge_fibres", 1}, {"merge_boundary", 1},
       {"bind", 1},           {"assemble", 1},     {"simulate", 1},     {"all", 1}};
-  EXPECT_EQ(jobCounts(result.output), expected) << result.output;
+  EXPECT_EQ(jobCounts(result.output), withReport(expected)) << result.output;
   EXPECT_FALSE(fs::exists(folder_ / "work" / "elements.h5"));
 }
 
@@ -106,7 +113,7 @@ TEST_F(Pipeline, ResumesOnlyWhatChanged) {
   const CommandResult dry = runCommand(run(model(), work, "--dry-run"));
   ASSERT_EQ(dry.exitCode, 0) << dry.output;
   const std::map<std::string, int> expected = {{"layers", 1}, {"assemble", 1}, {"simulate", 1}, {"all", 1}};
-  EXPECT_EQ(jobCounts(dry.output), expected) << dry.output;
+  EXPECT_EQ(jobCounts(dry.output), withReport(expected)) << dry.output;
   const CommandResult third = runCommand(run(model(), work));
   ASSERT_EQ(third.exitCode, 0) << third.output;
   EXPECT_EQ(fs::last_write_time(work / "elements.h5"), elementsTime);
@@ -116,7 +123,7 @@ TEST_F(Pipeline, ResumesOnlyWhatChanged) {
   replaceInFile(folder_ / "model" / "contraction.json", "\"damping\": 0.5", "\"damping\": 0.4");
   const CommandResult loading = runCommand(run(model(), work, "--dry-run"));
   ASSERT_EQ(loading.exitCode, 0) << loading.output;
-  EXPECT_EQ(jobCounts(loading.output), (std::map<std::string, int>{{"simulate", 1}, {"all", 1}})) << loading.output;
+  EXPECT_EQ(jobCounts(loading.output), withReport({{"simulate", 1}, {"all", 1}})) << loading.output;
 }
 
 TEST_F(Pipeline, FourChunksGiveTheUnchunkedModel) {
@@ -156,7 +163,7 @@ TEST_F(Pipeline, FailedChunkStopsTheRunIsNamedAndResumesFromThere) {
   ASSERT_EQ(dry.exitCode, 0) << dry.output;
   const std::map<std::string, int> expected = {
       {"layers_chunk", 1}, {"merge_layers", 1}, {"assemble", 1}, {"simulate", 1}, {"all", 1}};
-  EXPECT_EQ(jobCounts(dry.output), expected) << dry.output;
+  EXPECT_EQ(jobCounts(dry.output), withReport(expected)) << dry.output;
   EXPECT_EQ(dry.output.find("k=0"), std::string::npos) << dry.output;
   const CommandResult resumed = runCommand(run(model(), work, "--chunks 2"));
   ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
