@@ -1,0 +1,8 @@
+# The shipped examples built from real meshes (data/small/forehead, data/small/armadillo): their
+# preparation and their generation at coarse voxel sizes.
+hexflesh_add_test(test_examples SOURCES ExamplesTest.cpp LIBS hexflesh_common)
+foreach(target hexflesh-prepare-example hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary)
+  if(TARGET ${target})
+    add_dependencies(test_examples ${target})
+  endif()
+endforeach()

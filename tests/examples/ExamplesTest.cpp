@@ -1,0 +1,225 @@
+// The examples made from real meshes. The forehead (data/small/forehead, from BodyParts3D): its prepared
+// tissue is a closed, outward-facing mesh lying within the soft-tissue thickness in front of the frontal
+// bone (distances by Embree, independent of the OpenVDB grids that made it), preparation gives the same
+// bytes twice, and at 2 mm voxels the stages give the element count the tissue's volume predicts, fibres
+// in every muscle, sliding nodes on the bone and rigid nodes only at the cut faces. The armadillo: about
+// the paper's 15,107 elements at 2.5 mm, rigid feet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "Scratch.h"
+#include "hexflesh/ModelDescription.h"
+#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/SurfaceProximity.h"
+#include "hexflesh/TableFile.h"
+
+namespace hexflesh {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runCommand;
+using test::scratchFolder;
+using test::stageCommand;
+
+const fs::path kRealData = HEXFLESH_REAL_DATA;
+const std::string kPrepare = std::string(HEXFLESH_BINARY_DIR) + "/tools/prepare-example/hexflesh-prepare-example";
+const std::vector<std::string> kMuscles = {"frontalis_left",  "frontalis_right", "procerus_left",
+                                           "procerus_right",  "corrugator_left", "corrugator_right"};
+
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+/// Copies a shipped example and sets its voxel size; returns the copied model.yaml.
+fs::path coarseCopy(const std::string& example, const fs::path& folder, const std::string& voxel) {
+  test::copyExample(example, folder);
+  const fs::path model = folder / "model.yaml";
+  std::string text = readBytes(model);
+  const auto at = text.find("voxel_size: ");
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "voxel_size: " + voxel);
+  test::writeText(model, text);
+  return model;
+}
+
+struct Grid {
+  Eigen::Vector3d origin, voxel;
+};
+
+Grid readGrid(const TableFile& file) {
+  const auto origin = file.doubleAttribute("/grid", "origin"), voxel = file.doubleAttribute("/grid", "voxel_size");
+  return {Eigen::Vector3d(origin[0], origin[1], origin[2]), Eigen::Vector3d(voxel[0], voxel[1], voxel[2])};
+}
+
+double meshVolume(const fs::path& path) {
+  const SurfaceMesh mesh = loadSurfaceMesh(path, path.stem().string());
+  return SurfaceProximity(mesh).signedVolume();
+}
+
+TEST(ForeheadPrepare, TissueIsClosedOutwardWithinTheThicknessAndPreparationIsDeterministic) {
+  const fs::path folder = scratchFolder();
+  const double thickness = 6.0, voxel = 0.5;  // a coarser distance grid than the shipped 0.25 mm, for time
+  const std::string command = kPrepare + " forehead --source " + (kRealData / "bodyparts3d_head").string() +
+                              " --thickness 6 --voxel 0.5 --output ";
+  for (const char* run : {"a", "b"}) {
+    const auto result = runCommand(command + (folder / run).string());
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder / "a")) files.push_back(entry.path().filename().string());
+  EXPECT_EQ(files.size(), 4u + 2u * kMuscles.size() + 4u + 2u);  // 4 surfaces, muscles, centre lines, 4 strips, 2 models
+  for (const auto& file : files) EXPECT_EQ(readBytes(folder / "a" / file), readBytes(folder / "b" / file)) << file;
+
+  const SurfaceMesh bone = loadSurfaceMesh(kRealData / "bodyparts3d_head/FMA52734.stl", "bone");
+  const SurfaceProximity boneProximity(bone);
+  const SurfaceMesh tissue = loadSurfaceMesh(folder / "a/tissue.ply", "tissue");
+  const MeshTopology topology = analyseTopology(tissue);
+  EXPECT_TRUE(topology.closed()) << topology.boundaryEdges << " " << topology.nonManifoldEdges;
+  EXPECT_EQ(topology.inconsistentEdges, 0);
+  const double volume = SurfaceProximity(tissue).signedVolume();
+  EXPECT_GT(volume, 0.0);
+  // Marching cubes places vertices on the trilinear interpolant of voxel-centre distances, and adaptive
+  // meshing (0.5) moves the vertices of merged cells within them: within a voxel of the true level sets
+  // (measured: 0.25 mm at 0.5 mm voxels).
+  const double tolerance = voxel;
+  for (const auto& v : tissue.vertices) {
+    SurfacePoint closest;
+    ASSERT_TRUE(boneProximity.closestPoint(v, 2.0 * thickness, closest)) << v.transpose();
+    ASSERT_GE(closest.signedDistance, -tolerance) << v.transpose();
+    ASSERT_LE(closest.signedDistance, thickness + tolerance) << v.transpose();
+  }
+  // The outer skin is the offset part: its vertices lie at the thickness, except those on the rim
+  // where it meets the cut faces.
+  const SurfaceMesh skin = loadSurfaceMesh(folder / "a/skin_outer.ply", "skin");
+  EXPECT_FALSE(analyseTopology(skin).closed());
+  std::int64_t atThickness = 0;
+  for (const auto& v : skin.vertices) {
+    SurfacePoint closest;
+    ASSERT_TRUE(boneProximity.closestPoint(v, 2.0 * thickness, closest));
+    atThickness += std::abs(closest.signedDistance - thickness) <= tolerance;
+  }
+  EXPECT_GT(double(atThickness), 0.97 * double(skin.vertices.size()));
+  // A constant-thickness layer: its volume is its mid-surface's area times the thickness, so between
+  // the outer skin's area times T and that area times T shrunk by the curvature (the bone is convex).
+  double skinArea = 0.0;
+  for (const auto& t : skin.triangles)
+    skinArea += 0.5 * (skin.vertices[t[1]] - skin.vertices[t[0]]).cross(skin.vertices[t[2]] - skin.vertices[t[0]]).norm();
+  EXPECT_LT(volume, skinArea * thickness);
+  EXPECT_GT(volume, 0.85 * skinArea * thickness);
+  for (const auto& muscle : kMuscles) {
+    const SurfaceMesh mesh = loadSurfaceMesh(folder / "a" / (muscle + ".ply"), muscle);
+    EXPECT_TRUE(analyseTopology(mesh).closed()) << muscle;
+    EXPECT_GT(SurfaceProximity(mesh).signedVolume(), 0.0) << muscle;
+  }
+}
+
+TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBoundary) {
+  const fs::path work = scratchFolder();
+  const fs::path model = coarseCopy("forehead", work / "model", "2");
+  for (const char* stage : {"voxelise", "layers", "fibres", "boundary"}) {
+    const auto result = runCommand(stageCommand(stage, work, "", model.string()));
+    ASSERT_EQ(result.exitCode, 0) << stage << ": " << result.output;
+  }
+  const double voxelVolume = 8.0;
+  // A voxel is an element when more than half its samples lie inside: for a layer several voxels
+  // thick the elements' volume matches the enclosed volume up to the voxels cut by the surface, whose
+  // excess and deficit cancel on average.
+  const double expected = meshVolume(work / "model/tissue.ply") / voxelVolume;
+  const TableFile elements(work / "elements.h5", TableFile::Mode::Read);
+  const double count = double(elements.shape("elements/voxel")[0]);
+  EXPECT_NEAR(count, expected, 0.04 * expected) << "elements " << count << ", volume / voxel " << expected;
+
+  const TableFile fibres(work / "fibres.h5", TableFile::Mode::Read);
+  EXPECT_EQ(fibres.readStrings("muscles/names"), kMuscles);
+  for (const auto& muscle : kMuscles) {
+    const auto weight = fibres.read<double>("muscles/" + muscle + "/weight");
+    const auto direction = fibres.read<double>("muscles/" + muscle + "/direction");
+    const auto source = fibres.read<std::uint8_t>("muscles/" + muscle + "/source");
+    int withFibres = 0;
+    Eigen::Vector3d meanAbs = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < weight.size(); ++k) {
+      const Eigen::Vector3d d(direction[3 * k], direction[3 * k + 1], direction[3 * k + 2]);
+      if (source[k] == 2) continue;
+      ASSERT_NEAR(d.norm(), 1.0, 1e-9) << muscle;
+      if (weight[k] > 0.0) ++withFibres;
+      meanAbs += weight[k] * d.cwiseAbs();
+    }
+    EXPECT_GT(withFibres, 0) << muscle;
+    meanAbs /= meanAbs.sum();
+    // Frontalis and procerus fibres run up the forehead; the corrugator's from the root of the nose
+    // out towards the brow, mostly sideways.
+    if (muscle.rfind("corrugator", 0) == 0)
+      EXPECT_GT(meanAbs.x(), 0.5) << muscle << " " << meanAbs.transpose();
+    else
+      EXPECT_GT(meanAbs.z(), 0.6) << muscle << " " << meanAbs.transpose();
+  }
+
+  const ModelDescription description = loadModelDescription(model);
+  const auto& rigid = description.boundary->rigidRegions.at(0);
+  const SurfaceMesh bone = loadSurfaceMesh(work / "model/frontal_bone.ply", "bone");
+  const SurfaceProximity boneProximity(bone);
+  const TableFile boundary(work / "boundary.h5", TableFile::Mode::Read);
+  const Grid grid = readGrid(boundary);
+  const auto index = boundary.read<std::int32_t>("nodes/index");
+  const auto kind = boundary.read<std::uint8_t>("nodes/kind");
+  std::int64_t sliding = 0, held = 0;
+  for (std::size_t n = 0; n < kind.size(); ++n) {
+    const Eigen::Vector3d p = grid.origin + Eigen::Vector3d(index[3 * n], index[3 * n + 1], index[3 * n + 2])
+                                                .cwiseProduct(grid.voxel);
+    if (kind[n] == 1) {
+      // Beyond the box but by less than a voxel: a node on a cut face, not one inside the forehead.
+      double beyond = -1e300;
+      for (int a = 0; a < 3; ++a) beyond = std::max({beyond, rigid.boxMin[a] - p[a], p[a] - rigid.boxMax[a]});
+      ASSERT_GT(beyond, 0.0) << p.transpose();
+      ASSERT_LE(beyond, grid.voxel.maxCoeff()) << p.transpose();
+      ++held;
+    } else if (kind[n] == 2) {
+      // External sliding: an outermost node whose box (± a voxel) meets the bone.
+      SurfacePoint closest;
+      ASSERT_TRUE(boneProximity.closestPoint(p, std::sqrt(3.0) * grid.voxel.maxCoeff(), closest)) << p.transpose();
+      ++sliding;
+    }
+  }
+  EXPECT_GT(sliding, 0);
+  EXPECT_GT(held, 0);
+}
+
+TEST(ArmadilloExample, AboutThePapersElementCountWithRigidFeet) {
+  const fs::path work = scratchFolder();
+  const fs::path model = coarseCopy("armadillo", work / "model", "2.5");
+  for (const char* stage : {"voxelise", "layers", "boundary"}) {
+    const auto result = runCommand(stageCommand(stage, work, "", model.string()));
+    ASSERT_EQ(result.exitCode, 0) << stage << ": " << result.output;
+  }
+  // The paper's Table 2: 15,107 elements at 2.5 mm; the preparation scaled the body to that volume.
+  const TableFile elements(work / "elements.h5", TableFile::Mode::Read);
+  const double count = double(elements.shape("elements/voxel")[0]);
+  EXPECT_NEAR(count, 15107.0, 0.03 * 15107.0);
+  EXPECT_NEAR(count, meshVolume(work / "model/body.ply") / std::pow(2.5, 3), 0.03 * count);
+  // The core is a stiffer volume inside: some elements are mostly core.
+  const auto weights = elements.read<double>("voxels/volume_weights");
+  int core = 0;
+  for (std::size_t k = 1; k < weights.size(); k += 2) core += weights[k] > 0.5;
+  EXPECT_GT(core, 1000);
+
+  const TableFile boundary(work / "boundary.h5", TableFile::Mode::Read);
+  const Grid grid = readGrid(boundary);
+  const auto index = boundary.read<std::int32_t>("nodes/index");
+  const auto kind = boundary.read<std::uint8_t>("nodes/kind");
+  std::int64_t held = 0;
+  for (std::size_t n = 0; n < kind.size(); ++n) {
+    if (kind[n] != 1) continue;
+    ASSERT_LE(grid.origin.y() + index[3 * n + 1] * grid.voxel.y(), 4.0);
+    ++held;
+  }
+  EXPECT_GT(held, 20);
+}
+
+}  // namespace
+}  // namespace hexflesh

@@ -1,0 +1,419 @@
+#include "Forehead.h"
+
+#include <fmt/core.h>
+#include <openvdb/tools/Interpolation.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "VolumeMesh.h"
+#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/Error.h"
+#include "hexflesh/Log.h"
+
+namespace hexflesh::prepare {
+namespace {
+
+/// A muscle of the example: its BodyParts3D mesh, and how its fibres run (the centre line's direction).
+struct MuscleSource {
+  const char* name;
+  const char* fma;
+  /// Vertical: straight up; Upward: the principal axis seen from the front (in the x-z plane), pointing
+  /// up; Lateral: the principal axis, pointing away from the midline.
+  enum class Fibres { Vertical, Upward, Lateral } fibres;
+  /// What the NURBS tube is fitted to. The frontalis and the procerus are curved sheets: a plane across
+  /// one cuts a bent band whose centroid lies outside it, which no tube follows, and the BodyParts3D
+  /// sheets have holes. So their tubes follow a narrow strip along the fibres, which bends little across:
+  /// for the frontalis the layer 0.5-3.5 mm in front of the bone (where it lies) over the muscle's height,
+  /// for the procerus, which runs down onto the nasal bones, the muscle itself, its holes closed.
+  enum class Fit { Muscle, BoneSheet, MuscleStrip } fit;
+  double strip;  ///< half the strip's width, mm
+};
+
+const MuscleSource kMuscles[] = {
+    {"frontalis_left", "FMA46760", MuscleSource::Fibres::Vertical, MuscleSource::Fit::BoneSheet, 6.0},
+    {"frontalis_right", "FMA46759", MuscleSource::Fibres::Vertical, MuscleSource::Fit::BoneSheet, 6.0},
+    {"procerus_left", "FMA55611", MuscleSource::Fibres::Upward, MuscleSource::Fit::MuscleStrip, 3.0},
+    {"procerus_right", "FMA55610", MuscleSource::Fibres::Upward, MuscleSource::Fit::MuscleStrip, 3.0},
+    {"corrugator_left", "FMA46797", MuscleSource::Fibres::Lateral, MuscleSource::Fit::Muscle, 0.0},
+    {"corrugator_right", "FMA46796", MuscleSource::Fibres::Lateral, MuscleSource::Fit::Muscle, 0.0},
+};
+
+/// A tissue point is in front of the forehead when the bone's outward normal nearest to it has n_y < −kFacing.
+constexpr double kFacing = 0.25;
+
+/// Signed distance to the box [low, high] for points inside it (negative) and a bound outside.
+double boxDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& low, const Eigen::Vector3d& high) {
+  return std::max((low - p).maxCoeff(), (p - high).maxCoeff());
+}
+
+/// The distance grid's value at a world point, trilinear.
+double sampleDistance(const openvdb::FloatGrid& grid, const Eigen::Vector3d& p) {
+  const auto accessor = grid.getConstAccessor();
+  const openvdb::Vec3d index = grid.worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
+  return openvdb::tools::BoxSampler::sample(accessor, index);
+}
+
+/// The largest connected piece of a BodyParts3D muscle mesh (the others are fragments of a few triangles).
+SurfaceMesh cleanMuscle(const std::filesystem::path& file, const std::string& name) {
+  const SurfaceMesh mesh = loadSurfaceMesh(file, name);
+  requireClosed(mesh);
+  const auto components = triangleComponents(mesh);
+  SurfaceMesh main = subMesh(mesh, components.front(), name);
+  main.file = file;
+  requireClosed(main);
+  canonicalise(main);
+  std::size_t dropped = 0;
+  for (std::size_t c = 1; c < components.size(); ++c) dropped += components[c].size();
+  logInfo("{}: {} triangles, kept the largest of {} pieces ({} triangles; {} dropped), volume {:.0f} mm³", name,
+          mesh.triangles.size(), components.size(), main.triangles.size(), dropped, enclosedVolume(main));
+  return main;
+}
+
+Eigen::Vector3d vertexCentroid(const SurfaceMesh& mesh) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) centroid += v;
+  return centroid / double(mesh.vertices.size());
+}
+
+/// A centre line along `axis` through the muscle: at stations 2.5 mm apart, the mean of the vertices of the
+/// slab around the station.
+std::vector<Eigen::Vector3d> centreLine(const SurfaceMesh& mesh, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d centroid = vertexCentroid(mesh);
+  double low = 1e300, high = -1e300;
+  for (const auto& v : mesh.vertices) {
+    low = std::min(low, (v - centroid).dot(axis));
+    high = std::max(high, (v - centroid).dot(axis));
+  }
+  const double spacing = 2.5, half = 1.25;
+  const int stations = std::max(2, int(std::floor((high - low - 2.0) / spacing)) + 1);
+  const double first = 0.5 * (low + high) - 0.5 * (stations - 1) * spacing;
+  std::vector<Eigen::Vector3d> line;
+  for (int k = 0; k < stations; ++k) {
+    const double s = first + k * spacing;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (const auto& v : mesh.vertices) {
+      const Eigen::Vector3d d = v - centroid;
+      if (std::abs(d.dot(axis) - s) > half) continue;
+      sum += v;
+      ++count;
+    }
+    if (count >= 8) line.push_back(sum / count);
+  }
+  if (line.size() < 2) throw Error(fmt::format("muscle '{}': too few vertices for a centre line", mesh.name));
+  return line;
+}
+
+/// The principal axis of the vertices (largest spread), pointing away from the midline.
+Eigen::Vector3d principalAxis(const SurfaceMesh& mesh, double midline) {
+  const Eigen::Vector3d centroid = vertexCentroid(mesh);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& v : mesh.vertices) covariance += (v - centroid) * (v - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Vector3d axis = solver.eigenvectors().col(2);
+  if (axis.x() * (centroid.x() - midline) < 0.0) axis = -axis;
+  return axis;
+}
+
+/// The direction the muscle's fibres run in.
+Eigen::Vector3d fibreAxis(const SurfaceMesh& mesh, MuscleSource::Fibres fibres, double midline) {
+  if (fibres == MuscleSource::Fibres::Vertical) return Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d axis = principalAxis(mesh, midline);
+  if (fibres == MuscleSource::Fibres::Upward) {
+    axis.y() = 0.0;
+    axis.normalize();
+    if (axis.z() < 0.0) axis = -axis;
+  }
+  return axis;
+}
+
+/// The strip of a sheet muscle that its tube is fitted to: the muscle closed (dilated, then eroded, by
+/// `closing` mm, which fills the small holes of the BodyParts3D sheets) and cut to the slab within
+/// `halfWidth` of the plane along `axis` and the depth direction (−y) through the vertex centroid.
+/// Its largest piece.
+SurfaceMesh muscleStrip(const SurfaceMesh& muscle, const Eigen::Vector3d& axis, double halfWidth, double voxel,
+                        double closing, double adaptivity) {
+  const Eigen::Vector3d across = axis.cross(Eigen::Vector3d::UnitY()).normalized();
+  const Eigen::Vector3d centre = vertexCentroid(muscle);
+  Eigen::Vector3d low = muscle.vertices.front(), high = low;
+  for (const auto& v : muscle.vertices) {
+    low = low.cwiseMin(v);
+    high = high.cwiseMax(v);
+  }
+  const auto muscleGrid = meshDistanceGrid(muscle, voxel, closing + 4.0 * voxel, 4.0 * voxel);
+  DenseField dilated = DenseField::covering(low, high, voxel, int(std::ceil(closing / voxel)) + 4);
+  const auto& muscleTree = muscleGrid->tree();
+  dilated.fill([&](const openvdb::Coord& c, const Eigen::Vector3d&) { return float(muscleTree.getValue(c) - closing); });
+  const SurfaceMesh dilatedMesh = levelSetMesh(dilated, {}, 0.0, muscle.name + " dilated");
+  const auto dilatedGrid = meshDistanceGrid(dilatedMesh, voxel, 4.0 * voxel, closing + 4.0 * voxel);
+  const auto& dilatedTree = dilatedGrid->tree();
+  DenseField strip(dilated.lo, dilated.hi, voxel);
+  strip.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
+    return float(std::max(dilatedTree.getValue(c) + closing, std::abs((p - centre).dot(across)) - halfWidth));
+  });
+  const SurfaceMesh all = levelSetMesh(strip, {}, adaptivity, muscle.name + " strip");
+  SurfaceMesh largest = subMesh(all, triangleComponents(all).front(), muscle.name);
+  canonicalise(largest);
+  return largest;
+}
+
+/// The strip of the layer from `inner` to `outer` in front of the bone (distance grid `bone`) that spans
+/// the vertical muscle's height within `halfWidth` of its mean x.
+SurfaceMesh boneSheetStrip(const SurfaceMesh& muscle, const openvdb::FloatGrid& bone, double halfWidth, double inner,
+                           double outer, double adaptivity) {
+  const double centre = vertexCentroid(muscle).x();
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
+  for (const auto& v : muscle.vertices) {
+    if (std::abs(v.x() - centre) > halfWidth) continue;
+    low = low.cwiseMin(v);
+    high = high.cwiseMax(v);
+  }
+  low.x() = centre - halfWidth;
+  high.x() = centre + halfWidth;
+  const double voxel = bone.voxelSize().x();
+  DenseField sheet = DenseField::covering(low - Eigen::Vector3d(0, outer, 0), high + Eigen::Vector3d(0, outer, 0), voxel, 4);
+  const auto& boneTree = bone.tree();
+  sheet.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
+    const double d = boneTree.getValue(c);
+    return float(std::max({inner - d, d - outer, std::abs(p.x() - centre) - halfWidth, low.z() - p.z(), p.z() - high.z()}));
+  });
+  const SurfaceMesh all = levelSetMesh(sheet, {}, adaptivity, muscle.name + " sheet");
+  SurfaceMesh largest = subMesh(all, triangleComponents(all).front(), muscle.name);
+  canonicalise(largest);
+  return largest;
+}
+
+void writeCentreLine(const std::vector<Eigen::Vector3d>& line, const std::string& name, const std::string& how,
+                     const std::filesystem::path& path) {
+  std::ofstream out(path);
+  out << "# centre line of " << name << " for hexflesh-fit-muscle --centre-line (mm): " << how << "\n";
+  for (const auto& p : line) out << fmt::format("{:.3f} {:.3f} {:.3f}\n", p.x(), p.y(), p.z());
+  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
+}
+
+std::string vector3(const Eigen::Vector3d& v) { return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", v.x(), v.y(), v.z()); }
+
+/// model.yaml (layered) or model-single-layer.yaml: the same but for the layers section and the skin
+/// volume's material.
+std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& rigidLow, const Eigen::Vector3d& rigidHigh,
+                             bool layered) {
+  std::string text = fmt::format(
+      "# The forehead of issue 9 from BodyParts3D meshes (README.md), written by\n"
+      "# hexflesh-prepare-example forehead (prepare.sh). Soft tissue {0} mm thick in front of the frontal bone,\n"
+      "# the frontalis, procerus and corrugator supercilii on each side, and the galea aponeurotica anchoring\n"
+      "# the top of the frontalis; the tissue slides over the bone and is held at the cut faces.\n"
+      "{1}"
+      "units: {{length: mm, time: ms, mass: g}}\n\n"
+      "surfaces:\n"
+      "  tissue: tissue.ply\n"
+      "  skin_outer: skin_outer.ply\n"
+      "  bone: frontal_bone.ply\n"
+      "  galea: galea.ply\n",
+      o.thickness,
+      layered ? "" : "# Single-layer variant: no layers, the whole skin volume one material (dermis).\n");
+  for (const auto& m : kMuscles) text += fmt::format("  {0}: {0}.ply\n", m.name);
+  text += fmt::format("\nvolumes:\n  - {{name: skin, level: 0, surfaces: [tissue], material: {}}}\n",
+                      layered ? "hypodermis" : "dermis");
+  for (const auto& m : kMuscles)
+    text += fmt::format(
+        "  - name: {0}\n    level: 1\n    surfaces: [{0}]\n    material: muscle\n"
+        "    muscle: {{max_active_stress: 0.1, nurbs: {0}.nurbs}}\n",
+        m.name);
+  text += "  - {name: galea, level: 1, surfaces: [galea], material: tendon}\n\n";
+  text += fmt::format("grid:\n  voxel_size: {}\n  samples_per_axis: {}\n  min_inside_fraction: 0.5\n\n", o.modelVoxel,
+                      o.samples);
+  if (layered)
+    text +=
+        "# The skin layers of the paper (section 4.2, Table 1), measured from the outer skin surface: the\n"
+        "# stratum corneum as the epidermis of the surface elements, the dermis 1.8 mm below it, the\n"
+        "# hypodermis (the skin volume's own material) the rest down to the bone.\n"
+        "layers:\n  volume: skin\n  outer_surface: skin_outer\n"
+        "  epidermis: {material: stratum_corneum, thickness: 0.02}\n"
+        "  layers:\n    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n\n";
+  text += fmt::format(
+      "# The tissue slides over the frontal bone (section 4.4); the nodes on the faces where the forehead was\n"
+      "# cut out of the head are rigid, standing in for the tissue around it.\n"
+      "boundary:\n  surfaces:\n    - {{surface: bone, kind: sliding, placement: external, max_angle: 90}}\n"
+      "  rigid_regions:\n    - {{name: cut_faces, outside_box: {{min: {}, max: {}}}}}\n\n"
+      "visual_surfaces: [skin_outer]\n",
+      vector3(rigidLow), vector3(rigidHigh));
+  return text;
+}
+
+}  // namespace
+
+void ForeheadOptions::check() const {
+  if (!(thickness > 0.0)) throw Error("--thickness must be positive");
+  if (!(voxel > 0.0 && voxel <= 0.1 * thickness)) throw Error("--voxel must be positive and at most a tenth of --thickness");
+  if (!(adaptivity >= 0.0 && adaptivity <= 1.0)) throw Error("--adaptivity must lie in [0, 1]");
+  if (!(halfWidth > 0.0 && top > bottom)) throw Error("the crop box is empty (--half-width, --bottom, --top)");
+  if (!(galeaOuter > galeaInner && galeaInner >= 0.0 && galeaOuter < thickness))
+    throw Error("the galea needs 0 <= --galea-inner < --galea-outer < --thickness");
+  if (!(galeaBottom > bottom && galeaBottom < top)) throw Error("--galea-bottom must lie between --bottom and --top");
+  if (!(rigidInset >= 0.0 && rigidInset < halfWidth)) throw Error("--rigid-inset must lie in [0, --half-width)");
+  if (!(modelVoxel > 0.0)) throw Error("--model-voxel must be positive");
+  if (samples < 1 || samples > 64) throw Error("--samples must lie in [1, 64]");
+}
+
+int prepareForehead(const ForeheadOptions& o) {
+  o.check();
+  Stopwatch clock;
+  std::filesystem::create_directories(o.output);
+  AtomicOutput output;
+  auto writeMesh = [&](const SurfaceMesh& mesh, const std::string& file) {
+    writeBinaryPly(mesh, output.add(o.output / file));
+    logInfo("wrote {}: {} vertices, {} triangles", file, mesh.vertices.size(), mesh.triangles.size());
+  };
+
+  SurfaceMesh bone = loadSurfaceMesh(o.source / "FMA52734.stl", "frontal_bone");
+  requireClosed(bone);
+  const double T = o.thickness, h = o.voxel;
+  const auto boneGrid = meshDistanceGrid(bone, h, T + 4.0 * h, 4.0 * h);
+  Eigen::Vector3d boneLow = bone.vertices.front();
+  for (const auto& v : bone.vertices) boneLow = boneLow.cwiseMin(v);
+  // The crop box; its front lies beyond any tissue, so that the outer skin is never cut.
+  const Eigen::Vector3d low(o.midline - o.halfWidth, boneLow.y() - T - 4.0, o.bottom);
+  const Eigen::Vector3d high(o.midline + o.halfWidth, o.back, o.top);
+  logInfo("frontal bone: {} triangles; crop box x [{:.2f}, {:.2f}], y <= {:.2f}, z [{:.2f}, {:.2f}]",
+          bone.triangles.size(), low.x(), high.x(), high.y(), low.z(), high.z());
+
+  // Tissue: within T in front of the bone and inside the crop box. The bone is a plate, not a closed
+  // skull, so this also holds a layer on its endocranial side; only the piece connected to a point in
+  // front of the midline forehead is kept.
+  DenseField tissue = DenseField::covering(low, high, h, 4);
+  const auto& boneTree = boneGrid->tree();
+  // In front: the bone surface nearest to the point faces forward (its normal, the distance's gradient, is
+  // at least ~15 degrees off the vertical towards -y), which leaves out the orbits under the brow ridge.
+  // Scaled to about a distance (mm) so that marching cubes places that cut between voxels sensibly.
+  auto facing = [&](const openvdb::Coord& c) {
+    const auto g = [&](int axis) {
+      openvdb::Coord a = c, b = c;
+      a[axis] += 1;
+      b[axis] -= 1;
+      return double(boneTree.getValue(a) - boneTree.getValue(b));
+    };
+    const Eigen::Vector3d gradient(g(0), g(1), g(2));
+    const double norm = gradient.norm();
+    return norm > 0.0 ? 4.0 * (gradient.y() / norm + kFacing) : 0.0;
+  };
+  tissue.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
+    const double d = boneTree.getValue(c);
+    return float(std::max({-d, d - T, boxDistance(p, low, high), facing(c)}));
+  });
+  openvdb::Coord seed(int(std::lround(o.midline / h)), tissue.lo.y(), int(std::lround(0.5 * (o.bottom + o.top) / h)));
+  while (seed.y() < tissue.hi.y() && !(tissue.values[tissue.index(seed)] < 0.0f)) seed.y() += 1;
+  const std::vector<bool> front = connectedInside(tissue, seed);
+  std::int64_t inside = 0, kept = 0;
+  for (std::int64_t k = 0; k < tissue.size(); ++k) {
+    inside += tissue.values[k] < 0.0f;
+    kept += front[k];
+  }
+  if (kept == 0) throw Error("no tissue in front of the frontal bone at the midline: check --midline and the crop box");
+  logInfo("tissue voxels: {} within {} mm of the bone in the crop box, {} of them in front ({:.1f} cm³ dropped behind)",
+          inside, T, kept, double(inside - kept) * h * h * h * 1e-3);
+  const SurfaceMesh tissueMesh = levelSetMesh(tissue, front, o.adaptivity, "tissue");
+  logInfo("tissue mesh: volume {:.0f} mm³ (voxels {:.0f} mm³)", enclosedVolume(tissueMesh), double(kept) * h * h * h);
+
+  // The outer skin: the tissue surface's triangles where the offset (d = T) bounds it, rather than the
+  // bone (d = 0) or a cut face.
+  SurfaceMesh skin;
+  {
+    std::vector<std::int32_t> outer;
+    double worst = 0.0;
+    for (std::int32_t f = 0; f < std::int32_t(tissueMesh.triangles.size()); ++f) {
+      const auto& t = tissueMesh.triangles[f];
+      const Eigen::Vector3d c =
+          (tissueMesh.vertices[t[0]] + tissueMesh.vertices[t[1]] + tissueMesh.vertices[t[2]]) / 3.0;
+      const double d = sampleDistance(*boneGrid, c);
+      const openvdb::Coord nearest(int(std::lround(c.x() / h)), int(std::lround(c.y() / h)), int(std::lround(c.z() / h)));
+      if (d - T >= -d && d - T >= boxDistance(c, low, high) && d - T >= facing(nearest)) {
+        outer.push_back(f);
+        worst = std::max(worst, std::abs(d - T));
+      }
+    }
+    skin = subMesh(tissueMesh, outer, "skin_outer");
+    canonicalise(skin);
+    logInfo("outer skin: {} triangles, their centres {:.3f} mm from the offset at most", skin.triangles.size(), worst);
+  }
+
+  // The galea aponeurotica: a sheet from galeaInner to galeaOuter in front of the bone above galeaBottom,
+  // overlapping the top of the frontalis and reaching the top cut face, where the tissue is held.
+  DenseField galea(tissue.lo, tissue.hi, h);
+  galea.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
+    const double d = boneTree.getValue(c);
+    return float(std::max({o.galeaInner - d, d - o.galeaOuter, o.galeaBottom - p.z(), boxDistance(p, low, high), facing(c)}));
+  });
+  const SurfaceMesh galeaMesh = levelSetMesh(galea, front, o.adaptivity, "galea");
+  logInfo("galea: volume {:.0f} mm³", enclosedVolume(galeaMesh));
+
+  // The bone surface the tissue slides over: the bone's triangles within 1.5 mm of the kept tissue.
+  SurfaceMesh boneNear;
+  {
+    const int reach = int(std::ceil(1.5 / h));
+    std::vector<std::int32_t> near;
+    for (std::int32_t f = 0; f < std::int32_t(bone.triangles.size()); ++f) {
+      const auto& t = bone.triangles[f];
+      const Eigen::Vector3d c = (bone.vertices[t[0]] + bone.vertices[t[1]] + bone.vertices[t[2]]) / (3.0 * h);
+      const openvdb::Coord centre(int(std::lround(c.x())), int(std::lround(c.y())), int(std::lround(c.z())));
+      bool close = false;
+      for (int dz = -reach; dz <= reach && !close; ++dz)
+        for (int dy = -reach; dy <= reach && !close; ++dy)
+          for (int dx = -reach; dx <= reach && !close; ++dx) {
+            const openvdb::Coord n = centre.offsetBy(dx, dy, dz);
+            close = tissue.contains(n) && front[tissue.index(n)];
+          }
+      if (close) near.push_back(f);
+    }
+    boneNear = subMesh(bone, near, "frontal_bone");
+    canonicalise(boneNear);
+  }
+
+  writeMesh(tissueMesh, "tissue.ply");
+  writeMesh(skin, "skin_outer.ply");
+  writeMesh(galeaMesh, "galea.ply");
+  writeMesh(boneNear, "frontal_bone.ply");
+  for (const auto& source : kMuscles) {
+    const SurfaceMesh muscle = cleanMuscle(o.source / (std::string(source.fma) + ".stl"), source.name);
+    writeMesh(muscle, std::string(source.name) + ".ply");
+    const Eigen::Vector3d axis = fibreAxis(muscle, source.fibres, o.midline);
+    std::string how = fmt::format("slab means of the {} along ({:.3f}, {:.3f}, {:.3f})",
+                                  source.fit == MuscleSource::Fit::Muscle ? "muscle" : "fitting strip", axis.x(),
+                                  axis.y(), axis.z());
+    std::vector<Eigen::Vector3d> line;
+    if (source.fit != MuscleSource::Fit::Muscle) {
+      const SurfaceMesh strip = source.fit == MuscleSource::Fit::BoneSheet
+                                    ? boneSheetStrip(muscle, *boneGrid, source.strip, 0.5, 3.5, o.adaptivity)
+                                    : muscleStrip(muscle, axis, source.strip, h, 1.0, o.adaptivity);
+      writeMesh(strip, std::string(source.name) + ".fit.ply");
+      line = centreLine(strip, axis);
+    } else {
+      line = centreLine(muscle, axis);
+    }
+    writeCentreLine(line, source.name, how, output.add(o.output / (std::string(source.name) + ".centre.txt")));
+  }
+
+  // The rigid box: the tissue's bounds (the grid's origin lies on their lowest corner) shrunk by the inset,
+  // except in front, so that the first layer of nodes of each cut face lies outside it. Adaptive meshing
+  // moves the cut faces' vertices by a fraction of a voxel, so the crop box itself would miss some.
+  Eigen::Vector3d tissueLow = tissueMesh.vertices.front(), tissueHigh = tissueLow;
+  for (const auto& v : tissueMesh.vertices) {
+    tissueLow = tissueLow.cwiseMin(v);
+    tissueHigh = tissueHigh.cwiseMax(v);
+  }
+  const Eigen::Vector3d inset = Eigen::Vector3d::Constant(o.rigidInset);
+  Eigen::Vector3d rigidLow = tissueLow + inset;
+  rigidLow.y() = low.y() - 10.0;
+  const Eigen::Vector3d rigidHigh = tissueHigh - inset;
+  for (const bool layered : {true, false}) {
+    std::ofstream(output.add(o.output / (layered ? "model.yaml" : "model-single-layer.yaml")))
+        << modelDescription(o, rigidLow, rigidHigh, layered);
+  }
+  output.commit();
+  logInfo("wrote {} in {:.1f} s", o.output.string(), clock.seconds());
+  return 0;
+}
+
+}  // namespace hexflesh::prepare
