@@ -146,11 +146,11 @@ TEST(WrinkleMeasure, HorizontalFurrowsCountOnVerticalProfilesOnly) {
   EXPECT_DOUBLE_EQ(m.upLow, 5);
   EXPECT_DOUBLE_EQ(m.upHigh, 55);
   const double depth = 2 * amplitude * keptFraction(wavelength, options);
-  expectFurrows(m.vertical, 10, depth, 0.02 * depth, 7.5, wavelength);
+  expectFurrows(m.vertical, 10, depth, 0.01 * depth, 7.5, wavelength);
   expectFurrows(m.horizontal, 0, 0, 0, 0, 0);
   ASSERT_TRUE(m.vertical.meanSpacing);
   EXPECT_NEAR(*m.vertical.meanSpacing, wavelength, 0.01);
-  EXPECT_NEAR(m.vertical.maxDepth, depth, 0.02 * depth);
+  EXPECT_NEAR(m.vertical.maxDepth, depth, 0.01 * depth);
   EXPECT_EQ(m.verdict, "horizontal_furrows");
 }
 
@@ -171,7 +171,7 @@ TEST(WrinkleMeasure, VerticalFurrowsCountOnHorizontalProfilesOnly) {
   const WrinkleOptions options;
   const WrinkleMeasurement m = measureWrinkles(rest, deformed, options);
   const double depth = 0.2 * keptFraction(5, options);
-  expectFurrows(m.horizontal, 10, depth, 0.02 * depth, 7.5, 5);
+  expectFurrows(m.horizontal, 10, depth, 0.01 * depth, 7.5, 5);
   expectFurrows(m.vertical, 0, 0, 0, 0, 0);
   EXPECT_EQ(m.verdict, "vertical_furrows");
 }
@@ -241,7 +241,9 @@ TEST(WrinkleMeasure, FurrowsOnACurvedSheetFollowItsArcLength) {
   for (const WrinkleProfile& profile : m.vertical.profiles) {
     ASSERT_EQ(furrowCount(profile), 10) << "profile at " << profile.position;
     for (int k = 0; k < 10; ++k) {
-      EXPECT_NEAR(profile.furrows[k].depth, depth, 0.04 * depth) << "furrow " << k;
+      // Samples are even in z, not in arc, so crests and troughs fall up to half a sample (0.14 mm of arc)
+      // off them: 1 − cos(2π · 0.14 / 5) = 1.5% of A at each end of the depth.
+      EXPECT_NEAR(profile.furrows[k].depth, depth, 0.03 * depth) << "furrow " << k;
       EXPECT_NEAR(profile.furrows[k].point.z(), place(0, 7.5 + k * wavelength).position.z(), 0.2) << "furrow " << k;
     }
   }
