@@ -11,13 +11,22 @@
 #   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev &&
 #   for f in *.deb; do dpkg -x "$f" ../root; done
 #
-# Usage: scripts/gpu-check.sh [deps-root]. Logs go to $OUT (or build-gpu/out).
+# Usage: scripts/gpu-check.sh [deps-root] [model folder ...]. Logs go to build-gpu/out, and with $OUT set
+# (the device machine's return folder) into one $OUT/gpu-check.tar.gz, since only a few files come back.
+# Each model folder holds a model.h5 (or model.h5.xz, as carried: the forehead's model is larger than
+# the carry limit uncompressed) and one scenario *.json; it is simulated on CUDA, 200 steps of it are
+# checked against the CPU backend, and the first and last frames of its bound surfaces come back in
+# $OUT/<folder name>/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 deps=$(cd "${1:-$root/.gpu-deps/root}" && pwd)
+shift || true
+models=("$@")
 build=$root/build-gpu
-out=${OUT:-$build/out}
+out=$build/out
+rm -rf "$out"
 mkdir -p "$out"
+[ -n "${OUT:-}" ] && trap 'tar -czf "$OUT/gpu-check.tar.gz" -C "$out" .' EXIT
 cpu_threads=${HEXFLESH_BENCH_CPU_THREADS:-2}
 
 echo "== machine"
@@ -70,6 +79,32 @@ if command -v ncu > /dev/null; then
   grep -E "elementKernel|nodeKernel|Duration|DRAM Throughput|Memory Throughput|Registers Per|Achieved Occupancy|Compute \(SM\) Throughput|L2 Hit|L1/TEX Hit" "$out/ncu.log" | head -60 || true
 fi
 
+for folder in "${models[@]}"; do
+  name=$(basename "$folder")
+  echo "== model $name on CUDA"
+  work=$build/models/$name
+  mkdir -p "$work"
+  if [ -f "$folder/model.h5.xz" ]; then xz -dc "$folder/model.h5.xz" > "$work/model.h5"; else cp "$folder/model.h5" "$work/model.h5"; fi
+  scenario=$(ls "$folder"/*.json | head -1)
+  "$simulate" --model "$work/model.h5" --work "$work/cpu" --scenario "$scenario" --backend cpu \
+    --steps 200 --frame-every 1e9 > "$out/$name-cpu.log" 2>&1
+  "$simulate" --model "$work/model.h5" --work "$work/cuda200" --scenario "$scenario" --backend cuda \
+    --steps 200 --frame-every 1e9 > "$out/$name-cuda200.log" 2>&1
+  # The point caches hold the bound surfaces' positions as raw floats, frame 0 and step 200.
+  if cmp "$work/cpu/surfaces/"*.pc2 "$work/cuda200/surfaces/"*.pc2 > /dev/null; then
+    echo "check $name: CUDA against CPU after 200 steps: bound surface positions bitwise equal" | tee "$out/$name-check.log"
+  else
+    echo "check $name: CUDA against CPU after 200 steps: bound surface positions DIFFER" | tee "$out/$name-check.log"
+  fi
+  "$bench" --model "$work/model.h5" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-bench.log"
+  "$simulate" --model "$work/model.h5" --work "$work/cuda" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-cuda.log"
+  mkdir -p "$out/$name"
+  for surface in "$work/cuda/surfaces"/*/; do
+    frames=("$surface"*.obj)
+    cp "${frames[0]}" "${frames[-1]}" "$out/$name/"
+  done
+done
+
 echo "== benchmark"
 "$bench" --threads "$cpu_threads" 2>&1 | tee "$out/bench.log"
 
@@ -79,4 +114,10 @@ echo "tests:  ${tests_line:-none passed} ${failed_line}  (exit $tests_status)"
 grep -E "^check " "$out/check.log" || echo "check: did not run (exit $check_status)"
 grep -E "steps of .* ms:" "$out/simulate.log" | sed 's/^hexflesh-simulate: /simulate: /'
 sed -n '/^summary/,$p' "$out/bench.log"
+for folder in "${models[@]}"; do
+  name=$(basename "$folder")
+  grep -h "^check" "$out/$name-check.log" || true
+  grep -E "ms/step" "$out/$name-bench.log" | tail -1
+  grep -E "steps of .* ms:" "$out/$name-cuda.log" | sed "s/^hexflesh-simulate: /$name, whole scenario: /"
+done
 [ "$tests_status" -eq 0 ] && [ "$check_status" -eq 0 ]
