@@ -6,6 +6,7 @@
 //   hexflesh-bench-simulate --scene skin --backend cpu
 //   hexflesh-bench-simulate --check-backends      # CUDA vs CPU after 1,000 steps of the skin block
 //   hexflesh-bench-simulate --write-model work/skin  # the skin block as model.h5 + scenario.json
+//   hexflesh-bench-simulate --model work/forehead/model.h5 --scenario frontalis.json  # a model of the pipeline
 //
 // Scenes: "skin" is the paper's skin block, 120 x 120 x 9 voxels of 0.5 mm = 129,600 elements;
 // "face" a face-scale block of 160 x 160 x 20 voxels = 512,000 elements (paper: 503,530), same layers.
@@ -160,7 +161,7 @@ int checkBackends(int steps, double tolerance) {
 
 int main(int argc, char** argv) {
   return runMain("hexflesh-bench-simulate", [&]() -> int {
-    std::string scenes = "skin,face", backends = "auto", writeModelTo;
+    std::string scenes = "skin,face", backends = "auto", writeModelTo, modelFile, scenarioFile;
     int warmup = 200, batches = 15, batchSteps = 100, checkSteps = 1000;
     bool check = false;
     double tolerance = 1e-5;
@@ -175,6 +176,10 @@ int main(int argc, char** argv) {
     app.add_option("--check-steps", checkSteps, "steps of the CUDA-vs-CPU check")->check(CLI::PositiveNumber);
     app.add_option("--check-tolerance", tolerance, "max relative displacement difference of the check");
     app.add_option("--threads", threads, "CPU threads for the TBB backend (0: all)")->check(CLI::NonNegativeNumber);
+    app.add_option("--model", modelFile, "time this model.h5 (written by hexflesh-assemble) instead of the synthetic scenes")
+        ->check(CLI::ExistingFile);
+    app.add_option("--scenario", scenarioFile, "the loading for --model (default: none, the model at rest)")
+        ->check(CLI::ExistingFile);
     app.add_option("--write-model", writeModelTo, "write the skin block model.h5 and scenario.json into this folder and exit");
     try {
       app.parse(argc, argv);
@@ -209,13 +214,18 @@ int main(int argc, char** argv) {
     if (haveGpu) fmt::print("device-to-device copy: {:.0f} GB/s (read + write, median of 20 x 1 GiB)\n", copyBandwidth);
 
     std::vector<std::string> lines;
+    if (!scenarioFile.empty() && modelFile.empty()) throw Error("--scenario is the loading of --model: give --model too");
+    if (!modelFile.empty()) scenes = std::filesystem::path(modelFile).parent_path().filename().string();
     for (std::string scene; !scenes.empty();) {
-      const auto comma = scenes.find(',');
+      const auto comma = modelFile.empty() ? scenes.find(',') : std::string::npos;
       scene = scenes.substr(0, comma);
       scenes = comma == std::string::npos ? "" : scenes.substr(comma + 1);
-      const SolverModel model = makeSkinBlockModel(sceneVoxels(scene));
+      const SolverModel model = modelFile.empty() ? makeSkinBlockModel(sceneVoxels(scene)) : readModel(modelFile);
+      const Scenario scenario = modelFile.empty()       ? contractionScenario(1.0)
+                                : scenarioFile.empty() ? parseScenario("{}", "no scenario")
+                                                       : readScenario(scenarioFile);
       for (BackendKind kind : kinds) {
-        Solver solver(model, contractionScenario(1.0), kind);
+        Solver solver(model, scenario, kind);
         // Fewer steps on the CPU: it is 100x slower and the median settles quickly.
         const bool onCpu = kind == BackendKind::Cpu;
         const Timing timing = timeSteps(solver, onCpu ? std::min(warmup, 20) : warmup, onCpu ? std::min(batches, 5) : batches,
