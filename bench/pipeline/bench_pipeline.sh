@@ -44,18 +44,32 @@ run_ms() {  # run_ms WORK ARGS...: one fresh pipeline run, prints its wall milli
   echo $(( ($(date +%s%N) - start) / 1000000 ))
 }
 median() { tr ' ' '\n' | sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-jobs_table() {  # jobs_table WORK: every job's Snakemake benchmark record, and their sum
+jobs_table() {  # jobs_table WORK: every job's wall time and peak memory, and their sum
   python3 - "$1" <<'PY'
-import csv, glob, os, sys
+import csv, glob, json, os, re, sys
+work = sys.argv[1]
+
+def stage_peak_mb(job):
+    """The stage's own peak resident memory (its report), exact even for jobs shorter than the
+    interval at which Snakemake samples memory."""
+    chunk = re.fullmatch(r"(\w+)-chunk-(\d+)-of-(\d+)", job)
+    path = (os.path.join(work, f"chunk-{chunk[2]}-of-{chunk[3]}", f"{chunk[1]}.report.json") if chunk
+            else os.path.join(work, f"{job}.report.json"))
+    if not os.path.isfile(path):
+        return None
+    return json.load(open(path)).get("peak_rss_bytes", 0) / 1e6
+
 rows = []
-for path in sorted(glob.glob(os.path.join(sys.argv[1], "benchmarks", "*.tsv"))):
+for path in sorted(glob.glob(os.path.join(work, "benchmarks", "*.tsv"))):
     with open(path) as f:
         record = next(csv.DictReader(f, delimiter="\t"))
-    rows.append((os.path.basename(path)[:-4], float(record["s"]), float(record["max_rss"])))
-print("| job | wall s | peak MB |\n|---|---|---|")
-for name, seconds, rss in rows:
-    print(f"| {name} | {seconds:.2f} | {rss:.0f} |")
-print(f"| all {len(rows)} jobs | {sum(r[1] for r in rows):.2f} (sum) | {max(r[2] for r in rows):.0f} (max) |")
+    name = os.path.basename(path)[:-4]
+    rows.append((name, float(record["s"]), float(record["max_rss"]), stage_peak_mb(name)))
+print("| job | wall s | peak MB (Snakemake's samples) | peak MB (the stage's report) |\n|---|---|---|---|")
+for name, seconds, rss, own in rows:
+    print(f"| {name} | {seconds:.2f} | {rss:.0f} | {'' if own is None else f'{own:.0f}'} |")
+print(f"| all {len(rows)} jobs | {sum(r[1] for r in rows):.2f} (sum) | {max(r[2] for r in rows):.0f} (max) | "
+      f"{max((r[3] or 0) for r in rows):.0f} (max) |")
 PY
 }
 
