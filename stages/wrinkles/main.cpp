@@ -8,6 +8,7 @@
 // Prints one line per profile and a verdict, and writes the whole measurement as JSON.
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <sstream>
 
 #include "hexflesh/AtomicOutput.h"
@@ -15,6 +16,7 @@
 #include "hexflesh/Log.h"
 #include "hexflesh/RunMain.h"
 #include "hexflesh/StageReport.h"
+#include "hexflesh/SurfaceFrame.h"
 #include "hexflesh/SurfaceMesh.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/WrinkleMeasure.h"
@@ -69,6 +71,13 @@ void printDirection(const char* title, const char* across, const WrinkleDirectio
              direction.meanFurrows, 100 * direction.shareWithFurrow, direction.meanDepth, direction.maxDepth);
 }
 
+/// A frame of the simulation (OBJ) as written, vertex for vertex; other formats through the mesh loader.
+SurfaceMesh loadFrame(const std::filesystem::path& path, const std::string& name) {
+  std::string extension = path.extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".obj" ? readSurfaceFrame(path, name) : loadSurfaceMesh(path, name);
+}
+
 int runWrinkles(WrinklesCommand& command) {
   Stopwatch total;
   WrinkleOptions& options = command.measure;
@@ -82,8 +91,8 @@ int runWrinkles(WrinklesCommand& command) {
   logInfo("options: --outward {} --up {} --profiles {} --spacing {} --window {} --min-depth {} {}", command.outward,
           command.up, options.profiles, options.spacing, options.window, options.minDepth,
           command.region.empty() ? fmt::format("--margin {}", options.margin) : "--region " + command.region);
-  const SurfaceMesh rest = loadSurfaceMesh(command.rest, "rest");
-  const SurfaceMesh deformed = loadSurfaceMesh(command.deformed, "deformed");
+  const SurfaceMesh rest = loadFrame(command.rest, "rest");
+  const SurfaceMesh deformed = loadFrame(command.deformed, "deformed");
   logInfo("{}: {} vertices, {} triangles", command.rest.string(), rest.vertices.size(), rest.triangles.size());
 
   const WrinkleMeasurement measurement = measureWrinkles(rest, deformed, options);
