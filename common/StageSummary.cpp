@@ -11,16 +11,6 @@
 namespace hexflesh {
 namespace {
 
-/// 146410 → "146,410", as the paper prints counts.
-std::string grouped(std::int64_t value) {
-  std::string digits = std::to_string(value < 0 ? -value : value), out;
-  for (std::size_t i = 0; i < digits.size(); ++i) {
-    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
-    out += digits[i];
-  }
-  return value < 0 ? "-" + out : out;
-}
-
 nlohmann::json stageRow(const std::string& stage, const nlohmann::json& report, const std::filesystem::path& path) {
   const auto bad = [&](const char* field) {
     return Error(fmt::format("{}: '{}' missing or not a number", path.string(), field));
@@ -71,6 +61,15 @@ nlohmann::json summariseStages(const std::filesystem::path& folder, const std::v
           {"peak_rss_bytes", peak}};
 }
 
+std::string groupedDigits(std::int64_t value) {
+  std::string digits = std::to_string(value < 0 ? -value : value), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return value < 0 ? "-" + out : out;
+}
+
 std::string summaryMarkdown(const nlohmann::json& summary) {
   const auto size = summary["element_size_mm"].get<std::array<double, 3>>();
   const std::string edge = size[0] == size[1] && size[1] == size[2]
@@ -78,8 +77,8 @@ std::string summaryMarkdown(const nlohmann::json& summary) {
                                : fmt::format("{} × {} × {}", size[0], size[1], size[2]);
   const double total = summary["total_seconds"].get<double>();
   std::string out = fmt::format("| | {} |\n|---|---|\n", summary["model"].get<std::string>());
-  out += fmt::format("| Nodes | {} |\n", grouped(summary["nodes"].get<std::int64_t>()));
-  out += fmt::format("| Elements | {} |\n", grouped(summary["elements"].get<std::int64_t>()));
+  out += fmt::format("| Nodes | {} |\n", groupedDigits(summary["nodes"].get<std::int64_t>()));
+  out += fmt::format("| Elements | {} |\n", groupedDigits(summary["elements"].get<std::int64_t>()));
   out += fmt::format("| Element size (mm³) | {} |\n", edge);
   out += fmt::format("| Voxel samples | {}³ |\n", summary["samples_per_axis"].get<int>());
   out += "| **Model generation** | time (s), peak memory (MB) |\n";

@@ -27,6 +27,9 @@ struct ModelFigures {
 nlohmann::json summariseStages(const std::filesystem::path& folder, const std::vector<std::string>& stages,
                                const ModelFigures& model, const nlohmann::json& own);
 
+/// 146410 → "146,410", as the paper's Table 2 prints counts.
+std::string groupedDigits(std::int64_t value);
+
 /// The summary as a Markdown table (summary.md, and what the stage prints), one row per quantity.
 std::string summaryMarkdown(const nlohmann::json& summary);
 

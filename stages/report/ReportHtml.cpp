@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "hexflesh/StageSummary.h"
 #include "hexflesh/Version.h"
 
 namespace hexflesh::report {
@@ -65,15 +66,6 @@ std::string tableTwo(const ReportInputs& inputs) {
 }
 
 }  // namespace
-
-std::string groupedDigits(std::int64_t value) {
-  std::string digits = std::to_string(value < 0 ? -value : value), out;
-  for (std::size_t i = 0; i < digits.size(); ++i) {
-    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
-    out += digits[i];
-  }
-  return value < 0 ? "-" + out : out;
-}
 
 std::string escapeHtml(const std::string& text) {
   std::string out;

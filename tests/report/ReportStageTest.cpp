@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "Scratch.h"
+#include "hexflesh/StageSummary.h"
 #include "hexflesh/TableFile.h"
 #include "hexflesh/report/ReportHtml.h"
 #include "hexflesh/report/ReportInputs.h"
@@ -171,8 +172,8 @@ TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
   EXPECT_EQ(linked, pictures);
   std::ifstream summaryFile(work_ / "summary.json");
   const auto summary = nlohmann::json::parse(summaryFile);
-  const std::string elements = report::groupedDigits(summary["elements"].get<std::int64_t>());
-  const std::string nodeCount = report::groupedDigits(summary["nodes"].get<std::int64_t>());
+  const std::string elements = groupedDigits(summary["elements"].get<std::int64_t>());
+  const std::string nodeCount = groupedDigits(summary["nodes"].get<std::int64_t>());
   EXPECT_NE(html.find("<th>Elements</th><td>" + elements + "</td>"), std::string::npos) << html;
   EXPECT_NE(html.find("<th>Nodes</th><td>" + nodeCount + "</td>"), std::string::npos) << html;
   ASSERT_TRUE(inputs.simulation && inputs.simulation->msPerStep);

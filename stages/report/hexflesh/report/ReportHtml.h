@@ -18,9 +18,6 @@ struct Picture {
 std::string reportHtml(const ReportInputs& inputs, const std::vector<Picture>& pictures,
                        const std::vector<std::string>& notes);
 
-/// 146410 → "146,410", as the paper and summary.md print counts.
-std::string groupedDigits(std::int64_t value);
-
 /// Text with &, <, >, " escaped for HTML.
 std::string escapeHtml(const std::string& text);
 
