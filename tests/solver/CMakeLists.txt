@@ -1,3 +1,3 @@
 hexflesh_add_test(test_solver
-  SOURCES ElementKernelTest.cpp SolverTest.cpp SimulationTest.cpp
+  SOURCES ElementKernelTest.cpp SolverTest.cpp FilmBucklingTest.cpp SimulationTest.cpp
   LIBS hexflesh_solver)

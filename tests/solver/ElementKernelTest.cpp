@@ -1,5 +1,5 @@
 // The element computation on its own: the shared element shape, stresses against the analytic
-// neo-Hookean solution, rigid rotation, and the hourglass mode energy.
+// neo-Hookean solution, rigid rotation, the hourglass mode energy and its calibration on pure bending.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -36,7 +36,7 @@ struct Result {
   ElementDiagnostics diagnostics;
 };
 
-Result evaluate(const Vec3 (&u)[kCorners], double mu, double kappa, double hourglass = 0.075,
+Result evaluate(const Vec3 (&u)[kCorners], double mu, double kappa, double hourglass = 1.0,
                 std::vector<FibreStress> fibres = {}) {
   const ElementShape shape = computeElementShape(kVoxel);
   Result result;
@@ -132,14 +132,13 @@ TEST(ElementKernel, RigidRotationOfNinetyDegreesGivesNoForce) {
 }
 
 TEST(ElementKernel, PureHourglassModeIsResistedOnlyByHourglassForcesWithEnergyHalfUHU) {
-  const double mu = 0.2, kappa = 3.0, coefficient = 0.075, amplitude = 0.01;
+  const double mu = 0.2, kappa = 3.0, coefficient = 0.7, amplitude = 0.01;
   // Reference hourglass stiffness matrix H = k Γ Γᵀ (per displacement component) from its definition,
-  // with Γ the ±1 base vectors (exact on a cuboid) and k = coefficient V (λ + 2μ) Σ|∇N|² / 8.
+  // with Γ the ±1 base vectors (exact on a cuboid) and k = coefficient μ V Σ|∇N|² / 18.
   const double volume = kVoxel[0] * kVoxel[1] * kVoxel[2];
   double gradientNorm = 0;
   for (double h : kVoxel) gradientNorm += 8.0 / (16.0 * h * h);
-  const double lambdaPlusTwoMu = kappa - 2.0 * mu / 3.0 + 2.0 * mu;
-  const double k = coefficient * volume * lambdaPlusTwoMu * gradientNorm / 8.0;
+  const double k = coefficient * mu * volume * gradientNorm / 18.0;
   for (int mode = 0; mode < kHourglassModes; ++mode)
     for (int component = 0; component < 3; ++component) {
       double h[kCorners];
@@ -164,6 +163,25 @@ TEST(ElementKernel, PureHourglassModeIsResistedOnlyByHourglassForcesWithEnergyHa
       EXPECT_NEAR(result.diagnostics.hourglassEnergy, 0.5 * uHu, 1e-4 * uHu) << "mode " << mode;
       EXPECT_NEAR(0.5 * uDotForce, 0.5 * uHu, 1e-4 * uHu);
     }
+}
+
+TEST(ElementKernel, ACubeInPureBendingStoresTheBendingEnergyOfAnIncompressiblePlate) {
+  // u_x = κ x z about the centre of a cube of side h: the bending of a plate in plane strain, whose
+  // energy is ½ Ē κ² ∫ z² dV = Ē κ² h⁵ / 24 with Ē = E / (1 − ν²) = 4μ for an incompressible solid.
+  // The centre sees no strain, so with the default coefficient the hourglass forces alone must store it.
+  const double h = 0.5, mu = 0.027, kappa = 1.36, curvature = 0.02;
+  const ElementShape shape = computeElementShape({h, h, h});
+  Vec3 u[kCorners], force[kCorners];
+  for (int c = 0; c < kCorners; ++c) {
+    const double x = (cornerOffset(c, 0) - 0.5) * h, z = (cornerOffset(c, 2) - 0.5) * h;
+    u[c][0] = static_cast<float>(curvature * x * z);
+  }
+  ElementDiagnostics diagnostics;
+  computeElementForces(shape, u, float(mu), float(kappa), float(Scenario{}.hourglassCoefficient), 0,
+                       [](int) { return FibreStress{}; }, force, &diagnostics);
+  const double plateEnergy = 4.0 * mu * curvature * curvature * std::pow(h, 5) / 24.0;
+  EXPECT_NEAR(diagnostics.strainEnergy, 0.0, 1e-12);
+  EXPECT_NEAR(diagnostics.hourglassEnergy, plateEnergy, 1e-4 * plateEnergy);
 }
 
 TEST(ElementKernel, ActiveFibreStressAddsTheTrueStressAlongTheDeformedFibre) {

@@ -226,7 +226,7 @@ TEST(Simulate, StopsOnABlowUpNamingTheStepAndTheWorstElementAndKeepsTheFrames) {
   SolverModel model = makeBoxModel({{6, 4, 4}, {0.5, 0.5, 0.5}, {0, 0, 0}, 0.1, 1.0, 1e-3});
   writeModel(folder / "model.h5", model);
   // An absurd hourglass coefficient makes the hourglass modes far stiffer than the step allows.
-  std::ofstream(folder / "scenario.json") << R"({"steps": 20000, "frameInterval": 0.01, "hourglassCoefficient": 300,
+  std::ofstream(folder / "scenario.json") << R"({"steps": 20000, "frameInterval": 0.01, "hourglassCoefficient": 10000,
       "gravity": [0.001, 0.002, -0.01]})";
   SimulateOptions options;
   options.model = folder / "model.h5";

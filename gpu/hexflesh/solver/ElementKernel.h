@@ -4,7 +4,7 @@
 // Total Lagrangian, one-point (centre) integration of the 8-node hexahedron: the deformation gradient at
 // the centre from the total displacements, the neo-Hookean second Piola–Kirchhoff stress plus the
 // active fibre stress, the nodal forces f_c = V · F S ∇N_c, and Flanagan–Belytschko hourglass forces
-// f_c = k Σ_α Γ_αc (Σ_d Γ_αd u_d). Every element of a model is the same axis-aligned voxel, so ∇N, V
+// f_c = k Σ_α Γ_αc (Σ_d Γ_αd u_d), k calibrated on pure bending. Every element of a model is the same axis-aligned voxel, so ∇N, V
 // and Γ come in one ElementShape shared by all (see Precompute.h).
 #include <cstdint>
 
@@ -66,18 +66,23 @@ struct ElementDiagnostics {
   float cauchy[6] = {};       ///< Cauchy stress xx yy zz xy yz zx, MPa
 };
 
-/// Hourglass stiffness of an element (NiftySim's TLED convention):
-/// k = coefficient · V · (λ + 2μ) · Σ_c |∇N_c|² / 8, with λ + 2μ = κ + 4μ/3.
-HEXFLESH_HOST_DEVICE inline float hourglassStiffness(const ElementShape& shape, float mu, float kappa,
-                                                     float coefficient) {
-  return coefficient * shape.volume * (kappa + (4.0f / 3.0f) * mu) * shape.gradientNormSquared * 0.125f;
+/// Hourglass stiffness of an element, from its shear modulus and calibrated on pure bending:
+/// k = coefficient · μ · V · Σ_c |∇N_c|² / 18. With coefficient 1, a cube of side h bent by u_x = κxz
+/// (the ±1 mode s_x s_z on u_x, q = 2κh²) stores ½kq² = μ κ² h⁵/6, the bending energy
+/// ½ Ē κ² ∫z² dV = Ē κ² h⁵/24 of an incompressible layer in plane strain (Ē = 4μ): a layer one element
+/// thick bends as a plate of its thickness. Hourglass modes are isochoric, so the stiffness that
+/// resists them is the shear modulus; NiftySim's λ + 2μ scaling makes nearly incompressible tissue
+/// (κ ≈ 50μ at ν = 0.49) about ten times too stiff in bending, stiff enough that a stiff film one
+/// element thick never wrinkles (docs/solver.md, "Hourglass control").
+HEXFLESH_HOST_DEVICE inline float hourglassStiffness(const ElementShape& shape, float mu, float coefficient) {
+  return coefficient * mu * shape.volume * shape.gradientNormSquared * (1.0f / 18.0f);
 }
 
 /// Internal nodal forces of one element (the forces the element exerts are −force).
 /// @param[in]  shape       the shared element shape
 /// @param[in]  u           8 corner displacements (mm), VTK corner order
 /// @param[in]  mu, kappa   shear and bulk modulus, MPa
-/// @param[in]  hourglassCoefficient  dimensionless, 0.075 by default
+/// @param[in]  hourglassCoefficient  dimensionless, 1 by default (exact pure bending, see hourglassStiffness)
 /// @param[in]  fibreCount  number of fibres; fibreAt(i) returns FibreStress i
 /// @param[out] force       8 internal nodal force vectors, N
 /// @param[out] diagnostics if not null, energies and stresses of the element
@@ -167,7 +172,7 @@ HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape,
 
   // Hourglass forces: q_α = Σ_d Γ_αd u_d, f_c += k Σ_α Γ_αc q_α. Γ annihilates every linear field, so
   // rigid motions and uniform strains give no hourglass force.
-  const float k = hourglassStiffness(shape, mu, kappa, hourglassCoefficient);
+  const float k = hourglassStiffness(shape, mu, hourglassCoefficient);
   float hourglassEnergy = 0;
   HEXFLESH_UNROLL
   for (int a = 0; a < kHourglassModes; ++a) {

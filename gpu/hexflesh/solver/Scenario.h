@@ -25,7 +25,7 @@ struct Scenario {
   std::int64_t steps = 0;              ///< steps to run; overrides duration when > 0
   double frameInterval = 0;            ///< ms between output frames; 0 = only the first and last
   double damping = 0;                  ///< mass-proportional damping α, 1/ms
-  double hourglassCoefficient = 0.075; ///< Flanagan–Belytschko coefficient
+  double hourglassCoefficient = 1.0;  ///< hourglass stiffness, 1 = exact pure bending (ElementKernel.h)
   std::array<double, 3> gravity{0, 0, 0};       ///< mm/ms² (Earth: 9.81e-3)
   double blowupDisplacement = 0;       ///< mm; 0 = the model's bounding-box diagonal
   std::map<std::string, PiecewiseLinearCurve> activations;  ///< per muscle name: activation 0..1

@@ -100,7 +100,7 @@ struct StepLoads {
   float timeStepSquared = 0;                          ///< Δt², ms²
   float dampingTerm = 0;                              ///< α Δt / 2 (α: mass-proportional damping, 1/ms)
   float inverseStepSquared = 0;                       ///< 1 / Δt², 1/ms²
-  float hourglassCoefficient = 0.075f;
+  float hourglassCoefficient = 1.0f;
   float blowupDisplacementSquared = 1e30f;            ///< |u|² above which a node counts as blown up
   /// mm; 0 runs the Newton steps until the residual is exactly 0 (at most 4), which keeps the
   /// projection a smooth function of the state: a tolerance makes nearby states project differently.

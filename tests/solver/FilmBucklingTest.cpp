@@ -1,0 +1,160 @@
+// A stiff film one element thick on a soft substrate, compressed in plane strain, against the analytic
+// wrinkling of a thin film on a half-space (Allen 1969; Chen & Hutchinson 2004): it stays flat below
+// the critical strain ε_c = ¼ (3 E_s / E_f)^(2/3) and wrinkles above it with wavelength
+// λ = 2π h (E_f / (3 E_s))^(1/3). This is what the forehead's furrows rest on (the paper's stratum
+// corneum blended into the outer layer of elements), and what an over-stiff hourglass control prevents:
+// the bending of a layer one element thick is resisted only by the hourglass forces.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "SolverTestSupport.h"
+
+namespace hexflesh::solver {
+namespace {
+
+using testing::prepareNodeArrays;
+
+constexpr double kVoxel = 0.5, kLength = 40.0, kDepth = 10.0;  // mm
+constexpr double kFilmYoung = 2.0, kSubstrateYoung = 0.0814, kPoisson = 0.49;  // the forehead's outer layer and dermis
+
+double criticalStrain() { return 0.25 * std::pow(3.0 * kSubstrateYoung / kFilmYoung, 2.0 / 3.0); }
+double wrinkleWavelength() { return 2.0 * M_PI * kVoxel * std::cbrt(kFilmYoung / (3.0 * kSubstrateYoung)); }
+
+/// The strip: kLength along x, two voxels along y, the substrate and one top layer of film along z.
+/// Every node keeps its y (it slides on the field d = y) but the top ones, which are free and carry the
+/// imperfection: ±1e-4 N up or down in a fixed pseudo-random pattern. The bottom is fixed, the two
+/// x-end faces are rigid groups "left" and "right" that the scenario moves towards each other.
+SolverModel filmStrip() {
+  const std::int32_t nx = std::int32_t(kLength / kVoxel), nz = std::int32_t(kDepth / kVoxel) + 1;
+  BoxModelOptions options;
+  options.voxels = {nx, 2, nz};
+  options.voxelSize = {kVoxel, kVoxel, kVoxel};
+  SolverModel model = makeBoxModel(options);
+  prepareNodeArrays(model);
+  const Moduli film = moduliFromYoung(kFilmYoung, kPoisson), substrate = moduliFromYoung(kSubstrateYoung, kPoisson);
+  for (std::size_t e = 0; e < model.elementCount(); ++e) {
+    const bool top = model.elementIjk[e][2] == nz - 1;
+    model.mu[e] = top ? film.mu : substrate.mu;
+    model.kappa[e] = top ? film.kappa : substrate.kappa;
+  }
+  model.slidingSurfaces.push_back(sampleDistanceField("plane", {-1, -1, -1}, {kLength / 2 + 1, 0.5, kDepth / 2 + 1},
+                                                      {3, 5, 3}, [](double, double y, double) { return y; }));
+  model.rigidGroupNames = {"left", "right"};
+  model.loadGroupNames = {"up", "down"};
+  std::uint32_t pattern = 12345;
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    const auto& ijk = model.nodeIjk[n];
+    if (ijk[0] == 0 || ijk[0] == nx || ijk[2] == 0) {
+      model.nodeKind[n] = NodeKindCode::Rigid;
+      model.rigidGroup[n] = ijk[0] == 0 ? 0 : ijk[0] == nx ? 1 : -1;
+    } else if (ijk[2] == nz) {
+      pattern = pattern * 1103515245u + 12345u;
+      model.loadGroup[n] = (pattern >> 16) & 1;
+    } else {
+      model.nodeKind[n] = NodeKindCode::Sliding;
+      model.slidingSurface[n] = 0;
+      model.slidingDistance[n] = model.nodePosition(n)[1];
+    }
+  }
+  validateModel(model, "film strip");
+  return model;
+}
+
+struct Wrinkles {
+  double rms = 0;       ///< of the top's height over the middle 60% after removing a parabola, mm
+  int crests = 0;       ///< local maxima standing at least 0.02 mm above the lower of their two sides
+  double spacing = 0;   ///< mean distance between successive crests, mm (0 with fewer than two)
+};
+
+/// Compresses the strip by `strain` over 10 ms, holds it for 10 ms and measures the top surface.
+Wrinkles compress(BackendKind backend, double strain) {
+  const SolverModel model = filmStrip();
+  Scenario scenario;
+  scenario.damping = 0.5;
+  const double shift = 0.5 * strain * kLength;
+  scenario.prescribed["left"] = PiecewiseLinearCurve{{0.0, 10.0}, {{0, 0, 0}, {shift, 0, 0}}};
+  scenario.prescribed["right"] = PiecewiseLinearCurve{{0.0, 10.0}, {{0, 0, 0}, {-shift, 0, 0}}};
+  scenario.loads["up"] = PiecewiseLinearCurve{{0.0}, {{0, 0, 1e-4}}};
+  scenario.loads["down"] = PiecewiseLinearCurve{{0.0}, {{0, 0, -1e-4}}};
+  Solver solver(model, scenario, backend);
+  solver.advance(static_cast<std::int64_t>(20.0 / solver.timeStep()));
+  const auto u = solver.displacements();
+
+  std::vector<double> x, w;
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    const auto& ijk = model.nodeIjk[n];
+    const double X = model.nodePosition(n)[0];
+    if (ijk[2] == model.frame.voxels[2] && ijk[1] == 0 && X >= 0.2 * kLength && X <= 0.8 * kLength) {
+      x.push_back(X);
+      w.push_back(u[n][2]);
+    }
+  }
+  // Sort by x (storage order is the assemble stage's tile order, not x).
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  std::vector<double> xs, r;
+  for (std::size_t i : order) xs.push_back(x[i]), r.push_back(w[i]);
+  // Least-squares parabola (the compression's smooth bulge between the clamped ends), removed.
+  double A[3][4] = {};
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const double t = (xs[i] - kLength / 2) / kLength, p[3] = {1, t, t * t};
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) A[a][b] += p[a] * p[b];
+      A[a][3] += p[a] * r[i];
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b) {
+      const double f = A[b][a] / A[a][a];
+      for (int c = a; c < 4; ++c) A[b][c] -= f * A[a][c];
+    }
+  double coefficient[3];
+  for (int a = 2; a >= 0; --a) {
+    coefficient[a] = A[a][3];
+    for (int b = a + 1; b < 3; ++b) coefficient[a] -= A[a][b] * coefficient[b];
+    coefficient[a] /= A[a][a];
+  }
+  Wrinkles result;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const double t = (xs[i] - kLength / 2) / kLength;
+    r[i] -= coefficient[0] + coefficient[1] * t + coefficient[2] * t * t;
+    result.rms += r[i] * r[i];
+  }
+  result.rms = std::sqrt(result.rms / double(xs.size()));
+  std::vector<double> crestAt;
+  for (std::size_t i = 1; i + 1 < r.size(); ++i) {
+    if (!(r[i] > r[i - 1] && r[i] >= r[i + 1])) continue;
+    const double left = *std::min_element(r.begin(), r.begin() + i), right = *std::min_element(r.begin() + i + 1, r.end());
+    if (r[i] - std::max(left, right) >= 0.02) crestAt.push_back(xs[i]);
+  }
+  result.crests = int(crestAt.size());
+  if (crestAt.size() > 1) result.spacing = (crestAt.back() - crestAt.front()) / double(crestAt.size() - 1);
+  return result;
+}
+
+class FilmOnSubstrate : public ::testing::TestWithParam<BackendKind> {
+ protected:
+  void SetUp() override { HEXFLESH_SKIP_WITHOUT_DEVICE(GetParam()); }
+};
+
+TEST_P(FilmOnSubstrate, StaysFlatBelowTheCriticalStrainAndWrinklesAboveItAtTheAnalyticWavelength) {
+  // ε_c = 6.15%, λ = 6.33 mm for these moduli and a 0.5 mm film.
+  const Wrinkles below = compress(GetParam(), 0.5 * criticalStrain());
+  EXPECT_LT(below.rms, 0.02) << "flat below the critical strain";
+  EXPECT_EQ(below.crests, 0);
+  const Wrinkles above = compress(GetParam(), 1.6 * criticalStrain());
+  EXPECT_GT(above.rms, 0.1) << "wrinkled above it";
+  EXPECT_GE(above.crests, 3) << "spacing " << above.spacing << " mm, rms " << above.rms << " mm";
+  EXPECT_NEAR(above.spacing, wrinkleWavelength(), 0.25 * wrinkleWavelength())
+      << above.crests << " crests, rms " << above.rms << " mm";
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, FilmOnSubstrate, ::testing::ValuesIn(testing::testedBackends()),
+                         testing::backendName);
+
+}  // namespace
+}  // namespace hexflesh::solver
