@@ -236,7 +236,12 @@ class ProfileSampler {
     if (inRegion == 0) return;
     ++profile.stretches;
     profile.samples += inRegion;
-    const std::vector<double> residual = highPassProfile(arc, displacement, options_.lowPassSigma());
+    std::vector<double> residual = highPassProfile(arc, displacement, options_.lowPassSigma());
+    if (options_.minWavelength > 0) {
+      // Band-pass: low-pass(short) − low-pass(window) = high-pass(window) − high-pass(short).
+      const std::vector<double> shortRelief = highPassProfile(arc, displacement, options_.shortPassSigma());
+      for (std::size_t j = 0; j < residual.size(); ++j) residual[j] -= shortRelief[j];
+    }
     std::optional<double> previousArc;
     for (const ProfileDip& dip : findProfileDips(residual, options_.minDepth)) {
       const ProfileSample& s = stretch[std::size_t(dip.sample)];
@@ -346,6 +351,9 @@ void WrinkleOptions::check() const {
     throw Error(fmt::format("--window {}: must be at least 4 × --spacing ({} mm), so that the low-pass spans "
                             "several samples",
                             window, 4 * spacing));
+  if (!(minWavelength >= 0) || !(minWavelength < window) || !std::isfinite(minWavelength))
+    throw Error(fmt::format("--min-wavelength {}: must be 0 (off) or a length below --window ({} mm)", minWavelength,
+                            window));
   if (!(minDepth > 0) || !std::isfinite(minDepth))
     throw Error(fmt::format("--min-depth {}: must be a positive depth (mm)", minDepth));
   if (!(margin >= 0) || !std::isfinite(margin))
@@ -359,6 +367,10 @@ void WrinkleOptions::check() const {
 double WrinkleOptions::lowPassSigma() const {
   // exp(−2π²σ²/W²) = 1/2.
   return window * std::sqrt(2.0 * std::log(2.0)) / (2.0 * M_PI);
+}
+
+double WrinkleOptions::shortPassSigma() const {
+  return minWavelength * std::sqrt(2.0 * std::log(2.0)) / (2.0 * M_PI);
 }
 
 WrinkleFrame makeWrinkleFrame(const WrinkleOptions& options) {
@@ -485,6 +497,8 @@ nlohmann::json wrinkleMeasurementJson(const WrinkleMeasurement& m, const Wrinkle
                                 {"spacing", options.spacing},
                                 {"window", options.window},
                                 {"low_pass_sigma", options.lowPassSigma()},
+                                {"min_wavelength", options.minWavelength},
+                                {"short_pass_sigma", options.shortPassSigma()},
                                 {"min_depth", options.minDepth},
                                 {"margin", options.margin},
                                 {"region", options.region ? nlohmann::json{{"min", vectorJson(options.region->low)},

@@ -22,6 +22,8 @@ struct WrinkleOptions {
   int profiles = 9;                   ///< profiles in each of the two directions
   double spacing = 0.25;              ///< mm between samples along a profile, measured across the rays
   double window = 10;                 ///< mm: the wavelength the low-pass keeps half of (shorter: kept, longer: removed)
+  double minWavelength = 0;           ///< mm: the wavelength a second low-pass keeps half of (shorter relief, such as
+                                      ///< the voxel mesh's, is removed); 0: no such low-pass
   double minDepth = 0.05;             ///< mm: a furrow is a dip at least this deep below its lower neighbouring crest
   double margin = 5;                  ///< mm left out on each side of the surface's extent (default region only)
   std::optional<WrinkleRegion> region;  ///< rest-coordinate box the samples must lie in; default: extent − margin
@@ -30,6 +32,8 @@ struct WrinkleOptions {
   void check() const;
   /// Standard deviation of the low-pass's Gaussian, mm: the one whose transfer function halves wavelength `window`.
   double lowPassSigma() const;
+  /// The same for `minWavelength` (0 when it is 0).
+  double shortPassSigma() const;
 };
 
 /// The orthonormal frame the profiles are laid out in: `outward` as given, `up` with its outward part

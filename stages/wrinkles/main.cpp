@@ -88,8 +88,9 @@ int runWrinkles(WrinklesCommand& command) {
     options.region = WrinkleRegion{{box[0], box[1], box[2]}, {box[3], box[4], box[5]}};
   }
   options.check();
-  logInfo("options: --outward {} --up {} --profiles {} --spacing {} --window {} --min-depth {} {}", command.outward,
-          command.up, options.profiles, options.spacing, options.window, options.minDepth,
+  logInfo("options: --outward {} --up {} --profiles {} --spacing {} --window {} --min-wavelength {} --min-depth {} {}",
+          command.outward, command.up, options.profiles, options.spacing, options.window, options.minWavelength,
+          options.minDepth,
           command.region.empty() ? fmt::format("--margin {}", options.margin) : "--region " + command.region);
   const SurfaceMesh rest = loadFrame(command.rest, "rest");
   const SurfaceMesh deformed = loadFrame(command.deformed, "deformed");
@@ -133,6 +134,10 @@ int main(int argc, char** argv) {
   app.add_option("--spacing", measure.spacing, "mm between samples along a profile")->capture_default_str();
   app.add_option("--window", measure.window,
                  "mm: wavelength the low-pass keeps half of; longer shape changes are removed as gross motion")
+      ->capture_default_str();
+  app.add_option("--min-wavelength", measure.minWavelength,
+                 "mm: wavelength a second low-pass keeps half of; shorter relief (the voxel mesh's: give a few "
+                 "voxels) is removed; 0: off")
       ->capture_default_str();
   app.add_option("--min-depth", measure.minDepth, "mm: shallowest dip counted as a furrow")->capture_default_str();
   app.add_option("--margin", measure.margin, "mm left out at each side of the rest surface's extent (without --region)")

@@ -164,6 +164,34 @@ TEST(WrinkleMeasure, AWindowFarAboveTheWavelengthReadsTheFullDepth) {
   EXPECT_EQ(m.horizontal.furrows, 0);
 }
 
+TEST(WrinkleMeasure, AMinimumWavelengthRemovesVoxelScaleReliefAndKeepsTheFurrows) {
+  // Horizontal furrows (5 mm, 0.1 mm amplitude) under a relief that alternates ±0.05 mm from one sheet
+  // vertex to the next in both directions, as an embedded surface following a voxel mesh does.
+  const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
+  const auto furrows = horizontalFurrows(0.1, 5);
+  const SurfaceMesh deformed = makeSheet(kSize, kStep, flatSheet, [&](double s, double t) {
+    return furrows(s, t) + 0.05 * (std::cos(2 * M_PI * s / (2 * kStep)) + std::cos(2 * M_PI * t / (2 * kStep)));
+  });
+  WrinkleOptions options;
+  options.window = 20;
+  const WrinkleMeasurement raw = measureWrinkles(rest, deformed, options);
+  EXPECT_GT(raw.horizontal.meanFurrows, 40) << "the relief alone makes dips every voxel";
+  options.minWavelength = 3;
+  const WrinkleMeasurement m = measureWrinkles(rest, deformed, options);
+  // The band-pass keeps exp(−2π²σ²/λ²) of the short low-pass less that of the window's.
+  const auto transfer = [](double sigma, double wavelength) {
+    return std::exp(-2 * M_PI * M_PI * sigma * sigma / (wavelength * wavelength));
+  };
+  const double depth = 0.2 * (transfer(options.shortPassSigma(), 5) - transfer(options.lowPassSigma(), 5));
+  // 4%: the short low-pass (σ = 0.56 mm) spans few 0.25 mm samples and a sheet of 0.5 mm triangles, so
+  // its discrete transfer differs from the continuous one by a few percent.
+  expectFurrows(m.vertical, 10, depth, 0.04 * depth, 7.5, 5);
+  expectFurrows(m.horizontal, 0, 0, 0, 0, 0);
+  EXPECT_EQ(m.verdict, "horizontal_furrows");
+  options.minWavelength = options.window;
+  EXPECT_THROW(options.check(), Error);
+}
+
 TEST(WrinkleMeasure, VerticalFurrowsCountOnHorizontalProfilesOnly) {
   const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
   const SurfaceMesh deformed =
