@@ -33,7 +33,11 @@ for variant in model model-single-layer; do
   echo "== $variant at $voxel mm into $work"
   pipelines/hexflesh run "$work/model/$variant.yaml" --work "$work" --scenario "$work/model/frontalis.json"
   frames=("$work"/sim/surfaces/skin_outer/skin_outer_*.obj)
-  "$wrinkles" --rest "${frames[0]}" --deformed "${frames[-1]}" --outward 0,-1,0 --up 0,0,1 \
+  # Furrows, not the voxel mesh's relief: wavelengths below four voxels are filtered out and a furrow must
+  # be deeper than one voxel; the window spans more than twice the wavelength a film one voxel thick
+  # wrinkles at (docs/wrinkles.md, "The forehead").
+  "$wrinkles" --rest "${frames[0]}" --deformed "${frames[-1]}" --outward 0,-1,0 --up 0,0,1 --window 25 \
+    --min-wavelength "$(awk "BEGIN { print 4 * $voxel }")" --min-depth "$voxel" \
     --output "$work/wrinkles.json" > "$work/logs/wrinkles.log" 2>&1
   cat "$work/summary.md"
   grep -E "simulated .* steps" "$work/logs/simulate.log" || true

@@ -204,7 +204,7 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
       "# The forehead of issue 9 from BodyParts3D meshes (README.md), written by\n"
       "# hexflesh-prepare-example forehead (prepare.sh). Soft tissue {0} mm thick in front of the frontal bone,\n"
       "# the frontalis, procerus and corrugator supercilii on each side, and the galea aponeurotica anchoring\n"
-      "# the top of the frontalis; the tissue slides over the bone and is held at the cut faces.\n"
+      "# the top of the frontalis; the tissue slides over the bone and is held at the top and side cut faces.\n"
       "{1}"
       "units: {{length: mm, time: ms, mass: g}}\n\n"
       "surfaces:\n"
@@ -220,7 +220,7 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
   for (const auto& m : kMuscles)
     text += fmt::format(
         "  - name: {0}\n    level: 1\n    surfaces: [{0}]\n    material: muscle\n"
-        "    muscle: {{max_active_stress: 0.1, nurbs: {0}.nurbs}}\n",
+        "    muscle: {{max_active_stress: 0.3, nurbs: {0}.nurbs}}\n",
         m.name);
   text += "  - {name: galea, level: 1, surfaces: [galea], material: tendon}\n\n";
   text += fmt::format("grid:\n  voxel_size: {}\n  samples_per_axis: {}\n  min_inside_fraction: 0.5\n\n", o.modelVoxel,
@@ -234,8 +234,10 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
         "  epidermis: {material: stratum_corneum, thickness: 0.02}\n"
         "  layers:\n    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n\n";
   text += fmt::format(
-      "# The tissue slides over the frontal bone (section 4.4); the nodes on the faces where the forehead was\n"
-      "# cut out of the head are rigid, standing in for the tissue around it.\n"
+      "# The tissue slides over the frontal bone (section 4.4); the nodes on the top and side faces where the\n"
+      "# forehead was cut out of the head are rigid, standing in for the scalp and temples around it. The brows\n"
+      "# (the bottom face) are free: the frontalis inserts into their skin, and the lax eyelid skin below\n"
+      "# does not hold them, so they rise when it contracts.\n"
       "boundary:\n  surfaces:\n    - {{surface: bone, kind: sliding, placement: external, max_angle: 90}}\n"
       "  rigid_regions:\n    - {{name: cut_faces, outside_box: {{min: {}, max: {}}}}}\n\n"
       "visual_surfaces: [skin_outer]\n",
@@ -396,7 +398,8 @@ int prepareForehead(const ForeheadOptions& o) {
   }
 
   // The rigid box: the tissue's bounds (the grid's origin lies on their lowest corner) shrunk by the inset,
-  // except in front, so that the first layer of nodes of each cut face lies outside it. Adaptive meshing
+  // except in front and below (the skin and the brows are free), so that the first layer of nodes of each
+  // top and side cut face lies outside it. Adaptive meshing
   // moves the cut faces' vertices by a fraction of a voxel, so the crop box itself would miss some.
   Eigen::Vector3d tissueLow = tissueMesh.vertices.front(), tissueHigh = tissueLow;
   for (const auto& v : tissueMesh.vertices) {
@@ -406,6 +409,7 @@ int prepareForehead(const ForeheadOptions& o) {
   const Eigen::Vector3d inset = Eigen::Vector3d::Constant(o.rigidInset);
   Eigen::Vector3d rigidLow = tissueLow + inset;
   rigidLow.y() = low.y() - 10.0;
+  rigidLow.z() = low.z() - 10.0;
   const Eigen::Vector3d rigidHigh = tissueHigh - inset;
   for (const bool layered : {true, false}) {
     std::ofstream(output.add(o.output / (layered ? "model.yaml" : "model-single-layer.yaml")))

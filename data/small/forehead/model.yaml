@@ -1,7 +1,7 @@
 # The forehead of issue 9 from BodyParts3D meshes (README.md), written by
 # hexflesh-prepare-example forehead (prepare.sh). Soft tissue 6 mm thick in front of the frontal bone,
 # the frontalis, procerus and corrugator supercilii on each side, and the galea aponeurotica anchoring
-# the top of the frontalis; the tissue slides over the bone and is held at the cut faces.
+# the top of the frontalis; the tissue slides over the bone and is held at the top and side cut faces.
 units: {length: mm, time: ms, mass: g}
 
 surfaces:
@@ -22,32 +22,32 @@ volumes:
     level: 1
     surfaces: [frontalis_left]
     material: muscle
-    muscle: {max_active_stress: 0.1, nurbs: frontalis_left.nurbs}
+    muscle: {max_active_stress: 0.3, nurbs: frontalis_left.nurbs}
   - name: frontalis_right
     level: 1
     surfaces: [frontalis_right]
     material: muscle
-    muscle: {max_active_stress: 0.1, nurbs: frontalis_right.nurbs}
+    muscle: {max_active_stress: 0.3, nurbs: frontalis_right.nurbs}
   - name: procerus_left
     level: 1
     surfaces: [procerus_left]
     material: muscle
-    muscle: {max_active_stress: 0.1, nurbs: procerus_left.nurbs}
+    muscle: {max_active_stress: 0.3, nurbs: procerus_left.nurbs}
   - name: procerus_right
     level: 1
     surfaces: [procerus_right]
     material: muscle
-    muscle: {max_active_stress: 0.1, nurbs: procerus_right.nurbs}
+    muscle: {max_active_stress: 0.3, nurbs: procerus_right.nurbs}
   - name: corrugator_left
     level: 1
     surfaces: [corrugator_left]
     material: muscle
-    muscle: {max_active_stress: 0.1, nurbs: corrugator_left.nurbs}
+    muscle: {max_active_stress: 0.3, nurbs: corrugator_left.nurbs}
   - name: corrugator_right
     level: 1
     surfaces: [corrugator_right]
     material: muscle
-    muscle: {max_active_stress: 0.1, nurbs: corrugator_right.nurbs}
+    muscle: {max_active_stress: 0.3, nurbs: corrugator_right.nurbs}
   - {name: galea, level: 1, surfaces: [galea], material: tendon}
 
 grid:
@@ -65,12 +65,14 @@ layers:
   layers:
     - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}
 
-# The tissue slides over the frontal bone (section 4.4); the nodes on the faces where the forehead was
-# cut out of the head are rigid, standing in for the tissue around it.
+# The tissue slides over the frontal bone (section 4.4); the nodes on the top and side faces where the
+# forehead was cut out of the head are rigid, standing in for the scalp and temples around it. The brows
+# (the bottom face) are free: the frontalis inserts into their skin, and the lax eyelid skin below
+# does not hold them, so they rise when it contracts.
 boundary:
   surfaces:
     - {surface: bone, kind: sliding, placement: external, max_angle: 90}
   rigid_regions:
-    - {name: cut_faces, outside_box: {min: [-45.44, -202.27, 1542.29], max: [44.18, -140.29, 1611.71]}}
+    - {name: cut_faces, outside_box: {min: [-45.44, -202.27, 1532.00], max: [44.18, -140.29, 1611.71]}}
 
 visual_surfaces: [skin_outer]
