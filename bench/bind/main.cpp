@@ -15,6 +15,7 @@
 #include "hexflesh/Error.h"
 #include "hexflesh/RunMain.h"
 #include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/WriteBinaryPly.h"
 
 namespace hexflesh::bench {
 namespace {
@@ -37,25 +38,6 @@ SurfaceMesh fineOuterCap(int cells) {
       mesh.triangles.push_back({vertex(r, c), vertex(r + 1, c + 1), vertex(r + 1, c)});
     }
   return mesh;
-}
-
-/// Binary little-endian PLY, float coordinates: shares welded vertices, so it is a third the size of
-/// the same surface as STL and loads without welding every corner.
-void writeBinaryPly(const SurfaceMesh& mesh, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary);
-  out << "ply\nformat binary_little_endian 1.0\nelement vertex " << mesh.vertices.size()
-      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh.triangles.size()
-      << "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : mesh.vertices) {
-    const float xyz[3] = {float(p.x()), float(p.y()), float(p.z())};
-    out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
-  }
-  for (const auto& t : mesh.triangles) {
-    const unsigned char three = 3;
-    out.write(reinterpret_cast<const char*>(&three), 1);
-    out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(std::int32_t));
-  }
-  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
 }
 
 /// The face scene's model.yaml with the fine cap as a further surface and the only visual surface,

@@ -9,6 +9,7 @@
 #include "hexflesh/AtomicOutput.h"
 #include "hexflesh/Error.h"
 #include "hexflesh/Log.h"
+#include "hexflesh/WriteBinaryPly.h"
 
 namespace hexflesh::prepare {
 

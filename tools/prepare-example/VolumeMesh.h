@@ -6,7 +6,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <filesystem>
 #include <functional>
 #include <vector>
 
@@ -63,8 +62,5 @@ SurfaceMesh subMesh(const SurfaceMesh& mesh, const std::vector<std::int32_t>& tr
 /// vertices (lexicographic z, y, x) and triangles (rotated to start at their lowest vertex, then
 /// sorted) in a canonical order, so the bytes written do not depend on how the mesh was computed.
 void canonicalise(SurfaceMesh& mesh);
-
-/// Writes a binary little-endian PLY (float x y z; uchar-int triangle lists). Throws Error naming the file.
-void writeBinaryPly(const SurfaceMesh& mesh, const std::filesystem::path& path);
 
 }  // namespace hexflesh::prepare
