@@ -2,8 +2,10 @@
 // tissue is a closed, outward-facing mesh lying within the soft-tissue thickness in front of the frontal
 // bone (distances by Embree, independent of the OpenVDB grids that made it), preparation gives the same
 // bytes twice, and at 2 mm voxels the stages give the element count the tissue's volume predicts, fibres
-// in every muscle, sliding nodes on the bone and rigid nodes only at the cut faces. The armadillo: about
-// the paper's 15,107 elements at 2.5 mm, rigid feet.
+// in every muscle, sliding nodes on the bone and rigid nodes only at the cut faces; at 1 mm, under the
+// frontalis contraction, the multi-layer skin forms horizontal furrows at the wavelength of its outer
+// layer and the single-layer skin none (the paper's Figures 11-12). The armadillo: about the paper's
+// 15,107 elements at 2.5 mm, rigid feet.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +17,8 @@
 #include "hexflesh/SurfaceMesh.h"
 #include "hexflesh/SurfaceProximity.h"
 #include "hexflesh/TableFile.h"
+
+#include <nlohmann/json.hpp>
 
 namespace hexflesh {
 namespace {
@@ -36,10 +40,11 @@ std::string readBytes(const fs::path& path) {
   return bytes.str();
 }
 
-/// Copies a shipped example and sets its voxel size; returns the copied model.yaml.
-fs::path coarseCopy(const std::string& example, const fs::path& folder, const std::string& voxel) {
+/// Copies a shipped example and sets the voxel size of its model description `file`; returns the copy.
+fs::path coarseCopy(const std::string& example, const fs::path& folder, const std::string& voxel,
+                    const std::string& file = "model.yaml") {
   test::copyExample(example, folder);
-  const fs::path model = folder / "model.yaml";
+  const fs::path model = folder / file;
   std::string text = readBytes(model);
   const auto at = text.find("voxel_size: ");
   EXPECT_NE(at, std::string::npos);
@@ -188,6 +193,45 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
   }
   EXPECT_GT(sliding, 0);
   EXPECT_GT(held, 0);
+}
+
+/// Generates `file` of the forehead at 1 mm, simulates frontalis.json and measures the skin's furrows as
+/// scripts/forehead.sh does; returns the measure's JSON.
+nlohmann::json foreheadFurrowsAtOneMillimetre(const std::string& file) {
+  const fs::path work = scratchFolder();
+  const std::string model = coarseCopy("forehead", work / "model", "1", file).string();
+  const bool layered = file == "model.yaml";
+  for (const char* stage : {"voxelise", "layers", "fibres", "boundary", "bind", "assemble"}) {
+    if (!layered && std::string(stage) == "layers") continue;
+    const auto result = runCommand(stageCommand(stage, work, "", model));
+    EXPECT_EQ(result.exitCode, 0) << stage << ": " << result.output;
+  }
+  const auto simulated = runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " +
+                                    (work / "model.h5").string() + " --work " + (work / "sim").string() +
+                                    " --scenario " + (work / "model/frontalis.json").string() + " --backend cpu");
+  EXPECT_EQ(simulated.exitCode, 0) << simulated.output;
+  const fs::path frames = work / "sim/surfaces/skin_outer";
+  const auto measured = runCommand(test::executable("wrinkles", "hexflesh-wrinkles") + " --rest " +
+                                   (frames / "skin_outer_00000.obj").string() + " --deformed " +
+                                   (frames / "skin_outer_00024.obj").string() +
+                                   " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
+                                   " --output " + (work / "wrinkles.json").string());
+  EXPECT_EQ(measured.exitCode, 0) << measured.output;
+  std::ifstream in(work / "wrinkles.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(ForeheadExample, AtOneMillimetreTheLayeredSkinFurrowsHorizontallyAndTheSingleLayerSkinDoesNot) {
+  const nlohmann::json layered = foreheadFurrowsAtOneMillimetre("model.yaml");
+  EXPECT_EQ(layered["verdict"], "horizontal_furrows") << layered["verdict_line"];
+  // A stiff film on a soft substrate wrinkles at λ = 2πh (E_f / 3E_s)^(1/3): at 1 mm the outer layer of
+  // elements blends 0.02 mm of stratum corneum (48 MPa) into dermis (0.0814 MPa), over dermis.
+  const double film = 0.02 * 48 + 0.98 * 0.0814, substrate = 0.0814;
+  const double wavelength = 2 * M_PI * 1.0 * std::cbrt(film / (3 * substrate));
+  ASSERT_TRUE(layered["vertical"]["mean_spacing"].is_number());
+  EXPECT_NEAR(layered["vertical"]["mean_spacing"].get<double>(), wavelength, 0.25 * wavelength);
+  const nlohmann::json single = foreheadFurrowsAtOneMillimetre("model-single-layer.yaml");
+  EXPECT_EQ(single["verdict"], "no_furrows") << single["verdict_line"];
 }
 
 TEST(ArmadilloExample, AboutThePapersElementCountWithRigidFeet) {
