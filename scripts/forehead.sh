@@ -33,11 +33,11 @@ for variant in model model-single-layer; do
   echo "== $variant at $voxel mm into $work"
   pipelines/hexflesh run "$work/model/$variant.yaml" --work "$work" --scenario "$work/model/frontalis.json"
   frames=("$work"/sim/surfaces/skin_outer/skin_outer_*.obj)
-  # Furrows, not the voxel mesh's relief: wavelengths below four voxels are filtered out and a furrow must
-  # be deeper than one voxel; the window spans more than twice the wavelength a film one voxel thick
-  # wrinkles at (docs/wrinkles.md, "The forehead").
+  # Furrows of the forehead, not the voxel mesh's relief: relief shorter than 4 mm is filtered out, a furrow
+  # must be at least 1 mm deep, the window spans more than twice the furrows' spacing, and the region is the
+  # forehead above the brows (the eyebrow landmark FMA71098 ends at z = 1553.5; docs/wrinkles.md, "The forehead").
   "$wrinkles" --rest "${frames[0]}" --deformed "${frames[-1]}" --outward 0,-1,0 --up 0,0,1 --window 25 \
-    --min-wavelength "$(awk "BEGIN { print 4 * $voxel }")" --min-depth "$voxel" \
+    --min-wavelength 4 --min-depth 1 --region=-40.5,-250,1554,39.3,-100,1606.8 \
     --output "$work/wrinkles.json" > "$work/logs/wrinkles.log" 2>&1
   cat "$work/summary.md"
   grep -E "simulated .* steps" "$work/logs/simulate.log" || true

@@ -215,7 +215,8 @@ nlohmann::json foreheadFurrowsAtOneMillimetre(const std::string& file) {
                                    (frames / "skin_outer_00000.obj").string() + " --deformed " +
                                    (frames / "skin_outer_00024.obj").string() +
                                    " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
-                                   " --output " + (work / "wrinkles.json").string());
+                                   " --region=-40.5,-250,1554,39.3,-100,1606.8 --output " +
+                                   (work / "wrinkles.json").string());
   EXPECT_EQ(measured.exitCode, 0) << measured.output;
   std::ifstream in(work / "wrinkles.json");
   return nlohmann::json::parse(in);
