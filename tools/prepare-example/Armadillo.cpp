@@ -37,21 +37,15 @@ int prepareArmadillo(const ArmadilloOptions& o) {
   // Millimetres: the scale that makes the volume `elements` voxels, so that the grid has about that many
   // elements (a voxel becomes one when more than half of it lies inside).
   const double scale = std::cbrt(o.elements * o.modelVoxel * o.modelVoxel * o.modelVoxel / sourceVolume);
-  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
-  for (const auto& v : body.vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
+  const Eigen::AlignedBox3d source = vertexBounds(body);
+  Eigen::Vector3d low = source.min(), high = source.max();
   // Feet on y = 0, centred over the origin in x and z; +y stays up.
   const Eigen::Vector3d shift(-0.5 * (low.x() + high.x()), -low.y(), -0.5 * (low.z() + high.z()));
   for (auto& v : body.vertices) v = scale * (v + shift);
   canonicalise(body);
-  low = Eigen::Vector3d::Constant(1e300);
-  high = -low;
-  for (const auto& v : body.vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
+  const Eigen::AlignedBox3d scaled = vertexBounds(body);
+  low = scaled.min();
+  high = scaled.max();
   const double volume = enclosedVolume(body);
   logInfo("body: {} triangles, scale {:.4f} mm per unit, {:.1f} x {:.1f} x {:.1f} mm, volume {:.0f} mm³ = {:.0f} voxels of "
           "{} mm",

@@ -139,13 +139,9 @@ SurfaceMesh muscleStrip(const SurfaceMesh& muscle, const Eigen::Vector3d& axis, 
                         double closing, double adaptivity) {
   const Eigen::Vector3d across = axis.cross(Eigen::Vector3d::UnitY()).normalized();
   const Eigen::Vector3d centre = vertexCentroid(muscle);
-  Eigen::Vector3d low = muscle.vertices.front(), high = low;
-  for (const auto& v : muscle.vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
+  const Eigen::AlignedBox3d bounds = vertexBounds(muscle);
   const auto muscleGrid = meshDistanceGrid(muscle, voxel, closing + 4.0 * voxel, 4.0 * voxel);
-  DenseField dilated = DenseField::covering(low, high, voxel, int(std::ceil(closing / voxel)) + 4);
+  DenseField dilated = DenseField::covering(bounds.min(), bounds.max(), voxel, int(std::ceil(closing / voxel)) + 4);
   const auto& muscleTree = muscleGrid->tree();
   dilated.fill([&](const openvdb::Coord& c, const Eigen::Vector3d&) { return float(muscleTree.getValue(c) - closing); });
   const SurfaceMesh dilatedMesh = levelSetMesh(dilated, {}, 0.0, muscle.name + " dilated");
@@ -275,8 +271,7 @@ int prepareForehead(const ForeheadOptions& o) {
   requireClosed(bone);
   const double T = o.thickness, h = o.voxel;
   const auto boneGrid = meshDistanceGrid(bone, h, T + 4.0 * h, 4.0 * h);
-  Eigen::Vector3d boneLow = bone.vertices.front();
-  for (const auto& v : bone.vertices) boneLow = boneLow.cwiseMin(v);
+  const Eigen::Vector3d boneLow = vertexBounds(bone).min();
   // The crop box; its front lies beyond any tissue, so that the outer skin is never cut.
   const Eigen::Vector3d low(o.midline - o.halfWidth, boneLow.y() - T - 4.0, o.bottom);
   const Eigen::Vector3d high(o.midline + o.halfWidth, o.back, o.top);
@@ -400,18 +395,14 @@ int prepareForehead(const ForeheadOptions& o) {
 
   // The rigid box: the tissue's bounds (the grid's origin lies on their lowest corner) shrunk by the inset,
   // except in front and below (the skin and the brows are free), so that the first layer of nodes of each
-  // top and side cut face lies outside it. Adaptive meshing
-  // moves the cut faces' vertices by a fraction of a voxel, so the crop box itself would miss some.
-  Eigen::Vector3d tissueLow = tissueMesh.vertices.front(), tissueHigh = tissueLow;
-  for (const auto& v : tissueMesh.vertices) {
-    tissueLow = tissueLow.cwiseMin(v);
-    tissueHigh = tissueHigh.cwiseMax(v);
-  }
+  // top and side cut face lies outside it. Adaptive meshing moves the cut faces' vertices by a fraction
+  // of a voxel, so the crop box itself would miss some.
+  const Eigen::AlignedBox3d tissueBounds = vertexBounds(tissueMesh);
   const Eigen::Vector3d inset = Eigen::Vector3d::Constant(o.rigidInset);
-  Eigen::Vector3d rigidLow = tissueLow + inset;
+  Eigen::Vector3d rigidLow = tissueBounds.min() + inset;
   rigidLow.y() = low.y() - 10.0;
   rigidLow.z() = low.z() - 10.0;
-  const Eigen::Vector3d rigidHigh = tissueHigh - inset;
+  const Eigen::Vector3d rigidHigh = tissueBounds.max() - inset;
   for (const bool layered : {true, false}) {
     std::ofstream(output.add(o.output / (layered ? "model.yaml" : "model-single-layer.yaml")))
         << modelDescription(o, rigidLow, rigidHigh, layered);

@@ -129,6 +129,12 @@ SurfaceMesh levelSetMesh(const DenseField& field, const std::vector<bool>& keep,
   return mesh;
 }
 
+Eigen::AlignedBox3d vertexBounds(const SurfaceMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const auto& v : mesh.vertices) box.extend(v);
+  return box;
+}
+
 double enclosedVolume(const SurfaceMesh& mesh) {
   double volume = 0.0;
   for (const auto& t : mesh.triangles)

@@ -5,6 +5,7 @@
 #include <openvdb/openvdb.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -47,6 +48,9 @@ std::vector<bool> connectedInside(const DenseField& field, const openvdb::Coord&
 /// (OpenVDB volumeToMesh). Throws Error naming `name` if the result is not closed.
 SurfaceMesh levelSetMesh(const DenseField& field, const std::vector<bool>& keep, double adaptivity,
                          const std::string& name);
+
+/// The smallest axis-aligned box holding every vertex of a mesh that has some.
+Eigen::AlignedBox3d vertexBounds(const SurfaceMesh& mesh);
 
 /// Volume enclosed by a closed mesh (divergence theorem), mm³; negative if its normals point inward.
 double enclosedVolume(const SurfaceMesh& mesh);
