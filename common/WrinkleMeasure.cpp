@@ -364,14 +364,14 @@ void WrinkleOptions::check() const {
                             formatVector(region->high)));
 }
 
-double WrinkleOptions::lowPassSigma() const {
-  // exp(−2π²σ²/W²) = 1/2.
-  return window * std::sqrt(2.0 * std::log(2.0)) / (2.0 * M_PI);
-}
+namespace {
+/// The σ of the Gaussian low-pass that keeps half of a wave of this length: exp(−2π²σ²/λ²) = 1/2.
+double sigmaHalving(double wavelength) { return wavelength * std::sqrt(2.0 * std::log(2.0)) / (2.0 * M_PI); }
+}  // namespace
 
-double WrinkleOptions::shortPassSigma() const {
-  return minWavelength * std::sqrt(2.0 * std::log(2.0)) / (2.0 * M_PI);
-}
+double WrinkleOptions::lowPassSigma() const { return sigmaHalving(window); }
+
+double WrinkleOptions::shortPassSigma() const { return sigmaHalving(minWavelength); }
 
 WrinkleFrame makeWrinkleFrame(const WrinkleOptions& options) {
   options.check();
