@@ -50,6 +50,18 @@ hexflesh_header_only_target(nlohmann_json::nlohmann_json nlohmann_json nlohmann/
 hexflesh_header_only_target(CLI11::CLI11 CLI11 CLI/CLI.hpp)
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+option(HEXFLESH_WERROR "Treat compiler warnings as errors" OFF)
+if(HEXFLESH_WERROR)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
+# HEXFLESH_SANITIZE: a list for -fsanitize=, e.g. address,undefined (use a build folder of its own).
+set(HEXFLESH_SANITIZE "" CACHE STRING "Sanitizers to build with, as -fsanitize= takes them (e.g. address,undefined)")
+if(HEXFLESH_SANITIZE)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=${HEXFLESH_SANITIZE}>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>)
+  add_link_options(-fsanitize=${HEXFLESH_SANITIZE})
+endif()
 # x86-64-v2 brings the popcount instruction the tile masks count with; it adds no FMA, so floating
 # point results stay the same on every x86-64 machine.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -57,7 +69,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 
 include(AddSubfolders)
-configure_file(cmake/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/hexflesh/Version.h @ONLY)
+include(HexfleshLibrary)
 
 add_subdirectory(common)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt)

@@ -1,33 +1,26 @@
-# hexflesh_core: what every executable needs, the solver included: tables (HDF5), hashing, logging,
-# atomic outputs and the grid frame. It links no OpenVDB or Embree, so the solver can be carried to a
-# GPU machine with only CUDA, HDF5 and TBB.
-add_library(hexflesh_core STATIC
-  AtomicOutput.cpp
-  GridFrameFile.cpp
-  Hash.cpp
-  Log.cpp
-  Provenance.cpp
-  RunMain.cpp
-  TableFile.cpp)
-target_include_directories(hexflesh_core PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_include_directories(hexflesh_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+# What two or more stages, or the contract between them, use: one library per concept folder, its
+# headers beside its sources, included as "hexflesh/<folder>/X.h" (docs/architecture.md draws the
+# layers and what may include what). Third-party libraries stay private wherever no header names
+# their types, so a stage links only what it calls.
 find_package(fmt REQUIRED)
-target_link_libraries(hexflesh_core PUBLIC ${HDF5_C_LIBRARIES} fmt::fmt-header-only Threads::Threads)
-set_target_properties(hexflesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/Version.h.in ${PROJECT_BINARY_DIR}/include/hexflesh/Version.h @ONLY)
 
+# The solver needs only these: they link no OpenVDB, Embree or assimp, so hexflesh-simulate can be
+# carried to a GPU machine with only CUDA, HDF5 and TBB.
+add_subdirectory(util)
+add_subdirectory(grid)
+add_subdirectory(hdf5)
 if(HEXFLESH_SOLVER_ONLY)
   return()
 endif()
 
-# hexflesh_common: the geometry and model library the generation stages stand on. One concept per
-# file pair (common/X.cpp with common/hexflesh/X.h); every .cpp here not in the core belongs to it.
-file(GLOB common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-get_target_property(core_sources hexflesh_core SOURCES)
-foreach(core_source ${core_sources})
-  list(REMOVE_ITEM common_sources ${CMAKE_CURRENT_SOURCE_DIR}/${core_source})
-endforeach()
-add_library(hexflesh_common STATIC ${common_sources})
-target_link_libraries(hexflesh_common PUBLIC
-  hexflesh_core TBB::tbb Eigen3::Eigen OpenVDB::openvdb embree assimp::assimp yaml-cpp
-  nlohmann_json::nlohmann_json CLI11::CLI11)
+add_subdirectory(model)
+add_subdirectory(mesh)
+add_subdirectory(scene)
+add_subdirectory(nurbs)
+add_subdirectory(voxel)
+add_subdirectory(sampling)
+add_subdirectory(vdb)
+add_subdirectory(tables)
+add_subdirectory(stage)
+add_subdirectory(inputs)

@@ -1,6 +1,6 @@
 #include "hexflesh/solver/Backend.h"
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 

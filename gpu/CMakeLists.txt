@@ -1,21 +1,13 @@
 # hexflesh_solver: the TLED solver. The element and node kernels are HEXFLESH_HOST_DEVICE functions in
 # headers (hexflesh/solver/StepKernels.h), called by the TBB backend (CpuBackend.cpp) and, when nvcc is
-# found, by the CUDA backend (CudaBackend.cu). It links only hexflesh_core, TBB, the CUDA runtime and
+# found, by the CUDA backend (CudaBackend.cu). It links only hexflesh_util, _grid and _hdf5, TBB, the CUDA runtime and
 # header-only libraries, so hexflesh-simulate can be carried to a GPU machine without OpenVDB or Embree.
 
-add_library(hexflesh_solver STATIC
-  Backend.cpp
-  CpuBackend.cpp
-  Scenario.cpp
-  Simulation.cpp
-  SimulationOutput.cpp
-  Solver.cpp
-  SolverData.cpp
-  SolverModel.cpp
-  SyntheticModels.cpp)
-target_include_directories(hexflesh_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hexflesh_solver PUBLIC hexflesh_core TBB::tbb PRIVATE nlohmann_json::nlohmann_json)
-set_target_properties(hexflesh_solver PROPERTIES POSITION_INDEPENDENT_CODE ON)
+hexflesh_add_library(hexflesh_solver FOLDER solver
+  SOURCES Backend.cpp CpuBackend.cpp Scenario.cpp Simulation.cpp SimulationOutput.cpp Solver.cpp SolverData.cpp
+          SolverModel.cpp SyntheticModels.cpp
+  PUBLIC hexflesh_util hexflesh_grid hexflesh_hdf5 TBB::tbb
+  PRIVATE nlohmann_json::nlohmann_json)
 
 if(HEXFLESH_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)

@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 #include "hexflesh/solver/Backend.h"
 #include "hexflesh/solver/StepKernels.h"
 

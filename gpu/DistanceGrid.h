@@ -4,7 +4,7 @@
 // samples around the surface's sliding nodes (docs/solver.md, "slidingSurfaces").
 #include <cstdint>
 
-#include "hexflesh/HostDevice.h"
+#include "hexflesh/util/HostDevice.h"
 #include "hexflesh/solver/SmallMatrix.h"
 
 namespace hexflesh::solver {

@@ -5,10 +5,10 @@
 // the centre from the total displacements, the neo-Hookean second Piola–Kirchhoff stress plus the
 // active fibre stress, the nodal forces f_c = V · F S ∇N_c, and Flanagan–Belytschko hourglass forces
 // f_c = k Σ_α Γ_αc (Σ_d Γ_αd u_d), k calibrated on pure bending. Every element of a model is the same axis-aligned voxel, so ∇N, V
-// and Γ come in one ElementShape shared by all (see Precompute.h).
+// and Γ come in one ElementShape shared by all (computeElementShape, SolverData.h).
 #include <cstdint>
 
-#include "hexflesh/HostDevice.h"
+#include "hexflesh/util/HostDevice.h"
 #include "hexflesh/solver/SmallMatrix.h"
 
 namespace hexflesh::solver {

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/Hash.h"
-#include "hexflesh/Log.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
+#include "hexflesh/util/Log.h"
 #include "hexflesh/solver/SimulationOutput.h"
 #include "hexflesh/solver/Solver.h"
 

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 namespace {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/solver/Solver.h"
 
 namespace hexflesh::solver {

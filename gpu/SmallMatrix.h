@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "hexflesh/HostDevice.h"
+#include "hexflesh/util/HostDevice.h"
 
 // Asks nvcc to unroll a loop with a constant trip count (so small arrays stay in registers); the host
 // compiler unrolls such loops at -O2 by itself.

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 #include "hexflesh/solver/StepKernels.h"
 
 namespace hexflesh::solver {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 

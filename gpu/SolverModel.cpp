@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh::solver {
 namespace {

@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/WriteBinaryStl.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/mesh/WriteBinaryStl.h"
 
 namespace hexflesh::test {
 

@@ -10,8 +10,8 @@
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
-#include "hexflesh/ModelDescription.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/model/ModelDescription.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh::bench {
 namespace {

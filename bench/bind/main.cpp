@@ -12,10 +12,10 @@
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/WriteBinaryPly.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/mesh/WriteBinaryPly.h"
 
 namespace hexflesh::bench {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh::bench {
 namespace {

@@ -1,2 +1,2 @@
 add_executable(bench_nurbs main.cpp)
-target_link_libraries(bench_nurbs PRIVATE hexflesh_common hexflesh_bench_scenes CLI11::CLI11)
+target_link_libraries(bench_nurbs PRIVATE hexflesh_nurbs hexflesh_fit_muscle hexflesh_bench_scenes TBB::tbb CLI11::CLI11)

@@ -19,11 +19,11 @@
 #include <functional>
 
 #include "BenchRunner.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/NurbsFibreDirection.h"
-#include "hexflesh/NurbsFitMuscleTube.h"
-#include "hexflesh/NurbsInverse.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/nurbs/NurbsFibreDirection.h"
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
+#include "hexflesh/nurbs/NurbsInverse.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {

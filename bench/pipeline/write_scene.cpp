@@ -6,7 +6,7 @@
 #include <fmt/core.h>
 
 #include "BenchScenes.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/RunMain.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Writes a benchmark scene (meshes and model.yaml) into a folder and prints the model.yaml path"};

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <thread>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::bench {
 

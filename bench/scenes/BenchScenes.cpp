@@ -5,11 +5,11 @@
 #include <cmath>
 #include <fstream>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/NurbsFile.h"
-#include "hexflesh/NurbsFitMuscleTube.h"
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/WriteBinaryStl.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/nurbs/NurbsFile.h"
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/mesh/WriteBinaryStl.h"
 
 namespace hexflesh::bench {
 namespace {

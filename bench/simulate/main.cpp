@@ -27,9 +27,9 @@
 #include <cuda_runtime.h>
 #endif
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
 #include "hexflesh/solver/Solver.h"
 #include "hexflesh/solver/SyntheticModels.h"
 

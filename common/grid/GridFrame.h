@@ -2,7 +2,7 @@
 #include <array>
 #include <cstdint>
 
-#include "hexflesh/HostDevice.h"
+#include "hexflesh/util/HostDevice.h"
 
 namespace hexflesh {
 

@@ -1,11 +1,11 @@
-#include "hexflesh/TileBox.h"
+#include "hexflesh/grid/TileBox.h"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <regex>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

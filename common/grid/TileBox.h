@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/GridFrame.h"
+#include "hexflesh/grid/GridFrame.h"
 
 namespace hexflesh {
 

@@ -1,8 +1,8 @@
-#include "hexflesh/GridFrameFile.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
 
 #include <fmt/core.h>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

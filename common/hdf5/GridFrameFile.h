@@ -1,8 +1,8 @@
 #pragma once
 #include <string>
 
-#include "hexflesh/GridFrame.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/grid/GridFrame.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh {
 

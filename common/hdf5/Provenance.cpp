@@ -1,4 +1,4 @@
-#include "hexflesh/Provenance.h"
+#include "hexflesh/hdf5/Provenance.h"
 
 namespace hexflesh {
 

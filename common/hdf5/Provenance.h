@@ -1,7 +1,7 @@
 #pragma once
 #include <string>
 
-#include "hexflesh/TableFile.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh {
 

@@ -1,11 +1,11 @@
-#include "hexflesh/TableFile.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 #include <fmt/core.h>
 #include <hdf5.h>
 
 #include <numeric>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

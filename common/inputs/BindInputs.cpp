@@ -1,10 +1,10 @@
-#include "hexflesh/BindInputs.h"
+#include "hexflesh/inputs/BindInputs.h"
 
 #include <tbb/parallel_for.h>
 
-#include "hexflesh/Hash.h"
+#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 

@@ -1,11 +1,11 @@
-#include "hexflesh/BoundaryInputs.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
 
 #include <tbb/parallel_for.h>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Hash.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {

@@ -2,9 +2,9 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/ModelDescription.h"
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/TileBox.h"
+#include "hexflesh/model/ModelDescription.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/grid/TileBox.h"
 
 namespace hexflesh {
 

@@ -1,11 +1,11 @@
-#include "hexflesh/FibresInputs.h"
+#include "hexflesh/inputs/FibresInputs.h"
 
 #include <fmt/core.h>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Hash.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 

@@ -1,9 +1,9 @@
-#include "hexflesh/LayersInputs.h"
+#include "hexflesh/inputs/LayersInputs.h"
 
-#include "hexflesh/Hash.h"
-#include "hexflesh/LayerMaterials.h"
+#include "hexflesh/util/Hash.h"
+#include "hexflesh/model/LayerMaterialSetup.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 

@@ -1,10 +1,10 @@
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 
-#include "hexflesh/Hash.h"
+#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
 
 namespace hexflesh {

@@ -2,10 +2,10 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/ModelDescription.h"
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/TileBox.h"
-#include "hexflesh/VoxeliseVolumes.h"
+#include "hexflesh/model/ModelDescription.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/grid/TileBox.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -10,7 +10,7 @@
 #include <map>
 #include <unordered_map>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

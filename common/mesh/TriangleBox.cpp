@@ -1,4 +1,4 @@
-#include "hexflesh/TriangleBox.h"
+#include "hexflesh/mesh/TriangleBox.h"
 
 #include <Eigen/Geometry>
 

@@ -1,11 +1,11 @@
-#include "hexflesh/WriteBinaryPly.h"
+#include "hexflesh/mesh/WriteBinaryPly.h"
 
 #include <fmt/core.h>
 
 #include <cstdint>
 #include <fstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

@@ -1,7 +1,7 @@
 #pragma once
 #include <filesystem>
 
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 

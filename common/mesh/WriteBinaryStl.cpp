@@ -1,11 +1,11 @@
-#include "hexflesh/WriteBinaryStl.h"
+#include "hexflesh/mesh/WriteBinaryStl.h"
 
 #include <fmt/core.h>
 
 #include <cstdio>
 #include <fstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

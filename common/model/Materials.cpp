@@ -1,4 +1,4 @@
-#include "hexflesh/Materials.h"
+#include "hexflesh/model/Materials.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/ModelDescription.h"
+#include "hexflesh/model/ModelDescription.h"
 
 #include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <set>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

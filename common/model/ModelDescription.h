@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/Materials.h"
+#include "hexflesh/model/Materials.h"
 
 namespace hexflesh {
 

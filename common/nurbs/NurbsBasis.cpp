@@ -1,4 +1,4 @@
-#include "hexflesh/NurbsBasis.h"
+#include "hexflesh/nurbs/NurbsBasis.h"
 
 #include <algorithm>
 

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "hexflesh/NurbsInverse.h"
+#include "hexflesh/nurbs/NurbsInverse.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/NurbsFile.h"
+#include "hexflesh/nurbs/NurbsFile.h"
 
 #include <fmt/core.h>
 
@@ -9,8 +9,8 @@
 #include <sstream>
 #include <vector>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

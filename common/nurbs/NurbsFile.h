@@ -3,7 +3,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "hexflesh/NurbsSurface.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
 
 namespace hexflesh {
 

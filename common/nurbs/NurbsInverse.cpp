@@ -1,4 +1,4 @@
-#include "hexflesh/NurbsInverse.h"
+#include "hexflesh/nurbs/NurbsInverse.h"
 
 #include <fmt/core.h>
 
@@ -9,7 +9,7 @@
 #include <limits>
 #include <numeric>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/NurbsVolume.h"
-#include "hexflesh/NurbsVolumeEvaluator.h"
+#include "hexflesh/nurbs/NurbsVolume.h"
+#include "hexflesh/nurbs/NurbsVolumeEvaluator.h"
 
 namespace hexflesh {
 

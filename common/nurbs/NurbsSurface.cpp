@@ -1,12 +1,12 @@
-#include "hexflesh/NurbsSurface.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
 
 #include <fmt/core.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/nurbs/NurbsBasis.h"
 
 namespace hexflesh {
 namespace {

@@ -1,11 +1,11 @@
-#include "hexflesh/NurbsVolume.h"
+#include "hexflesh/nurbs/NurbsVolume.h"
 
 #include <fmt/core.h>
 
 #include <cmath>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/nurbs/NurbsBasis.h"
 
 namespace hexflesh {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/NurbsSurface.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
 
 namespace hexflesh {
 

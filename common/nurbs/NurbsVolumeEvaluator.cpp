@@ -1,8 +1,8 @@
-#include "hexflesh/NurbsVolumeEvaluator.h"
+#include "hexflesh/nurbs/NurbsVolumeEvaluator.h"
 
 #include <cmath>
 
-#include "hexflesh/NurbsBasis.h"
+#include "hexflesh/nurbs/NurbsBasis.h"
 
 namespace hexflesh {
 namespace {

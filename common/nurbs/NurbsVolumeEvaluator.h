@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "hexflesh/NurbsVolume.h"
+#include "hexflesh/nurbs/NurbsVolume.h"
 
 namespace hexflesh {
 

@@ -1,10 +1,10 @@
-#include "hexflesh/PlaceGrid.h"
+#include "hexflesh/sampling/PlaceGrid.h"
 
 #include <fmt/core.h>
 
 #include <cmath>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

@@ -1,8 +1,8 @@
 #pragma once
 #include <Eigen/Core>
 
-#include "hexflesh/GridFrame.h"
-#include "hexflesh/ModelDescription.h"
+#include "hexflesh/grid/GridFrame.h"
+#include "hexflesh/model/ModelDescription.h"
 
 namespace hexflesh {
 

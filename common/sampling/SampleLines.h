@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/LevelRules.h"
-#include "hexflesh/RayScene.h"
-#include "hexflesh/VoxeliseVolumes.h"
+#include "hexflesh/voxel/LevelRules.h"
+#include "hexflesh/scene/RayScene.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh {
 

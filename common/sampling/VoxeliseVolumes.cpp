@@ -1,4 +1,4 @@
-#include "hexflesh/VoxeliseVolumes.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -9,11 +9,11 @@
 #include <cmath>
 #include <limits>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/PlaceGrid.h"
-#include "hexflesh/SampleLines.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/sampling/PlaceGrid.h"
+#include "hexflesh/sampling/SampleLines.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 namespace {

@@ -1,10 +1,10 @@
 #pragma once
 #include <vector>
 
-#include "hexflesh/LevelRules.h"
-#include "hexflesh/ModelDescription.h"
-#include "hexflesh/RayScene.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/voxel/LevelRules.h"
+#include "hexflesh/model/ModelDescription.h"
+#include "hexflesh/scene/RayScene.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 

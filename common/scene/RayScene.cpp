@@ -1,4 +1,4 @@
-#include "hexflesh/RayScene.h"
+#include "hexflesh/scene/RayScene.h"
 
 #include <embree3/rtcore.h>
 #include <fmt/core.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

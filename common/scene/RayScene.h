@@ -3,7 +3,7 @@
 #include <memory>
 #include <vector>
 
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 

@@ -1,13 +1,13 @@
-#include "hexflesh/StageCache.h"
+#include "hexflesh/stage/StageCache.h"
 
 #include <fmt/core.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
 
 namespace hexflesh {
 

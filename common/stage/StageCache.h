@@ -5,7 +5,7 @@
 
 namespace hexflesh {
 
-/// The stage cache of DESIGN.md. A run of a stage is identified by its key: the hash of the program
+/// The stage cache (docs/architecture.md). A run of a stage is identified by its key: the hash of the program
 /// version, the stage's parameters and the content of its inputs. After a complete run the stage
 /// records the key and its outputs in `<folder>/<stage>.manifest.json`; a later run with the same key
 /// whose outputs all exist has nothing to do.

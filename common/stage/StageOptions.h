@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "hexflesh/TileBox.h"
+#include "hexflesh/grid/TileBox.h"
 
 namespace hexflesh {
 

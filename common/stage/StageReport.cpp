@@ -1,11 +1,11 @@
-#include "hexflesh/StageReport.h"
+#include "hexflesh/stage/StageReport.h"
 
 #include <fmt/core.h>
 
 #include <fstream>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
 
 namespace hexflesh {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/StageCache.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/stage/StageCache.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/StageSummary.h"
+#include "hexflesh/stage/StageSummary.h"
 
 #include <fmt/core.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

@@ -1,10 +1,10 @@
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/tables/ElementsTable.h"
 
 #include <fmt/core.h>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/GridFrameFile.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh {
 namespace {

@@ -1,8 +1,8 @@
 #pragma once
 #include <filesystem>
 
-#include "hexflesh/Provenance.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 

@@ -1,12 +1,12 @@
-#include "hexflesh/FibresFile.h"
+#include "hexflesh/tables/FibresTable.h"
 
-#include "hexflesh/GridFrameFile.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh {
 
 void writeMuscleFibres(const std::filesystem::path& path, const VoxelModel& model,
-                       const std::vector<MuscleVolume>& muscles, const std::vector<MuscleFibres>& fibres,
+                       const std::vector<FibreMuscle>& muscles, const std::vector<MuscleFibres>& fibres,
                        const Provenance& provenance) {
   TableFile file(path, TableFile::Mode::Create);
   file.setAttribute("/", "format", std::string("hexflesh-fibres"));

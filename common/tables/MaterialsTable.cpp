@@ -1,7 +1,7 @@
-#include "hexflesh/LayerMaterialsFile.h"
+#include "hexflesh/tables/MaterialsTable.h"
 
-#include "hexflesh/GridFrameFile.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh {
 

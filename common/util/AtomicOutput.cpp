@@ -1,9 +1,9 @@
-#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/util/AtomicOutput.h"
 
 #include <fmt/core.h>
 #include <unistd.h>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/Hash.h"
+#include "hexflesh/util/Hash.h"
 
 #include <fmt/core.h>
 #define XXH_INLINE_ALL
@@ -6,7 +6,7 @@
 
 #include <fstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

@@ -7,7 +7,7 @@
 namespace hexflesh {
 
 /// Incremental 128-bit content hash (XXH3-128). Stage caches and provenance hash data, never file
-/// bytes of containers that carry times or UUIDs (DESIGN.md, "Bitwise identical means the data").
+/// bytes of containers that carry times or UUIDs (CONTRIBUTING.md, "The determinism rule").
 class Hasher {
  public:
   Hasher();

@@ -1,4 +1,4 @@
-#include "hexflesh/Log.h"
+#include "hexflesh/util/Log.h"
 
 #include <sys/resource.h>
 

@@ -1,8 +1,8 @@
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/RunMain.h"
 
 #include <exception>
 
-#include "hexflesh/Log.h"
+#include "hexflesh/util/Log.h"
 
 namespace hexflesh {
 

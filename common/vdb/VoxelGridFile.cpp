@@ -1,11 +1,11 @@
-#include "hexflesh/VoxelGridFile.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 #include <fmt/core.h>
 #include <openvdb/openvdb.h>
 
 #include <mutex>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

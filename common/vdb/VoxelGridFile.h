@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 

@@ -1,10 +1,10 @@
-#include "hexflesh/LevelRules.h"
+#include "hexflesh/voxel/LevelRules.h"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/GridFrame.h"
-#include "hexflesh/TileBox.h"
+#include "hexflesh/grid/GridFrame.h"
+#include "hexflesh/grid/TileBox.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/AssembleModel.h"
+#include "hexflesh/assemble/AssembleModel.h"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -7,18 +7,18 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/BindInputs.h"
-#include "hexflesh/BindingFile.h"
-#include "hexflesh/BoundaryInputs.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/LayersInputs.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/SampleSlidingSurface.h"
-#include "hexflesh/StageTables.h"
-#include "hexflesh/TableFile.h"
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/tables/BindingTable.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/inputs/LayersInputs.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/assemble/SampleSlidingSurface.h"
+#include "hexflesh/assemble/StageTables.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/solver/DistanceGrid.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {

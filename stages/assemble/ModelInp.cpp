@@ -1,4 +1,4 @@
-#include "hexflesh/ModelInp.h"
+#include "hexflesh/assemble/ModelInp.h"
 
 #include <fmt/core.h>
 #include <fmt/compile.h>
@@ -12,7 +12,7 @@
 #include <map>
 #include <tuple>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hexflesh/AssembleModel.h"
+#include "hexflesh/assemble/AssembleModel.h"
 
 namespace hexflesh {
 

@@ -1,10 +1,10 @@
-#include "hexflesh/ModelXdmf.h"
+#include "hexflesh/assemble/ModelXdmf.h"
 
 #include <fmt/core.h>
 
 #include <fstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

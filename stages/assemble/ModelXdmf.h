@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hexflesh/AssembleModel.h"
+#include "hexflesh/assemble/AssembleModel.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/SampleSlidingSurface.h"
+#include "hexflesh/assemble/SampleSlidingSurface.h"
 
 #include <fmt/core.h>
 #include <openvdb/io/File.h>
@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/VoxelGridFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
 

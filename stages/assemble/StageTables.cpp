@@ -1,12 +1,12 @@
-#include "hexflesh/StageTables.h"
+#include "hexflesh/assemble/StageTables.h"
 
 #include <fmt/core.h>
 
 #include <cmath>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/GridFrameFile.h"
-#include "hexflesh/Provenance.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/hdf5/Provenance.h"
 
 namespace hexflesh {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/TableFile.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 

@@ -1,11 +1,11 @@
-#include "hexflesh/BindSurface.h"
+#include "hexflesh/bind/BindSurface.h"
 
 #include <fmt/core.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

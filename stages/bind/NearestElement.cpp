@@ -1,4 +1,4 @@
-#include "hexflesh/NearestElement.h"
+#include "hexflesh/bind/NearestElement.h"
 
 #include <fmt/core.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/GridFrame.h"
+#include "hexflesh/grid/GridFrame.h"
 
 namespace hexflesh {
 

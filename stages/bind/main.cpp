@@ -12,20 +12,20 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/BindInputs.h"
-#include "hexflesh/BindSurface.h"
-#include "hexflesh/BindingFile.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/NearestElement.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/StageCache.h"
-#include "hexflesh/StageOptions.h"
-#include "hexflesh/StageReport.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/bind/BindSurface.h"
+#include "hexflesh/tables/BindingTable.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/bind/NearestElement.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/stage/StageOptions.h"
+#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxelModelFile.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {

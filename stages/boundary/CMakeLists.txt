@@ -1,2 +1,8 @@
+# hexflesh_boundary: rigid and sliding nodes from restricting surfaces and rigid regions, and the
+# sliding surfaces' distance grids (paper section 4.4).
+hexflesh_add_library(hexflesh_boundary FOLDER boundary
+  SOURCES NodeNormals.cpp RestrictNodes.cpp SlidingDistanceGrid.cpp SurfaceProximity.cpp
+  PUBLIC hexflesh_inputs hexflesh_tables hexflesh_scene
+  PRIVATE hexflesh_sampling hexflesh_vdb embree OpenVDB::openvdb)
 add_executable(hexflesh-boundary main.cpp)
-target_link_libraries(hexflesh-boundary PRIVATE hexflesh_common CLI11::CLI11)
+target_link_libraries(hexflesh-boundary PRIVATE hexflesh_boundary hexflesh_stage hexflesh_vdb)

@@ -1,4 +1,4 @@
-#include "hexflesh/NodeNormals.h"
+#include "hexflesh/boundary/NodeNormals.h"
 
 namespace hexflesh {
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 

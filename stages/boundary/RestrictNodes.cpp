@@ -1,4 +1,4 @@
-#include "hexflesh/RestrictNodes.h"
+#include "hexflesh/boundary/RestrictNodes.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/EpidermisTypes.h"
-#include "hexflesh/NodeNormals.h"
-#include "hexflesh/RayScene.h"
+#include "hexflesh/sampling/IntersectedVoxels.h"
+#include "hexflesh/boundary/NodeNormals.h"
+#include "hexflesh/scene/RayScene.h"
 
 namespace hexflesh {
 namespace {

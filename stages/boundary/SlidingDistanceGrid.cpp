@@ -1,4 +1,4 @@
-#include "hexflesh/SlidingDistanceGrid.h"
+#include "hexflesh/boundary/SlidingDistanceGrid.h"
 
 #include <fmt/core.h>
 #include <tbb/parallel_for.h>
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <memory>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/VoxelGridFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
 

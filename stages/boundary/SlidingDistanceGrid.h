@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <string>
 
-#include "hexflesh/GridFrame.h"
-#include "hexflesh/SurfaceProximity.h"
-#include "hexflesh/TileBox.h"
+#include "hexflesh/grid/GridFrame.h"
+#include "hexflesh/boundary/SurfaceProximity.h"
+#include "hexflesh/grid/TileBox.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/SurfaceProximity.h"
+#include "hexflesh/boundary/SurfaceProximity.h"
 
 #include <embree3/rtcore.h>
 #include <fmt/core.h>
@@ -9,8 +9,8 @@
 #include <limits>
 #include <utility>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/TriangleBox.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/mesh/TriangleBox.h"
 
 namespace hexflesh {
 namespace {

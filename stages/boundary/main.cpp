@@ -10,19 +10,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/BoundaryFile.h"
-#include "hexflesh/BoundaryInputs.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/RestrictNodes.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/SlidingDistanceGrid.h"
-#include "hexflesh/StageCache.h"
-#include "hexflesh/StageOptions.h"
-#include "hexflesh/StageReport.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/tables/BoundaryTable.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/boundary/RestrictNodes.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/boundary/SlidingDistanceGrid.h"
+#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/stage/StageOptions.h"
+#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxelModelFile.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {

@@ -1,4 +1,4 @@
-#include "hexflesh/ComputeFibres.h"
+#include "hexflesh/fibres/ComputeFibres.h"
 
 #include <fmt/core.h>
 #include <tbb/parallel_for.h>
@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <optional>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/NurbsFibreDirection.h"
-#include "hexflesh/SampleLines.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/nurbs/NurbsFibreDirection.h"
+#include "hexflesh/sampling/SampleLines.h"
 
 namespace hexflesh {
 namespace {

@@ -4,37 +4,17 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/NurbsInverse.h"
-#include "hexflesh/VoxelModel.h"
-#include "hexflesh/VoxeliseVolumes.h"
+#include "hexflesh/nurbs/NurbsInverse.h"
+#include "hexflesh/tables/FibresTable.h"
+#include "hexflesh/voxel/VoxelModel.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh {
 
 /// A muscle as the fibres stage sees it: its volume and its NURBS volume, ready for inversion.
-struct MuscleVolume {
-  std::string name;
-  int volume = 0;              ///< index of the muscle's volume
-  double maxActiveStress = 0;  ///< MPa
+struct MuscleVolume : FibreMuscle {
   NurbsVolume nurbs;
   NurbsInverseLattice lattice;
-};
-
-/// How the direction of a muscle in an element was found.
-enum class FibreSource : std::uint8_t {
-  Converged = 0,  ///< mean of the directions at the samples whose inversion converged (equation 3)
-  Boundary = 1,   ///< no sample converged; mean of the directions at the nearest points of the
-                  ///< NURBS volume to samples outside it (the muscle mesh reaches beyond its tube)
-  None = 2,       ///< no sample gave a direction: the direction is zero
-};
-
-/// The elements one muscle owns part of, with its weight and fibre direction in each.
-struct MuscleFibres {
-  std::vector<std::int32_t> element;    ///< #K element ids (rows of VoxelModel::elements), ascending
-  std::vector<double> weight;           ///< #K equation 2 for the muscle's volume
-  std::vector<Eigen::Vector3d> direction;  ///< #K unit fibre directions (zero for FibreSource::None)
-  std::vector<FibreSource> source;      ///< #K
-  std::vector<std::int32_t> samples;    ///< #K samples of the element inside the muscle
-  std::vector<std::int32_t> converged;  ///< #K of which the inversion converged
 };
 
 /// Counters of one fibres computation, per muscle.

@@ -7,19 +7,20 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/FibresFile.h"
-#include "hexflesh/FibresInputs.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/NurbsFile.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/StageCache.h"
-#include "hexflesh/StageOptions.h"
-#include "hexflesh/StageReport.h"
+#include "hexflesh/fibres/ComputeFibres.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/tables/FibresTable.h"
+#include "hexflesh/inputs/FibresInputs.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/nurbs/NurbsFile.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/stage/StageOptions.h"
+#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxelModelFile.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {
@@ -78,7 +79,8 @@ int runFibres(const FibresOptions& options) {
   cache.invalidate();
   AtomicOutput output;
   const Provenance provenance{"fibres", kVersion, cache.key(), chunk.whole() ? "" : options.chunk};
-  writeMuscleFibres(output.add(folder / "fibres.h5"), model, muscles, fibres, provenance);
+  writeMuscleFibres(output.add(folder / "fibres.h5"), model, std::vector<FibreMuscle>(muscles.begin(), muscles.end()),
+                    fibres, provenance);
 
   nlohmann::json report = {{"stage", "fibres"},
                            {"program_version", kVersion},

@@ -1,4 +1,4 @@
-#include "hexflesh/NurbsFitMuscleTube.h"
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
 
 #include <fmt/core.h>
 
@@ -7,9 +7,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/nurbs/NurbsBasis.h"
 
 namespace hexflesh {
 namespace {

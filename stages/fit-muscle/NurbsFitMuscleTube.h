@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/NurbsSurface.h"
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 

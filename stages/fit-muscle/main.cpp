@@ -11,12 +11,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/NurbsFile.h"
-#include "hexflesh/NurbsFitMuscleTube.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/nurbs/NurbsFile.h"
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 namespace {

@@ -3,25 +3,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/sampling/IntersectedVoxels.h"
+#include "hexflesh/tables/MaterialsTable.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
-
-/// The element types of the paper's Figure 6 that receive the epidermal layer.
-enum class EpidermisType : std::uint8_t {
-  None = 0,
-  Intersected = 1,  ///< type 1: an element that the outer surface intersects
-  Adjacent = 3,     ///< type 3: an element, not type 1, face-adjacent to a type-2 voxel (one that the
-                    ///< surface intersects but that is not an element)
-};
-
-/// The voxels of `box` that the surface intersects: every voxel whose closed box overlaps one of
-/// its triangles (triangleOverlapsBox, exact), found by testing each triangle against the voxels of
-/// its bounds. Sorted in tile order (tileOrderKey), each once; the same for any thread count.
-/// @return #I voxel grid indices
-std::vector<std::array<std::int32_t, 3>> intersectedVoxels(const SurfaceMesh& surface, const GridFrame& frame,
-                                                           const TileBox& box);
 
 /// Epidermis type of every element of `model` (types 1 and 3 of Figure 6) from the intersected
 /// voxels. A type-2 voxel is an intersected voxel that is not an element (outside the model, or

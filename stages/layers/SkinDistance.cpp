@@ -1,4 +1,4 @@
-#include "hexflesh/SkinDistance.h"
+#include "hexflesh/layers/SkinDistance.h"
 
 #include <fmt/core.h>
 #include <openvdb/math/Proximity.h>
@@ -12,8 +12,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/VoxelGridFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
 namespace {

@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "hexflesh/GridFrame.h"
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/grid/GridFrame.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 

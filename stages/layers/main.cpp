@@ -11,19 +11,19 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/LayerMaterials.h"
-#include "hexflesh/LayerMaterialsFile.h"
-#include "hexflesh/LayersInputs.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/StageCache.h"
-#include "hexflesh/StageOptions.h"
-#include "hexflesh/StageReport.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/layers/LayerMaterials.h"
+#include "hexflesh/tables/MaterialsTable.h"
+#include "hexflesh/inputs/LayersInputs.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/stage/StageOptions.h"
+#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxelModelFile.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {

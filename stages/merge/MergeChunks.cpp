@@ -1,4 +1,4 @@
-#include "hexflesh/MergeChunks.h"
+#include "hexflesh/merge/MergeChunks.h"
 
 #include <fmt/core.h>
 #include <openvdb/openvdb.h>
@@ -7,22 +7,22 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/BoundaryFile.h"
-#include "hexflesh/BoundaryInputs.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/FibresFile.h"
-#include "hexflesh/FibresInputs.h"
-#include "hexflesh/GridFrameFile.h"
-#include "hexflesh/LayerMaterialsFile.h"
-#include "hexflesh/LayersInputs.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/StageCache.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/tables/BoundaryTable.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/tables/FibresTable.h"
+#include "hexflesh/inputs/FibresInputs.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/tables/MaterialsTable.h"
+#include "hexflesh/inputs/LayersInputs.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/VoxelGridFile.h"
-#include "hexflesh/VoxelModelFile.h"
-#include "hexflesh/VoxeliseInputs.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {
@@ -303,7 +303,7 @@ void mergeFibres(const ModelDescription& description, const MergeRequest& reques
   const auto rows = rowsByIndex(elementIndices(model));
   const std::vector<TileBox> owned = splitIntoChunks(model.frame, request.chunks);
 
-  std::vector<MuscleVolume> muscles;
+  std::vector<FibreMuscle> muscles;
   std::vector<MuscleFibres> fibres;
   for (const ChunkInput& chunk : chunks) {
     const TableFile file = openChunkTable(chunk, "fibres.h5");
@@ -312,7 +312,7 @@ void mergeFibres(const ModelDescription& description, const MergeRequest& reques
     const auto stresses = readColumn<double>(file, chunk, "muscles/max_active_stress", names.size(), 1);
     if (muscles.empty()) {
       for (std::size_t m = 0; m < names.size(); ++m) {
-        MuscleVolume muscle;
+        FibreMuscle muscle;
         muscle.name = names[m];
         muscle.volume = volumes[m];
         muscle.maxActiveStress = stresses[m];

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/ModelDescription.h"
-#include "hexflesh/TileBox.h"
+#include "hexflesh/model/ModelDescription.h"
+#include "hexflesh/grid/TileBox.h"
 
 namespace hexflesh {
 

@@ -1,5 +1,5 @@
 // hexflesh-merge: stitches the per-chunk outputs of the generation stages into the outputs of one
-// unchunked run (DESIGN.md, chunked generation).
+// unchunked run (docs/stages/merge.md).
 //
 //   hexflesh-merge --model data/small/skin_block/model.yaml --work work/skin_block --chunks 4
 //   hexflesh-merge --model model.yaml --work work --chunks 8 --stage layers
@@ -13,12 +13,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/BindInputs.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/FibresInputs.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/MergeChunks.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/inputs/FibresInputs.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/merge/MergeChunks.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {

@@ -19,14 +19,10 @@ if(NOT VTK_FOUND OR NOT X11_FOUND)
 endif()
 
 # The work folder's contents and the page are plain C++; only ReportPictures.cpp sees VTK.
-add_library(hexflesh_report STATIC
-  ReportInputs.cpp
-  ReportViews.cpp
-  ReportPictures.cpp
-  ReportHtml.cpp
-  WriteReport.cpp)
-target_include_directories(hexflesh_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hexflesh_report PUBLIC hexflesh_common hexflesh_solver PRIVATE ${VTK_LIBRARIES} X11::X11)
+hexflesh_add_library(hexflesh_report FOLDER report
+  SOURCES ReportInputs.cpp ReportViews.cpp ReportPictures.cpp ReportHtml.cpp WriteReport.cpp
+  PUBLIC hexflesh_voxel hexflesh_stage hexflesh_solver
+  PRIVATE ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS hexflesh_report MODULES ${VTK_LIBRARIES})
 
 add_executable(hexflesh-report main.cpp)

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "hexflesh/StageSummary.h"
+#include "hexflesh/stage/StageSummary.h"
 #include "hexflesh/Version.h"
 
 namespace hexflesh::report {

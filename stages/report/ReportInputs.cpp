@@ -9,10 +9,10 @@
 #include <regex>
 #include <sstream>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/Hash.h"
-#include "hexflesh/Provenance.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
+#include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 namespace hexflesh::report {
 namespace {

@@ -38,7 +38,7 @@
 #include <map>
 #include <optional>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 #include "hexflesh/solver/SimulationOutput.h"
 
 namespace hexflesh::report {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh::report {
 namespace {

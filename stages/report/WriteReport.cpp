@@ -4,9 +4,9 @@
 
 #include <fstream>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
 #include "hexflesh/report/ReportHtml.h"
 
 namespace hexflesh::report {

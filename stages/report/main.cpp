@@ -7,8 +7,8 @@
 
 #include <sstream>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/RunMain.h"
 #include "hexflesh/report/WriteReport.h"
 
 namespace {

@@ -1,11 +1,11 @@
-#include "hexflesh/SurfaceFrame.h"
+#include "hexflesh/wrinkles/SurfaceFrame.h"
 
 #include <fmt/core.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 

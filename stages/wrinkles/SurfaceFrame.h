@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 

@@ -1,4 +1,4 @@
-#include "hexflesh/WrinkleMeasure.h"
+#include "hexflesh/wrinkles/WrinkleMeasure.h"
 
 #include <fmt/core.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

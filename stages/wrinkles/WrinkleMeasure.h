@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 

@@ -11,15 +11,15 @@
 #include <cctype>
 #include <sstream>
 
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/RunMain.h"
-#include "hexflesh/StageReport.h"
-#include "hexflesh/SurfaceFrame.h"
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
+#include "hexflesh/stage/StageReport.h"
+#include "hexflesh/wrinkles/SurfaceFrame.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/WrinkleMeasure.h"
+#include "hexflesh/wrinkles/WrinkleMeasure.h"
 
 namespace hexflesh {
 namespace {

@@ -10,11 +10,11 @@
 #include <sstream>
 
 #include "Scratch.h"
-#include "hexflesh/BindingFile.h"
-#include "hexflesh/GridFrameFile.h"
-#include "hexflesh/Provenance.h"
-#include "hexflesh/TableFile.h"
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/tables/BindingTable.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/solver/SolverModel.h"
 
 namespace hexflesh {

@@ -1,4 +1,4 @@
-hexflesh_add_test(test_assemble
+hexflesh_add_test(test_assemble LABEL stage
   SOURCES AssembleStageTest.cpp CalculixStretchTest.cpp
-  LIBS hexflesh_assemble)
-add_dependencies(test_assemble hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-bind hexflesh-assemble)
+  LIBS hexflesh_assemble
+  NEEDS hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-bind hexflesh-assemble)

@@ -9,10 +9,10 @@
 
 #include "Scratch.h"
 #include "TestMeshes.h"
-#include "hexflesh/BindInputs.h"
-#include "hexflesh/BindingFile.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/tables/BindingTable.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/tables/ElementsTable.h"
 
 namespace hexflesh {
 namespace {

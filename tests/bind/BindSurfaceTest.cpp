@@ -11,9 +11,9 @@
 #include <random>
 
 #include "TestMeshes.h"
-#include "hexflesh/BindSurface.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/VoxelModel.h"
+#include "hexflesh/bind/BindSurface.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 namespace {

@@ -8,8 +8,8 @@
 #include <numeric>
 #include <random>
 
-#include "hexflesh/Error.h"
-#include "hexflesh/NearestElement.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/bind/NearestElement.h"
 
 namespace hexflesh {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "Scratch.h"
 #include "TestMeshes.h"
-#include "hexflesh/TableFile.h"
-#include "hexflesh/VoxelGridFile.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
 namespace {

@@ -1,4 +1,5 @@
-hexflesh_add_test(test_boundary
-  SOURCES SurfaceProximityTest.cpp RestrictNodesTest.cpp BoundaryStageTest.cpp
-  LIBS hexflesh_common)
-add_dependencies(test_boundary hexflesh-voxelise hexflesh-boundary)
+hexflesh_add_test(test_boundary LABEL unit SOURCES SurfaceProximityTest.cpp RestrictNodesTest.cpp LIBS hexflesh_boundary)
+hexflesh_add_test(test_boundary_stage LABEL stage
+  SOURCES BoundaryStageTest.cpp
+  LIBS hexflesh_hdf5 hexflesh_vdb hexflesh_mesh OpenVDB::openvdb
+  NEEDS hexflesh-voxelise hexflesh-boundary)

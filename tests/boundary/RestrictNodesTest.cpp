@@ -8,9 +8,9 @@
 #include <map>
 
 #include "TestMeshes.h"
-#include "hexflesh/NodeNormals.h"
-#include "hexflesh/RestrictNodes.h"
-#include "hexflesh/SlidingDistanceGrid.h"
+#include "hexflesh/boundary/NodeNormals.h"
+#include "hexflesh/boundary/RestrictNodes.h"
+#include "hexflesh/boundary/SlidingDistanceGrid.h"
 #include "voxelise/VoxeliseHarness.h"
 
 namespace hexflesh {

@@ -5,8 +5,8 @@
 #include <random>
 
 #include "TestMeshes.h"
-#include "hexflesh/SurfaceProximity.h"
-#include "hexflesh/TriangleBox.h"
+#include "hexflesh/boundary/SurfaceProximity.h"
+#include "hexflesh/mesh/TriangleBox.h"
 
 namespace hexflesh {
 namespace {

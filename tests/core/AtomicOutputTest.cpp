@@ -1,4 +1,4 @@
-#include "hexflesh/AtomicOutput.h"
+#include "hexflesh/util/AtomicOutput.h"
 
 #include <gtest/gtest.h>
 

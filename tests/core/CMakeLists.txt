@@ -1,1 +1,1 @@
-hexflesh_add_test(test_core SOURCES TableFileTest.cpp HashTest.cpp AtomicOutputTest.cpp LIBS hexflesh_core)
+hexflesh_add_test(test_core LABEL unit SOURCES TableFileTest.cpp HashTest.cpp AtomicOutputTest.cpp LIBS hexflesh_util hexflesh_hdf5)

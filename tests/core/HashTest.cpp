@@ -1,4 +1,4 @@
-#include "hexflesh/Hash.h"
+#include "hexflesh/util/Hash.h"
 
 #include <gtest/gtest.h>
 

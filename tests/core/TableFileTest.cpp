@@ -1,11 +1,11 @@
-#include "hexflesh/TableFile.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <iterator>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

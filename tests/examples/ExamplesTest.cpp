@@ -13,10 +13,10 @@
 #include <sstream>
 
 #include "Scratch.h"
-#include "hexflesh/ModelDescription.h"
-#include "hexflesh/SurfaceMesh.h"
-#include "hexflesh/SurfaceProximity.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/model/ModelDescription.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/boundary/SurfaceProximity.h"
+#include "hexflesh/hdf5/TableFile.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,1 +1,1 @@
-hexflesh_add_test(test_fibres SOURCES ComputeFibresTest.cpp LIBS hexflesh_common)
+hexflesh_add_test(test_fibres LABEL unit SOURCES ComputeFibresTest.cpp LIBS hexflesh_fibres hexflesh_fit_muscle)

@@ -1,13 +1,13 @@
 // Muscle fibres through the whole chain — voxelise, fit a NURBS tube to the muscle mesh, invert every
 // sample — against the analytic tangent of a tube bent along a circular arc.
-#include "hexflesh/ComputeFibres.h"
+#include "hexflesh/fibres/ComputeFibres.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "TestMeshes.h"
-#include "hexflesh/NurbsFitMuscleTube.h"
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
 #include "voxelise/VoxeliseHarness.h"
 
 namespace hexflesh {

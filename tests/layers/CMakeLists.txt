@@ -1,4 +1,7 @@
-hexflesh_add_test(test_layers
-  SOURCES TriangleBoxTest.cpp LayerMaterialsTest.cpp SkinDistanceTest.cpp LayersStageTest.cpp
-  LIBS hexflesh_common)
-add_dependencies(test_layers hexflesh-voxelise hexflesh-layers)
+hexflesh_add_test(test_layers LABEL unit
+  SOURCES TriangleBoxTest.cpp LayerMaterialsTest.cpp SkinDistanceTest.cpp
+  LIBS hexflesh_layers)
+hexflesh_add_test(test_layers_stage LABEL stage
+  SOURCES LayersStageTest.cpp
+  LIBS hexflesh_tables
+  NEEDS hexflesh-voxelise hexflesh-layers)

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "TestMeshes.h"
-#include "hexflesh/LayerMaterials.h"
+#include "hexflesh/layers/LayerMaterials.h"
 #include "voxelise/VoxeliseHarness.h"
 
 namespace hexflesh {

@@ -5,8 +5,8 @@
 #include <map>
 
 #include "Scratch.h"
-#include "hexflesh/TableFile.h"
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/tables/ElementsTable.h"
 
 namespace hexflesh {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "TestMeshes.h"
-#include "hexflesh/SkinDistance.h"
+#include "hexflesh/layers/SkinDistance.h"
 
 namespace hexflesh {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "hexflesh/TriangleBox.h"
+#include "hexflesh/mesh/TriangleBox.h"
 
 namespace hexflesh {
 namespace {

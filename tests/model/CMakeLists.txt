@@ -1,1 +1,1 @@
-hexflesh_add_test(test_model SOURCES ModelDescriptionTest.cpp SurfaceMeshTest.cpp LIBS hexflesh_common)
+hexflesh_add_test(test_model LABEL unit SOURCES ModelDescriptionTest.cpp SurfaceMeshTest.cpp LIBS hexflesh_model hexflesh_sampling)

@@ -1,10 +1,10 @@
-#include "hexflesh/ModelDescription.h"
+#include "hexflesh/model/ModelDescription.h"
 
 #include <gtest/gtest.h>
 
 #include "Scratch.h"
 #include "TestMeshes.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

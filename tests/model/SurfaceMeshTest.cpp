@@ -1,10 +1,10 @@
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 #include <gtest/gtest.h>
 
 #include "Scratch.h"
 #include "TestMeshes.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 #include "voxelise/VoxeliseHarness.h"
 
 namespace hexflesh {

@@ -1,4 +1,4 @@
-hexflesh_add_test(test_nurbs
+hexflesh_add_test(test_nurbs LABEL unit
   SOURCES
     NurbsBasisTest.cpp
     NurbsCurveTest.cpp
@@ -8,4 +8,4 @@ hexflesh_add_test(test_nurbs
     NurbsInverseTest.cpp
     NurbsFibreDirectionTest.cpp
     NurbsFitMuscleTubeTest.cpp
-  LIBS hexflesh_common)
+  LIBS hexflesh_nurbs hexflesh_fit_muscle)

@@ -1,9 +1,9 @@
-#include "hexflesh/NurbsCurve.h"
+#include "hexflesh/nurbs/NurbsCurve.h"
 
 #include <gtest/gtest.h>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

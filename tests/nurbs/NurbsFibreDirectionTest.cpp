@@ -1,4 +1,4 @@
-#include "hexflesh/NurbsFibreDirection.h"
+#include "hexflesh/nurbs/NurbsFibreDirection.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "hexflesh/NurbsFile.h"
+#include "hexflesh/nurbs/NurbsFile.h"
 
 #include <fmt/core.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

@@ -1,14 +1,14 @@
-#include "hexflesh/NurbsFitMuscleTube.h"
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/NurbsFibreDirection.h"
-#include "hexflesh/NurbsFile.h"
-#include "hexflesh/NurbsVolume.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/nurbs/NurbsFibreDirection.h"
+#include "hexflesh/nurbs/NurbsFile.h"
+#include "hexflesh/nurbs/NurbsVolume.h"
 
 namespace hexflesh {
 namespace {

@@ -1,11 +1,11 @@
-#include "hexflesh/NurbsInverse.h"
+#include "hexflesh/nurbs/NurbsInverse.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

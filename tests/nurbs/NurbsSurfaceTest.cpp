@@ -1,9 +1,9 @@
-#include "hexflesh/NurbsSurface.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
 
 #include <gtest/gtest.h>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

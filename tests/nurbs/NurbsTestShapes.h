@@ -7,9 +7,9 @@
 #include <functional>
 #include <random>
 
-#include "hexflesh/NurbsCurve.h"
-#include "hexflesh/NurbsSurface.h"
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/nurbs/NurbsCurve.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh::test {
 

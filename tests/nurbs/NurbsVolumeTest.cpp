@@ -1,13 +1,13 @@
-#include "hexflesh/NurbsVolume.h"
-#include "hexflesh/NurbsVolumeEvaluator.h"
+#include "hexflesh/nurbs/NurbsVolume.h"
+#include "hexflesh/nurbs/NurbsVolumeEvaluator.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/nurbs/NurbsBasis.h"
 
 namespace hexflesh {
 namespace {

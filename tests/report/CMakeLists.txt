@@ -3,8 +3,9 @@
 if(NOT TARGET hexflesh_report)
   return()
 endif()
-hexflesh_add_test(test_report
-  SOURCES ReportViewsTest.cpp ReportStageTest.cpp
-  LIBS hexflesh_report VTK::IOImage VTK::CommonDataModel)
-add_dependencies(test_report hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary hexflesh-bind
-                 hexflesh-assemble hexflesh-simulate hexflesh-report)
+hexflesh_add_test(test_report LABEL unit SOURCES ReportViewsTest.cpp LIBS hexflesh_report)
+hexflesh_add_test(test_report_stage LABEL stage
+  SOURCES ReportStageTest.cpp
+  LIBS hexflesh_report VTK::IOImage VTK::CommonDataModel
+  NEEDS hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary hexflesh-bind hexflesh-assemble
+        hexflesh-simulate hexflesh-report)

@@ -17,8 +17,8 @@
 #include <sstream>
 
 #include "Scratch.h"
-#include "hexflesh/StageSummary.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/stage/StageSummary.h"
+#include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/report/ReportHtml.h"
 #include "hexflesh/report/ReportInputs.h"
 #include "hexflesh/report/ReportPictures.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 #include "hexflesh/report/ReportInputs.h"
 #include "hexflesh/report/ReportViews.h"
 #include "hexflesh/solver/SyntheticModels.h"

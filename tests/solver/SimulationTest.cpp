@@ -9,8 +9,8 @@
 #include <iterator>
 
 #include "SolverTestSupport.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/TableFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/solver/Simulation.h"
 #include "hexflesh/solver/SimulationOutput.h"
 

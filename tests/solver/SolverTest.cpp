@@ -9,7 +9,7 @@
 #include <random>
 
 #include "SolverTestSupport.h"
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 namespace {

@@ -1,2 +1,4 @@
-hexflesh_add_test(test_stages SOURCES VoxeliseStageTest.cpp FibresStageTest.cpp LIBS hexflesh_common)
-add_dependencies(test_stages hexflesh-voxelise hexflesh-fibres)
+hexflesh_add_test(test_stages LABEL stage
+  SOURCES VoxeliseStageTest.cpp FibresStageTest.cpp
+  LIBS hexflesh_tables hexflesh_vdb hexflesh_mesh OpenVDB::openvdb
+  NEEDS hexflesh-voxelise hexflesh-fibres)

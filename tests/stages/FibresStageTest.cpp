@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "Scratch.h"
-#include "hexflesh/TableFile.h"
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/tables/ElementsTable.h"
 
 namespace hexflesh {
 namespace {

@@ -6,8 +6,8 @@
 
 #include "Scratch.h"
 #include "TestMeshes.h"
-#include "hexflesh/VoxelGridFile.h"
-#include "hexflesh/VoxelModelFile.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
+#include "hexflesh/tables/ElementsTable.h"
 
 namespace hexflesh {
 namespace {

@@ -1,3 +1,3 @@
-hexflesh_add_test(test_voxelise
+hexflesh_add_test(test_voxelise LABEL unit
   SOURCES VoxeliseVolumesTest.cpp LevelRulesTest.cpp TileBoxTest.cpp
-  LIBS hexflesh_common)
+  LIBS hexflesh_sampling)

@@ -1,4 +1,4 @@
-#include "hexflesh/LevelRules.h"
+#include "hexflesh/voxel/LevelRules.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include "hexflesh/TileBox.h"
+#include "hexflesh/grid/TileBox.h"
 
 #include <gtest/gtest.h>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Runs voxelisation on in-memory volumes through the same planning the voxelise stage uses, one
 // surface per volume.
-#include "hexflesh/VoxeliseVolumes.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh::test {
 

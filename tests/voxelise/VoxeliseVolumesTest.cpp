@@ -1,4 +1,4 @@
-#include "hexflesh/VoxeliseVolumes.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

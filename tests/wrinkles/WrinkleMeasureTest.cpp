@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "WrinkleSheets.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/WrinkleMeasure.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/wrinkles/WrinkleMeasure.h"
 
 namespace hexflesh {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh::test {
 

@@ -6,10 +6,10 @@
 #include <fstream>
 
 #include "VolumeMesh.h"
-#include "hexflesh/AtomicOutput.h"
-#include "hexflesh/Error.h"
-#include "hexflesh/Log.h"
-#include "hexflesh/WriteBinaryPly.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/mesh/WriteBinaryPly.h"
 
 namespace hexflesh::prepare {
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "hexflesh/Error.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::prepare {
 

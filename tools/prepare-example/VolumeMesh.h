@@ -10,7 +10,7 @@
 #include <functional>
 #include <vector>
 
-#include "hexflesh/SurfaceMesh.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh::prepare {
 

@@ -9,7 +9,7 @@
 
 #include "Armadillo.h"
 #include "Forehead.h"
-#include "hexflesh/RunMain.h"
+#include "hexflesh/util/RunMain.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Make the example models' surfaces and model descriptions from third-party meshes: the BodyParts3D "
