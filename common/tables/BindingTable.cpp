@@ -9,8 +9,6 @@
 namespace hexflesh {
 namespace {
 
-constexpr const char* kFormat = "hexflesh-binding";
-constexpr std::int64_t kFormatVersion = 1;
 
 static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "positions are contiguous rows");
 
@@ -31,8 +29,7 @@ std::vector<Row> readRows(const TableFile& file, const std::string& name, std::s
 
 void writeBinding(const std::filesystem::path& path, const Binding& binding, const Provenance& provenance) {
   TableFile file(path, TableFile::Mode::Create);
-  file.setAttribute("/", "format", std::string(kFormat));
-  file.setAttribute("/", "format_version", kFormatVersion);
+  writeTableFormat(file, kBindingFormat);
   writeProvenance(file, provenance);
   writeGridFrame(file, "grid", binding.frame);
   std::vector<std::string> names;
@@ -54,11 +51,7 @@ void writeBinding(const std::filesystem::path& path, const Binding& binding, con
 
 Binding readBinding(const std::filesystem::path& path, Provenance* provenance) {
   const TableFile file(path, TableFile::Mode::Read);
-  if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != kFormat)
-    throw Error(fmt::format("{}: not a binding table of the bind stage", path.string()));
-  if (file.intAttribute("/", "format_version").at(0) != kFormatVersion)
-    throw Error(fmt::format("{}: format version {} is not {}", path.string(),
-                            file.intAttribute("/", "format_version").at(0), kFormatVersion));
+  requireTableFormat(file, kBindingFormat);
   if (provenance) *provenance = readProvenance(file);
   Binding binding;
   binding.frame = readGridFrame(file, "grid");

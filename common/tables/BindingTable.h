@@ -8,8 +8,12 @@
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/grid/GridFrame.h"
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/tables/ReadTable.h"
 
 namespace hexflesh {
+
+/// binding.h5's format; hexflesh-bind writes it.
+inline constexpr TableFormat kBindingFormat{"hexflesh-binding", 1, "bind", "binding.h5"};
 
 /// A visual surface bound to the hex mesh (paper section 4.5, equation 6): each vertex to the element
 /// with the closest centre, with three weights along the element's local axes.

@@ -3,13 +3,14 @@
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/TableFile.h"
 
+#include <cmath>
+
 namespace hexflesh {
 
 void writeBoundaryNodes(const std::filesystem::path& path, const VoxelModel& model, const BoundarySpec& spec,
                         const BoundaryNodes& nodes, const Provenance& provenance) {
   TableFile file(path, TableFile::Mode::Create);
-  file.setAttribute("/", "format", std::string("hexflesh-boundary"));
-  file.setAttribute("/", "format_version", std::int64_t{1});
+  writeTableFormat(file, kBoundaryFormat);
   writeProvenance(file, provenance);
   writeGridFrame(file, "grid", model.frame);
 
@@ -37,6 +38,60 @@ void writeBoundaryNodes(const std::filesystem::path& path, const VoxelModel& mod
   file.write("nodes/rigid_region", nodes.rigidRegion, {count});
   file.write("nodes/signed_distance", nodes.signedDistance, {count});
   file.close();
+}
+
+BoundaryTable readBoundaryTable(const TableFile& file) {
+  requireTableFormat(file, kBoundaryFormat);
+  BoundaryTable table;
+  table.restrictionNames = file.readStrings("restrictions/names");
+  const std::size_t r = table.restrictionNames.size();
+  for (const std::uint8_t kind : readColumn<std::uint8_t>(file, "restrictions/kind", r)) {
+    if (kind != 1 && kind != 2)
+      throw Error(fmt::format("{}: restrictions/kind holds {}, not 1 (rigid) or 2 (sliding)", file.path().string(),
+                              int(kind)));
+    table.restrictionKind.push_back(kind == 1 ? RestrictionKind::Rigid : RestrictionKind::Sliding);
+  }
+  table.rigidRegionNames = file.readStrings("rigid_regions/names");
+  table.nodeIndex = readIndexRows(file, "nodes/index");
+  const std::size_t count = table.nodeIndex.size();
+  BoundaryNodes& nodes = table.nodes;
+  nodes.owned = readColumn<std::uint8_t>(file, "nodes/owned", count);
+  const auto kinds = readColumn<std::uint8_t>(file, "nodes/kind", count);
+  nodes.restriction = readColumn<std::int32_t>(file, "nodes/restriction", count);
+  nodes.rigidRegion = readColumn<std::int32_t>(file, "nodes/rigid_region", count);
+  nodes.signedDistance = readColumn<double>(file, "nodes/signed_distance", count);
+  const auto fail = [&](std::size_t n, const std::string& what) {
+    throw Error(fmt::format("{}: node {}: {}", file.path().string(), n, what));
+  };
+  const auto onSurfaceOf = [&](std::int32_t restriction, RestrictionKind kind) {
+    return restriction >= 0 && table.restrictionKind[std::size_t(restriction)] == kind;
+  };
+  nodes.kind.reserve(count);
+  for (std::size_t n = 0; n < count; ++n) {
+    const std::int32_t restriction = nodes.restriction[n], region = nodes.rigidRegion[n];
+    if (kinds[n] > static_cast<std::uint8_t>(NodeKind::Sliding))
+      fail(n, fmt::format("nodes/kind is {}, not 0, 1 or 2", int(kinds[n])));
+    const auto kind = static_cast<NodeKind>(kinds[n]);
+    if (restriction < -1 || restriction >= std::int32_t(r)) fail(n, fmt::format("nodes/restriction is {}", restriction));
+    if (region < -1 || region >= std::int32_t(table.rigidRegionNames.size()))
+      fail(n, fmt::format("nodes/rigid_region is {}", region));
+    if (kind == NodeKind::Sliding && !onSurfaceOf(restriction, RestrictionKind::Sliding))
+      fail(n, "sliding, but its restriction is not a sliding surface");
+    if (kind == NodeKind::Sliding && !std::isfinite(nodes.signedDistance[n])) fail(n, "nodes/signed_distance is not finite");
+    if (kind == NodeKind::Rigid && region < 0 && !onSurfaceOf(restriction, RestrictionKind::Rigid))
+      fail(n, "rigid, but neither a rigid region nor a rigid surface holds it");
+    nodes.kind.push_back(kind);
+  }
+  return table;
+}
+
+BoundaryTable readCurrentBoundary(const std::filesystem::path& folder, const std::string& boundaryKey,
+                                  const VoxelModel& elements) {
+  const TableFile file = openCurrentTable(folder, kBoundaryFormat, boundaryKey);
+  requireSameFrame(file, elements.frame);
+  BoundaryTable table = readBoundaryTable(file);
+  requireSameIndices(file, "nodes/index", table.nodeIndex, elements.nodeIndex, "node");
+  return table;
 }
 
 }  // namespace hexflesh

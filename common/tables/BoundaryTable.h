@@ -1,13 +1,19 @@
 #pragma once
+#include <array>
 #include <cstdint>
+#include <string>
 #include <filesystem>
 #include <vector>
 
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/tables/ReadTable.h"
 #include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
+
+/// boundary.h5's format; hexflesh-boundary writes it.
+inline constexpr TableFormat kBoundaryFormat{"hexflesh-boundary", 1, "boundary", "boundary.h5"};
 
 /// How the solver treats a node (boundary.h5 `/nodes/kind`).
 enum class NodeKind : std::uint8_t { Free = 0, Rigid = 1, Sliding = 2 };
@@ -27,5 +33,26 @@ struct BoundaryNodes {
 /// `model` its grid index, owned flag, kind, restricting surface, rigid region and signed distance.
 void writeBoundaryNodes(const std::filesystem::path& path, const VoxelModel& model, const BoundarySpec& spec,
                         const BoundaryNodes& nodes, const Provenance& provenance);
+
+/// boundary.h5 as read back: the restricting surfaces and rigid regions that nodes refer to, and per
+/// node its grid index and BoundaryNodes row. N nodes, R restricting surfaces, G rigid regions.
+struct BoundaryTable {
+  std::vector<std::string> restrictionNames;           ///< R
+  std::vector<RestrictionKind> restrictionKind;        ///< R
+  std::vector<std::string> rigidRegionNames;           ///< G
+  std::vector<std::array<std::int32_t, 3>> nodeIndex;  ///< N, node grid indices
+  BoundaryNodes nodes;                                 ///< N rows
+};
+
+/// Reads a boundary.h5 (of the whole grid or of one chunk) and checks its format, every dataset's
+/// shape, and that every node's kind, restricting surface and rigid region agree: a sliding node
+/// lies on a sliding surface at a finite distance, a rigid one in a rigid region or on a rigid
+/// surface. Errors name the file, the node and the dataset.
+BoundaryTable readBoundaryTable(const TableFile& file);
+
+/// What a later stage reads of the boundary stage: `folder`/boundary.h5, made from the inputs whose
+/// boundary key is `boundaryKey`, of the grid frame and the nodes of `elements`.
+BoundaryTable readCurrentBoundary(const std::filesystem::path& folder, const std::string& boundaryKey,
+                                  const VoxelModel& elements);
 
 }  // namespace hexflesh

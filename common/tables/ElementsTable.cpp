@@ -9,25 +9,12 @@
 namespace hexflesh {
 namespace {
 
-constexpr const char* kFormat = "hexflesh-elements";
-constexpr std::int64_t kFormatVersion = 1;
 
 /// Writes rows of N values as a #rows × N table, straight from the rows' contiguous storage.
 template <typename T, std::size_t N>
 void writeRows(TableFile& file, const std::string& name, const std::vector<std::array<T, N>>& rows) {
   static_assert(sizeof(std::array<T, N>) == N * sizeof(T), "rows are contiguous");
   file.write(name, rows.empty() ? nullptr : rows.front().data(), rows.size() * N, {rows.size(), N});
-}
-
-template <typename T, std::size_t N>
-std::vector<std::array<T, N>> unflatten(const TableFile& file, const std::string& name, std::size_t rows) {
-  std::vector<std::uint64_t> shape;
-  const std::vector<T> flat = file.read<T>(name, &shape);
-  if (shape.size() != 2 || shape[0] != rows || shape[1] != N)
-    throw Error(fmt::format("{}: '{}' should be {} x {}", file.path().string(), name, rows, N));
-  std::vector<std::array<T, N>> out(rows);
-  for (std::size_t r = 0; r < rows; ++r) std::copy_n(flat.begin() + r * N, N, out[r].begin());
-  return out;
 }
 
 std::vector<std::int64_t> boxAttribute(const std::array<std::int32_t, 3>& corner) {
@@ -44,8 +31,7 @@ std::array<std::int32_t, 3> boxCorner(const TableFile& file, const char* name) {
 
 void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model, const Provenance& provenance) {
   TableFile file(path, TableFile::Mode::Create);
-  file.setAttribute("/", "format", std::string(kFormat));
-  file.setAttribute("/", "format_version", kFormatVersion);
+  writeTableFormat(file, kElementsFormat);
   writeProvenance(file, provenance);
   writeGridFrame(file, "grid", model.frame);
   file.setAttribute("grid", "min_inside_fraction", model.minInsideFraction);
@@ -77,14 +63,6 @@ void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model,
 
 namespace {
 
-void requireFormat(const TableFile& file) {
-  if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != kFormat)
-    throw Error(fmt::format("{}: not an elements table of the voxelise stage", file.path().string()));
-  if (file.intAttribute("/", "format_version").at(0) != kFormatVersion)
-    throw Error(fmt::format("{}: format version {} is not {}", file.path().string(),
-                            file.intAttribute("/", "format_version").at(0), kFormatVersion));
-}
-
 /// `folder`/elements.h5, which must exist; the error tells the user what to run.
 std::filesystem::path existingElementsFile(const std::filesystem::path& folder) {
   const std::filesystem::path file = folder / "elements.h5";
@@ -104,7 +82,7 @@ void requireInputs(const std::filesystem::path& file, const Provenance& provenan
 
 VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provenance, VoxelTables tables) {
   const TableFile file(path, TableFile::Mode::Read);
-  requireFormat(file);
+  requireTableFormat(file, kElementsFormat);
   if (provenance) *provenance = readProvenance(file);
   VoxelModel model;
   model.frame = readGridFrame(file, "grid");
@@ -114,7 +92,7 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
   model.volumeNames = file.readStrings("volumes/names");
 
   const std::size_t occupied = file.shape("voxels/index").at(0);
-  model.voxels.index = unflatten<std::int32_t, 3>(file, "voxels/index", occupied);
+  model.voxels.index = readRows<std::int32_t, 3>(file, "voxels/index", occupied);
   model.voxels.insideSamples = file.read<std::uint32_t>("voxels/inside_samples");
   model.voxels.volumeWeights = file.read<double>("voxels/volume_weights");
   model.voxels.element = file.read<std::int32_t>("voxels/element");
@@ -122,9 +100,9 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
   model.elements.voxel = file.read<std::int32_t>("elements/voxel");
   model.elements.owned = file.read<std::uint8_t>("elements/owned");
   if (tables == VoxelTables::All) {
-    model.elements.nodes = unflatten<std::int32_t, 8>(file, "elements/nodes", elements);
+    model.elements.nodes = readRows<std::int32_t, 8>(file, "elements/nodes", elements);
     const std::size_t nodes = file.shape("nodes/index").at(0);
-    model.nodeIndex = unflatten<std::int32_t, 3>(file, "nodes/index", nodes);
+    model.nodeIndex = readRows<std::int32_t, 3>(file, "nodes/index", nodes);
   }
   if (model.voxels.insideSamples.size() != occupied || model.voxels.element.size() != occupied ||
       model.voxels.volumeWeights.size() != occupied * model.volumeCount() || model.elements.owned.size() != elements)
@@ -144,7 +122,7 @@ VoxelModel readCurrentVoxelModel(const std::filesystem::path& folder, const std:
 std::vector<std::int32_t> readCurrentElementIndex(const std::filesystem::path& folder, const std::string& voxeliseKey,
                                                   GridFrame& frame) {
   const TableFile file(existingElementsFile(folder), TableFile::Mode::Read);
-  requireFormat(file);
+  requireTableFormat(file, kElementsFormat);
   requireInputs(file.path(), readProvenance(file), voxeliseKey);
   frame = readGridFrame(file, "grid");
   std::vector<std::uint64_t> shape;

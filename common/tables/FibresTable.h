@@ -3,13 +3,18 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/tables/ReadTable.h"
 #include "hexflesh/voxel/VoxelModel.h"
 namespace hexflesh {
+
+/// fibres.h5's format; hexflesh-fibres writes it.
+inline constexpr TableFormat kFibresFormat{"hexflesh-fibres", 1, "fibres", "fibres.h5"};
 
 /// A muscle's row of fibres.h5's `/muscles`: its name, its volume and its largest active stress.
 struct FibreMuscle {
@@ -42,5 +47,25 @@ struct MuscleFibres {
 void writeMuscleFibres(const std::filesystem::path& path, const VoxelModel& model,
                        const std::vector<FibreMuscle>& muscles, const std::vector<MuscleFibres>& fibres,
                        const Provenance& provenance);
+
+/// fibres.h5 as read back: per muscle, its row of `/muscles`, its elements and their grid indices.
+struct FibresTable {
+  struct Muscle {
+    FibreMuscle muscle;
+    MuscleFibres fibres;                                    ///< K rows, element ids ascending
+    std::vector<std::array<std::int32_t, 3>> elementIndex;  ///< K, the elements' voxel grid indices
+  };
+  std::vector<Muscle> muscles;
+};
+
+/// Reads a fibres.h5 (of the whole grid or of one chunk) and checks its format, every dataset's
+/// shape, that element ids ascend and that every source is a FibreSource. Errors name the file and
+/// the dataset.
+FibresTable readFibresTable(const TableFile& file);
+
+/// What a later stage reads of the fibres stage: `folder`/fibres.h5, made from the inputs whose
+/// fibres key is `fibresKey`, whose element ids lie within `elements` and have its grid indices.
+FibresTable readCurrentFibres(const std::filesystem::path& folder, const std::string& fibresKey,
+                              const VoxelModel& elements);
 
 }  // namespace hexflesh

@@ -43,6 +43,13 @@ struct VoxelModel {
   std::vector<std::array<std::int32_t, 3>> nodeIndex;  ///< #N node grid indices
 
   std::size_t volumeCount() const { return volumeNames.size(); }
+  /// #E the grid index of every element, in element order.
+  std::vector<std::array<std::int32_t, 3>> elementIndices() const {
+    std::vector<std::array<std::int32_t, 3>> indices;
+    indices.reserve(elements.voxel.size());
+    for (const std::int32_t row : elements.voxel) indices.push_back(voxels.index[std::size_t(row)]);
+    return indices;
+  }
   double fraction(std::size_t occupied) const {
     const int n = frame.samplesPerAxis;
     return voxels.insideSamples[occupied] / double(n * n * n);

@@ -14,9 +14,11 @@
 #include "hexflesh/inputs/LayersInputs.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/assemble/SampleSlidingSurface.h"
-#include "hexflesh/assemble/StageTables.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/tables/BoundaryTable.h"
 #include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/tables/FibresTable.h"
+#include "hexflesh/tables/MaterialsTable.h"
 #include "hexflesh/solver/DistanceGrid.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
 
@@ -65,37 +67,39 @@ void blendVolumeMaterials(const ModelDescription& description, const VoxelModel&
   model.epidermisType.assign(count, 0);
 }
 
-void takeLayerMaterials(MaterialTable table, AssembledModel& model) {
-  model.materialNames = std::move(table.names);
-  model.materialMu = std::move(table.shearModulus);
-  model.materialKappa = std::move(table.bulkModulus);
-  model.materialDensity = std::move(table.density);
-  model.materialWeights = std::move(table.weights);
+void takeLayerMaterials(MaterialsTable table, AssembledModel& model) {
+  model.materialNames = std::move(table.materialNames);
+  model.materialMu = std::move(table.materialShearModulus);
+  model.materialKappa = std::move(table.materialBulkModulus);
+  model.materialDensity = std::move(table.materialDensity);
+  model.materialWeights = std::move(table.elements.weights);
   model.layerNames = std::move(table.layerNames);
   model.layerMaterial = std::move(table.layerMaterial);
-  model.epidermisType = std::move(table.epidermisType);
-  model.solver.mu = std::move(table.elementMu);
-  model.solver.kappa = std::move(table.elementKappa);
-  model.solver.density = std::move(table.elementDensity);
+  model.epidermisType.clear();
+  for (const EpidermisType type : table.elements.epidermisType) model.epidermisType.push_back(std::uint8_t(type));
+  model.solver.mu = std::move(table.elements.shearModulus);
+  model.solver.kappa = std::move(table.elements.bulkModulus);
+  model.solver.density = std::move(table.elements.density);
 }
 
-void takeFibres(const FibreTable& table, std::size_t elements, AssembledModel& model) {
+void takeFibres(const FibresTable& table, std::size_t elements, AssembledModel& model) {
   const std::size_t u = table.muscles.size();
   model.muscleWeights.assign(elements * u, 0.0);
   model.fibreDirection.assign(elements * 3, 0.0);
   std::vector<solver::ElementFibre>& fibres = model.solver.fibres;
   for (std::size_t m = 0; m < u; ++m) {
-    const FibreTable::Muscle& muscle = table.muscles[m];
-    model.solver.muscles.push_back({muscle.name, muscle.maxActiveStress});
+    const MuscleFibres& muscle = table.muscles[m].fibres;
+    model.solver.muscles.push_back({table.muscles[m].muscle.name, table.muscles[m].muscle.maxActiveStress});
     for (std::size_t k = 0; k < muscle.element.size(); ++k) {
       const std::size_t e = std::size_t(muscle.element[k]);
       model.muscleWeights[e * u + m] = muscle.weight[k];
       // A pair without a direction (fibres.h5 source 2) can pull along nothing: it stays passive.
-      if (muscle.source[k] == 2) {
+      if (muscle.source[k] == FibreSource::None) {
         ++model.fibresWithoutDirection;
         continue;
       }
-      fibres.push_back({std::int32_t(e), std::int32_t(m), muscle.weight[k], muscle.direction[k]});
+      const Eigen::Vector3d& d = muscle.direction[k];
+      fibres.push_back({std::int32_t(e), std::int32_t(m), muscle.weight[k], {d.x(), d.y(), d.z()}});
     }
   }
   std::stable_sort(fibres.begin(), fibres.end(),
@@ -132,13 +136,13 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
   const std::size_t nodes = s.nodeCount();
   s.rigidGroupNames = table.rigidRegionNames;
   model.restrictionNames = table.restrictionNames;
-  model.nodeRestriction = table.nodeRestriction;
+  model.nodeRestriction = table.nodes.restriction;
   // The solver's sliding surfaces are the sliding restrictions that hold some node, in file order.
   std::vector<std::int32_t> slidingIndex(table.restrictionNames.size(), -1);
   std::vector<std::vector<std::array<double, 3>>> slidingPoints;
   for (std::size_t n = 0; n < nodes; ++n)
-    if (table.nodeKind[n] == 2) {
-      std::int32_t& index = slidingIndex[std::size_t(table.nodeRestriction[n])];
+    if (table.nodes.kind[n] == NodeKind::Sliding) {
+      std::int32_t& index = slidingIndex[std::size_t(table.nodes.restriction[n])];
       if (index < 0) {
         index = std::int32_t(slidingPoints.size());
         slidingPoints.emplace_back();
@@ -152,12 +156,12 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
   s.slidingSurface.assign(nodes, -1);
   s.slidingDistance.assign(nodes, 0.0);
   for (std::size_t n = 0; n < nodes; ++n) {
-    s.nodeKind[n] = static_cast<solver::NodeKindCode>(table.nodeKind[n]);
-    if (table.nodeKind[n] == 1) s.rigidGroup[n] = table.nodeRigidRegion[n];
-    if (table.nodeKind[n] == 2) {
-      const std::int32_t surface = slidingIndex[std::size_t(table.nodeRestriction[n])];
+    s.nodeKind[n] = static_cast<solver::NodeKindCode>(table.nodes.kind[n]);
+    if (table.nodes.kind[n] == NodeKind::Rigid) s.rigidGroup[n] = table.nodes.rigidRegion[n];
+    if (table.nodes.kind[n] == NodeKind::Sliding) {
+      const std::int32_t surface = slidingIndex[std::size_t(table.nodes.restriction[n])];
       s.slidingSurface[n] = surface;
-      s.slidingDistance[n] = table.signedDistance[n];
+      s.slidingDistance[n] = table.nodes.signedDistance[n];
       slidingPoints[std::size_t(surface)].push_back(model.nodePosition[n]);
     }
   }

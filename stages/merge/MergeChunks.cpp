@@ -42,13 +42,6 @@ std::unordered_map<std::uint64_t, std::int32_t> rowsByIndex(const std::vector<In
   return rows;
 }
 
-std::vector<Index3> elementIndices(const VoxelModel& model) {
-  std::vector<Index3> indices;
-  indices.reserve(model.elements.voxel.size());
-  for (const std::int32_t row : model.elements.voxel) indices.push_back(model.voxels.index[std::size_t(row)]);
-  return indices;
-}
-
 /// One chunk of a stage being merged: where it is and the key its run must have recorded.
 struct ChunkInput {
   ChunkSpec spec;
@@ -102,25 +95,16 @@ TableFile openChunkTable(const ChunkInput& chunk, const std::string& name) {
   return file;
 }
 
-template <typename T>
-std::vector<T> readColumn(const TableFile& file, const ChunkInput& chunk, const std::string& name,
-                          std::uint64_t rows, std::uint64_t width) {
-  std::vector<std::uint64_t> shape;
-  std::vector<T> values = file.read<T>(name, &shape);
-  if (shape.empty() || shape[0] != rows || values.size() != rows * width)
-    throw Error(fmt::format("{}: {}: '{}' has {} values, expected {} rows of {}", chunk.label, file.path().filename().string(),
-                            name, values.size(), rows, width));
-  return values;
-}
-
-std::vector<Index3> readIndices(const TableFile& file, const ChunkInput& chunk, const std::string& name) {
-  const std::vector<std::uint64_t> shape = file.shape(name);
-  if (shape.size() != 2 || shape[1] != 3)
-    throw Error(fmt::format("{}: {}: '{}' should be rows x 3", chunk.label, file.path().filename().string(), name));
-  const std::vector<std::int32_t> flat = readColumn<std::int32_t>(file, chunk, name, shape[0], 3);
-  std::vector<Index3> indices(shape[0]);
-  for (std::size_t r = 0; r < indices.size(); ++r) indices[r] = {flat[3 * r], flat[3 * r + 1], flat[3 * r + 2]};
-  return indices;
+/// A chunk's table read through its home (`read`, e.g. readMaterialsTable), with the chunk named in
+/// any error.
+template <typename Read>
+auto readChunkTable(const ChunkInput& chunk, const std::string& name, Read read) {
+  const TableFile file = openChunkTable(chunk, name);
+  try {
+    return read(file);
+  } catch (const Error& error) {
+    throw Error(fmt::format("{}: {}", chunk.label, error.what()));
+  }
 }
 
 /// Merges the chunks' versions of one float grid file: a leaf only one chunk holds is taken whole
@@ -253,7 +237,7 @@ void mergeLayers(const ModelDescription& description, const MergeRequest& reques
                  const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output) {
   const VoxelModel model = mergedVoxelModel(description, request);
   const LayerMaterialSetup setup = makeLayerMaterialSetup(description);
-  const std::vector<Index3> indices = elementIndices(model);
+  const std::vector<Index3> indices = model.elementIndices();
   const auto rows = rowsByIndex(indices);
   const std::size_t count = indices.size(), m = setup.materials.size();
   LayerMaterials materials;
@@ -264,30 +248,26 @@ void mergeLayers(const ModelDescription& description, const MergeRequest& reques
     column->resize(count);
   RowCoverage coverage(count);
   for (const ChunkInput& chunk : chunks) {
-    const TableFile file = openChunkTable(chunk, "materials.h5");
-    const std::vector<Index3> index = readIndices(file, chunk, "elements/index");
-    const std::uint64_t n = index.size();
-    const auto owned = readColumn<std::uint8_t>(file, chunk, "elements/owned", n, 1);
-    const auto weights = readColumn<double>(file, chunk, "elements/material_weights", n, m);
-    const auto mu = readColumn<double>(file, chunk, "elements/shear_modulus", n, 1);
-    const auto kappa = readColumn<double>(file, chunk, "elements/bulk_modulus", n, 1);
-    const auto rho = readColumn<double>(file, chunk, "elements/density", n, 1);
-    const auto e = readColumn<double>(file, chunk, "elements/youngs_modulus", n, 1);
-    const auto nu = readColumn<double>(file, chunk, "elements/poisson_ratio", n, 1);
-    const auto type = readColumn<std::uint8_t>(file, chunk, "elements/epidermis_type", n, 1);
+    const MaterialsTable table = readChunkTable(chunk, "materials.h5", readMaterialsTable);
+    const std::vector<Index3>& index = table.elementIndex;
+    const std::size_t n = index.size();
+    const LayerMaterials& rowsOfChunk = table.elements;
+    if (table.materialNames.size() != m)
+      throw Error(fmt::format("{}: materials.h5 has {} materials, the model description {}", chunk.label,
+                              table.materialNames.size(), m));
     for (std::size_t r = 0; r < n; ++r) {
-      if (!owned[r]) continue;
+      if (!table.owned[r]) continue;
       const std::size_t row = std::size_t(mergedRow(rows, index[r], chunk, "element"));
       if (!coverage.claim(row, chunk.spec.index))
         throw Error(fmt::format("{}: element ({}, {}, {}) is also owned by chunk {}", chunk.label, index[r][0],
                                 index[r][1], index[r][2], coverage.owner(row)));
-      std::copy_n(weights.begin() + r * m, m, materials.weights.begin() + row * m);
-      materials.shearModulus[row] = mu[r];
-      materials.bulkModulus[row] = kappa[r];
-      materials.density[row] = rho[r];
-      materials.youngsModulus[row] = e[r];
-      materials.poissonRatio[row] = nu[r];
-      materials.epidermisType[row] = static_cast<EpidermisType>(type[r]);
+      std::copy_n(rowsOfChunk.weights.begin() + r * m, m, materials.weights.begin() + row * m);
+      materials.shearModulus[row] = rowsOfChunk.shearModulus[r];
+      materials.bulkModulus[row] = rowsOfChunk.bulkModulus[r];
+      materials.density[row] = rowsOfChunk.density[r];
+      materials.youngsModulus[row] = rowsOfChunk.youngsModulus[r];
+      materials.poissonRatio[row] = rowsOfChunk.poissonRatio[r];
+      materials.epidermisType[row] = rowsOfChunk.epidermisType[r];
     }
   }
   coverage.requireComplete("layers", "element(s)", indices);
@@ -300,52 +280,37 @@ void mergeLayers(const ModelDescription& description, const MergeRequest& reques
 void mergeFibres(const ModelDescription& description, const MergeRequest& request,
                  const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output) {
   const VoxelModel model = mergedVoxelModel(description, request);
-  const auto rows = rowsByIndex(elementIndices(model));
+  const auto rows = rowsByIndex(model.elementIndices());
   const std::vector<TileBox> owned = splitIntoChunks(model.frame, request.chunks);
 
   std::vector<FibreMuscle> muscles;
   std::vector<MuscleFibres> fibres;
   for (const ChunkInput& chunk : chunks) {
-    const TableFile file = openChunkTable(chunk, "fibres.h5");
-    const std::vector<std::string> names = file.readStrings("muscles/names");
-    const auto volumes = readColumn<std::int32_t>(file, chunk, "muscles/volume", names.size(), 1);
-    const auto stresses = readColumn<double>(file, chunk, "muscles/max_active_stress", names.size(), 1);
+    const FibresTable table = readChunkTable(chunk, "fibres.h5", readFibresTable);
     if (muscles.empty()) {
-      for (std::size_t m = 0; m < names.size(); ++m) {
-        FibreMuscle muscle;
-        muscle.name = names[m];
-        muscle.volume = volumes[m];
-        muscle.maxActiveStress = stresses[m];
-        muscles.push_back(std::move(muscle));
-      }
+      for (const FibresTable::Muscle& muscle : table.muscles) muscles.push_back(muscle.muscle);
       fibres.resize(muscles.size());
     }
-    if (names.size() != muscles.size())
-      throw Error(fmt::format("{}: fibres.h5 lists {} muscles, chunk 0 lists {}", chunk.label, names.size(),
+    if (table.muscles.size() != muscles.size())
+      throw Error(fmt::format("{}: fibres.h5 lists {} muscles, chunk 0 lists {}", chunk.label, table.muscles.size(),
                               muscles.size()));
     const TileBox& box = owned[std::size_t(chunk.spec.index)];
     for (std::size_t m = 0; m < muscles.size(); ++m) {
-      if (names[m] != muscles[m].name)
-        throw Error(fmt::format("{}: fibres.h5 muscle {} is '{}', chunk 0 has '{}'", chunk.label, m, names[m],
-                                muscles[m].name));
-      const std::string group = "muscles/" + names[m];
-      const std::vector<Index3> index = readIndices(file, chunk, group + "/element_index");
-      const std::uint64_t n = index.size();
-      const auto weight = readColumn<double>(file, chunk, group + "/weight", n, 1);
-      const auto direction = readColumn<double>(file, chunk, group + "/direction", n, 3);
-      const auto source = readColumn<std::uint8_t>(file, chunk, group + "/source", n, 1);
-      const auto samples = readColumn<std::int32_t>(file, chunk, group + "/samples", n, 1);
-      const auto converged = readColumn<std::int32_t>(file, chunk, group + "/converged_samples", n, 1);
+      const FibresTable::Muscle& chunkMuscle = table.muscles[m];
+      if (chunkMuscle.muscle.name != muscles[m].name)
+        throw Error(fmt::format("{}: fibres.h5 muscle {} is '{}', chunk 0 has '{}'", chunk.label, m,
+                                chunkMuscle.muscle.name, muscles[m].name));
+      const MuscleFibres& from = chunkMuscle.fibres;
       MuscleFibres& muscle = fibres[m];
-      for (std::size_t r = 0; r < n; ++r) {
-        const Index3& v = index[r];
+      for (std::size_t r = 0; r < from.element.size(); ++r) {
+        const Index3& v = chunkMuscle.elementIndex[r];
         if (!box.containsTile(v[0] / kTileSize, v[1] / kTileSize, v[2] / kTileSize)) continue;
         muscle.element.push_back(mergedRow(rows, v, chunk, "element"));
-        muscle.weight.push_back(weight[r]);
-        muscle.direction.emplace_back(direction[3 * r], direction[3 * r + 1], direction[3 * r + 2]);
-        muscle.source.push_back(static_cast<FibreSource>(source[r]));
-        muscle.samples.push_back(samples[r]);
-        muscle.converged.push_back(converged[r]);
+        muscle.weight.push_back(from.weight[r]);
+        muscle.direction.push_back(from.direction[r]);
+        muscle.source.push_back(from.source[r]);
+        muscle.samples.push_back(from.samples[r]);
+        muscle.converged.push_back(from.converged[r]);
       }
     }
   }
@@ -371,13 +336,6 @@ void mergeFibres(const ModelDescription& description, const MergeRequest& reques
   logInfo("fibres: {} muscles from {} chunks", muscles.size(), chunks.size());
 }
 
-std::vector<std::string> slidingGridFiles(const BoundarySpec& spec) {
-  std::vector<std::string> files;
-  for (const auto& restriction : spec.restrictions)
-    if (restriction.kind == RestrictionKind::Sliding) files.push_back(restriction.surface + ".sdf.vdb");
-  return files;
-}
-
 void mergeBoundary(const ModelDescription& description, const MergeRequest& request,
                    const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output,
                    std::vector<std::string>& outputs) {
@@ -392,24 +350,20 @@ void mergeBoundary(const ModelDescription& description, const MergeRequest& requ
   nodes.signedDistance.resize(count);
   RowCoverage coverage(count);
   for (const ChunkInput& chunk : chunks) {
-    const TableFile file = openChunkTable(chunk, "boundary.h5");
-    const std::vector<Index3> index = readIndices(file, chunk, "nodes/index");
-    const std::uint64_t n = index.size();
-    const auto owned = readColumn<std::uint8_t>(file, chunk, "nodes/owned", n, 1);
-    const auto kind = readColumn<std::uint8_t>(file, chunk, "nodes/kind", n, 1);
-    const auto restriction = readColumn<std::int32_t>(file, chunk, "nodes/restriction", n, 1);
-    const auto region = readColumn<std::int32_t>(file, chunk, "nodes/rigid_region", n, 1);
-    const auto distance = readColumn<double>(file, chunk, "nodes/signed_distance", n, 1);
+    const BoundaryTable table = readChunkTable(chunk, "boundary.h5", readBoundaryTable);
+    const std::vector<Index3>& index = table.nodeIndex;
+    const std::size_t n = index.size();
+    const BoundaryNodes& from = table.nodes;
     for (std::size_t r = 0; r < n; ++r) {
-      if (!owned[r]) continue;
+      if (!from.owned[r]) continue;
       const std::size_t row = std::size_t(mergedRow(rows, index[r], chunk, "node"));
       if (coverage.claim(row, chunk.spec.index)) {
-        nodes.kind[row] = static_cast<NodeKind>(kind[r]);
-        nodes.restriction[row] = restriction[r];
-        nodes.rigidRegion[row] = region[r];
-        nodes.signedDistance[row] = distance[r];
-      } else if (nodes.kind[row] != static_cast<NodeKind>(kind[r]) || nodes.restriction[row] != restriction[r] ||
-                 nodes.rigidRegion[row] != region[r] || nodes.signedDistance[row] != distance[r]) {
+        nodes.kind[row] = from.kind[r];
+        nodes.restriction[row] = from.restriction[r];
+        nodes.rigidRegion[row] = from.rigidRegion[r];
+        nodes.signedDistance[row] = from.signedDistance[r];
+      } else if (nodes.kind[row] != from.kind[r] || nodes.restriction[row] != from.restriction[r] ||
+                 nodes.rigidRegion[row] != from.rigidRegion[r] || nodes.signedDistance[row] != from.signedDistance[r]) {
         // Both chunks own an element around this node; the row is a function of the node's index
         // and the inputs, so a difference means the chunks were not computed alike.
         throw Error(fmt::format("{}: node ({}, {}, {}) differs from chunk {}'s row for it", chunk.label, index[r][0],
@@ -428,6 +382,13 @@ void mergeBoundary(const ModelDescription& description, const MergeRequest& requ
 }
 
 }  // namespace
+
+std::vector<std::string> slidingGridFiles(const BoundarySpec& spec) {
+  std::vector<std::string> files;
+  for (const auto& restriction : spec.restrictions)
+    if (restriction.kind == RestrictionKind::Sliding) files.push_back(restriction.surface + ".sdf.vdb");
+  return files;
+}
 
 std::string stageName(ChunkedStage stage) {
   switch (stage) {

@@ -16,6 +16,10 @@ inline constexpr ChunkedStage kChunkedStages[] = {ChunkedStage::Voxelise, Chunke
 
 /// "voxelise", "layers", "fibres" or "boundary".
 std::string stageName(ChunkedStage stage);
+
+/// The distance grid files the boundary stage writes beside boundary.h5: <surface>.sdf.vdb for each
+/// sliding surface of `spec`, in model.yaml order.
+std::vector<std::string> slidingGridFiles(const BoundarySpec& spec);
 /// The inverse of stageName; throws Error listing the stages for another name.
 ChunkedStage parseChunkedStage(const std::string& name);
 
