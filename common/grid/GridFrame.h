@@ -23,6 +23,8 @@ struct GridFrame {
     return std::int64_t{voxels[0]} * voxels[1] * voxels[2];
   }
   HEXFLESH_HOST_DEVICE std::int32_t tiles(int axis) const { return (voxels[axis] + kTileSize - 1) / kTileSize; }
+  /// Tiles along the three axes, as tileOrderKey takes them.
+  HEXFLESH_HOST_DEVICE std::array<std::int32_t, 3> tileCounts() const { return {tiles(0), tiles(1), tiles(2)}; }
   /// Tiles per axis of the node lattice (one node more per axis than voxels).
   HEXFLESH_HOST_DEVICE std::int32_t nodeTiles(int axis) const { return voxels[axis] / kTileSize + 1; }
 

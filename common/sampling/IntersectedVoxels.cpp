@@ -9,15 +9,10 @@
 #include "hexflesh/mesh/TriangleBox.h"
 
 namespace hexflesh {
-namespace {
-
-std::array<std::int32_t, 3> tilesOf(const GridFrame& frame) { return {frame.tiles(0), frame.tiles(1), frame.tiles(2)}; }
-
-}  // namespace
 
 std::vector<std::array<std::int32_t, 3>> intersectedVoxels(const SurfaceMesh& surface, const GridFrame& frame,
                                                            const TileBox& box) {
-  const auto tiles = tilesOf(frame);
+  const auto tiles = frame.tileCounts();
   std::array<std::int32_t, 3> first, end;
   for (int a = 0; a < 3; ++a) {
     first[a] = box.firstVoxel(a);

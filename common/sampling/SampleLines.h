@@ -25,6 +25,28 @@ inline RayAxes chooseRayAxes(const GridFrame& frame) {
   return {a, b, c};
 }
 
+/// The columns of tiles along the ray axis that the sample-line walks split their work into: one per
+/// tile (tileB, tileC) of setup.box across the rays, numbered with tileC fastest. Each is a task of its
+/// own, and what it finds is gathered in column order, so that no result depends on the threads.
+struct TileColumns {
+  TileColumns(const VoxeliseSetup& setup, const RayAxes& axes)
+      : axes(axes),
+        firstB(setup.box.lo[axes.b]),
+        firstC(setup.box.lo[axes.c]),
+        countB(setup.box.hi[axes.b] - firstB),
+        countC(setup.box.hi[axes.c] - firstC) {}
+  std::size_t size() const { return std::size_t(countB) * std::size_t(countC); }
+  std::int32_t tileB(std::size_t column) const { return firstB + std::int32_t(column / std::size_t(countC)); }
+  std::int32_t tileC(std::size_t column) const { return firstC + std::int32_t(column % std::size_t(countC)); }
+  /// The column that holds voxel `v` (which must lie in the box).
+  std::size_t columnOf(const std::array<std::int32_t, 3>& v) const {
+    return std::size_t(v[axes.b] / kTileSize - firstB) * std::size_t(countC) + std::size_t(v[axes.c] / kTileSize - firstC);
+  }
+
+  RayAxes axes;
+  std::int32_t firstB, firstC, countB, countC;
+};
+
 /// Consecutive samples of one voxel on one sample line that have the same owners (Figure 5: between
 /// two crossings, every sample is inside the same volumes).
 struct SampleRun {

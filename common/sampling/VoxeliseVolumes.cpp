@@ -123,13 +123,12 @@ VoxelModel voxeliseVolumes(const RayScene& scene, const LevelRules& rules, const
 
   // 1. Trace: one task per column of tiles along the ray axis.
   Stopwatch traceClock;
-  const std::int32_t tilesB = setup.box.hi[axes.b] - setup.box.lo[axes.b];
-  const std::int32_t tilesC = setup.box.hi[axes.c] - setup.box.lo[axes.c];
-  std::vector<ColumnResult> columns(std::size_t(tilesB) * tilesC);
+  const TileColumns tileColumns(setup, axes);
+  std::vector<ColumnResult> columns(tileColumns.size());
   Progress progress("voxelise: tracing", columns.size());
   tbb::parallel_for(std::size_t{0}, columns.size(), [&](std::size_t column) {
-    columns[column] = traceColumn(scene, rules, setup, axes, setup.box.lo[axes.b] + std::int32_t(column / tilesC),
-                                  setup.box.lo[axes.c] + std::int32_t(column % tilesC));
+    columns[column] =
+        traceColumn(scene, rules, setup, axes, tileColumns.tileB(column), tileColumns.tileC(column));
     progress.advance();
   });
   progress.finish();

@@ -30,7 +30,7 @@ std::vector<std::uint8_t> ownedNodes(const VoxelModel& model) {
 /// are both in tile order, so one merge finds the elements among them.
 std::vector<std::uint8_t> nodesOfIntersectedElements(const VoxelModel& model, const SurfaceMesh& surface,
                                                      std::int64_t& elements) {
-  const std::array<std::int32_t, 3> tiles{model.frame.tiles(0), model.frame.tiles(1), model.frame.tiles(2)};
+  const std::array<std::int32_t, 3> tiles = model.frame.tileCounts();
   const auto key = [&](const std::array<std::int32_t, 3>& v) { return tileOrderKey(tiles, v[0], v[1], v[2]); };
   const auto intersected = intersectedVoxels(surface, model.frame, model.box);
   std::vector<std::uint8_t> marked(model.nodeIndex.size(), 0);

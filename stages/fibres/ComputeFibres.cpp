@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/voxel/ElementLookup.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/nurbs/NurbsFibreDirection.h"
 #include "hexflesh/sampling/SampleLines.h"
@@ -21,27 +22,6 @@ struct ElementFibre {
   UnitDirectionMean convergedMean, boundaryMean;
   std::int32_t samples = 0, converged = 0;
   bool started = false;
-};
-
-/// Finds element ids by voxel index in a tile-ordered model.
-class ElementLookup {
- public:
-  explicit ElementLookup(const VoxelModel& model) : model_(model) {
-    tiles_ = {model.frame.tiles(0), model.frame.tiles(1), model.frame.tiles(2)};
-    keys_.reserve(model.voxels.index.size());
-    for (const auto& v : model.voxels.index) keys_.push_back(tileOrderKey(tiles_, v[0], v[1], v[2]));
-  }
-  /// Element id of voxel (i, j, k), or −1.
-  std::int32_t element(const std::array<std::int32_t, 3>& v) const {
-    const std::uint64_t key = tileOrderKey(tiles_, v[0], v[1], v[2]);
-    const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
-    return it != keys_.end() && *it == key ? model_.voxels.element[std::size_t(it - keys_.begin())] : -1;
-  }
-
- private:
-  const VoxelModel& model_;
-  std::array<std::int32_t, 3> tiles_;
-  std::vector<std::uint64_t> keys_;
 };
 
 struct ColumnFibres {
@@ -64,18 +44,15 @@ std::vector<MuscleFibres> computeMuscleFibres(const RayScene& scene, const Level
     muscleOfVolume.at(static_cast<std::size_t>(muscles[m].volume)) = int(m);
   }
 
-  const std::int32_t tilesB = setup.box.hi[axes.b] - setup.box.lo[axes.b];
-  const std::int32_t tilesC = setup.box.hi[axes.c] - setup.box.lo[axes.c];
-  std::vector<ColumnFibres> columns(std::size_t(tilesB) * tilesC);
+  const TileColumns tileColumns(setup, axes);
+  std::vector<ColumnFibres> columns(tileColumns.size());
   // Only columns of tiles with some muscle in them have samples to invert.
   std::vector<std::uint8_t> hasMuscle(columns.size(), 0);
   const std::size_t volumes = model.volumeCount();
   for (std::size_t row = 0; row < model.voxels.index.size(); ++row)
     for (const auto& muscle : muscles)
       if (model.voxels.volumeWeights[row * volumes + std::size_t(muscle.volume)] > 0) {
-        const auto& v = model.voxels.index[row];
-        hasMuscle[std::size_t(v[axes.b] / kTileSize - setup.box.lo[axes.b]) * tilesC +
-                  std::size_t(v[axes.c] / kTileSize - setup.box.lo[axes.c])] = 1;
+        hasMuscle[tileColumns.columnOf(model.voxels.index[row])] = 1;
       }
   Progress progress("fibres: inverting", columns.size());
   // Columns differ a lot in work (most have no muscle): hand them out one by one.
@@ -86,8 +63,7 @@ std::vector<MuscleFibres> computeMuscleFibres(const RayScene& scene, const Level
     if (!hasMuscle[column]) continue;
     // The (element, muscle) pairs of this column, found through the column's voxels; an element lies
     // in one column only.
-    const std::int32_t tileB = setup.box.lo[axes.b] + std::int32_t(column / tilesC);
-    const std::int32_t tileC = setup.box.lo[axes.c] + std::int32_t(column % tilesC);
+    const std::int32_t tileB = tileColumns.tileB(column), tileC = tileColumns.tileC(column);
     const std::int32_t a0 = setup.box.firstVoxel(axes.a), lengthA = setup.box.endVoxel(axes.a, frame) - a0;
     std::vector<std::int32_t> slot(std::size_t(lengthA) * kTileSize * kTileSize * muscles.size(), -1);
     const auto slotOf = [&](std::int32_t ia, std::int32_t ib, std::int32_t ic, std::int32_t element,

@@ -1,5 +1,7 @@
 #include "hexflesh/layers/EpidermisTypes.h"
 
+#include "hexflesh/voxel/ElementLookup.h"
+
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
@@ -8,25 +10,13 @@
 
 
 namespace hexflesh {
-namespace {
-
-std::array<std::int32_t, 3> tilesOf(const GridFrame& frame) { return {frame.tiles(0), frame.tiles(1), frame.tiles(2)}; }
-
-}  // namespace
 
 std::vector<EpidermisType> classifyEpidermis(const VoxelModel& model,
                                              const std::vector<std::array<std::int32_t, 3>>& intersected,
                                              std::int64_t* typeTwo) {
   const GridFrame& frame = model.frame;
-  const auto tiles = tilesOf(frame);
-  std::vector<std::uint64_t> occupiedKeys;
-  occupiedKeys.reserve(model.voxels.index.size());
-  for (const auto& v : model.voxels.index) occupiedKeys.push_back(tileOrderKey(tiles, v[0], v[1], v[2]));
-  const auto elementOf = [&](const std::array<std::int32_t, 3>& v) -> std::int32_t {
-    const std::uint64_t key = tileOrderKey(tiles, v[0], v[1], v[2]);
-    const auto it = std::lower_bound(occupiedKeys.begin(), occupiedKeys.end(), key);
-    return it != occupiedKeys.end() && *it == key ? model.voxels.element[std::size_t(it - occupiedKeys.begin())] : -1;
-  };
+  const ElementLookup lookup(model);
+  const auto elementOf = [&](const std::array<std::int32_t, 3>& v) { return lookup.element(v); };
   std::vector<EpidermisType> types(model.elements.voxel.size(), EpidermisType::None);
   std::vector<std::array<std::int32_t, 3>> typeTwoVoxels;
   for (const auto& v : intersected) {

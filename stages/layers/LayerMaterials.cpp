@@ -9,6 +9,7 @@
 
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
+#include "hexflesh/voxel/ElementLookup.h"
 #include "hexflesh/sampling/SampleLines.h"
 
 namespace hexflesh {
@@ -39,10 +40,7 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
   const RayAxes axes = chooseRayAxes(frame);
   const std::size_t materials = layers.materials.size();
   const std::size_t elementCount = model.elements.voxel.size();
-  const std::array<std::int32_t, 3> tiles{frame.tiles(0), frame.tiles(1), frame.tiles(2)};
-  std::vector<std::uint64_t> keys;
-  keys.reserve(model.voxels.index.size());
-  for (const auto& v : model.voxels.index) keys.push_back(tileOrderKey(tiles, v[0], v[1], v[2]));
+  const ElementLookup lookup(model);
 
   // Half the extent of a voxel's samples about its centre.
   std::array<double, 3> sampleReach;
@@ -50,15 +48,13 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
   const double deepestEnd = layers.deepestLayerEnd();
   const VolumeMask carrierBit = VolumeMask{1} << layers.carrier;
 
-  const std::int32_t tilesB = setup.box.hi[axes.b] - setup.box.lo[axes.b];
-  const std::int32_t tilesC = setup.box.hi[axes.c] - setup.box.lo[axes.c];
-  std::vector<ColumnResult> columns(std::size_t(tilesB) * tilesC);
+  const TileColumns tileColumns(setup, axes);
+  std::vector<ColumnResult> columns(tileColumns.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, columns.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t column = range.begin(); column != range.end(); ++column) {
       ColumnResult& out = columns[column];
       out.stats.layerSamples.assign(layers.layers.size(), 0);
-      const std::int32_t tileB = setup.box.lo[axes.b] + std::int32_t(column / tilesC);
-      const std::int32_t tileC = setup.box.lo[axes.c] + std::int32_t(column % tilesC);
+      const std::int32_t tileB = tileColumns.tileB(column), tileC = tileColumns.tileC(column);
       const std::int32_t a0 = setup.box.firstVoxel(axes.a), lengthA = setup.box.endVoxel(axes.a, frame) - a0;
       std::vector<std::int32_t> slot(std::size_t(lengthA) * kTileSize * kTileSize, -1);  // −2: not an element
       SkinDistance::Cursor cursor(distance);
@@ -75,10 +71,7 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
                         voxel[axes.b] = ib;
                         voxel[axes.c] = ic;
                         if (local == -1) {
-                          const std::uint64_t key = tileOrderKey(tiles, voxel[0], voxel[1], voxel[2]);
-                          const auto it = std::lower_bound(keys.begin(), keys.end(), key);
-                          const std::int32_t element =
-                              it != keys.end() && *it == key ? model.voxels.element[std::size_t(it - keys.begin())] : -1;
+                          const std::int32_t element = lookup.element(voxel);
                           if (element < 0) {
                             local = -2;
                           } else {
