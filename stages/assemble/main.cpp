@@ -20,9 +20,8 @@
 #include "hexflesh/assemble/ModelInp.h"
 #include "hexflesh/assemble/ModelXdmf.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/stage/StageRun.h"
 #include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/stage/StageSummary.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/solver/SolverData.h"
@@ -42,13 +41,10 @@ nlohmann::json parameters(const AssembleOptions& options) {
 }
 
 int runAssemble(const AssembleStageOptions& options) {
-  Stopwatch total;
   if (!options.chunk.empty())
     throw Error("--chunk: assemble builds the whole model; merge the chunks' tables first and run it without --chunk");
-  const auto threadLimit = options.limitThreads();
   options.assemble.check();
   const ModelDescription description = loadModelDescription(options.model);
-  const std::filesystem::path folder = options.folder();
   const nlohmann::json params = parameters(options.assemble);
 
   const StageKeys keys = currentStageKeys(description, options.assemble);
@@ -56,19 +52,15 @@ int runAssemble(const AssembleStageOptions& options) {
   hasher.text("assemble").text(kVersion).text(params.dump());
   for (const std::string* key : {&keys.voxelise, &keys.layers, &keys.fibres, &keys.boundary, &keys.bind})
     hasher.text(*key);
-  const StageCache cache(folder, "assemble", hasher.hex());
-  if (cache.skipRun(options.force)) return 0;
+  StageRun run("assemble", options, hasher.hex());
+  if (run.skip()) return 0;
+  const std::filesystem::path& folder = run.folder();
 
-  Stopwatch readClock;
-  AssembledModel model = assembleModel(description, folder, options.assemble, keys);
-  model.solver.inputHash = cache.key();
-  const double readSeconds = readClock.seconds();
+  AssembledModel model = run.time("read", [&] { return assembleModel(description, folder, options.assemble, keys); });
+  model.solver.inputHash = run.key();
   const solver::TimeStepEstimate step = solver::estimateCriticalTimeStep(model.solver);
 
-  Stopwatch writeClock;
-  cache.invalidate();
-  AtomicOutput output;
-  const std::filesystem::path h5 = output.add(folder / "model.h5"), inp = output.add(folder / "model.inp");
+  const std::filesystem::path h5 = run.output("model.h5"), inp = run.output("model.inp");
   // model.h5 (HDF5, one thread, mostly deflate) and model.inp (text, formatted in parallel blocks) go
   // to disk side by side.
   InpStatistics inpStats;
@@ -76,18 +68,20 @@ int runAssemble(const AssembleStageOptions& options) {
   tbb::task_group writers;
   writers.run([&] {
     Stopwatch clock;
-    writeAssembledModel(h5, model, {"assemble", kVersion, cache.key(), ""}, params.dump());
+    writeAssembledModel(h5, model, run.provenance(), params.dump());
     h5Seconds = clock.seconds();
   });
   {
     Stopwatch clock;
     inpStats = writeModelInp(
         inp, model, options.assemble.gravity,
-        fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), cache.key()));
+        fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), run.key()));
     inpSeconds = clock.seconds();
   }
   writers.wait();
-  writeModelXdmf(output.add(folder / "model.xdmf"), "model.h5", model);
+  run.recordSeconds("write_h5", h5Seconds);
+  run.recordSeconds("write_inp", inpSeconds);
+  writeModelXdmf(run.output("model.xdmf"), "model.h5", model);
 
   const solver::SolverModel& s = model.solver;
   std::int64_t rigid = 0, sliding = 0, vertices = 0;
@@ -96,11 +90,7 @@ int runAssemble(const AssembleStageOptions& options) {
     sliding += kind == solver::NodeKindCode::Sliding;
   }
   for (const auto& surface : s.boundSurfaces) vertices += std::int64_t(surface.element.size());
-  nlohmann::json report = {{"stage", "assemble"},
-                           {"program_version", kVersion},
-                           {"input_hash", cache.key()},
-                           {"chunk", ""},
-                           {"stage_keys",
+  nlohmann::json fields = {{"stage_keys",
                             {{"voxelise", keys.voxelise},
                              {"layers", keys.layers},
                              {"fibres", keys.fibres},
@@ -121,15 +111,7 @@ int runAssemble(const AssembleStageOptions& options) {
                              {"bound_surfaces", s.boundSurfaces.size()},
                              {"bound_vertices", vertices}}},
                            {"critical_time_step_ms", step.criticalStep},
-                           {"inp_bytes", inpStats.bytes},
-                           {"seconds",
-                            {{"read", readSeconds},
-                             {"write_h5", h5Seconds},
-                             {"write_inp", inpSeconds},
-                             {"write", writeClock.seconds()},
-                             {"total", total.seconds()}}},
-                           {"peak_rss_bytes", peakResidentBytes()},
-                           {"threads", options.threads}};
+                           {"inp_bytes", inpStats.bytes}};
 
   std::vector<std::string> stages = {"voxelise"};
   if (!keys.layers.empty()) stages.push_back("layers");
@@ -143,21 +125,24 @@ int runAssemble(const AssembleStageOptions& options) {
                              s.frame.voxelSize,
                              s.frame.samplesPerAxis,
                              step.criticalStep};
-  const nlohmann::json summary = summariseStages(folder, stages, figures, report);
+  // The summary's assemble row is this run's report as it stands before the summary is written.
+  const nlohmann::json summary = summariseStages(folder, stages, figures, run.report(fields));
   const std::string table = summaryMarkdown(summary);
-  writeStageReport(output, folder / "assemble.report.json", report);
-  writeStageReport(output, folder / "summary.json", summary);
   {
-    std::ofstream out(output.add(folder / "summary.md"));
+    std::ofstream out(run.output("summary.json"));
+    out << summary.dump(2) << '\n';
+    if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.json").string()));
+  }
+  {
+    std::ofstream out(run.output("summary.md"));
     out << table;
     if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.md").string()));
   }
-  output.commit();
-  cache.record({"model.h5", "model.xdmf", "model.inp", "assemble.report.json", "summary.json", "summary.md"});
+  run.finish(std::move(fields));
   logInfo(
       "{} nodes ({} rigid, {} sliding), {} elements, {} fibres, {} bound vertices in {:.3f} s; peak memory {:.0f} MB; "
       "wrote {}",
-      s.nodeCount(), rigid, sliding, s.elementCount(), s.fibres.size(), vertices, total.seconds(),
+      s.nodeCount(), rigid, sliding, s.elementCount(), s.fibres.size(), vertices, run.seconds(),
       peakResidentBytes() / 1e6, folder.string());
   fmt::print("{}", table);
   return 0;

@@ -20,9 +20,8 @@
 #include "hexflesh/util/Log.h"
 #include "hexflesh/bind/NearestElement.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageCache.h"
 #include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageReport.h"
+#include "hexflesh/stage/StageRun.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
@@ -31,17 +30,14 @@ namespace hexflesh {
 namespace {
 
 int runBind(const StageOptions& options) {
-  Stopwatch total;
   if (!options.chunk.empty())
     throw Error(fmt::format("--chunk {}: hexflesh-bind binds to the whole model; merge the chunks first and run it "
                             "without --chunk",
                             options.chunk));
-  const auto threadLimit = options.limitThreads();
-
   const ModelDescription description = loadModelDescription(options.model);
-  const std::filesystem::path& folder = options.work;
-  const StageCache cache(folder, "bind", hashBindInputs(description));
-  if (cache.skipRun(options.force)) return 0;
+  StageRun run("bind", options, hashBindInputs(description));
+  if (run.skip()) return 0;
+  const std::filesystem::path& folder = run.folder();
 
   // The elements and the surfaces are independent inputs, so they are read side by side.
   GridFrame frame;
@@ -64,11 +60,14 @@ int runBind(const StageOptions& options) {
         meshes = loadVisualSurfaces(description);
         loadSeconds = loadClock.seconds();
       });
-  const double inputSeconds = inputClock.seconds();
+  run.recordSeconds("read_elements", readSeconds);
+  run.recordSeconds("index", indexSeconds);
+  run.recordSeconds("load_surfaces", loadSeconds);
+  run.recordSeconds("inputs", inputClock.seconds());
   if (nearest->elementCount() == 0)
     throw Error(fmt::format("{}: has no elements to bind the visual surfaces to", (folder / "elements.h5").string()));
 
-  Stopwatch bindClock;
+  const Stopwatch bindClock;
   Binding binding{frame, {}};
   nlohmann::json surfaceReport = nlohmann::json::array();
   for (SurfaceMesh& mesh : meshes) {
@@ -82,33 +81,15 @@ int runBind(const StageOptions& options) {
                              {"extrapolated_vertices", stats.extrapolated},
                              {"largest_weight_excursion", stats.largestExcursion}});
   }
-  const double bindSeconds = bindClock.seconds();
+  run.recordSeconds("bind", bindClock.seconds());
 
-  Stopwatch writeClock;
-  std::filesystem::create_directories(folder);
-  cache.invalidate();
-  AtomicOutput output;
-  writeBinding(output.add(folder / "binding.h5"), binding, Provenance{"bind", kVersion, cache.key(), ""});
-
-  nlohmann::json report = {{"stage", "bind"},
-                           {"program_version", kVersion},
-                           {"input_hash", cache.key()},
-                           {"chunk", ""},
-                           {"elements", nearest->elementCount()},
-                           {"surfaces", surfaceReport},
-                           {"seconds",
-                            {{"read_elements", readSeconds},
-                             {"index", indexSeconds},
-                             {"load_surfaces", loadSeconds},
-                             {"inputs", inputSeconds},
-                             {"bind", bindSeconds}}},
-                           {"threads", options.threads}};
-  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), {"binding.h5"});
+  writeBinding(run.output("binding.h5"), binding, run.provenance());
+  run.finish({{"elements", nearest->elementCount()}, {"surfaces", surfaceReport}});
   for (const auto& surface : surfaceReport)
     logInfo("surface '{}': {} vertices bound, {} outside the model (largest weight excursion {:.3g})",
             surface["name"].get<std::string>(), surface["vertices"].get<long>(),
             surface["extrapolated_vertices"].get<long>(), surface["largest_weight_excursion"].get<double>());
-  logInfo("{} elements; {:.3f} s; peak memory {:.0f} MB; wrote {}", nearest->elementCount(), total.seconds(),
+  logInfo("{} elements; {:.3f} s; peak memory {:.0f} MB; wrote {}", nearest->elementCount(), run.seconds(),
           peakResidentBytes() / 1e6, (folder / "binding.h5").string());
   return 0;
 }

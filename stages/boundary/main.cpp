@@ -17,9 +17,8 @@
 #include "hexflesh/boundary/RestrictNodes.h"
 #include "hexflesh/util/RunMain.h"
 #include "hexflesh/boundary/SlidingDistanceGrid.h"
-#include "hexflesh/stage/StageCache.h"
 #include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageReport.h"
+#include "hexflesh/stage/StageRun.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
@@ -61,42 +60,36 @@ std::vector<std::string> restrictionWarnings(const RestrictionSpec& spec, const 
 }
 
 int runBoundary(const StageOptions& options) {
-  Stopwatch total;
-  const ChunkSpec chunk = options.chunkSpec();
-  const auto threadLimit = options.limitThreads();
-
   const ModelDescription description = loadModelDescription(options.model);
-  const std::filesystem::path folder = options.folder();
-  const StageCache cache(folder, "boundary", hashBoundaryInputs(description, chunk));
-  if (cache.skipRun(options.force)) return 0;
+  StageRun run("boundary", options, hashBoundaryInputs(description, options.chunkSpec()));
+  if (run.skip()) return 0;
   const BoundarySpec& spec = *description.boundary;
 
-  Stopwatch readClock;
-  const VoxelModel model = readCurrentVoxelModel(folder, hashVoxeliseInputs(description, chunk));
-  const double readSeconds = readClock.seconds();
+  const VoxelModel model = run.time("read_elements", [&] {
+    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, run.chunk()));
+  });
 
-  Stopwatch prepareClock;
-  const BoundaryInputs inputs = loadBoundaryInputs(description);
+  const BoundaryInputs inputs = run.time("prepare", [&] { return loadBoundaryInputs(description); });
   std::vector<std::unique_ptr<SurfaceProximity>> proximity;
   std::vector<const SurfaceProximity*> proximityPointers;
-  for (const auto& mesh : inputs.restrictions) {
-    proximity.push_back(std::make_unique<SurfaceProximity>(mesh));
-    proximityPointers.push_back(proximity.back().get());
-  }
-  const double prepareSeconds = prepareClock.seconds();
+  run.time("prepare", [&] {
+    for (const auto& mesh : inputs.restrictions) {
+      proximity.push_back(std::make_unique<SurfaceProximity>(mesh));
+      proximityPointers.push_back(proximity.back().get());
+    }
+  });
 
-  Stopwatch restrictClock;
   BoundaryStatistics stats;
-  const BoundaryNodes nodes = restrictNodes(model, spec, inputs, proximityPointers, &stats);
-  const double restrictSeconds = restrictClock.seconds();
+  const BoundaryNodes nodes =
+      run.time("restrict", [&] { return restrictNodes(model, spec, inputs, proximityPointers, &stats); });
 
-  Stopwatch gridClock;
   const double band = slidingBandWidth(model.frame);
   std::vector<std::pair<std::size_t, openvdb::FloatGrid::Ptr>> grids;
-  for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
-    if (spec.restrictions[r].kind == RestrictionKind::Sliding)
-      grids.emplace_back(r, computeSlidingDistanceGrid(*proximity[r], model.frame, model.box, band));
-  const double gridSeconds = gridClock.seconds();
+  run.time("distance_grids", [&] {
+    for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
+      if (spec.restrictions[r].kind == RestrictionKind::Sliding)
+        grids.emplace_back(r, computeSlidingDistanceGrid(*proximity[r], model.frame, model.box, band));
+  });
 
   nlohmann::json surfaces = nlohmann::json::array();
   for (std::size_t r = 0; r < spec.restrictions.size(); ++r) {
@@ -142,48 +135,27 @@ int runBoundary(const StageOptions& options) {
                        {"warnings", warnings}});
   }
 
-  Stopwatch writeClock;
-  std::filesystem::create_directories(folder);
-  cache.invalidate();
-  AtomicOutput output;
-  const Provenance provenance{"boundary", kVersion, cache.key(), chunk.whole() ? "" : options.chunk};
-  writeBoundaryNodes(output.add(folder / "boundary.h5"), model, spec, nodes, provenance);
-  std::vector<std::string> outputs = {"boundary.h5"};
-  for (const auto& [index, grid] : grids) {
-    const std::string name = spec.restrictions[index].surface + ".sdf.vdb";
-    writeSlidingDistanceGrid(output.add(folder / name), *grid, cache.key(), band);
-    outputs.push_back(name);
-  }
-
-  nlohmann::json report = {{"stage", "boundary"},
-                           {"program_version", kVersion},
-                           {"input_hash", cache.key()},
-                           {"chunk", chunk.whole() ? "" : options.chunk},
-                           {"surfaces", surfaces},
-                           {"rigid_regions", regions},
-                           {"distance_band_mm", band},
-                           {"counts",
-                            {{"nodes", model.nodeIndex.size()},
-                             {"owned_nodes", stats.ownedNodes},
-                             {"outermost_nodes", stats.outermostNodes},
-                             {"free", stats.freeNodes},
-                             {"rigid", stats.rigidNodes},
-                             {"sliding", stats.slidingNodes}}},
-                           {"seconds",
-                            {{"read_elements", readSeconds},
-                             {"prepare", prepareSeconds},
-                             {"restrict", restrictSeconds},
-                             {"distance_grids", gridSeconds}}},
-                           {"threads", options.threads}};
-  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), outputs);
+  writeBoundaryNodes(run.output("boundary.h5"), model, spec, nodes, run.provenance());
+  for (const auto& [index, grid] : grids)
+    writeSlidingDistanceGrid(run.output(spec.restrictions[index].surface + ".sdf.vdb"), *grid, run.key(), band);
+  run.finish({{"surfaces", surfaces},
+              {"rigid_regions", regions},
+              {"distance_band_mm", band},
+              {"counts",
+               {{"nodes", model.nodeIndex.size()},
+                {"owned_nodes", stats.ownedNodes},
+                {"outermost_nodes", stats.outermostNodes},
+                {"free", stats.freeNodes},
+                {"rigid", stats.rigidNodes},
+                {"sliding", stats.slidingNodes}}}});
   for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
     logInfo("surface '{}' ({} {}): {} nodes restricted", spec.restrictions[r].surface, kindName(spec.restrictions[r].kind),
             placementName(spec.restrictions[r].placement), stats.restrictions[r].restricted);
   for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g)
     logInfo("rigid region '{}': {} nodes", spec.rigidRegions[g].name, stats.regions[g].held);
   logInfo("{} owned nodes: {} free, {} rigid, {} sliding, in {:.3f} s; peak memory {:.0f} MB; wrote {}", stats.ownedNodes,
-          stats.freeNodes, stats.rigidNodes, stats.slidingNodes, total.seconds(), peakResidentBytes() / 1e6,
-          folder.string());
+          stats.freeNodes, stats.rigidNodes, stats.slidingNodes, run.seconds(), peakResidentBytes() / 1e6,
+          run.folder().string());
   return 0;
 }
 

@@ -15,9 +15,8 @@
 #include "hexflesh/util/Log.h"
 #include "hexflesh/nurbs/NurbsFile.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageCache.h"
 #include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageReport.h"
+#include "hexflesh/stage/StageRun.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
@@ -30,26 +29,20 @@ struct FibresOptions : StageOptions {
 };
 
 int runFibres(const FibresOptions& options) {
-  Stopwatch total;
-  const ChunkSpec chunk = options.chunkSpec();
-  const auto threadLimit = options.limitThreads();
   NurbsInverseOptions inverseOptions;
   inverseOptions.tolerance = options.tolerance;
   inverseOptions.check();
 
   const ModelDescription description = loadModelDescription(options.model);
-  const std::filesystem::path folder = options.folder();
-  const std::string voxeliseKey = hashVoxeliseInputs(description, chunk);
+  StageRun run("fibres", options, hashFibresInputs(description, options.chunkSpec(), options.tolerance));
+  if (run.skip()) return 0;
+  const ChunkSpec& chunk = run.chunk();
 
-  const StageCache cache(folder, "fibres", hashFibresInputs(description, chunk, options.tolerance));
-  if (cache.skipRun(options.force)) return 0;
+  const VoxelModel model = run.time("read_elements", [&] {
+    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, chunk), VoxelTables::WithoutNodes);
+  });
 
-  Stopwatch readClock;
-  const VoxelModel model = readCurrentVoxelModel(folder, voxeliseKey, VoxelTables::WithoutNodes);
-
-  const double readSeconds = readClock.seconds();
-
-  Stopwatch prepareClock;
+  const Stopwatch prepareClock;
   std::vector<MuscleVolume> muscles;
   for (std::size_t v = 0; v < description.volumes.size(); ++v) {
     const VolumeSpec& volume = description.volumes[v];
@@ -67,31 +60,19 @@ int runFibres(const FibresOptions& options) {
   const VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
   std::vector<int> levels;
   for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
-  const double prepareSeconds = prepareClock.seconds();
+  run.recordSeconds("prepare", prepareClock.seconds());
 
-  Stopwatch fibreClock;
   std::vector<FibreStatistics> stats;
+  const Stopwatch fibreClock;
   const std::vector<MuscleFibres> fibres =
       computeMuscleFibres(scene, LevelRules(levels), setup, model, muscles, inverseOptions, &stats);
   const double fibreSeconds = fibreClock.seconds();
+  run.recordSeconds("fibres", fibreSeconds);
 
-  Stopwatch writeClock;
-  cache.invalidate();
-  AtomicOutput output;
-  const Provenance provenance{"fibres", kVersion, cache.key(), chunk.whole() ? "" : options.chunk};
-  writeMuscleFibres(output.add(folder / "fibres.h5"), model, std::vector<FibreMuscle>(muscles.begin(), muscles.end()),
-                    fibres, provenance);
+  writeMuscleFibres(run.output("fibres.h5"), model, std::vector<FibreMuscle>(muscles.begin(), muscles.end()), fibres,
+                    run.provenance());
 
-  nlohmann::json report = {{"stage", "fibres"},
-                           {"program_version", kVersion},
-                           {"input_hash", cache.key()},
-                           {"chunk", chunk.whole() ? "" : options.chunk},
-                           {"tolerance_mm", options.tolerance},
-                           {"muscles", nlohmann::json::array()},
-                           {"seconds",
-                            {{"read_elements", readSeconds},
-                             {"prepare", prepareSeconds},
-                             {"fibres", fibreSeconds}}}};
+  nlohmann::json report = {{"tolerance_mm", options.tolerance}, {"muscles", nlohmann::json::array()}};
   std::int64_t inversions = 0;
   for (std::size_t m = 0; m < muscles.size(); ++m) {
     const FibreStatistics& s = stats[m];
@@ -115,10 +96,10 @@ int runFibres(const FibresOptions& options) {
             s.inversions ? double(s.newtonIterations) / s.inversions : 0.0);
   }
   report["inversions_per_second"] = fibreSeconds > 0 ? inversions / fibreSeconds : 0.0;
-  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), {"fibres.h5"});
+  run.finish(std::move(report));
   logInfo("{} muscles, {} inversions in {:.3f} s ({:.2g} per second); peak memory {:.0f} MB; wrote {}", muscles.size(),
-          inversions, total.seconds(), fibreSeconds > 0 ? inversions / fibreSeconds : 0.0, peakResidentBytes() / 1e6,
-          folder.string());
+          inversions, run.seconds(), fibreSeconds > 0 ? inversions / fibreSeconds : 0.0, peakResidentBytes() / 1e6,
+          run.folder().string());
   return 0;
 }
 

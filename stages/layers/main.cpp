@@ -18,9 +18,8 @@
 #include "hexflesh/inputs/LayersInputs.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageCache.h"
 #include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageReport.h"
+#include "hexflesh/stage/StageRun.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
@@ -29,52 +28,40 @@ namespace hexflesh {
 namespace {
 
 int runLayers(const StageOptions& options) {
-  Stopwatch total;
-  const ChunkSpec chunk = options.chunkSpec();
-  const auto threadLimit = options.limitThreads();
-
   const ModelDescription description = loadModelDescription(options.model);
   const LayerMaterialSetup layers = makeLayerMaterialSetup(description);
   const LayersSpec& spec = *description.layers;
-  const std::filesystem::path folder = options.folder();
-  const std::string voxeliseKey = hashVoxeliseInputs(description, chunk);
-  const std::filesystem::path outerFile = description.surface(spec.outerSurface).file;
+  StageRun run("layers", options, hashLayersInputs(description, options.chunkSpec()));
+  if (run.skip()) return 0;
+  const ChunkSpec& chunk = run.chunk();
 
-  const StageCache cache(folder, "layers", hashLayersInputs(description, chunk));
-  if (cache.skipRun(options.force)) return 0;
+  const VoxelModel model = run.time("read_elements", [&] {
+    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, chunk), VoxelTables::WithoutNodes);
+  });
 
-  Stopwatch readClock;
-  const VoxelModel model = readCurrentVoxelModel(folder, voxeliseKey, VoxelTables::WithoutNodes);
-  const double readSeconds = readClock.seconds();
-
-  Stopwatch prepareClock;
-  const VoxeliseInputs inputs = loadVoxeliseInputs(description);
-  const RayScene scene(inputs.meshPointers());
-  const VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
+  const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description); });
+  const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });
+  const VoxeliseSetup setup = run.time(
+      "prepare", [&] { return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk); });
   std::vector<int> levels;
   for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
-  const SurfaceMesh outer = loadSurfaceMesh(outerFile, spec.outerSurface);
-  const double prepareSeconds = prepareClock.seconds();
+  const SurfaceMesh outer = run.time(
+      "prepare", [&] { return loadSurfaceMesh(description.surface(spec.outerSurface).file, spec.outerSurface); });
 
   // The distance grid: voxels of the smallest element edge, centred on the element centres when the
   // elements are cubes; its band reaches past the deepest layer by 1.25 cell diagonals, so that every
   // sample shallower than the deepest layer interpolates values inside the band.
-  Stopwatch distanceClock;
   const GridFrame& frame = setup.frame;
   const double spacing = std::min({frame.voxelSize[0], frame.voxelSize[1], frame.voxelSize[2]});
   const double band = layers.deepestLayerEnd() + 1.25 * std::sqrt(3.0) * spacing;
-  const SkinDistance distance(outer, frame.origin, spacing, band);
-  const double distanceSeconds = distanceClock.seconds();
+  const SkinDistance distance = run.time("distance", [&] { return SkinDistance(outer, frame.origin, spacing, band); });
 
-  Stopwatch epidermisClock;
-  const auto intersected = intersectedVoxels(outer, frame, setup.box);
-  const double epidermisSeconds = epidermisClock.seconds();
+  const auto intersected = run.time("intersect", [&] { return intersectedVoxels(outer, frame, setup.box); });
 
-  Stopwatch layerClock;
   LayerStatistics stats;
-  const LayerMaterials materials =
-      computeLayerMaterials(scene, LevelRules(levels), setup, model, layers, distance, intersected, &stats);
-  const double layerSeconds = layerClock.seconds();
+  const LayerMaterials materials = run.time("layers", [&] {
+    return computeLayerMaterials(scene, LevelRules(levels), setup, model, layers, distance, intersected, &stats);
+  });
 
   nlohmann::json layerReport = nlohmann::json::array();
   for (std::size_t l = 0; l < layers.layers.size(); ++l) {
@@ -90,19 +77,10 @@ int runLayers(const StageOptions& options) {
                  layer.name, layer.startDepth, spec.volume, stats.deepestDepth, spec.outerSurface);
   }
 
-  Stopwatch writeClock;
-  std::filesystem::create_directories(folder);
-  cache.invalidate();
-  AtomicOutput output;
-  const Provenance provenance{"layers", kVersion, cache.key(), chunk.whole() ? "" : options.chunk};
-  writeLayerMaterials(output.add(folder / "materials.h5"), model, layers, materials, provenance);
-  distance.write(output.add(folder / "skin.sdf.vdb"), cache.key());
+  writeLayerMaterials(run.output("materials.h5"), model, layers, materials, run.provenance());
+  distance.write(run.output("skin.sdf.vdb"), run.key());
 
-  nlohmann::json report = {{"stage", "layers"},
-                           {"program_version", kVersion},
-                           {"input_hash", cache.key()},
-                           {"chunk", chunk.whole() ? "" : options.chunk},
-                           {"carrier_volume", spec.volume},
+  run.finish({{"carrier_volume", spec.volume},
                            {"outer_surface", spec.outerSurface},
                            {"outer_triangles", outer.triangles.size()},
                            {"distance_grid", {{"spacing_mm", spacing}, {"band_mm", distance.bandWidth()},
@@ -117,19 +95,11 @@ int runLayers(const StageOptions& options) {
                              {"intersected_voxels", intersected.size()},
                              {"epidermis_type_1", stats.typeOne},
                              {"epidermis_type_2_voxels", stats.typeTwo},
-                             {"epidermis_type_3", stats.typeThree}}},
-                           {"seconds",
-                            {{"read_elements", readSeconds},
-                             {"prepare", prepareSeconds},
-                             {"distance", distanceSeconds},
-                             {"intersect", epidermisSeconds},
-                             {"layers", layerSeconds}}},
-                           {"threads", options.threads}};
-  finishStageRun(output, cache, std::move(report), writeClock.seconds(), total.seconds(), {"materials.h5", "skin.sdf.vdb"});
+                             {"epidermis_type_3", stats.typeThree}}}});
   logInfo("{} elements ({} type 1, {} type 3 epidermis; {} type-2 voxels), {} depth queries in {:.3f} s; peak "
           "memory {:.0f} MB; wrote {}",
           model.elements.voxel.size(), stats.typeOne, stats.typeThree, stats.typeTwo, stats.depthQueries,
-          total.seconds(), peakResidentBytes() / 1e6, folder.string());
+          run.seconds(), peakResidentBytes() / 1e6, run.folder().string());
   return 0;
 }
 

@@ -12,9 +12,8 @@
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageCache.h"
 #include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageReport.h"
+#include "hexflesh/stage/StageRun.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
 #include "hexflesh/tables/ElementsTable.h"
@@ -24,94 +23,63 @@ namespace hexflesh {
 namespace {
 
 int runVoxelise(const StageOptions& options) {
-  Stopwatch total;
-  const ChunkSpec chunk = options.chunkSpec();
-  const auto threadLimit = options.limitThreads();
   const ModelDescription model = loadModelDescription(options.model);
-  const std::filesystem::path folder = options.folder();
   std::vector<std::pair<std::filesystem::path, std::string>> meshHashes;
-  const std::string key = hashVoxeliseInputs(model, chunk, &meshHashes);
-  const StageCache cache(folder, "voxelise", key);
-  if (cache.skipRun(options.force)) return 0;
+  StageRun run("voxelise", options, hashVoxeliseInputs(model, options.chunkSpec(), &meshHashes));
+  if (run.skip()) return 0;
+  const ChunkSpec& chunk = run.chunk();
 
-  Stopwatch loadClock;
-  auto inputs = std::make_unique<VoxeliseInputs>(loadVoxeliseInputs(model));
+  auto inputs = run.time("load_meshes", [&] { return std::make_unique<VoxeliseInputs>(loadVoxeliseInputs(model)); });
   std::size_t triangles = 0;
-  std::vector<std::filesystem::path> meshFiles;
-  for (const auto& mesh : inputs->meshes) {
-    triangles += mesh.triangles.size();
-    meshFiles.push_back(mesh.file);
-  }
-  const double loadSeconds = loadClock.seconds();
+  for (const auto& mesh : inputs->meshes) triangles += mesh.triangles.size();
 
-  Stopwatch sceneClock;
-  auto scene = std::make_unique<RayScene>(inputs->meshPointers());
-  const VoxeliseSetup setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk);
   std::vector<int> levels;
   for (const auto& volume : inputs->volumes) levels.push_back(volume.level);
-  const double sceneSeconds = sceneClock.seconds();
+  auto scene = run.time("build_scene", [&] { return std::make_unique<RayScene>(inputs->meshPointers()); });
+  const VoxeliseSetup setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk);
   logInfo("grid {} x {} x {} voxels of {} x {} x {} mm, {}^3 samples each; {} surfaces, {} triangles{}",
           setup.frame.voxels[0], setup.frame.voxels[1], setup.frame.voxels[2], setup.frame.voxelSize[0],
-          setup.frame.voxelSize[1], setup.frame.voxelSize[2], setup.frame.samplesPerAxis, meshFiles.size(),
+          setup.frame.voxelSize[1], setup.frame.voxelSize[2], setup.frame.samplesPerAxis, inputs->meshes.size(),
           triangles, chunk.whole() ? "" : fmt::format("; chunk {}/{}", chunk.index, chunk.count));
 
   VoxeliseStatistics stats;
   const VoxelModel voxels = voxeliseVolumes(*scene, LevelRules(levels), setup, &stats);
+  run.recordSeconds("trace", stats.traceSeconds);
+  run.recordSeconds("number", stats.numberSeconds);
+  const std::size_t surfaces = inputs->meshes.size();
   scene.reset();  // the ray scene and the meshes are done with: free them before the outputs are built
   inputs.reset();
 
-  Stopwatch writeClock;
-  std::filesystem::create_directories(folder);
-  cache.invalidate();
-  AtomicOutput output;
-  const Provenance provenance{"voxelise", kVersion, key, chunk.whole() ? "" : options.chunk};
-  writeVoxelModel(output.add(folder / "elements.h5"), voxels, provenance);
-  writeVoxelGrids(output.add(folder / "voxels.vdb"), voxels, key);
-  const double writeSeconds = writeClock.seconds();
+  writeVoxelModel(run.output("elements.h5"), voxels, run.provenance());
+  writeVoxelGrids(run.output("voxels.vdb"), voxels, run.key());
 
   const double computeSeconds = stats.traceSeconds + stats.numberSeconds;
-  nlohmann::json report = {
-      {"stage", "voxelise"},
-      {"program_version", kVersion},
-      {"input_hash", key},
-      {"chunk", chunk.whole() ? "" : options.chunk},
-      {"grid",
-       {{"origin", setup.frame.origin},
-        {"voxel_size", setup.frame.voxelSize},
-        {"voxels", setup.frame.voxels},
-        {"samples_per_axis", setup.frame.samplesPerAxis},
-        {"box_tiles", {voxels.box.lo, voxels.box.hi}},
-        {"owned_tiles", {voxels.owned.lo, voxels.owned.hi}}}},
-      {"counts",
-       {{"surfaces", meshFiles.size()},
-        {"triangles", triangles},
-        {"volumes", voxels.volumeCount()},
-        {"occupied_voxels", voxels.voxels.index.size()},
-        {"elements", voxels.elements.voxel.size()},
-        {"nodes", voxels.nodeIndex.size()},
-        {"rays", stats.rays},
-        {"crossings", stats.crossings},
-        {"samples", stats.samples},
-        {"inside_samples", stats.insideSamples}}},
-      {"seconds",
-       {{"load_meshes", loadSeconds},
-        {"build_scene", sceneSeconds},
-        {"trace", stats.traceSeconds},
-        {"number", stats.numberSeconds},
-        {"write", writeSeconds},
-        {"total", total.seconds()}}},
-      {"samples_per_second", computeSeconds > 0 ? stats.samples / computeSeconds : 0.0},
-      {"peak_rss_bytes", peakResidentBytes()},
-      {"threads", options.threads},
-      {"inputs", nlohmann::json::object()}};
-  for (const auto& [file, hash] : meshHashes) report["inputs"][file.string()] = hash;
-  writeStageReport(output, folder / "voxelise.report.json", report);
-  output.commit();
-  cache.record({"elements.h5", "voxels.vdb", "voxelise.report.json"});
+  nlohmann::json inputHashes = nlohmann::json::object();
+  for (const auto& [file, hash] : meshHashes) inputHashes[file.string()] = hash;
+  run.finish({{"grid",
+               {{"origin", setup.frame.origin},
+                {"voxel_size", setup.frame.voxelSize},
+                {"voxels", setup.frame.voxels},
+                {"samples_per_axis", setup.frame.samplesPerAxis},
+                {"box_tiles", {voxels.box.lo, voxels.box.hi}},
+                {"owned_tiles", {voxels.owned.lo, voxels.owned.hi}}}},
+              {"counts",
+               {{"surfaces", surfaces},
+                {"triangles", triangles},
+                {"volumes", voxels.volumeCount()},
+                {"occupied_voxels", voxels.voxels.index.size()},
+                {"elements", voxels.elements.voxel.size()},
+                {"nodes", voxels.nodeIndex.size()},
+                {"rays", stats.rays},
+                {"crossings", stats.crossings},
+                {"samples", stats.samples},
+                {"inside_samples", stats.insideSamples}}},
+              {"samples_per_second", computeSeconds > 0 ? stats.samples / computeSeconds : 0.0},
+              {"inputs", inputHashes}});
 
   logInfo("{} elements, {} nodes ({} voxels with samples inside) in {:.3f} s; peak memory {:.0f} MB; wrote {}",
-          voxels.elements.voxel.size(), voxels.nodeIndex.size(), voxels.voxels.index.size(), total.seconds(),
-          peakResidentBytes() / 1e6, folder.string());
+          voxels.elements.voxel.size(), voxels.nodeIndex.size(), voxels.voxels.index.size(), run.seconds(),
+          peakResidentBytes() / 1e6, run.folder().string());
   return 0;
 }
 

@@ -23,7 +23,7 @@ COMMON = {
     "sampling": {"util", "grid", "voxel", "model", "mesh", "scene"},
     "vdb": {"util", "grid", "voxel"},
     "tables": {"util", "grid", "hdf5", "voxel", "model", "mesh"},
-    "stage": {"util", "grid"},
+    "stage": {"util", "grid", "hdf5"},
     "inputs": {"util", "grid", "model", "mesh", "scene", "voxel", "sampling"},
 }
 SOLVER = {"util", "grid", "hdf5"}
