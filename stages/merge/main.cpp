@@ -34,7 +34,9 @@ struct MergeOptions {
 };
 
 /// The cache keys the stages will record for these inputs, for a workflow engine to rerun exactly
-/// the stages whose key changed: per chunked stage the whole-grid key and each chunk's, and bind's.
+/// the stages whose key changed: per chunked stage the whole-grid key and each chunk's, and bind's;
+/// and the boundary stage's distance grid files, so that the workflow needs no reader of its own for
+/// model.yaml.
 nlohmann::json stageKeys(const ModelDescription& model, const MergeOptions& options) {
   nlohmann::json keys = nlohmann::json::object();
   for (const ChunkedStage stage : kChunkedStages) {
@@ -43,6 +45,7 @@ nlohmann::json stageKeys(const ModelDescription& model, const MergeOptions& opti
                             {"chunks", nlohmann::json::array()}};
     for (int k = 0; k < options.chunks; ++k)
       entry["chunks"].push_back(chunkedStageKey(model, stage, ChunkSpec{k, options.chunks}, options.fibresTolerance));
+    if (stage == ChunkedStage::Boundary) entry["sliding_grids"] = slidingGridFiles(*model.boundary);
     keys[stageName(stage)] = entry;
   }
   keys["bind"] = {{"whole", hashBindInputs(model)}};
