@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <thread>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -17,42 +16,23 @@ namespace hexflesh::bench {
 namespace {
 
 int runBenchmark(int runs, const std::filesystem::path& work) {
-  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
-      {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
-  const int cores = int(std::thread::hardware_concurrency());
+  const std::vector<BenchScene> scenes = {{"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
+  std::vector<std::string> earlier = {"voxelise", "layers", "fibres"};
+  if (loadModelDescription(scenes.front().model).boundary) earlier.push_back("boundary");
+  earlier.push_back("bind");
   fmt::print("assemble stage, median of {} runs; {}\n\n", runs, machineDescription());
   fmt::print("| scene | threads | elements | nodes | inp materials | inp MB | wall s | read s | write h5 s | write inp s | "
              "peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, model] : scenes) {
-    const auto out = work / "out-assemble" / name;
-    std::vector<std::string> earlier = {"voxelise", "layers", "fibres"};
-    if (loadModelDescription(model).boundary) earlier.push_back("boundary");
-    earlier.push_back("bind");
-    for (const std::string& stage : earlier)
-      runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable(stage), model.string(), out.string()),
-               out / (stage + ".report.json"));
-    for (int threads : {1, cores}) {
-      std::vector<double> wall, read, h5, inp, peak;
-      nlohmann::json last;
-      for (int r = 0; r < runs; ++r) {
-        const StageRun run = runStage(fmt::format("{} --model {} --work '{}' --threads {} --force",
-                                                  stageExecutable("assemble"), model.string(), out.string(), threads),
-                                      out / "assemble.report.json");
-        wall.push_back(run.wallSeconds);
-        read.push_back(run.report["seconds"]["read"]);
-        h5.push_back(run.report["seconds"]["write_h5"]);
-        inp.push_back(run.report["seconds"]["write_inp"]);
-        peak.push_back(run.report["peak_rss_bytes"].get<double>() / 1e6);
-        last = run.report;
-      }
-      fmt::print("| {} | {} | {} | {} | {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", name, threads,
-                 last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(),
-                 last["counts"]["inp_materials"].get<long>(), last["inp_bytes"].get<double>() / 1e6, median(wall),
-                 median(read), median(h5), median(inp), median(peak), threads == cores ? "≤ 1.0 s" : "");
-      std::fflush(stdout);
-    }
-  }
+  benchStageOnScenes("assemble", earlier, scenes, runs, work, [](const BenchScene& scene, int threads, bool allCores,
+                                                                 const RepeatedStageRuns& run) {
+    const nlohmann::json& last = run.lastReport();
+    fmt::print("| {} | {} | {} | {} | {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", scene.name,
+               threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(),
+               last["counts"]["inp_materials"].get<long>(), last["inp_bytes"].get<double>() / 1e6, run.wallSeconds(),
+               run.median("/seconds/read"), run.median("/seconds/write_h5"), run.median("/seconds/write_inp"),
+               run.peakMegabytes(), allCores ? "≤ 1.0 s" : "");
+  });
   return 0;
 }
 

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <thread>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -58,32 +57,23 @@ std::filesystem::path writeFaceBindScene(const std::filesystem::path& folder) {
 }
 
 int runBenchmark(int runs, const std::filesystem::path& work) {
-  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
-      {"skin block top", skinBlockModel()}, {"face-scale fine skin", writeFaceBindScene(work / "face-bind")}};
-  const int cores = int(std::thread::hardware_concurrency());
+  const std::vector<BenchScene> scenes = {{"skin block top", skinBlockModel()},
+                                          {"face-scale fine skin", writeFaceBindScene(work / "face-bind")}};
   fmt::print("bind stage, median of {} runs; {}\n\n", runs, machineDescription());
   fmt::print("| scene | threads | elements | vertices | outside | wall s | stage total s | read s | load s | index s | bind s | "
              "write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, model] : scenes) {
-    const auto out = work / "out-bind" / name;
-    runStage(fmt::format("{} --model '{}' --work '{}'", stageExecutable("voxelise"), model.string(), out.string()),
-             out / "voxelise.report.json");
-    for (int threads : {1, cores}) {
-      const RepeatedStageRuns run(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable("bind"),
-                                              model.string(), out.string(), threads),
-                                  out / "bind.report.json", runs);
+  benchStageOnScenes("bind", {"voxelise"}, scenes, runs, work, [](const BenchScene& scene, int threads, bool allCores,
+                                                                  const RepeatedStageRuns& run) {
       const nlohmann::json& last = run.lastReport();
-      const bool face = name.rfind("face", 0) == 0;
+      const bool face = scene.name.rfind("face", 0) == 0;
       fmt::print("| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
-                 name, threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
+                 scene.name, threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
                  last["surfaces"][0]["extrapolated_vertices"].get<long>(), run.wallSeconds(), run.median("/seconds/total"),
                  run.median("/seconds/read_elements"), run.median("/seconds/load_surfaces"), run.median("/seconds/index"),
                  run.median("/seconds/bind"), run.median("/seconds/write"), run.peakMegabytes(),
-                 face && threads == cores ? "≤ 0.2 s" : "");
-      std::fflush(stdout);
-    }
-  }
+                 face && allCores ? "≤ 0.2 s" : "");
+  });
   return 0;
 }
 

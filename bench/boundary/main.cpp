@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <thread>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -16,35 +15,26 @@ namespace hexflesh::bench {
 namespace {
 
 int runBenchmark(int runs, const std::filesystem::path& work) {
-  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
-      {"skin block 0.5 mm", skinBlockModel()}, {"face-scale 0.5 mm", writeFaceScene(work / "face")}};
-  const int cores = int(std::thread::hardware_concurrency());
+  const std::vector<BenchScene> scenes = {{"skin block 0.5 mm", skinBlockModel()},
+                                          {"face-scale 0.5 mm", writeFaceScene(work / "face")}};
   fmt::print("boundary stage, median of {} runs; {}\n\n", runs, machineDescription());
   fmt::print("| scene | threads | nodes | outermost | sliding | rigid | sdf voxels | wall s | read s | prepare s | "
              "restrict s | distance grids s | write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, model] : scenes) {
-    const auto out = work / "out-boundary" / name;
-    runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
-             out / "voxelise.report.json");
-    for (int threads : {1, cores}) {
-      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force",
-                                              stageExecutable("boundary"), model.string(), out.string(), threads),
-                                  out / "boundary.report.json", runs);
+  benchStageOnScenes("boundary", {"voxelise"}, scenes, runs, work, [](const BenchScene& scene, int threads,
+                                                                      bool allCores, const RepeatedStageRuns& run) {
       const nlohmann::json& last = run.lastReport();
       long voxels = 0;
       for (const auto& surface : last["surfaces"])
         if (surface.contains("distance_grid")) voxels += surface["distance_grid"]["active_voxels"].get<long>();
-      const bool face = name.rfind("face", 0) == 0;
+      const bool face = scene.name.rfind("face", 0) == 0;
       fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
-                 name, threads, last["counts"]["nodes"].get<long>(), last["counts"]["outermost_nodes"].get<long>(),
+                 scene.name, threads, last["counts"]["nodes"].get<long>(), last["counts"]["outermost_nodes"].get<long>(),
                  last["counts"]["sliding"].get<long>(), last["counts"]["rigid"].get<long>(), voxels, run.wallSeconds(),
                  run.median("/seconds/read_elements"), run.median("/seconds/prepare"), run.median("/seconds/restrict"),
                  run.median("/seconds/distance_grids"), run.median("/seconds/write"), run.peakMegabytes(),
-                 threads == cores && face ? "≤ 0.5 s" : "");
-      std::fflush(stdout);
-    }
-  }
+                 allCores && face ? "≤ 0.5 s" : "");
+  });
   return 0;
 }
 

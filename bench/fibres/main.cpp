@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <thread>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -16,20 +15,13 @@ namespace hexflesh::bench {
 namespace {
 
 int runBenchmark(int runs, const std::filesystem::path& work) {
-  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
-      {"skin block 0.5 mm n=4", skinBlockModel()}, {"face-scale 0.5 mm n=4, 3 muscles", writeFaceScene(work / "face")}};
-  const int cores = int(std::thread::hardware_concurrency());
+  const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
+                                          {"face-scale 0.5 mm n=4, 3 muscles", writeFaceScene(work / "face")}};
   fmt::print("fibres stage, median of {} runs; {}\n\n", runs, machineDescription());
   fmt::print("| scene | threads | muscle elements | inversions | wall s | fibres s | inversions/s | Newton iterations | outside | not converged | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, model] : scenes) {
-    const auto out = work / "out-fibres" / name;
-    runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
-             out / "voxelise.report.json");
-    for (int threads : {1, cores}) {
-      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force",
-                                              stageExecutable("fibres"), model.string(), out.string(), threads),
-                                  out / "fibres.report.json", runs);
+  benchStageOnScenes("fibres", {"voxelise"}, scenes, runs, work, [](const BenchScene& scene, int threads, bool allCores,
+                                                                    const RepeatedStageRuns& run) {
       const nlohmann::json& last = run.lastReport();
       long elements = 0, inversions = 0, outside = 0, failed = 0;
       double iterations = 0;
@@ -40,12 +32,10 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
         failed += muscle["not_converged"].get<long>();
         iterations += muscle["mean_newton_iterations"].get<double>() * muscle["inversions"].get<double>();
       }
-      fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3g} | {:.2f} | {} | {} | {:.0f} | {} |\n", name, threads, elements,
+      fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3g} | {:.2f} | {} | {} | {:.0f} | {} |\n", scene.name, threads, elements,
                  inversions, run.wallSeconds(), run.median("/seconds/fibres"), run.median("/inversions_per_second"), inversions ? iterations / inversions : 0.0,
-                 outside, failed, run.peakMegabytes(), threads == cores && name.rfind("face", 0) == 0 ? "≤ 1.0 s" : "");
-      std::fflush(stdout);
-    }
-  }
+                 outside, failed, run.peakMegabytes(), allCores && scene.name.rfind("face", 0) == 0 ? "≤ 1.0 s" : "");
+  });
   return 0;
 }
 

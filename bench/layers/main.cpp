@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <thread>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -16,33 +15,24 @@ namespace hexflesh::bench {
 namespace {
 
 int runBenchmark(int runs, const std::filesystem::path& work) {
-  const std::vector<std::pair<std::string, std::filesystem::path>> scenes = {
-      {"skin block 0.5 mm n=4", skinBlockModel()}, {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
-  const int cores = int(std::thread::hardware_concurrency());
+  const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
+                                          {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
   fmt::print("layers stage, median of {} runs; {}\n\n", runs, machineDescription());
   fmt::print("| scene | threads | elements | outer triangles | depth queries | type 1 | type 3 | wall s | distance s | "
              "intersect s | layers s | write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, model] : scenes) {
-    const auto out = work / "out-layers" / name;
-    runStage(fmt::format("{} --model {} --work '{}' --force", stageExecutable("voxelise"), model.string(), out.string()),
-             out / "voxelise.report.json");
-    for (int threads : {1, cores}) {
-      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force", stageExecutable("layers"),
-                                              model.string(), out.string(), threads),
-                                  out / "layers.report.json", runs);
+  benchStageOnScenes("layers", {"voxelise"}, scenes, runs, work, [](const BenchScene& scene, int threads, bool allCores,
+                                                                    const RepeatedStageRuns& run) {
       const nlohmann::json& last = run.lastReport();
-      const bool face = name.rfind("face", 0) == 0;
-      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", name,
+      const bool face = scene.name.rfind("face", 0) == 0;
+      fmt::print("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", scene.name,
                  threads, last["counts"]["elements"].get<long>(), last["outer_triangles"].get<long>(),
                  last["counts"]["depth_queries"].get<long>(), last["counts"]["epidermis_type_1"].get<long>(),
                  last["counts"]["epidermis_type_3"].get<long>(), run.wallSeconds(), run.median("/seconds/distance"),
                  run.median("/seconds/intersect"), run.median("/seconds/layers"), run.median("/seconds/write"),
                  run.peakMegabytes(),
-                 threads == cores ? (face ? "≤ 1.0 s, ≤ 400 MB" : "≤ 0.2 s") : "");
-      std::fflush(stdout);
-    }
-  }
+                 allCores ? (face ? "≤ 1.0 s, ≤ 400 MB" : "≤ 0.2 s") : "");
+  });
   return 0;
 }
 

@@ -72,4 +72,25 @@ std::string stageExecutable(const std::string& stage) {
   return fmt::format("{}/stages/{}/hexflesh-{}", HEXFLESH_BINARY_DIR, stage, stage);
 }
 
+void benchStageOnScenes(
+    const std::string& stage, const std::vector<std::string>& before, const std::vector<BenchScene>& scenes, int runs,
+    const std::filesystem::path& work,
+    const std::function<void(const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run)>& row) {
+  const int cores = int(std::thread::hardware_concurrency());
+  for (const BenchScene& scene : scenes) {
+    const std::filesystem::path out = work / ("out-" + stage) / scene.name;
+    for (const std::string& earlier : before)
+      runStage(fmt::format("{} --model '{}' --work '{}' --force", stageExecutable(earlier), scene.model.string(),
+                           out.string()),
+               out / (earlier + ".report.json"));
+    for (const int threads : {1, cores}) {
+      const RepeatedStageRuns run(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable(stage),
+                                              scene.model.string(), out.string(), threads),
+                                  out / (stage + ".report.json"), runs);
+      row(scene, threads, threads == cores, run);
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace hexflesh::bench

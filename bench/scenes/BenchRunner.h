@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -36,6 +37,20 @@ class RepeatedStageRuns {
  private:
   std::vector<StageRun> runs_;
 };
+
+/// A scene of a stage benchmark: its name in the table and its model.yaml.
+struct BenchScene {
+  std::string name;
+  std::filesystem::path model;
+};
+
+/// The rows of a stage benchmark: for each scene, the stages in `before` run once on it (into
+/// `work`/out-<stage>/<scene>), then `stage` `runs` times on 1 thread and `runs` times on every core;
+/// `row(scene, threads, allCores, runs)` prints the row of each.
+void benchStageOnScenes(
+    const std::string& stage, const std::vector<std::string>& before, const std::vector<BenchScene>& scenes, int runs,
+    const std::filesystem::path& work,
+    const std::function<void(const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run)>& row);
 
 /// The options every stage benchmark takes: --runs and --work.
 struct BenchOptions {

@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <thread>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -14,41 +13,31 @@
 namespace hexflesh::bench {
 namespace {
 
-struct Scene {
-  std::string name;
-  std::filesystem::path model;
-  double targetSeconds, targetMegabytes;  ///< issue 2's targets on 2 cores (0: none)
-  std::string paper;                      ///< the paper's whole-generation figure, single-threaded
+struct Targets {
+  double seconds, megabytes;  ///< issue 2's targets on 2 cores (0: none)
+  std::string paper;          ///< the paper's whole-generation figure, single-threaded
 };
 
 int runBenchmark(int runs, const std::filesystem::path& work) {
-  const std::vector<Scene> scenes = {
-      {"skin block 0.5 mm n=4", skinBlockModel(), 0.3, 0, "0:23, 496 MB"},
-      {"armadillo 2.5 mm n=10", writeArmadilloScene(work / "armadillo"), 0.3, 0, "0:41, 148 MB"},
-      {"face-scale 0.5 mm n=4", writeFaceScene(work / "face"), 1.5, 300, "6:00, 3250 MB"},
-  };
-  const int cores = int(std::thread::hardware_concurrency());
+  const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
+                                          {"armadillo 2.5 mm n=10", writeArmadilloScene(work / "armadillo")},
+                                          {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
+  const std::vector<Targets> targets = {{0.3, 0, "0:23, 496 MB"}, {0.3, 0, "0:41, 148 MB"}, {1.5, 300, "6:00, 3250 MB"}};
   fmt::print("voxelise stage, median of {} runs; {}\n\n", runs, machineDescription());
   fmt::print("| scene | threads | elements | nodes | wall s | trace s | number s | write s | samples/s | peak MB | target | paper (whole generation) |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const Scene& scene : scenes) {
-    for (int threads : {1, cores}) {
-      const auto out = work / "out" / scene.name;
-      const RepeatedStageRuns run(fmt::format("{} --model {} --work '{}' --threads {} --force",
-                                              stageExecutable("voxelise"), scene.model.string(), out.string(), threads),
-                                  out / "voxelise.report.json", runs);
+  benchStageOnScenes("voxelise", {}, scenes, runs, work, [&](const BenchScene& scene, int threads, bool allCores,
+                                                             const RepeatedStageRuns& run) {
+      const Targets& aim = targets[std::size_t(&scene - scenes.data())];
       const nlohmann::json& last = run.lastReport();
       const std::string target =
-          threads == cores ? fmt::format("≤ {} s{}", scene.targetSeconds,
-                                         scene.targetMegabytes > 0 ? fmt::format(", ≤ {} MB", scene.targetMegabytes) : "")
-                           : "";
+          allCores ? fmt::format("≤ {} s{}", aim.seconds, aim.megabytes > 0 ? fmt::format(", ≤ {} MB", aim.megabytes) : "")
+                   : "";
       fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3g} | {:.0f} | {} | {} |\n", scene.name,
                  threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(), run.wallSeconds(),
                  run.median("/seconds/trace"), run.median("/seconds/number"), run.median("/seconds/write"),
-                 run.median("/samples_per_second"), run.peakMegabytes(), target, scene.paper);
-      std::fflush(stdout);
-    }
-  }
+                 run.median("/samples_per_second"), run.peakMegabytes(), target, aim.paper);
+  });
   return 0;
 }
 
