@@ -50,6 +50,23 @@ using Colour = std::array<double, 3>;
 constexpr Colour kBackground{1, 1, 1};
 constexpr Colour kInk{0.12, 0.12, 0.14};
 
+// Where the parts of a picture go, as fractions of the window (VTK viewports: 0 at the left and the
+// bottom): a title bar across the top, a legend column at the right below it, the scene in the rest.
+constexpr double kTitleBottom = 0.93;  ///< the title bar spans kTitleBottom … 1
+constexpr double kLegendLeft = 0.78;   ///< the legend spans kLegendLeft … 1 across, 0 … kTitleBottom up
+constexpr double kLegendWidth = 0.22;  ///< 1 − kLegendLeft, written out so that pixel sizes round as before
+constexpr double kLegendTop = 0.97;    ///< the legend's heading, within the legend
+// The cut's panels leave a gap under the title bar and a caption strip under each panel.
+constexpr double kPanelTop = 0.92;
+constexpr double kPanelBottom = 0.07;          ///< above the bottom caption strip
+constexpr double kCaptionStrip = 0.05;         ///< height of the strip under a panel (label, scale bar)
+constexpr double kStackedWholeBottom = 0.66;   ///< stacked: the whole cut above, kStackedWholeBottom … kPanelTop
+constexpr double kStackedDetailTop = 0.59;     ///< and the detail below, kPanelBottom … kStackedDetailTop
+constexpr double kPanelGap = 0.005;            ///< side by side: half the gap between the two panels
+// The skin's pictures: the colour bar at the right, notes under the scene.
+constexpr double kColourBarLeft = 0.86;
+constexpr double kSkinNotesTop = 0.08;
+
 /// Tissue colours a reader expects (fat yellow, muscle red, ...); other names take the palette.
 std::optional<Colour> tissueColour(const std::string& key) {
   static const std::map<std::string, Colour> known{
@@ -376,15 +393,15 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
   }
 
   auto window = newWindow(size);
-  const double legendLeft = 0.78;
-  auto titleBar = addRenderer(window, 0, 0.93, 1, 1);
+  auto titleBar = addRenderer(window, 0, kTitleBottom, 1, 1);
   addText(titleBar, title, 0.5, 0.85, 22, true, 1);
-  auto legend = addRenderer(window, legendLeft, 0, 1, 0.93);
+  auto legend = addRenderer(window, kLegendLeft, 0, 1, kTitleBottom);
   std::vector<std::string> labels;
   std::vector<Colour> legendColours;
   for (std::size_t c = 0; c < categories.names.size(); ++c)
     if (shown[c]) labels.push_back(categories.names[c]), legendColours.push_back(colours[c]);
-  addLegend(legend, "In the cut", labels, legendColours, 0.97, 0.22 * size.width, 0.93 * size.height);
+  addLegend(legend, "In the cut", labels, legendColours, kLegendTop, kLegendWidth * size.width,
+            kTitleBottom * size.height);
   addText(legend, fmt::format("{} elements cut\nvoxel {} x {} mm", elements.size(), model.frame.voxelSize[cut.horizontal],
                               model.frame.voxelSize[cut.vertical]),
           0.06, 0.04, 14, false, 0, false);
@@ -400,7 +417,7 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
   const double zoom = 4;
   // A panel's world window: the content (w × h around hc, vc) with a 10% margin; under the panel a
   // caption strip (y0 − strip … y0) for its label and scale bar.
-  const double strip = 0.05;
+  const double strip = kCaptionStrip;
   const auto window2d = [&](double x0, double y0, double x1, double y1, double hc, double vc, double w, double h,
                             const std::string& label) {
     const double aspect = (x1 - x0) * size.width / ((y1 - y0) * size.height);
@@ -408,14 +425,14 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
     panels.push_back({x0, y0, x1, y1, hc - halfW, vc - halfH, hc + halfW, vc + halfH, label});
   };
   if (stacked) {
-    window2d(0, 0.66, legendLeft, 0.92, hMid, vMid, cutWidth, cutHeight, "whole cut");
-    window2d(0, 0.07, legendLeft, 0.59, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
+    window2d(0, kStackedWholeBottom, kLegendLeft, kPanelTop, hMid, vMid, cutWidth, cutHeight, "whole cut");
+    window2d(0, kPanelBottom, kLegendLeft, kStackedDetailTop, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
              fmt::format("detail (x{:g})", zoom));
   } else {
-    const double half = legendLeft / 2;
-    window2d(0, 0.07, half - 0.005, 0.92, hMid, vMid, cutWidth, cutHeight, "whole cut");
-    window2d(half + 0.005, 0.07, legendLeft, 0.92, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
-             fmt::format("detail (x{:g})", zoom));
+    const double half = kLegendLeft / 2;
+    window2d(0, kPanelBottom, half - kPanelGap, kPanelTop, hMid, vMid, cutWidth, cutHeight, "whole cut");
+    window2d(half + kPanelGap, kPanelBottom, kLegendLeft, kPanelTop, hCentre, vCentre,
+             std::max(cutWidth, cutHeight) / zoom, 0, fmt::format("detail (x{:g})", zoom));
   }
   // The camera looks along e_vertical × e_horizontal, so that horizontal is right and vertical up.
   Vec3 eh{}, ev{};
@@ -510,10 +527,10 @@ void renderFibres(const ReportInputs& inputs, const ViewDirection& view, const P
     ends.push_back(a), ends.push_back(b);
   }
   auto window = newWindow(size);
-  auto titleBar = addRenderer(window, 0, 0.93, 1, 1);
+  auto titleBar = addRenderer(window, 0, kTitleBottom, 1, 1);
   addText(titleBar, fmt::format("{}: muscle fibre directions", inputs.name), 0.5, 0.85, 22, true, 1);
-  auto legend = addRenderer(window, 0.78, 0, 1, 0.93);
-  auto scene = addRenderer(window, 0, 0, 0.78, 0.93);
+  auto legend = addRenderer(window, kLegendLeft, 0, 1, kTitleBottom);
+  auto scene = addRenderer(window, 0, 0, kLegendLeft, kTitleBottom);
   std::vector<std::string> labels;
   std::vector<Colour> legendColours;
   std::vector<std::size_t> perMuscle(inputs.model.muscles.size(), 0);
@@ -522,7 +539,8 @@ void renderFibres(const ReportInputs& inputs, const ViewDirection& view, const P
     labels.push_back(fmt::format("{} ({})", inputs.model.muscles[m].name, perMuscle[m]));
     legendColours.push_back(paletteColour(m));
   }
-  addLegend(legend, "Muscles (glyphs)", labels, legendColours, 0.97, 0.22 * size.width, 0.93 * size.height);
+  addLegend(legend, "Muscles (glyphs)", labels, legendColours, kLegendTop, kLegendWidth * size.width,
+            kTitleBottom * size.height);
   addText(legend,
           fmt::format("one glyph per {0} x {0} x {0}\nvoxels where a muscle's\nweight > 0.5; length\n{1:.3g} mm", stride,
                       2 * half),
@@ -571,7 +589,7 @@ void renderFibres(const ReportInputs& inputs, const ViewDirection& view, const P
   addLights(scene);
   // Frame the muscles, not the whole model: the fibres are what this picture is about.
   const Box box = ends.empty() ? boundingBox(inputs.nodePositions) : boundingBox(ends);
-  frameBox(scene, view, box, 0.78 * size.width / (0.93 * size.height), 1.12);
+  frameBox(scene, view, box, kLegendLeft * size.width / (kTitleBottom * size.height), 1.12);
   writePng(window, png);
 }
 
@@ -592,10 +610,10 @@ void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const
     colours->InsertNextTuple3(255 * c[0], 255 * c[1], 255 * c[2]);
   }
   auto window = newWindow(size);
-  auto titleBar = addRenderer(window, 0, 0.93, 1, 1);
+  auto titleBar = addRenderer(window, 0, kTitleBottom, 1, 1);
   addText(titleBar, fmt::format("{}: restricted nodes", inputs.name), 0.5, 0.85, 22, true, 1);
-  auto legend = addRenderer(window, 0.78, 0, 1, 0.93);
-  auto scene = addRenderer(window, 0, 0, 0.78, 0.93);
+  auto legend = addRenderer(window, kLegendLeft, 0, 1, kTitleBottom);
+  auto scene = addRenderer(window, 0, 0, kLegendLeft, kTitleBottom);
   // Which surfaces slide and which regions hold, for the legend.
   std::vector<std::string> slidingOn, rigidBy;
   std::vector<bool> surfaceSliding(inputs.restrictionNames.size(), false), surfaceRigid(inputs.restrictionNames.size(), false);
@@ -624,8 +642,8 @@ void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const
     return text.empty() ? std::string("-") : text;
   };
   addLegend(legend, "Restricted nodes",
-            {fmt::format("sliding ({})", slidingCount), fmt::format("rigid ({})", rigidCount)}, {sliding, rigid}, 0.97,
-            0.22 * size.width, 0.93 * size.height);
+            {fmt::format("sliding ({})", slidingCount), fmt::format("rigid ({})", rigidCount)}, {sliding, rigid}, kLegendTop,
+            kLegendWidth * size.width, kTitleBottom * size.height);
   addText(legend,
           fmt::format("sliding over:\n  {}\nrigid: \n  {}\nfree: {} of {} nodes", joined(slidingOn), joined(rigidBy),
                       inputs.model.nodeCount() - slidingCount - rigidCount, inputs.model.nodeCount()),
@@ -650,7 +668,8 @@ void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const
   actor->GetProperty()->RenderPointsAsSpheresOn();
   scene->AddActor(actor);
   addLights(scene);
-  frameBox(scene, view, boundingBox(inputs.nodePositions), 0.78 * size.width / (0.93 * size.height), 1.05);
+  frameBox(scene, view, boundingBox(inputs.nodePositions), kLegendLeft * size.width / (kTitleBottom * size.height),
+           1.05);
   writePng(window, png);
 }
 
@@ -659,14 +678,14 @@ void renderSkin(const ReportInputs& inputs, bool after, double scaleTop, const V
   const SimulationFrames& sim = *inputs.simulation;
   const auto positions = skinPositions(inputs, after);
   auto window = newWindow(size);
-  auto titleBar = addRenderer(window, 0, 0.93, 1, 1);
+  auto titleBar = addRenderer(window, 0, kTitleBottom, 1, 1);
   addText(titleBar,
           fmt::format("{}: skin {} (t = {:.4g} ms)", inputs.name, after ? "at the last frame" : "at rest",
                       after ? sim.lastTime : sim.firstTime),
           0.5, 0.85, 22, true, 1);
-  auto scene = addRenderer(window, 0, 0.08, 0.86, 0.93);
-  auto notes = addRenderer(window, 0, 0, 0.86, 0.08);
-  auto barPanel = addRenderer(window, 0.86, 0, 1, 0.93);
+  auto scene = addRenderer(window, 0, kSkinNotesTop, kColourBarLeft, kTitleBottom);
+  auto notes = addRenderer(window, 0, 0, kColourBarLeft, kSkinNotesTop);
+  auto barPanel = addRenderer(window, kColourBarLeft, 0, 1, kTitleBottom);
   vtkNew<vtkColorTransferFunction> colours;
   // ParaView's "Cool to Warm": blue at no stress, red at the top of the scale.
   colours->SetColorSpaceToDiverging();
