@@ -17,9 +17,9 @@ enum class BackendKind { Cpu, Cuda, Auto };
 /// Per-element and per-node results of a diagnostic (frame) step, for the state u_n of that step.
 struct DiagnosticArrays {
   std::vector<float> strainEnergy, hourglassEnergy, vonMises;  ///< E
-  std::vector<float> kineticEnergy;                           ///< N
-  std::vector<Vec4> internalForce;                            ///< N, N
-  std::vector<Vec4> displacement;                             ///< N, u_n of the frame, mm
+  std::vector<float> kineticEnergy;                            ///< N
+  std::vector<Vec4> internalForce;                             ///< N, N
+  std::vector<Vec4> displacement;                              ///< N, u_n of the frame, mm
 };
 
 class Backend {

@@ -6,9 +6,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <fmt/core.h>
 #include <algorithm>
 #include <climits>
-#include <fmt/core.h>
 #include <utility>
 
 #include "hexflesh/solver/Backend.h"
@@ -64,7 +64,8 @@ class CpuBackend final : public Backend {
   std::string description() const override {
     // A tbb::global_control limit (hexflesh-bench-simulate --threads) is below the arena's concurrency.
     const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    const auto threads = std::min<std::size_t>(limit, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+    const auto threads =
+        std::min<std::size_t>(limit, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
     return fmt::format("cpu (TBB, {} threads)", threads);
   }
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <utility>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/solver/Backend.h"
 #include "hexflesh/solver/StepKernels.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 namespace {
@@ -38,7 +38,8 @@ class DeviceBuffer {
   explicit DeviceBuffer(std::size_t count) { allocate(count); }
   explicit DeviceBuffer(const std::vector<T>& host) {
     allocate(host.size());
-    if (!host.empty()) HEXFLESH_CUDA_CHECK(cudaMemcpy(data_, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice));
+    if (!host.empty())
+      HEXFLESH_CUDA_CHECK(cudaMemcpy(data_, host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice));
   }
   ~DeviceBuffer() {
     if (data_) cudaFree(data_);

@@ -4,8 +4,8 @@
 // samples around the surface's sliding nodes (docs/solver.md, "slidingSurfaces").
 #include <cstdint>
 
-#include "hexflesh/util/HostDevice.h"
 #include "hexflesh/solver/SmallMatrix.h"
+#include "hexflesh/util/HostDevice.h"
 
 namespace hexflesh::solver {
 

@@ -4,12 +4,12 @@
 // Total Lagrangian, one-point (centre) integration of the 8-node hexahedron: the deformation gradient at
 // the centre from the total displacements, the neo-Hookean second Piola–Kirchhoff stress plus the
 // active fibre stress, the nodal forces f_c = V · F S ∇N_c, and Flanagan–Belytschko hourglass forces
-// f_c = k Σ_α Γ_αc (Σ_d Γ_αd u_d), k calibrated on pure bending. Every element of a model is the same axis-aligned voxel, so ∇N, V
-// and Γ come in one ElementShape shared by all (computeElementShape, SolverData.h).
+// f_c = k Σ_α Γ_αc (Σ_d Γ_αd u_d), k calibrated on pure bending. Every element of a model is the same axis-aligned
+// voxel, so ∇N, V and Γ come in one ElementShape shared by all (computeElementShape, SolverData.h).
 #include <cstdint>
 
-#include "hexflesh/util/HostDevice.h"
 #include "hexflesh/solver/SmallMatrix.h"
+#include "hexflesh/util/HostDevice.h"
 
 namespace hexflesh::solver {
 
@@ -26,7 +26,9 @@ HEXFLESH_HOST_DEVICE inline int cornerOffset(int c, int axis) {
 
 /// Sign (±1) along `axis` of corner `c` seen from the element centre.
 HEXFLESH_HOST_DEVICE constexpr int cornerSign(int c, int axis) {
-  return axis == 0 ? (((c & 3) == 1 || (c & 3) == 2) ? 1 : -1) : axis == 1 ? ((c & 3) >= 2 ? 1 : -1) : (c >= 4 ? 1 : -1);
+  return axis == 0   ? (((c & 3) == 1 || (c & 3) == 2) ? 1 : -1)
+         : axis == 1 ? ((c & 3) >= 2 ? 1 : -1)
+                     : (c >= 4 ? 1 : -1);
 }
 
 /// Flanagan–Belytschko hourglass base vector α at corner c: s_y s_z, s_x s_z, s_x s_y, s_x s_y s_z.
@@ -44,11 +46,11 @@ HEXFLESH_HOST_DEVICE constexpr int hourglassSign(int a, int c) {
 /// themselves (computeElementShape computes Γ from the general formula and checks this). The kernel
 /// therefore multiplies by compile-time signs and the three scales g_i: no per-corner tables to load.
 struct ElementShape {
-  float gradient[kCorners][3] = {};       ///< ∇N_c at the element centre, 1/mm
+  float gradient[kCorners][3] = {};             ///< ∇N_c at the element centre, 1/mm
   float gamma[kHourglassModes][kCorners] = {};  ///< Γ_α = h_α − Σ_i (h_α·X_i) ∇_i N: orthogonal to linear fields
-  float gradientScale[3] = {};            ///< g_i = 1/(4 h_i), 1/mm
-  float volume = 0;                       ///< mm³
-  float gradientNormSquared = 0;          ///< Σ_c |∇N_c|², 1/mm²
+  float gradientScale[3] = {};                  ///< g_i = 1/(4 h_i), 1/mm
+  float volume = 0;                             ///< mm³
+  float gradientNormSquared = 0;                ///< Σ_c |∇N_c|², 1/mm²
 };
 
 /// One fibre of one muscle in an element, with its stress for the current step.
@@ -96,14 +98,12 @@ HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape,
   // Column j of H is g_j Σ_c s_cj u_c: signed sums of whole corner vectors, then one scale.
   Lane4 column[3] = {makeLanes(0, 0, 0), makeLanes(0, 0, 0), makeLanes(0, 0, 0)};
   HEXFLESH_UNROLL
-  for (int c = 0; c < kCorners; ++c)
-    HEXFLESH_UNROLL
-    for (int j = 0; j < 3; ++j) column[j] = cornerSign(c, j) > 0 ? column[j] + u[c] : column[j] - u[c];
+  for (int c = 0; c < kCorners; ++c) HEXFLESH_UNROLL
+  for (int j = 0; j < 3; ++j) column[j] = cornerSign(c, j) > 0 ? column[j] + u[c] : column[j] - u[c];
   Mat3 H;
   HEXFLESH_UNROLL
-  for (int i = 0; i < 3; ++i)
-    HEXFLESH_UNROLL
-    for (int j = 0; j < 3; ++j) H.m[i][j] = column[j][i] * shape.gradientScale[j];
+  for (int i = 0; i < 3; ++i) HEXFLESH_UNROLL
+  for (int j = 0; j < 3; ++j) H.m[i][j] = column[j][i] * shape.gradientScale[j];
   Mat3 F = H;
   F.m[0][0] += 1.0f;
   F.m[1][1] += 1.0f;

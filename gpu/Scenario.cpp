@@ -30,7 +30,8 @@ using nlohmann::json;
 /// Reads [[t, v], ...] (components = 1) or [[t, x, y, z], ...] (components = 3).
 PiecewiseLinearCurve readCurve(const json& node, int components, const std::string& where) {
   if (!node.is_array() || node.empty())
-    throw Error(fmt::format("{}: must be a non-empty list of [time, value{}] knots", where, components == 3 ? "s" : ""));
+    throw Error(
+        fmt::format("{}: must be a non-empty list of [time, value{}] knots", where, components == 3 ? "s" : ""));
   PiecewiseLinearCurve curve;
   for (const json& knot : node) {
     if (!knot.is_array() || knot.size() != std::size_t(components + 1))
@@ -80,9 +81,13 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
     throw Error(fmt::format("{}: not valid JSON: {}", source, error.what()));
   }
   if (!root.is_object()) throw Error(fmt::format("{}: the scenario must be a JSON object", source));
-  static const char* known[] = {"timeStep", "safetyFactor", "massScaling", "duration", "steps", "frameInterval",
-                                "damping", "hourglassCoefficient", "gravity", "blowupDisplacement", "activations",
-                                "prescribed", "loads", "comment"};
+  static const char* known[] = {"timeStep",    "safetyFactor",
+                                "massScaling", "duration",
+                                "steps",       "frameInterval",
+                                "damping",     "hourglassCoefficient",
+                                "gravity",     "blowupDisplacement",
+                                "activations", "prescribed",
+                                "loads",       "comment"};
   for (const auto& item : root.items()) {
     bool found = false;
     for (const char* key : known) found = found || item.key() == key;

@@ -18,16 +18,16 @@ struct PiecewiseLinearCurve {
 };
 
 struct Scenario {
-  double timeStep = 0;                 ///< ms; 0 = safetyFactor × critical step
-  double safetyFactor = 0.9;           ///< fraction of the critical step taken by default, (0, 1]
-  bool massScaling = false;            ///< allow a step above the critical one by adding mass
-  double duration = 0;                 ///< ms simulated (0 with steps = 0: one frame interval)
-  std::int64_t steps = 0;              ///< steps to run; overrides duration when > 0
-  double frameInterval = 0;            ///< ms between output frames; 0 = only the first and last
-  double damping = 0;                  ///< mass-proportional damping α, 1/ms
-  double hourglassCoefficient = 1.0;  ///< hourglass stiffness, 1 = exact pure bending (ElementKernel.h)
-  std::array<double, 3> gravity{0, 0, 0};       ///< mm/ms² (Earth: 9.81e-3)
-  double blowupDisplacement = 0;       ///< mm; 0 = the model's bounding-box diagonal
+  double timeStep = 0;                     ///< ms; 0 = safetyFactor × critical step
+  double safetyFactor = 0.9;               ///< fraction of the critical step taken by default, (0, 1]
+  bool massScaling = false;                ///< allow a step above the critical one by adding mass
+  double duration = 0;                     ///< ms simulated (0 with steps = 0: one frame interval)
+  std::int64_t steps = 0;                  ///< steps to run; overrides duration when > 0
+  double frameInterval = 0;                ///< ms between output frames; 0 = only the first and last
+  double damping = 0;                      ///< mass-proportional damping α, 1/ms
+  double hourglassCoefficient = 1.0;       ///< hourglass stiffness, 1 = exact pure bending (ElementKernel.h)
+  std::array<double, 3> gravity{0, 0, 0};  ///< mm/ms² (Earth: 9.81e-3)
+  double blowupDisplacement = 0;           ///< mm; 0 = the model's bounding-box diagonal
   std::map<std::string, PiecewiseLinearCurve> activations;  ///< per muscle name: activation 0..1
   std::map<std::string, PiecewiseLinearCurve> prescribed;   ///< per rigid group name: displacement, mm
   std::map<std::string, PiecewiseLinearCurve> loads;        ///< per load group name: force per node, N

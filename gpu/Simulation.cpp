@@ -4,12 +4,12 @@
 
 #include <cmath>
 
+#include "hexflesh/solver/SimulationOutput.h"
+#include "hexflesh/solver/Solver.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/solver/SimulationOutput.h"
-#include "hexflesh/solver/Solver.h"
 
 namespace hexflesh::solver {
 
@@ -18,7 +18,8 @@ void SimulateOptions::check() const {
   if (work.empty()) throw Error("--work is required");
   if (steps && *steps < 0) throw Error(fmt::format("--steps {} must be >= 0", *steps));
   if (duration && !(*duration >= 0)) throw Error(fmt::format("--duration {} must be >= 0 ms", *duration));
-  if (frameInterval && !(*frameInterval >= 0)) throw Error(fmt::format("--frame-every {} must be >= 0 ms", *frameInterval));
+  if (frameInterval && !(*frameInterval >= 0))
+    throw Error(fmt::format("--frame-every {} must be >= 0 ms", *frameInterval));
   if (timeStep && !(*timeStep > 0)) throw Error(fmt::format("--time-step {} must be > 0 ms", *timeStep));
   if (blowupCheckInterval < 1) throw Error("the blow-up check interval must be at least 1 step");
 }
@@ -37,9 +38,9 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
   scenario.massScaling = scenario.massScaling || options.massScaling;
   scenario.check();
 
-  logInfo("model {}: {} elements, {} nodes, voxel {} x {} x {} mm, {} muscles, {} bound surfaces", options.model.string(),
-          model.elementCount(), model.nodeCount(), model.frame.voxelSize[0], model.frame.voxelSize[1],
-          model.frame.voxelSize[2], model.muscles.size(), model.boundSurfaces.size());
+  logInfo("model {}: {} elements, {} nodes, voxel {} x {} x {} mm, {} muscles, {} bound surfaces",
+          options.model.string(), model.elementCount(), model.nodeCount(), model.frame.voxelSize[0],
+          model.frame.voxelSize[1], model.frame.voxelSize[2], model.muscles.size(), model.boundSurfaces.size());
   Solver solver(model, scenario, options.backend);
   const TimeStepChoice& choice = solver.timeStepChoice();
   const double dt = solver.timeStep();
@@ -52,8 +53,9 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
   logInfo("backend {}", solver.backendDescription());
 
   const std::int64_t steps = scenario.steps > 0 ? scenario.steps
-                             : scenario.duration > 0 ? static_cast<std::int64_t>(std::ceil(scenario.duration / dt - 1e-9))
-                                                     : 1;
+                             : scenario.duration > 0
+                                 ? static_cast<std::int64_t>(std::ceil(scenario.duration / dt - 1e-9))
+                                 : 1;
   const std::int64_t frameEvery =
       scenario.frameInterval > 0 ? std::max<std::int64_t>(1, std::llround(scenario.frameInterval / dt)) : steps;
   logInfo("{} steps ({:.6g} ms), a frame every {} steps, damping {} /ms, hourglass coefficient {}", steps, steps * dt,
@@ -95,11 +97,12 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
     output.commit();
     const auto& ijk = model.elementIjk[element];
     throw Error(fmt::format(
-        "the simulation blew up by step {} (t = {:.6g} ms): node {} has a non-finite displacement or one above {:.4g} mm; "
+        "the simulation blew up by step {} (t = {:.6g} ms): node {} has a non-finite displacement or one above {:.4g} "
+        "mm; "
         "worst element {} (voxel {} {} {}, corner spread {:.4g} mm, mu {:.4g} MPa, kappa {:.4g} MPa). {} frames were "
         "kept in {}",
-        step, step * dt, node, std::sqrt(solver.loadsForStep(0, false).blowupDisplacementSquared), element, ijk[0], ijk[1],
-        ijk[2], spread, model.mu[element], model.kappa[element], writer.frameCount(), options.work.string()));
+        step, step * dt, node, std::sqrt(solver.loadsForStep(0, false).blowupDisplacementSquared), element, ijk[0],
+        ijk[1], ijk[2], spread, model.mu[element], model.kappa[element], writer.frameCount(), options.work.string()));
   };
 
   for (std::int64_t step = 0; step <= steps; ++step) {
@@ -115,8 +118,8 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
     const double elapsed = clock.seconds();
     if (elapsed - lastReport >= 2.0) {
       lastReport = elapsed;
-      logInfo("step {}/{} ({:.0f}%), t = {:.4g} ms, {:.0f} steps/s", step, steps, 100.0 * step / std::max<std::int64_t>(steps, 1),
-              step * dt, (step + 1) / elapsed);
+      logInfo("step {}/{} ({:.0f}%), t = {:.4g} ms, {:.0f} steps/s", step, steps,
+              100.0 * step / std::max<std::int64_t>(steps, 1), step * dt, (step + 1) / elapsed);
     }
   }
   solver.backend().synchronize();
@@ -126,11 +129,12 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
   summary.simulatedTime = steps * dt;
   writer.finish();
   output.commit();
-  logInfo("simulated {:.6g} ms in {} steps of {:.6g} ms: {:.2f} s wall, {:.0f} steps/s ({:.4g} ms/step, outputs included) "
-          "on {}; {} frames in {}; max displacement {:.4g} mm",
-          summary.simulatedTime, steps, dt, summary.wallSeconds, (steps + 1) / summary.wallSeconds,
-          1e3 * summary.wallSeconds / (steps + 1), summary.backend, summary.frames, options.work.string(),
-          summary.maxDisplacement);
+  logInfo(
+      "simulated {:.6g} ms in {} steps of {:.6g} ms: {:.2f} s wall, {:.0f} steps/s ({:.4g} ms/step, outputs included) "
+      "on {}; {} frames in {}; max displacement {:.4g} mm",
+      summary.simulatedTime, steps, dt, summary.wallSeconds, (steps + 1) / summary.wallSeconds,
+      1e3 * summary.wallSeconds / (steps + 1), summary.backend, summary.frames, options.work.string(),
+      summary.maxDisplacement);
   return summary;
 }
 

@@ -27,10 +27,10 @@ struct SimulateOptions {
 
 struct SimulationSummary {
   std::int64_t steps = 0, frames = 0;
-  double simulatedTime = 0;   ///< ms
-  double wallSeconds = 0;     ///< of the stepping loop, outputs included
-  double timeStep = 0;        ///< ms
-  double maxDisplacement = 0; ///< mm, of the last frame
+  double simulatedTime = 0;    ///< ms
+  double wallSeconds = 0;      ///< of the stepping loop, outputs included
+  double timeStep = 0;         ///< ms
+  double maxDisplacement = 0;  ///< mm, of the last frame
   std::string backend;
 };
 

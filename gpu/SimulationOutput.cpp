@@ -13,11 +13,13 @@ namespace {
 constexpr char kPointCacheSignature[12] = {'P', 'O', 'I', 'N', 'T', 'C', 'A', 'C', 'H', 'E', '2', '\0'};
 
 void writeBytes(std::FILE* file, const void* data, std::size_t size, const std::filesystem::path& path) {
-  if (std::fwrite(data, 1, size, file) != size) throw Error(fmt::format("{}: write failed (disk full?)", path.string()));
+  if (std::fwrite(data, 1, size, file) != size)
+    throw Error(fmt::format("{}: write failed (disk full?)", path.string()));
 }
 
 /// PC2 header: signature, version 1, point count, start frame, sample rate, sample count.
-void writePointCacheHeader(std::FILE* file, std::int32_t points, std::int32_t samples, const std::filesystem::path& path) {
+void writePointCacheHeader(std::FILE* file, std::int32_t points, std::int32_t samples,
+                           const std::filesystem::path& path) {
   const std::int32_t version = 1;
   const float startFrame = 0.0f, sampleRate = 1.0f;
   writeBytes(file, kPointCacheSignature, sizeof(kPointCacheSignature), path);
@@ -151,7 +153,8 @@ void SimulationOutput::finish() {
     std::fseek(file, 0, SEEK_SET);
     writePointCacheHeader(file, static_cast<std::int32_t>(model_.boundSurfaces[s].element.size()),
                           static_cast<std::int32_t>(frames_), surfaces_[s].folder);
-    if (std::fclose(file) != 0) throw Error(fmt::format("{}: closing the point cache failed", surfaces_[s].folder.string()));
+    if (std::fclose(file) != 0)
+      throw Error(fmt::format("{}: closing the point cache failed", surfaces_[s].folder.string()));
     surfaces_[s].pointCache = nullptr;
   }
 
@@ -165,19 +168,31 @@ void SimulationOutput::finish() {
     xdmf << fmt::format("   <Grid Name=\"frame{}\" GridType=\"Uniform\">\n", f)
          << fmt::format("    <Time Value=\"{:.9g}\"/>\n", frameTimes_[f])
          << fmt::format("    <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"{}\">\n", E)
-         << fmt::format("     <DataItem Dimensions=\"{} 8\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">sim.h5:/mesh/hexahedra</DataItem>\n", E)
+         << fmt::format(
+                "     <DataItem Dimensions=\"{} 8\" NumberType=\"Int\" Precision=\"4\" "
+                "Format=\"HDF\">sim.h5:/mesh/hexahedra</DataItem>\n",
+                E)
          << "    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n"
-         << fmt::format("     <DataItem Dimensions=\"{} 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">sim.h5:/mesh/nodes</DataItem>\n", N)
+         << fmt::format(
+                "     <DataItem Dimensions=\"{} 3\" NumberType=\"Float\" Precision=\"8\" "
+                "Format=\"HDF\">sim.h5:/mesh/nodes</DataItem>\n",
+                N)
          << "    </Geometry>\n"
          << "    <Attribute Name=\"displacement\" AttributeType=\"Vector\" Center=\"Node\">\n"
          << fmt::format("     <DataItem ItemType=\"HyperSlab\" Dimensions=\"{} 3\" Type=\"HyperSlab\">\n", N)
          << fmt::format("      <DataItem Dimensions=\"3 3\" Format=\"XML\">{} 0 0 1 1 1 1 {} 3</DataItem>\n", f, N)
-         << fmt::format("      <DataItem Dimensions=\"{} {} 3\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">sim.h5:/frames/displacement</DataItem>\n", frames_, N)
+         << fmt::format(
+                "      <DataItem Dimensions=\"{} {} 3\" NumberType=\"Float\" Precision=\"4\" "
+                "Format=\"HDF\">sim.h5:/frames/displacement</DataItem>\n",
+                frames_, N)
          << "     </DataItem>\n    </Attribute>\n"
          << "    <Attribute Name=\"vonMises\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
          << fmt::format("     <DataItem ItemType=\"HyperSlab\" Dimensions=\"{}\" Type=\"HyperSlab\">\n", E)
          << fmt::format("      <DataItem Dimensions=\"3 2\" Format=\"XML\">{} 0 1 1 1 {}</DataItem>\n", f, E)
-         << fmt::format("      <DataItem Dimensions=\"{} {}\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">sim.h5:/frames/vonMises</DataItem>\n", frames_, E)
+         << fmt::format(
+                "      <DataItem Dimensions=\"{} {}\" NumberType=\"Float\" Precision=\"4\" "
+                "Format=\"HDF\">sim.h5:/frames/vonMises</DataItem>\n",
+                frames_, E)
          << "     </DataItem>\n    </Attribute>\n   </Grid>\n";
   }
   xdmf << "  </Grid>\n </Domain>\n</Xdmf>\n";

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/solver/Solver.h"
+#include "hexflesh/util/AtomicOutput.h"
 
 namespace hexflesh::solver {
 

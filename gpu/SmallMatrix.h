@@ -94,7 +94,8 @@ HEXFLESH_HOST_DEVICE inline Mat3 multiplyTransposedRight(const Mat3& a, const Ma
 }
 
 HEXFLESH_HOST_DEVICE inline Vec3 multiply(const Mat3& a, Vec3 v) {
-  return {a.m[0][0] * v[0] + a.m[0][1] * v[1] + a.m[0][2] * v[2], a.m[1][0] * v[0] + a.m[1][1] * v[1] + a.m[1][2] * v[2],
+  return {a.m[0][0] * v[0] + a.m[0][1] * v[1] + a.m[0][2] * v[2],
+          a.m[1][0] * v[0] + a.m[1][1] * v[1] + a.m[1][2] * v[2],
           a.m[2][0] * v[0] + a.m[2][1] * v[1] + a.m[2][2] * v[2]};
 }
 

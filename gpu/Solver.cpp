@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/solver/StepKernels.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 namespace {
@@ -171,7 +171,8 @@ Frame Solver::stepWithFrame() {
   for (float value : frame.diagnostics.hourglassEnergy) frame.hourglassEnergy += value;
   for (float value : frame.diagnostics.kineticEnergy) frame.kineticEnergy += value;
   for (const Vec4& u : frame.displacement)
-    frame.maxDisplacement = std::max(frame.maxDisplacement, std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z));
+    frame.maxDisplacement =
+        std::max(frame.maxDisplacement, std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z));
   return frame;
 }
 

@@ -15,11 +15,11 @@ namespace hexflesh::solver {
 
 /// The step a run takes and why.
 struct TimeStepChoice {
-  double timeStep = 0;              ///< ms
-  TimeStepEstimate critical;        ///< of the model as given
-  TimeStepEstimate scaledCritical;  ///< after mass scaling (equal to critical without it)
+  double timeStep = 0;                ///< ms
+  TimeStepEstimate critical;          ///< of the model as given
+  TimeStepEstimate scaledCritical;    ///< after mass scaling (equal to critical without it)
   std::vector<double> densityFactor;  ///< per element; empty without mass scaling
-  double addedMassFraction = 0;     ///< (scaled − original mass) / original mass
+  double addedMassFraction = 0;       ///< (scaled − original mass) / original mass
 };
 
 /// Default: safetyFactor × critical step. A requested step above the critical step is refused (Error
@@ -30,11 +30,11 @@ TimeStepChoice chooseTimeStep(const SolverModel& model, const Scenario& scenario
 /// One output frame: the state u_n of step n and its diagnostics.
 struct Frame {
   std::int64_t step = 0;
-  double time = 0;                  ///< ms
-  std::vector<Vec4> displacement;   ///< N, mm
+  double time = 0;                 ///< ms
+  std::vector<Vec4> displacement;  ///< N, mm
   DiagnosticArrays diagnostics;
   double kineticEnergy = 0, strainEnergy = 0, hourglassEnergy = 0;  ///< mJ
-  double maxDisplacement = 0;       ///< mm
+  double maxDisplacement = 0;                                       ///< mm
 };
 
 class Solver {

@@ -66,8 +66,8 @@ struct SolverArrays {
   const std::int32_t* nodeSlots = nullptr;        ///< corner slots c · E + e that touch the node
   const float* nodeInverseMass = nullptr;         ///< 1/g
   const std::int32_t* nodeConstraint = nullptr;   ///< NodeKind | index << 2
-  const Vec4* slidingReference = nullptr;         ///< per sliding record: offset in its anchor cell, target distance (w)
-  const SlidingAnchor* slidingAnchor = nullptr;   ///< per sliding record: anchor cell and surface index
+  const Vec4* slidingReference = nullptr;        ///< per sliding record: offset in its anchor cell, target distance (w)
+  const SlidingAnchor* slidingAnchor = nullptr;  ///< per sliding record: anchor cell and surface index
   DistanceGridView surfaces[kMaxSlidingSurfaces];
 
   // State, updated in place by the node pass (each node reads and writes only its own entries).
@@ -93,19 +93,19 @@ struct SolverArrays {
 
 /// Everything that changes from step to step, passed by value.
 struct StepLoads {
-  float muscleStress[kMaxMuscles] = {};               ///< activation(t) × maximum stress, MPa
-  Vec3 groupDisplacement[kMaxRigidGroups + 1] = {};   ///< [0] is the fixed group (zero)
-  Vec3 loadForce[kMaxLoadGroups] = {};                ///< force per node of each load group, N
-  Vec3 gravity;                                       ///< mm/ms²
-  float timeStepSquared = 0;                          ///< Δt², ms²
-  float dampingTerm = 0;                              ///< α Δt / 2 (α: mass-proportional damping, 1/ms)
-  float inverseStepSquared = 0;                       ///< 1 / Δt², 1/ms²
+  float muscleStress[kMaxMuscles] = {};              ///< activation(t) × maximum stress, MPa
+  Vec3 groupDisplacement[kMaxRigidGroups + 1] = {};  ///< [0] is the fixed group (zero)
+  Vec3 loadForce[kMaxLoadGroups] = {};               ///< force per node of each load group, N
+  Vec3 gravity;                                      ///< mm/ms²
+  float timeStepSquared = 0;                         ///< Δt², ms²
+  float dampingTerm = 0;                             ///< α Δt / 2 (α: mass-proportional damping, 1/ms)
+  float inverseStepSquared = 0;                      ///< 1 / Δt², 1/ms²
   float hourglassCoefficient = 1.0f;
-  float blowupDisplacementSquared = 1e30f;            ///< |u|² above which a node counts as blown up
+  float blowupDisplacementSquared = 1e30f;  ///< |u|² above which a node counts as blown up
   /// mm; 0 runs the Newton steps until the residual is exactly 0 (at most 4), which keeps the
   /// projection a smooth function of the state: a tolerance makes nearby states project differently.
   float slidingTolerance = 0.0f;
-  std::int32_t diagnostics = 0;                       ///< non-zero on frame steps
+  std::int32_t diagnostics = 0;  ///< non-zero on frame steps
 };
 
 }  // namespace hexflesh::solver

@@ -165,17 +165,20 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
         for (int axis = 0; axis < 3; ++axis) {
           const double local = (position[axis] - grid.origin[axis]) / grid.spacing[axis];
           anchor.cell[axis] = std::clamp(static_cast<std::int32_t>(std::floor(local)), 0, grid.counts[axis] - 2);
-          offset[axis] = static_cast<float>(position[axis] - (grid.origin[axis] + anchor.cell[axis] * grid.spacing[axis]));
+          offset[axis] =
+              static_cast<float>(position[axis] - (grid.origin[axis] + anchor.cell[axis] * grid.spacing[axis]));
         }
-        data.nodeConstraint[n] = encodeConstraint(kSlidingNode, static_cast<std::int32_t>(data.slidingReference.size()));
-        data.slidingReference.push_back({offset[0], offset[1], offset[2], static_cast<float>(model.slidingDistance[n])});
+        data.nodeConstraint[n] =
+            encodeConstraint(kSlidingNode, static_cast<std::int32_t>(data.slidingReference.size()));
+        data.slidingReference.push_back(
+            {offset[0], offset[1], offset[2], static_cast<float>(model.slidingDistance[n])});
         data.slidingAnchor.push_back(anchor);
         data.slidingNodes.push_back(n);
         break;
       }
       case NodeKindCode::Free:
-        data.nodeConstraint[n] =
-            model.loadGroup[n] >= 0 ? encodeConstraint(kLoadedNode, model.loadGroup[n]) : encodeConstraint(kFreeNode, 0);
+        data.nodeConstraint[n] = model.loadGroup[n] >= 0 ? encodeConstraint(kLoadedNode, model.loadGroup[n])
+                                                         : encodeConstraint(kFreeNode, 0);
         break;
     }
   }

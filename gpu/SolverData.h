@@ -21,9 +21,9 @@ double characteristicLength(const std::array<double, 3>& voxelSize);
 double dilatationalWaveSpeed(double mu, double kappa, double density);
 
 struct TimeStepEstimate {
-  double criticalStep = 0;           ///< min over elements of L_e / c_e, ms
+  double criticalStep = 0;            ///< min over elements of L_e / c_e, ms
   std::int32_t stiffestElement = -1;  ///< the element that sets it
-  double waveSpeed = 0;              ///< its dilatational wave speed, mm/ms
+  double waveSpeed = 0;               ///< its dilatational wave speed, mm/ms
 };
 /// `densityFactor` (E values, or empty for none) scales each element's density (mass scaling).
 TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::vector<double>& densityFactor = {});
@@ -47,7 +47,7 @@ struct SolverData {
   std::vector<std::int32_t> nodeConstraint;
   std::vector<Vec4> slidingReference;  ///< offset of the reference position in its anchor cell, target distance
   std::vector<SlidingAnchor> slidingAnchor;
-  std::vector<std::int32_t> slidingNodes;  ///< node id of each sliding record
+  std::vector<std::int32_t> slidingNodes;       ///< node id of each sliding record
   std::vector<DistanceGridView> surfaceFrames;  ///< values pointer left null; see surfaceValues
   std::vector<std::vector<float>> surfaceValues;
 };

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 namespace {
@@ -38,8 +38,8 @@ std::vector<T> readColumn(const TableFile& file, const std::string& name, std::s
   std::vector<std::uint64_t> shape;
   std::vector<T> values = file.read<T>(name, &shape);
   if (shape.size() != 1 || values.size() != expected)
-    throw Error(fmt::format("{}: '{}' must hold {} values, one per row of its table", file.path().string(), name,
-                            expected));
+    throw Error(
+        fmt::format("{}: '{}' must hold {} values, one per row of its table", file.path().string(), name, expected));
   return values;
 }
 
@@ -89,8 +89,8 @@ void validateModel(SolverModel& model, const std::string& source) {
     }
     if (!(model.mu[e] > 0) || !(model.kappa[e] > 0) || !(model.density[e] > 0) || !std::isfinite(model.mu[e]) ||
         !std::isfinite(model.kappa[e]) || !std::isfinite(model.density[e]))
-      fail(fmt::format("element {} has mu {}, kappa {}, density {}: all must be positive and finite", e,
-                       model.mu[e], model.kappa[e], model.density[e]));
+      fail(fmt::format("element {} has mu {}, kappa {}, density {}: all must be positive and finite", e, model.mu[e],
+                       model.kappa[e], model.density[e]));
   }
   for (std::size_t n = 0; n < nodes; ++n)
     if (!used[n]) fail(fmt::format("node {} belongs to no element", n));
@@ -133,7 +133,8 @@ void validateModel(SolverModel& model, const std::string& source) {
       if (surface < 0 || surface >= static_cast<std::int32_t>(model.slidingSurfaces.size()))
         fail(fmt::format("sliding node {} names surface {}, but there are {} sliding surfaces", n, surface,
                          model.slidingSurfaces.size()));
-      if (!std::isfinite(model.slidingDistance[n])) fail(fmt::format("nodes/slidingDistance of node {} is not finite", n));
+      if (!std::isfinite(model.slidingDistance[n]))
+        fail(fmt::format("nodes/slidingDistance of node {} is not finite", n));
     }
   }
   for (const SlidingSurfaceGrid& grid : model.slidingSurfaces) {
@@ -166,8 +167,8 @@ SolverModel readModel(const std::filesystem::path& path) {
     throw Error(fmt::format("{}: not a hexflesh model (root attribute 'format' is not '{}')", source, kFormatName));
   const std::int64_t version = file.intAttribute("/", "formatVersion").at(0);
   if (version != kFormatVersion)
-    throw Error(fmt::format("{}: model format version {}, this solver reads version {}", source, version,
-                            kFormatVersion));
+    throw Error(
+        fmt::format("{}: model format version {}, this solver reads version {}", source, version, kFormatVersion));
   SolverModel model;
   model.frame.origin = threeDoubles(file.doubleAttribute("/", "gridOrigin"), source + ": attribute gridOrigin");
   model.frame.voxelSize = threeDoubles(file.doubleAttribute("/", "voxelSize"), source + ": attribute voxelSize");

@@ -26,7 +26,7 @@ struct Muscle {
 struct ElementFibre {
   std::int32_t element = 0;
   std::int32_t muscle = 0;
-  double weight = 0;                       ///< fraction of the element's volume in the muscle, 0..1
+  double weight = 0;                         ///< fraction of the element's volume in the muscle, 0..1
   std::array<double, 3> direction{1, 0, 0};  ///< unit fibre direction, reference configuration
 };
 
@@ -44,29 +44,29 @@ struct SlidingSurfaceGrid {
 /// weights w: p = x0 + Σ_i (1 − w_i) e_i in the undeformed voxel whose first (lowest) node is x0.
 struct BoundSurface {
   std::string name;
-  std::vector<std::int32_t> element;               ///< V element ids
-  std::vector<std::array<double, 3>> weights;      ///< V x 3 weights w_i (may fall outside [0, 1])
+  std::vector<std::int32_t> element;                   ///< V element ids
+  std::vector<std::array<double, 3>> weights;          ///< V x 3 weights w_i (may fall outside [0, 1])
   std::vector<std::array<std::int32_t, 3>> triangles;  ///< T x 3 vertex ids, counter-clockwise from outside
 };
 
 struct SolverModel {
-  GridFrame frame;                                   ///< origin, voxel size (one element size) and counts
-  std::vector<std::array<std::int32_t, 3>> nodeIjk;  ///< N grid indices; position = origin + ijk ∘ voxelSize
+  GridFrame frame;                                        ///< origin, voxel size (one element size) and counts
+  std::vector<std::array<std::int32_t, 3>> nodeIjk;       ///< N grid indices; position = origin + ijk ∘ voxelSize
   std::vector<std::array<std::int32_t, 8>> elementNodes;  ///< E x 8 node ids, VTK corner order
   std::vector<std::array<std::int32_t, 3>> elementIjk;    ///< E voxel indices (lowest corner), for messages
-  std::vector<double> mu;       ///< E shear modulus, MPa
-  std::vector<double> kappa;    ///< E bulk modulus, MPa
-  std::vector<double> density;  ///< E density, g/mm³
+  std::vector<double> mu;                                 ///< E shear modulus, MPa
+  std::vector<double> kappa;                              ///< E bulk modulus, MPa
+  std::vector<double> density;                            ///< E density, g/mm³
   std::vector<Muscle> muscles;
   std::vector<ElementFibre> fibres;  ///< sorted by element
 
-  std::vector<NodeKindCode> nodeKind;           ///< N
-  std::vector<std::int32_t> rigidGroup;         ///< N; rigid nodes: group index or −1 (fixed); others −1
+  std::vector<NodeKindCode> nodeKind;    ///< N
+  std::vector<std::int32_t> rigidGroup;  ///< N; rigid nodes: group index or −1 (fixed); others −1
   std::vector<std::string> rigidGroupNames;
-  std::vector<std::int32_t> loadGroup;          ///< N; free nodes: load group index or −1
+  std::vector<std::int32_t> loadGroup;  ///< N; free nodes: load group index or −1
   std::vector<std::string> loadGroupNames;
-  std::vector<std::int32_t> slidingSurface;     ///< N; sliding nodes: surface index, others −1
-  std::vector<double> slidingDistance;          ///< N; sliding nodes: signed distance to keep, mm
+  std::vector<std::int32_t> slidingSurface;  ///< N; sliding nodes: surface index, others −1
+  std::vector<double> slidingDistance;       ///< N; sliding nodes: signed distance to keep, mm
   std::vector<SlidingSurfaceGrid> slidingSurfaces;
 
   std::vector<BoundSurface> boundSurfaces;

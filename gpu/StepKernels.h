@@ -26,10 +26,11 @@ HEXFLESH_HOST_DEVICE inline void elementPass(const SolverArrays& a, const StepLo
   };
   Lane4 force[kCorners];
   ElementDiagnostics diagnostics;
-  computeElementForces(a.shape, u, a.elementMu[e], a.elementKappa[e], loads.hourglassCoefficient, fibreCount,
-                       fibreAt, force, loads.diagnostics ? &diagnostics : nullptr);
+  computeElementForces(a.shape, u, a.elementMu[e], a.elementKappa[e], loads.hourglassCoefficient, fibreCount, fibreAt,
+                       force, loads.diagnostics ? &diagnostics : nullptr);
   HEXFLESH_UNROLL
-  for (int c = 0; c < kCorners; ++c) a.cornerForces[static_cast<std::int64_t>(c) * a.elementCount + e] = fromLanes(force[c]);
+  for (int c = 0; c < kCorners; ++c)
+    a.cornerForces[static_cast<std::int64_t>(c) * a.elementCount + e] = fromLanes(force[c]);
   if (loads.diagnostics) {
     a.elementStrainEnergy[e] = diagnostics.strainEnergy;
     a.elementHourglassEnergy[e] = diagnostics.hourglassEnergy;

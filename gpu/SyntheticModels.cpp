@@ -21,7 +21,8 @@ SolverModel makeBoxModel(const BoxModelOptions& options) {
   const auto [nx, ny, nz] = options.voxels;
 
   // Nodes in tile order of the node lattice, elements in tile order of the voxels.
-  const std::array<std::int32_t, 3> nodeTiles{model.frame.nodeTiles(0), model.frame.nodeTiles(1), model.frame.nodeTiles(2)};
+  const std::array<std::int32_t, 3> nodeTiles{model.frame.nodeTiles(0), model.frame.nodeTiles(1),
+                                              model.frame.nodeTiles(2)};
   const std::array<std::int32_t, 3> voxelTiles{model.frame.tiles(0), model.frame.tiles(1), model.frame.tiles(2)};
   std::vector<std::pair<std::uint64_t, std::array<std::int32_t, 3>>> nodes, voxels;
   for (std::int32_t i = 0; i <= nx; ++i)
@@ -45,7 +46,8 @@ SolverModel makeBoxModel(const BoxModelOptions& options) {
     const auto& ijk = voxel.second;
     std::array<std::int32_t, 8> corners{};
     for (int c = 0; c < kCorners; ++c)
-      corners[c] = nodeAt[lattice(ijk[0] + cornerOffset(c, 0), ijk[1] + cornerOffset(c, 1), ijk[2] + cornerOffset(c, 2))];
+      corners[c] =
+          nodeAt[lattice(ijk[0] + cornerOffset(c, 0), ijk[1] + cornerOffset(c, 1), ijk[2] + cornerOffset(c, 2))];
     model.elementNodes.push_back(corners);
     model.elementIjk.push_back(ijk);
   }
@@ -59,7 +61,8 @@ SolverModel makeBoxModel(const BoxModelOptions& options) {
 
 std::int32_t findNode(const SolverModel& model, std::int32_t i, std::int32_t j, std::int32_t k) {
   for (std::size_t n = 0; n < model.nodeCount(); ++n)
-    if (model.nodeIjk[n][0] == i && model.nodeIjk[n][1] == j && model.nodeIjk[n][2] == k) return static_cast<std::int32_t>(n);
+    if (model.nodeIjk[n][0] == i && model.nodeIjk[n][1] == j && model.nodeIjk[n][2] == k)
+      return static_cast<std::int32_t>(n);
   return -1;
 }
 
@@ -114,9 +117,9 @@ SolverModel makeSkinBlockModel(const std::array<std::int32_t, 3>& voxels, double
   }
   // The skull: the plane z = 0, sampled on a coarse grid around the bottom (trilinear is exact for it).
   const double width = voxels[0] * voxelSize, depth = voxels[1] * voxelSize;
-  model.slidingSurfaces.push_back(sampleDistanceField(
-      "skull", {-2.0, -2.0, -2.0}, {1.0, 1.0, 1.0},
-      {std::int32_t(width) + 5, std::int32_t(depth) + 5, 5}, [](double, double, double z) { return z; }));
+  model.slidingSurfaces.push_back(sampleDistanceField("skull", {-2.0, -2.0, -2.0}, {1.0, 1.0, 1.0},
+                                                      {std::int32_t(width) + 5, std::int32_t(depth) + 5, 5},
+                                                      [](double, double, double z) { return z; }));
 
   // The skin surface: a vertex at every top node, bound to the top voxel below it (eq. 6 weights).
   BoundSurface skin;

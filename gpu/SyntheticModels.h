@@ -18,8 +18,8 @@ Moduli moduliFromYoung(double youngsModulus, double poissonRatio);
 
 struct BoxModelOptions {
   std::array<std::int32_t, 3> voxels{4, 4, 4};
-  std::array<double, 3> voxelSize{1, 1, 1};  ///< mm
-  std::array<double, 3> origin{0, 0, 0};     ///< mm
+  std::array<double, 3> voxelSize{1, 1, 1};      ///< mm
+  std::array<double, 3> origin{0, 0, 0};         ///< mm
   double mu = 0.1, kappa = 1.0, density = 1e-3;  ///< MPa, MPa, g/mm³
 };
 

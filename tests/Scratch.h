@@ -46,8 +46,8 @@ inline std::string executable(const std::string& stage, const std::string& name)
 inline const std::string kSkinBlockModel = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml";
 
 /// The command line of stage `name` on `model` (default the skin block) with outputs in `work`.
-inline std::string stageCommand(const std::string& name, const std::filesystem::path& work, const std::string& extra = "",
-                                const std::string& model = kSkinBlockModel) {
+inline std::string stageCommand(const std::string& name, const std::filesystem::path& work,
+                                const std::string& extra = "", const std::string& model = kSkinBlockModel) {
   return executable(name, "hexflesh-" + name) + " --model " + model + " --work " + work.string() + " " + extra;
 }
 

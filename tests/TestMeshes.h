@@ -31,10 +31,11 @@ inline SurfaceMesh makeBox(const Eigen::Vector3d& low, const Eigen::Vector3d& hi
 }
 
 /// A sphere made by subdividing an icosahedron `levels` times and projecting onto the sphere.
-inline SurfaceMesh makeSphere(const Eigen::Vector3d& centre, double radius, int levels, const std::string& name = "sphere") {
+inline SurfaceMesh makeSphere(const Eigen::Vector3d& centre, double radius, int levels,
+                              const std::string& name = "sphere") {
   const double g = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
-                                    {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+                                    {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
   std::vector<std::array<std::int32_t, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -98,7 +99,8 @@ inline void writeStlAscii(const SurfaceMesh& mesh, const std::string& path) {
   out.precision(9);
   out << "solid " << mesh.name << '\n';
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).normalized();
+    const Eigen::Vector3d n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).normalized();
     out << " facet normal " << n.x() << ' ' << n.y() << ' ' << n.z() << "\n  outer loop\n";
     for (int c = 0; c < 3; ++c) {
       const auto& p = mesh.vertices[t[c]];

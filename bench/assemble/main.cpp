@@ -3,9 +3,8 @@
 // its material count from the stage's report.
 //
 //   ./build/bench/assemble/bench_assemble [--runs 5] [--work /tmp/hexflesh-bench]
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
-
+#include <CLI/CLI.hpp>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -21,18 +20,20 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
   if (loadModelDescription(scenes.front().model).boundary) earlier.push_back("boundary");
   earlier.push_back("bind");
   fmt::print("assemble stage, median of {} runs; {}\n\n", runs, machineDescription());
-  fmt::print("| scene | threads | elements | nodes | inp materials | inp MB | wall s | read s | write h5 s | write inp s | "
-             "peak MB | target |\n");
+  fmt::print(
+      "| scene | threads | elements | nodes | inp materials | inp MB | wall s | read s | write h5 s | write inp s | "
+      "peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  benchStageOnScenes("assemble", earlier, scenes, runs, work, [](const BenchScene& scene, int threads, bool allCores,
-                                                                 const RepeatedStageRuns& run) {
-    const nlohmann::json& last = run.lastReport();
-    fmt::print("| {} | {} | {} | {} | {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n", scene.name,
-               threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(),
-               last["counts"]["inp_materials"].get<long>(), last["inp_bytes"].get<double>() / 1e6, run.wallSeconds(),
-               run.median("/seconds/read"), run.median("/seconds/write_h5"), run.median("/seconds/write_inp"),
-               run.peakMegabytes(), allCores ? "≤ 1.0 s" : "");
-  });
+  benchStageOnScenes(
+      "assemble", earlier, scenes, runs, work,
+      [](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
+        const nlohmann::json& last = run.lastReport();
+        fmt::print("| {} | {} | {} | {} | {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
+                   scene.name, threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(),
+                   last["counts"]["inp_materials"].get<long>(), last["inp_bytes"].get<double>() / 1e6,
+                   run.wallSeconds(), run.median("/seconds/read"), run.median("/seconds/write_h5"),
+                   run.median("/seconds/write_inp"), run.peakMegabytes(), allCores ? "≤ 1.0 s" : "");
+      });
   return 0;
 }
 

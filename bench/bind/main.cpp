@@ -3,18 +3,18 @@
 // cells, about 0.35 mm), median of several runs, 1 thread and all cores; phase times from the report.
 //
 //   ./build/bench/bind/bench_bind [--runs 5] [--work /tmp/hexflesh-bench]
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <fstream>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/RunMain.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/mesh/WriteBinaryPly.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh::bench {
 namespace {
@@ -60,20 +60,24 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
   const std::vector<BenchScene> scenes = {{"skin block top", skinBlockModel()},
                                           {"face-scale fine skin", writeFaceBindScene(work / "face-bind")}};
   fmt::print("bind stage, median of {} runs; {}\n\n", runs, machineDescription());
-  fmt::print("| scene | threads | elements | vertices | outside | wall s | stage total s | read s | load s | index s | bind s | "
-             "write s | peak MB | target |\n");
+  fmt::print(
+      "| scene | threads | elements | vertices | outside | wall s | stage total s | read s | load s | index s | bind s "
+      "| "
+      "write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  benchStageOnScenes("bind", {"voxelise"}, scenes, runs, work, [](const BenchScene& scene, int threads, bool allCores,
-                                                                  const RepeatedStageRuns& run) {
-      const nlohmann::json& last = run.lastReport();
-      const bool face = scene.name.rfind("face", 0) == 0;
-      fmt::print("| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
-                 scene.name, threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
-                 last["surfaces"][0]["extrapolated_vertices"].get<long>(), run.wallSeconds(), run.median("/seconds/total"),
-                 run.median("/seconds/read_elements"), run.median("/seconds/load_surfaces"), run.median("/seconds/index"),
-                 run.median("/seconds/bind"), run.median("/seconds/write"), run.peakMegabytes(),
-                 face && allCores ? "≤ 0.2 s" : "");
-  });
+  benchStageOnScenes(
+      "bind", {"voxelise"}, scenes, runs, work,
+      [](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
+        const nlohmann::json& last = run.lastReport();
+        const bool face = scene.name.rfind("face", 0) == 0;
+        fmt::print(
+            "| {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.0f} | {} |\n",
+            scene.name, threads, last["elements"].get<long>(), last["surfaces"][0]["vertices"].get<long>(),
+            last["surfaces"][0]["extrapolated_vertices"].get<long>(), run.wallSeconds(), run.median("/seconds/total"),
+            run.median("/seconds/read_elements"), run.median("/seconds/load_surfaces"), run.median("/seconds/index"),
+            run.median("/seconds/bind"), run.median("/seconds/write"), run.peakMegabytes(),
+            face && allCores ? "≤ 0.2 s" : "");
+      });
   return 0;
 }
 

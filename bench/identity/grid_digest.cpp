@@ -66,8 +66,9 @@ std::string describeMetadata(const openvdb::MetaMap& meta) {
 
 int main(int argc, char** argv) {
   if (argc != 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fprintf(stderr, "usage: bench_grid_digest FILE.vdb\n"
-                         "Prints a digest of every grid's values and metadata, one line per grid.\n");
+    std::fprintf(stderr,
+                 "usage: bench_grid_digest FILE.vdb\n"
+                 "Prints a digest of every grid's values and metadata, one line per grid.\n");
     return argc == 2 ? 0 : 2;
   }
   try {
@@ -79,15 +80,21 @@ int main(int argc, char** argv) {
     for (const openvdb::GridBase::Ptr& base : *grids) {
       openvdb::Index64 count = 0;
       std::string values;
-      if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) values = digestValues(*f, count);
-      else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base)) values = digestValues(*d, count);
-      else if (auto i = openvdb::gridPtrCast<openvdb::Int32Grid>(base)) values = digestValues(*i, count);
-      else if (auto l = openvdb::gridPtrCast<openvdb::Int64Grid>(base)) values = digestValues(*l, count);
-      else if (auto b = openvdb::gridPtrCast<openvdb::BoolGrid>(base)) values = digestValues(*b, count);
-      else if (auto v = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base)) values = digestValues(*v, count);
+      if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
+        values = digestValues(*f, count);
+      else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base))
+        values = digestValues(*d, count);
+      else if (auto i = openvdb::gridPtrCast<openvdb::Int32Grid>(base))
+        values = digestValues(*i, count);
+      else if (auto l = openvdb::gridPtrCast<openvdb::Int64Grid>(base))
+        values = digestValues(*l, count);
+      else if (auto b = openvdb::gridPtrCast<openvdb::BoolGrid>(base))
+        values = digestValues(*b, count);
+      else if (auto v = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base))
+        values = digestValues(*v, count);
       else {
-        std::fprintf(stderr, "bench_grid_digest: %s: grid '%s' has type %s, which this tool does not read\n",
-                     argv[1], base->getName().c_str(), base->type().c_str());
+        std::fprintf(stderr, "bench_grid_digest: %s: grid '%s' has type %s, which this tool does not read\n", argv[1],
+                     base->getName().c_str(), base->type().c_str());
         return 1;
       }
       std::ostringstream transform;

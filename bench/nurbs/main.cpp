@@ -8,21 +8,21 @@
 // lines of samples along x are inverted in order, each sample warm-started from the previous one on its
 // line, as the fibres stage does. Prints inversions per second (one thread, and --threads threads),
 // mean Newton iterations and evaluations, failures, and the same for cold starts (lattice only).
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cmath>
 #include <functional>
 
 #include "BenchRunner.h"
-#include "hexflesh/util/Log.h"
-#include "hexflesh/nurbs/NurbsFibreDirection.h"
 #include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
+#include "hexflesh/nurbs/NurbsFibreDirection.h"
 #include "hexflesh/nurbs/NurbsInverse.h"
+#include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
@@ -89,43 +89,44 @@ struct Tally {
 void invertLines(const std::vector<Muscle>& muscles, const std::vector<Line>& lines,
                  const std::vector<std::vector<bool>>& inside, double spacing, const NurbsInverseOptions& options,
                  bool warm, Tally& tally, double* directionChecksum) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
-    long inversions = 0, iterations = 0, evaluations = 0, failures = 0;
-    double checksum = 0.0;
-    for (std::size_t l = range.begin(); l != range.end(); ++l) {
-      const Line& line = lines[l];
-      const Muscle& muscle = muscles[line.muscle];
-      NurbsInverse previous;
-      bool havePrevious = false;
-      for (int s = 0; s < line.samples; ++s) {
-        if (!inside[l][s]) {
-          havePrevious = false;
-          continue;
-        }
-        const Eigen::Vector3d x = line.start + Eigen::Vector3d(s * spacing, 0, 0);
-        const NurbsInverse result = warm && havePrevious
-                                        ? invertNurbsVolumeFrom(muscle.lattice, x, previous, options)
-                                        : invertNurbsVolume(muscle.lattice, x, options);
-        ++inversions;
-        iterations += result.iterations;
-        evaluations += result.evaluations;
-        if (!result.converged()) {
-          ++failures;
-          havePrevious = false;
-          continue;
-        }
-        Eigen::Vector3d direction;
-        if (nurbsFibreDirection(muscle.volume, result, direction)) checksum += direction.x();
-        previous = result;
-        havePrevious = true;
-      }
-    }
-    tally.inversions += inversions;
-    tally.iterations += iterations;
-    tally.evaluations += evaluations;
-    tally.failures += failures;
-    if (directionChecksum) *directionChecksum += checksum;  // only read for its side effect
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines.size(), 16),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      long inversions = 0, iterations = 0, evaluations = 0, failures = 0;
+                      double checksum = 0.0;
+                      for (std::size_t l = range.begin(); l != range.end(); ++l) {
+                        const Line& line = lines[l];
+                        const Muscle& muscle = muscles[line.muscle];
+                        NurbsInverse previous;
+                        bool havePrevious = false;
+                        for (int s = 0; s < line.samples; ++s) {
+                          if (!inside[l][s]) {
+                            havePrevious = false;
+                            continue;
+                          }
+                          const Eigen::Vector3d x = line.start + Eigen::Vector3d(s * spacing, 0, 0);
+                          const NurbsInverse result = warm && havePrevious
+                                                          ? invertNurbsVolumeFrom(muscle.lattice, x, previous, options)
+                                                          : invertNurbsVolume(muscle.lattice, x, options);
+                          ++inversions;
+                          iterations += result.iterations;
+                          evaluations += result.evaluations;
+                          if (!result.converged()) {
+                            ++failures;
+                            havePrevious = false;
+                            continue;
+                          }
+                          Eigen::Vector3d direction;
+                          if (nurbsFibreDirection(muscle.volume, result, direction)) checksum += direction.x();
+                          previous = result;
+                          havePrevious = true;
+                        }
+                      }
+                      tally.inversions += inversions;
+                      tally.iterations += iterations;
+                      tally.evaluations += evaluations;
+                      tally.failures += failures;
+                      if (directionChecksum) *directionChecksum += checksum;  // only read for its side effect
+                    });
 }
 
 int runBench(double spacing, int threads, double tolerance) {
@@ -202,7 +203,10 @@ int runBench(double spacing, int threads, double tolerance) {
       double checksum = 0.0;
       tbb::task_arena arena(threadCount);
       Stopwatch clock;
-      arena.execute([&] { invertLines(muscles, subset, subsetInside, spacing, options, warm, tally, threadCount == 1 ? &checksum : nullptr); });
+      arena.execute([&] {
+        invertLines(muscles, subset, subsetInside, spacing, options, warm, tally,
+                    threadCount == 1 ? &checksum : nullptr);
+      });
       const double seconds = clock.seconds();
       if (seconds < best) {
         best = seconds;
@@ -213,10 +217,12 @@ int runBench(double spacing, int threads, double tolerance) {
       }
     }
     const double n = static_cast<double>(kept.inversions.load());
-    fmt::print("{:<28} {} thread(s): {:>10.0f} inversions/s ({:.1f} ns each), mean iterations {:.3f}, mean evaluations {:.3f}, "
-               "failures {} of {:.0f}, best of 3 {:.3f} s\n",
-               label, threadCount, n / best, 1e9 * best / n, kept.iterations.load() / n, kept.evaluations.load() / n,
-               kept.failures.load(), n, best);
+    fmt::print(
+        "{:<28} {} thread(s): {:>10.0f} inversions/s ({:.1f} ns each), mean iterations {:.3f}, mean evaluations "
+        "{:.3f}, "
+        "failures {} of {:.0f}, best of 3 {:.3f} s\n",
+        label, threadCount, n / best, 1e9 * best / n, kept.iterations.load() / n, kept.evaluations.load() / n,
+        kept.failures.load(), n, best);
     return n / best;
   };
   measure("warm starts along lines", 1, true, lines, inside);
@@ -229,8 +235,9 @@ int runBench(double spacing, int threads, double tolerance) {
     coldInside.push_back(inside[l]);
   }
   measure("cold starts (lattice)", 1, false, coldLines, coldInside);
-  fmt::print("at the {}-thread warm rate, 500k elements x 64 samples all inside muscles (32M inversions) take {:.2f} s\n",
-             threads, 32e6 / parallelRate);
+  fmt::print(
+      "at the {}-thread warm rate, 500k elements x 64 samples all inside muscles (32M inversions) take {:.2f} s\n",
+      threads, 32e6 / parallelRate);
   return 0;
 }
 
@@ -241,7 +248,8 @@ int main(int argc, char** argv) {
   double spacing = 0.125, tolerance = 1e-9;
   int threads = 2;
   CLI::App app{"Benchmark of the NURBS volume inversion V^-1(x) of the fibres stage."};
-  app.add_option("--spacing", spacing, "sample spacing, mm (0.125 = 0.5 mm elements with n = 4)")->capture_default_str();
+  app.add_option("--spacing", spacing, "sample spacing, mm (0.125 = 0.5 mm elements with n = 4)")
+      ->capture_default_str();
   app.add_option("--threads", threads, "threads for the parallel figure")->capture_default_str();
   app.add_option("--tolerance", tolerance, "Newton tolerance, mm")->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -2,8 +2,8 @@
 // model.yaml into a folder, for benchmarks that run the whole pipeline on it (bench_pipeline.sh).
 //
 //   ./build/bench/pipeline/bench_write_scene --scene face --output /tmp/face
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include "BenchScenes.h"
 #include "hexflesh/util/RunMain.h"
@@ -18,8 +18,8 @@ int main(int argc, char** argv) {
   app.add_option("--output", output, "folder to write into")->required();
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("bench_write_scene", [&] {
-    const auto model = scene == "face" ? hexflesh::bench::writeFaceScene(output)
-                                       : hexflesh::bench::writeArmadilloScene(output);
+    const auto model =
+        scene == "face" ? hexflesh::bench::writeFaceScene(output) : hexflesh::bench::writeArmadilloScene(output);
     fmt::print("{}\n", model.string());
     return 0;
   });

@@ -84,8 +84,8 @@ void benchStageOnScenes(
                            out.string()),
                out / (earlier + ".report.json"));
     for (const int threads : {1, cores}) {
-      const RepeatedStageRuns run(fmt::format("{} --model '{}' --work '{}' --threads {} --force", stageExecutable(stage),
-                                              scene.model.string(), out.string(), threads),
+      const RepeatedStageRuns run(fmt::format("{} --model '{}' --work '{}' --threads {} --force",
+                                              stageExecutable(stage), scene.model.string(), out.string(), threads),
                                   out / (stage + ".report.json"), runs);
       row(scene, threads, threads == cores, run);
       std::fflush(stdout);

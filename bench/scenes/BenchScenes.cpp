@@ -5,11 +5,11 @@
 #include <cmath>
 #include <fstream>
 
-#include "hexflesh/util/Error.h"
-#include "hexflesh/nurbs/NurbsFile.h"
 #include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/mesh/WriteBinaryStl.h"
+#include "hexflesh/nurbs/NurbsFile.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::bench {
 namespace {
@@ -132,9 +132,9 @@ std::filesystem::path writeFaceScene(const std::filesystem::path& folder) {
   writeBinaryStl(tissue, folder / "tissue.stl");
   // The skull: a 1 mm slab right under the tissue (the surface the tissue slides over in later stages).
   writeBinaryStl(slab(
-               "skull", kCells, kCells, [&](int r, int c) { return onSphere(kSkinRadius - kTissue, r, c); },
-               [&](int r, int c) { return onSphere(kSkinRadius - kTissue - 1.0, r, c); }),
-           folder / "skull.stl");
+                     "skull", kCells, kCells, [&](int r, int c) { return onSphere(kSkinRadius - kTissue, r, c); },
+                     [&](int r, int c) { return onSphere(kSkinRadius - kTissue - 1.0, r, c); }),
+                 folder / "skull.stl");
   // The outer skin surface for the layers stage: the tissue's outer cap alone, an open mesh facing out.
   {
     SurfaceMesh outer;
@@ -166,7 +166,8 @@ std::filesystem::path writeFaceScene(const std::filesystem::path& folder) {
     writeBinaryStl(mesh, folder / (file + ".stl"));
     writeNurbsSurface(fitNurbsMuscleTube(mesh, FitMuscleTubeOptions{}), folder / (file + ".nurbs"));
   }
-  writeText(folder / "model.yaml", R"(# Face-scale benchmark scene: 6 mm of tissue on a sphere of radius 90 mm, three muscles.
+  writeText(folder / "model.yaml",
+            R"(# Face-scale benchmark scene: 6 mm of tissue on a sphere of radius 90 mm, three muscles.
 units: {length: mm, time: ms, mass: g}
 surfaces:
   tissue: tissue.stl

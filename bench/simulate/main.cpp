@@ -10,10 +10,10 @@
 //
 // Scenes: "skin" is the paper's skin block, 120 x 120 x 9 voxels of 0.5 mm = 129,600 elements;
 // "face" a face-scale block of 160 x 160 x 20 voxels = 512,000 elements (paper: 503,530), same layers.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -27,11 +27,11 @@
 #include <cuda_runtime.h>
 #endif
 
+#include "hexflesh/solver/Solver.h"
+#include "hexflesh/solver/SyntheticModels.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/solver/Solver.h"
-#include "hexflesh/solver/SyntheticModels.h"
 
 namespace {
 
@@ -151,9 +151,10 @@ int checkBackends(int steps, double tolerance) {
   }
   const double relative = maxDifference / maxDisplacement;
   const bool pass = std::isfinite(relative) && relative <= tolerance && maxDisplacement > 0;
-  fmt::print("check cuda-vs-cpu skin-block steps={} max|u|={:.6g} mm max|du|={:.3g} mm relative={:.3g} "
-             "tolerance={:.1g} {}\n",
-             steps, maxDisplacement, maxDifference, relative, tolerance, pass ? "PASS" : "FAIL");
+  fmt::print(
+      "check cuda-vs-cpu skin-block steps={} max|u|={:.6g} mm max|du|={:.3g} mm relative={:.3g} "
+      "tolerance={:.1g} {}\n",
+      steps, maxDisplacement, maxDifference, relative, tolerance, pass ? "PASS" : "FAIL");
   return pass ? 0 : 1;
 }
 
@@ -166,7 +167,8 @@ int main(int argc, char** argv) {
     bool check = false;
     double tolerance = 1e-5;
     int threads = 0;
-    CLI::App app{"Benchmarks the TLED step (ms/step, effective bandwidth vs a device-to-device copy)", "hexflesh-bench-simulate"};
+    CLI::App app{"Benchmarks the TLED step (ms/step, effective bandwidth vs a device-to-device copy)",
+                 "hexflesh-bench-simulate"};
     app.add_option("--scene", scenes, "skin, face, or skin,face");
     app.add_option("--backend", backends, "cpu, cuda, cpu,cuda, or auto (every backend available)");
     app.add_option("--warmup", warmup, "steps before timing")->check(CLI::NonNegativeNumber);
@@ -176,11 +178,13 @@ int main(int argc, char** argv) {
     app.add_option("--check-steps", checkSteps, "steps of the CUDA-vs-CPU check")->check(CLI::PositiveNumber);
     app.add_option("--check-tolerance", tolerance, "max relative displacement difference of the check");
     app.add_option("--threads", threads, "CPU threads for the TBB backend (0: all)")->check(CLI::NonNegativeNumber);
-    app.add_option("--model", modelFile, "time this model.h5 (written by hexflesh-assemble) instead of the synthetic scenes")
+    app.add_option("--model", modelFile,
+                   "time this model.h5 (written by hexflesh-assemble) instead of the synthetic scenes")
         ->check(CLI::ExistingFile);
     app.add_option("--scenario", scenarioFile, "the loading for --model (default: none, the model at rest)")
         ->check(CLI::ExistingFile);
-    app.add_option("--write-model", writeModelTo, "write the skin block model.h5 and scenario.json into this folder and exit");
+    app.add_option("--write-model", writeModelTo,
+                   "write the skin block model.h5 and scenario.json into this folder and exit");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& error) {
@@ -214,27 +218,30 @@ int main(int argc, char** argv) {
     if (haveGpu) fmt::print("device-to-device copy: {:.0f} GB/s (read + write, median of 20 x 1 GiB)\n", copyBandwidth);
 
     std::vector<std::string> lines;
-    if (!scenarioFile.empty() && modelFile.empty()) throw Error("--scenario is the loading of --model: give --model too");
+    if (!scenarioFile.empty() && modelFile.empty())
+      throw Error("--scenario is the loading of --model: give --model too");
     if (!modelFile.empty()) scenes = std::filesystem::path(modelFile).parent_path().filename().string();
     for (std::string scene; !scenes.empty();) {
       const auto comma = modelFile.empty() ? scenes.find(',') : std::string::npos;
       scene = scenes.substr(0, comma);
       scenes = comma == std::string::npos ? "" : scenes.substr(comma + 1);
       const SolverModel model = modelFile.empty() ? makeSkinBlockModel(sceneVoxels(scene)) : readModel(modelFile);
-      const Scenario scenario = modelFile.empty()       ? contractionScenario(1.0)
+      const Scenario scenario = modelFile.empty()      ? contractionScenario(1.0)
                                 : scenarioFile.empty() ? parseScenario("{}", "no scenario")
                                                        : readScenario(scenarioFile);
       for (BackendKind kind : kinds) {
         Solver solver(model, scenario, kind);
         // Fewer steps on the CPU: it is 100x slower and the median settles quickly.
         const bool onCpu = kind == BackendKind::Cpu;
-        const Timing timing = timeSteps(solver, onCpu ? std::min(warmup, 20) : warmup, onCpu ? std::min(batches, 5) : batches,
-                                        onCpu ? std::max(1, batchSteps / 10) : batchSteps);
+        const Timing timing =
+            timeSteps(solver, onCpu ? std::min(warmup, 20) : warmup, onCpu ? std::min(batches, 5) : batches,
+                      onCpu ? std::max(1, batchSteps / 10) : batchSteps);
         const double bytes = bytesPerStep(solver.data());
         const double bandwidth = bytes / (timing.medianMs * 1e-3) / 1e9;
-        std::string line = fmt::format("{:<5} {:>8} elements {:>8} nodes  {:<34} {:9.4f} ms/step (min {:.4f})  {:7.1f} GB/s modelled",
-                                       scene, model.elementCount(), model.nodeCount(), solver.backendDescription(),
-                                       timing.medianMs, timing.minMs, bandwidth);
+        std::string line =
+            fmt::format("{:<5} {:>8} elements {:>8} nodes  {:<34} {:9.4f} ms/step (min {:.4f})  {:7.1f} GB/s modelled",
+                        scene, model.elementCount(), model.nodeCount(), solver.backendDescription(), timing.medianMs,
+                        timing.minMs, bandwidth);
         if (!onCpu && copyBandwidth > 0) line += fmt::format("  = {:.0f}% of copy", 100.0 * bandwidth / copyBandwidth);
         line += fmt::format("  ({:.1f} MB/step)", bytes / 1e6);
         fmt::print("{}\n", line);
@@ -242,7 +249,9 @@ int main(int argc, char** argv) {
         lines.push_back(line);
       }
     }
-    fmt::print("\nsummary (median ms/step; targets: skin H100 <= 0.05, skin CPU 2 cores <= 15, face H100 <= 0.15 and >= 50% of copy)\n");
+    fmt::print(
+        "\nsummary (median ms/step; targets: skin H100 <= 0.05, skin CPU 2 cores <= 15, face H100 <= 0.15 and >= 50% "
+        "of copy)\n");
     for (const auto& line : lines) fmt::print("{}\n", line);
     return 0;
   });

@@ -2,9 +2,8 @@
 // with 1 thread (the paper's single-threaded baseline) and with every core.
 //
 //   ./build/bench/voxelise/bench_voxelise [--runs 5] [--work /tmp/hexflesh-bench]
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
-
+#include <CLI/CLI.hpp>
 
 #include "BenchRunner.h"
 #include "BenchScenes.h"
@@ -22,22 +21,28 @@ int runBenchmark(int runs, const std::filesystem::path& work) {
   const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
                                           {"armadillo 2.5 mm n=10", writeArmadilloScene(work / "armadillo")},
                                           {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
-  const std::vector<Targets> targets = {{0.3, 0, "0:23, 496 MB"}, {0.3, 0, "0:41, 148 MB"}, {1.5, 300, "6:00, 3250 MB"}};
+  const std::vector<Targets> targets = {
+      {0.3, 0, "0:23, 496 MB"}, {0.3, 0, "0:41, 148 MB"}, {1.5, 300, "6:00, 3250 MB"}};
   fmt::print("voxelise stage, median of {} runs; {}\n\n", runs, machineDescription());
-  fmt::print("| scene | threads | elements | nodes | wall s | trace s | number s | write s | samples/s | peak MB | target | paper (whole generation) |\n");
+  fmt::print(
+      "| scene | threads | elements | nodes | wall s | trace s | number s | write s | samples/s | peak MB | target | "
+      "paper (whole generation) |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  benchStageOnScenes("voxelise", {}, scenes, runs, work, [&](const BenchScene& scene, int threads, bool allCores,
-                                                             const RepeatedStageRuns& run) {
-      const Targets& aim = targets[std::size_t(&scene - scenes.data())];
-      const nlohmann::json& last = run.lastReport();
-      const std::string target =
-          allCores ? fmt::format("≤ {} s{}", aim.seconds, aim.megabytes > 0 ? fmt::format(", ≤ {} MB", aim.megabytes) : "")
-                   : "";
-      fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3g} | {:.0f} | {} | {} |\n", scene.name,
-                 threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(), run.wallSeconds(),
-                 run.median("/seconds/trace"), run.median("/seconds/number"), run.median("/seconds/write"),
-                 run.median("/samples_per_second"), run.peakMegabytes(), target, aim.paper);
-  });
+  benchStageOnScenes(
+      "voxelise", {}, scenes, runs, work,
+      [&](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
+        const Targets& aim = targets[std::size_t(&scene - scenes.data())];
+        const nlohmann::json& last = run.lastReport();
+        const std::string target =
+            allCores
+                ? fmt::format("≤ {} s{}", aim.seconds, aim.megabytes > 0 ? fmt::format(", ≤ {} MB", aim.megabytes) : "")
+                : "";
+        fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3g} | {:.0f} | {} | {} |\n",
+                   scene.name, threads, last["counts"]["elements"].get<long>(), last["counts"]["nodes"].get<long>(),
+                   run.wallSeconds(), run.median("/seconds/trace"), run.median("/seconds/number"),
+                   run.median("/seconds/write"), run.median("/samples_per_second"), run.peakMegabytes(), target,
+                   aim.paper);
+      });
   return 0;
 }
 

@@ -19,9 +19,7 @@ struct GridFrame {
   std::array<std::int32_t, 3> voxels{0, 0, 0};  ///< voxel count per axis
   std::int32_t samplesPerAxis = 4;              ///< n: n³ samples per voxel
 
-  HEXFLESH_HOST_DEVICE std::int64_t voxelCount() const {
-    return std::int64_t{voxels[0]} * voxels[1] * voxels[2];
-  }
+  HEXFLESH_HOST_DEVICE std::int64_t voxelCount() const { return std::int64_t{voxels[0]} * voxels[1] * voxels[2]; }
   HEXFLESH_HOST_DEVICE std::int32_t tiles(int axis) const { return (voxels[axis] + kTileSize - 1) / kTileSize; }
   /// Tiles along the three axes, as tileOrderKey takes them.
   HEXFLESH_HOST_DEVICE std::array<std::int32_t, 3> tileCounts() const { return {tiles(0), tiles(1), tiles(2)}; }
@@ -43,8 +41,8 @@ struct GridFrame {
 /// x-major order, then within the tile in OpenVDB's leaf order (x-major, z fastest). Elements and nodes
 /// sorted by this key are numbered identically for any thread count and any chunking, and neighbours
 /// in a tile are close in memory, which the solver's gathers rely on.
-HEXFLESH_HOST_DEVICE inline std::uint64_t tileOrderKey(const std::array<std::int32_t, 3>& tilesPerAxis,
-                                                       std::int32_t i, std::int32_t j, std::int32_t k) {
+HEXFLESH_HOST_DEVICE inline std::uint64_t tileOrderKey(const std::array<std::int32_t, 3>& tilesPerAxis, std::int32_t i,
+                                                       std::int32_t j, std::int32_t k) {
   const std::uint64_t tile =
       (std::uint64_t(i / kTileSize) * tilesPerAxis[1] + std::uint64_t(j / kTileSize)) * tilesPerAxis[2] +
       std::uint64_t(k / kTileSize);

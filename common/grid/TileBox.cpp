@@ -34,8 +34,7 @@ ChunkSpec parseChunkSpec(const std::string& text) {
   } catch (const std::out_of_range&) {
     throw Error(fmt::format("--chunk '{}': number too large", text));
   }
-  if (spec.count < 1 || spec.index >= spec.count)
-    throw Error(fmt::format("--chunk '{}': need 0 <= K < N", text));
+  if (spec.count < 1 || spec.index >= spec.count) throw Error(fmt::format("--chunk '{}': need 0 <= K < N", text));
   return spec;
 }
 
@@ -54,8 +53,8 @@ void bisect(const TileBox& box, int count, std::vector<TileBox>& out) {
   low.hi[axis] = high.lo[axis] = box.lo[axis] + (box.hi[axis] - box.lo[axis]) / 2;
   const std::int64_t lowTiles = low.tileCount(), highTiles = high.tileCount();
   const std::int64_t proportional = (std::int64_t(count) * lowTiles + box.tileCount() / 2) / box.tileCount();
-  const int lowCount = static_cast<int>(
-      std::clamp<std::int64_t>(proportional, std::max<std::int64_t>(1, count - highTiles), std::min<std::int64_t>(count - 1, lowTiles)));
+  const int lowCount = static_cast<int>(std::clamp<std::int64_t>(
+      proportional, std::max<std::int64_t>(1, count - highTiles), std::min<std::int64_t>(count - 1, lowTiles)));
   bisect(low, lowCount, out);
   bisect(high, count - lowCount, out);
 }
@@ -65,9 +64,10 @@ std::vector<TileBox> splitIntoChunks(const GridFrame& frame, int count) {
   const TileBox all = wholeGrid(frame);
   if (count < 1) throw Error(fmt::format("chunk count must be at least 1, got {}", count));
   if (count > all.tileCount())
-    throw Error(fmt::format("cannot split the grid of {} x {} x {} tiles ({} tiles of {}^3 voxels) into {} chunks: "
-                            "more chunks than tiles",
-                            all.hi[0], all.hi[1], all.hi[2], all.tileCount(), kTileSize, count));
+    throw Error(
+        fmt::format("cannot split the grid of {} x {} x {} tiles ({} tiles of {}^3 voxels) into {} chunks: "
+                    "more chunks than tiles",
+                    all.hi[0], all.hi[1], all.hi[2], all.tileCount(), kTileSize, count));
   std::vector<TileBox> boxes;
   bisect(all, count, boxes);
   return boxes;

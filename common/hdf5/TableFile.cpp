@@ -12,14 +12,38 @@ namespace {
 
 template <typename T>
 hid_t nativeType();
-template <> hid_t nativeType<float>() { return H5T_NATIVE_FLOAT; }
-template <> hid_t nativeType<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t nativeType<std::int8_t>() { return H5T_NATIVE_INT8; }
-template <> hid_t nativeType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
-template <> hid_t nativeType<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t nativeType<std::uint32_t>() { return H5T_NATIVE_UINT32; }
-template <> hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t nativeType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+template <>
+hid_t nativeType<float>() {
+  return H5T_NATIVE_FLOAT;
+}
+template <>
+hid_t nativeType<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+hid_t nativeType<std::int8_t>() {
+  return H5T_NATIVE_INT8;
+}
+template <>
+hid_t nativeType<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+hid_t nativeType<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t nativeType<std::uint32_t>() {
+  return H5T_NATIVE_UINT32;
+}
+template <>
+hid_t nativeType<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+hid_t nativeType<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
 
 /// Closes an HDF5 handle on scope exit.
 class Handle {
@@ -123,8 +147,8 @@ template <typename T>
 void TableFile::write(const std::string& name, const T* data, std::size_t count,
                       const std::vector<std::uint64_t>& shape, bool compress) {
   if (product(shape) != count)
-    throw Error(fmt::format("{}: dataset '{}' has {} values but shape {}", path_.string(), name, count,
-                            shapeText(shape)));
+    throw Error(
+        fmt::format("{}: dataset '{}' has {} values but shape {}", path_.string(), name, count, shapeText(shape)));
   createGroup(parentOf(name));
   std::vector<hsize_t> dims(shape.begin(), shape.end());
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
@@ -133,7 +157,8 @@ void TableFile::write(const std::string& name, const T* data, std::size_t count,
     std::vector<hsize_t> chunk = dims;
     // About 256 KiB of rows per chunk: large enough to compress, small enough to read piecewise.
     const hsize_t rowValues = dims.empty() ? 1 : product(shape) / std::max<hsize_t>(dims[0], 1);
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 18) / sizeof(T) / std::max<hsize_t>(rowValues, 1)));
+    chunk[0] =
+        std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 18) / sizeof(T) / std::max<hsize_t>(rowValues, 1)));
     H5Pset_chunk(datasetList, static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(datasetList);
     H5Pset_deflate(datasetList, 4);
@@ -181,8 +206,7 @@ void TableFile::writeStrings(const std::string& name, const std::vector<std::str
   Handle space(H5Screate_simple(1, &count, nullptr), H5Sclose);
   Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
   Handle dataset(H5Dcreate2(file_, name.c_str(), type, space, H5P_DEFAULT, datasetList, H5P_DEFAULT), H5Dclose);
-  if (!dataset.valid() ||
-      (count && H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0))
+  if (!dataset.valid() || (count && H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0))
     throw Error(fmt::format("{}: cannot write string list '{}'", path_.string(), name));
 }
 
@@ -239,13 +263,13 @@ void TableFile::append(const std::string& name, const T* data, std::uint64_t row
 }
 
 namespace {
-void writeAttribute(hid_t file, const std::filesystem::path& path, const std::string& object,
-                    const std::string& name, hid_t type, hid_t space, const void* data) {
+void writeAttribute(hid_t file, const std::filesystem::path& path, const std::string& object, const std::string& name,
+                    hid_t type, hid_t space, const void* data) {
   if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
     H5Adelete_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT);
-  Handle attribute(H5Acreate_by_name(file, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
-                                     H5P_DEFAULT),
-                   H5Aclose);
+  Handle attribute(
+      H5Acreate_by_name(file, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Aclose);
   if (!attribute.valid() || H5Awrite(attribute, type, data) < 0)
     throw Error(fmt::format("{}: cannot write attribute '{}' of '{}'", path.string(), name, object));
 }
@@ -253,8 +277,7 @@ void writeAttribute(hid_t file, const std::filesystem::path& path, const std::st
 Handle openAttribute(hid_t file, const std::filesystem::path& path, const std::string& object,
                      const std::string& name) {
   Handle attribute(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!attribute.valid())
-    throw Error(fmt::format("{}: '{}' has no attribute '{}'", path.string(), object, name));
+  if (!attribute.valid()) throw Error(fmt::format("{}: '{}' has no attribute '{}'", path.string(), object, name));
   return attribute;
 }
 
@@ -321,12 +344,11 @@ std::vector<std::int64_t> TableFile::intAttribute(const std::string& object, con
   return readNumericAttribute<std::int64_t>(file_, path_, object, name);
 }
 
-#define HEXFLESH_TABLE_TYPE(T)                                                                              \
-  template void TableFile::write<T>(const std::string&, const T*, std::size_t,                            \
-                                    const std::vector<std::uint64_t>&, bool);                              \
-  template std::vector<T> TableFile::read<T>(const std::string&, std::vector<std::uint64_t>*) const;       \
-  template void TableFile::createAppendable<T>(const std::string&, const std::vector<std::uint64_t>&,      \
-                                               std::uint64_t);                                             \
+#define HEXFLESH_TABLE_TYPE(T)                                                                                        \
+  template void TableFile::write<T>(const std::string&, const T*, std::size_t, const std::vector<std::uint64_t>&,     \
+                                    bool);                                                                            \
+  template std::vector<T> TableFile::read<T>(const std::string&, std::vector<std::uint64_t>*) const;                  \
+  template void TableFile::createAppendable<T>(const std::string&, const std::vector<std::uint64_t>&, std::uint64_t); \
   template void TableFile::append<T>(const std::string&, const T*, std::uint64_t);
 HEXFLESH_TABLE_TYPE(float)
 HEXFLESH_TABLE_TYPE(double)

@@ -49,8 +49,7 @@ class TableFile {
   /// A dataset that grows along its first axis: `rowShape` is the shape of one row. Rows are stored
   /// in chunks of `chunkRows`, deflated.
   template <typename T>
-  void createAppendable(const std::string& name, const std::vector<std::uint64_t>& rowShape,
-                        std::uint64_t chunkRows);
+  void createAppendable(const std::string& name, const std::vector<std::uint64_t>& rowShape, std::uint64_t chunkRows);
   /// Appends `rows` rows (row-major, rows × product(rowShape) values).
   template <typename T>
   void append(const std::string& name, const T* data, std::uint64_t rows);
@@ -58,8 +57,7 @@ class TableFile {
   /// Attributes on an object ("/" for the file). Setting an existing attribute replaces it.
   void setAttribute(const std::string& object, const std::string& name, const std::string& value);
   void setAttribute(const std::string& object, const std::string& name, const std::vector<double>& value);
-  void setAttribute(const std::string& object, const std::string& name,
-                    const std::vector<std::int64_t>& value);
+  void setAttribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& value);
   void setAttribute(const std::string& object, const std::string& name, double value);
   void setAttribute(const std::string& object, const std::string& name, std::int64_t value);
   bool hasAttribute(const std::string& object, const std::string& name) const;

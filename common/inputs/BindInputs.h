@@ -2,8 +2,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/model/ModelDescription.h"
 
 namespace hexflesh {
 

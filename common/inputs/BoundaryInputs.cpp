@@ -2,10 +2,10 @@
 
 #include <tbb/parallel_for.h>
 
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
 
 namespace hexflesh {
 namespace {

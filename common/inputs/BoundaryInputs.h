@@ -2,9 +2,9 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/model/ModelDescription.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/grid/TileBox.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/model/ModelDescription.h"
 
 namespace hexflesh {
 

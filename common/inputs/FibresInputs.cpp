@@ -2,10 +2,10 @@
 
 #include <fmt/core.h>
 
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
 
 namespace hexflesh {
 
@@ -16,9 +16,10 @@ std::string hashFibresInputs(const ModelDescription& model, const ChunkSpec& chu
     const VolumeSpec& volume = model.volumes[v];
     if (!volume.muscle) continue;
     if (volume.muscle->nurbs.empty())
-      throw Error(fmt::format("{}: volumes[{}].muscle.nurbs: muscle '{}' has no NURBS surface; make one with "
-                              "hexflesh-fit-muscle",
-                              model.file.string(), v, volume.name));
+      throw Error(
+          fmt::format("{}: volumes[{}].muscle.nurbs: muscle '{}' has no NURBS surface; make one with "
+                      "hexflesh-fit-muscle",
+                      model.file.string(), v, volume.name));
     hasher.text(volume.name).number(volume.muscle->maxActiveStress).text(hashFile(volume.muscle->nurbs));
   }
   return hasher.hex();

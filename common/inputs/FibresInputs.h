@@ -1,8 +1,8 @@
 #pragma once
 #include <string>
 
-#include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/grid/TileBox.h"
+#include "hexflesh/model/ModelDescription.h"
 
 namespace hexflesh {
 

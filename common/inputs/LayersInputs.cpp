@@ -1,9 +1,9 @@
 #include "hexflesh/inputs/LayersInputs.h"
 
-#include "hexflesh/util/Hash.h"
-#include "hexflesh/model/LayerMaterialSetup.h"
 #include "hexflesh/Version.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/model/LayerMaterialSetup.h"
+#include "hexflesh/util/Hash.h"
 
 namespace hexflesh {
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "hexflesh/util/Hash.h"
 #include "hexflesh/Version.h"
+#include "hexflesh/util/Hash.h"
 
 namespace hexflesh {
 namespace {

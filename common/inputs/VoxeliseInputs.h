@@ -2,17 +2,17 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/model/ModelDescription.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/grid/TileBox.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh {
 
 /// The meshes that bound the model's volumes, loaded and checked, and the volumes in terms of them.
 struct VoxeliseInputs {
-  std::vector<SurfaceMesh> meshes;   ///< the surfaces that bound some volume, in model.yaml order
-  std::vector<VolumeBounds> volumes; ///< the model's volumes, surfaces as indices into `meshes`
+  std::vector<SurfaceMesh> meshes;    ///< the surfaces that bound some volume, in model.yaml order
+  std::vector<VolumeBounds> volumes;  ///< the model's volumes, surfaces as indices into `meshes`
   std::vector<const SurfaceMesh*> meshPointers() const;
 };
 

@@ -62,8 +62,8 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
       const aiVector3D p = transform * part.mVertices[v];
       const Eigen::Vector3d position(p.x, p.y, p.z);
       if (!position.allFinite())
-        throw Error(fmt::format("{}: surface '{}' has a non-finite coordinate (vertex {})",
-                                mesh.file.string(), mesh.name, v));
+        throw Error(
+            fmt::format("{}: surface '{}' has a non-finite coordinate (vertex {})", mesh.file.string(), mesh.name, v));
       welded[v] = welder.weld(position);
     }
     for (unsigned f = 0; f < part.mNumFaces; ++f) {
@@ -89,8 +89,8 @@ SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode)
-    throw Error(fmt::format("{}: cannot read mesh of surface '{}': {}", path.string(), name,
-                            importer.GetErrorString()));
+    throw Error(
+        fmt::format("{}: cannot read mesh of surface '{}': {}", path.string(), name, importer.GetErrorString()));
   std::size_t corners = 0, faces = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     corners += scene->mMeshes[m]->mNumVertices;
@@ -99,8 +99,7 @@ SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string
   mesh.triangles.reserve(faces);
   VertexWelder welder(mesh.vertices, corners);
   appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), mesh, welder);
-  if (mesh.triangles.empty())
-    throw Error(fmt::format("{}: surface '{}' has no triangles", path.string(), name));
+  if (mesh.triangles.empty()) throw Error(fmt::format("{}: surface '{}' has no triangles", path.string(), name));
   return mesh;
 }
 
@@ -122,8 +121,7 @@ MeshTopology analyseTopology(const SurfaceMesh& mesh) {
       continue;
     }
     const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    if ((mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).squaredNorm() == 0.0)
-      ++topology.degenerateTriangles;
+    if ((mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).squaredNorm() == 0.0) ++topology.degenerateTriangles;
     for (int e = 0; e < 3; ++e) {
       const std::uint32_t from = static_cast<std::uint32_t>(t[e]), to = static_cast<std::uint32_t>(t[(e + 1) % 3]);
       const std::uint64_t key = (std::uint64_t(std::min(from, to)) << 32) | std::max(from, to);
@@ -143,10 +141,10 @@ MeshTopology analyseTopology(const SurfaceMesh& mesh) {
 void requireClosed(const SurfaceMesh& mesh) {
   const MeshTopology topology = analyseTopology(mesh);
   if (!topology.closed())
-    throw Error(fmt::format(
-        "{}: surface '{}' is not closed: {} boundary edge(s) and {} non-manifold edge(s); a surface that "
-        "bounds a volume must have every edge shared by exactly two triangles",
-        mesh.file.string(), mesh.name, topology.boundaryEdges, topology.nonManifoldEdges));
+    throw Error(
+        fmt::format("{}: surface '{}' is not closed: {} boundary edge(s) and {} non-manifold edge(s); a surface that "
+                    "bounds a volume must have every edge shared by exactly two triangles",
+                    mesh.file.string(), mesh.name, topology.boundaryEdges, topology.nonManifoldEdges));
 }
 
 }  // namespace hexflesh

@@ -12,9 +12,9 @@ namespace hexflesh {
 
 /// A triangle surface with welded vertices (positions in mm).
 struct SurfaceMesh {
-  std::string name;                                ///< the surface's name in model.yaml, for messages
-  std::filesystem::path file;                      ///< where it was loaded from
-  std::vector<Eigen::Vector3d> vertices;           ///< #V positions
+  std::string name;                                    ///< the surface's name in model.yaml, for messages
+  std::filesystem::path file;                          ///< where it was loaded from
+  std::vector<Eigen::Vector3d> vertices;               ///< #V positions
   std::vector<std::array<std::int32_t, 3>> triangles;  ///< #F vertex indices, counter-clockwise seen from outside
 };
 
@@ -27,10 +27,10 @@ SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string
 
 /// Edge topology of a surface: a closed surface has every edge shared by exactly two triangles.
 struct MeshTopology {
-  std::int64_t boundaryEdges = 0;     ///< edges of one triangle
-  std::int64_t nonManifoldEdges = 0;  ///< edges of three or more triangles
+  std::int64_t boundaryEdges = 0;        ///< edges of one triangle
+  std::int64_t nonManifoldEdges = 0;     ///< edges of three or more triangles
   std::int64_t degenerateTriangles = 0;  ///< triangles with a repeated vertex or zero area (tolerated)
-  std::int64_t inconsistentEdges = 0;  ///< edges whose two triangles traverse them the same way
+  std::int64_t inconsistentEdges = 0;    ///< edges whose two triangles traverse them the same way
   bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
 };
 

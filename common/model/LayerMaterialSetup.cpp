@@ -20,9 +20,11 @@ LayerMaterialSetup makeLayerMaterialSetup(const ModelDescription& description) {
   };
   for (const auto& volume : description.volumes) setup.volumeMaterial.push_back(materialIndex(volume.material));
   setup.carrier = description.volumeIndex(spec.volume);
-  if (setup.carrier < 0) throw Error(fmt::format("{}: layers.volume: no volume named '{}'", description.file.string(), spec.volume));
+  if (setup.carrier < 0)
+    throw Error(fmt::format("{}: layers.volume: no volume named '{}'", description.file.string(), spec.volume));
   for (const auto& layer : spec.layers)
-    setup.layers.push_back({layer.name, materialIndex(layer.material), layer.startDepth, layer.startDepth + layer.thickness});
+    setup.layers.push_back(
+        {layer.name, materialIndex(layer.material), layer.startDepth, layer.startDepth + layer.thickness});
   if (spec.epidermis) {
     setup.epidermisMaterial = materialIndex(spec.epidermis->material);
     setup.epidermisThickness = spec.epidermis->thickness;

@@ -10,20 +10,20 @@ namespace hexflesh {
 /// A layer as the computation sees it: a depth range and the column of its material.
 struct LayerBand {
   std::string name;
-  int material = 0;        ///< index into LayerMaterialSetup::materials
-  double startDepth = 0;   ///< mm
-  double endDepth = 0;     ///< mm, startDepth + thickness (exclusive)
+  int material = 0;       ///< index into LayerMaterialSetup::materials
+  double startDepth = 0;  ///< mm
+  double endDepth = 0;    ///< mm, startDepth + thickness (exclusive)
 };
 
 /// What computeLayerMaterials needs besides the geometry: the materials (the columns of the weight
 /// table), each volume's material, the carrying volume, the layers and the epidermis.
 struct LayerMaterialSetup {
-  std::vector<Material> materials;     ///< #M
-  std::vector<int> volumeMaterial;     ///< #volumes, index into materials
-  int carrier = 0;                     ///< volume index of the level-0 volume that carries the layers
-  std::vector<LayerBand> layers;       ///< ≤ 64
-  int epidermisMaterial = -1;          ///< index into materials, or −1 for no epidermis
-  double epidermisThickness = 0;       ///< t, mm
+  std::vector<Material> materials;  ///< #M
+  std::vector<int> volumeMaterial;  ///< #volumes, index into materials
+  int carrier = 0;                  ///< volume index of the level-0 volume that carries the layers
+  std::vector<LayerBand> layers;    ///< ≤ 64
+  int epidermisMaterial = -1;       ///< index into materials, or −1 for no epidermis
+  double epidermisThickness = 0;    ///< t, mm
   /// Deepest depth any layer reaches, mm (the distance grid's band must exceed it).
   double deepestLayerEnd() const;
 };

@@ -29,8 +29,7 @@ class YamlReader {
     std::set<std::string> seen;
     for (const auto& entry : node) {
       const std::string name = entry.first.as<std::string>();
-      if (!seen.insert(name).second)
-        fail(entry.first, key.empty() ? name : key + "." + name, "given twice");
+      if (!seen.insert(name).second) fail(entry.first, key.empty() ? name : key + "." + name, "given twice");
     }
   }
 
@@ -223,7 +222,8 @@ LayersSpec readLayers(const YamlReader& in, const YAML::Node& node, const ModelD
     const YAML::Node epidermis = node["epidermis"];
     in.requireMap(epidermis, "layers.epidermis", {"material", "thickness"});
     EpidermisSpec e;
-    e.material = knownMaterial(in, in.required(epidermis, "material", "layers.epidermis"), "layers.epidermis.material", model);
+    e.material =
+        knownMaterial(in, in.required(epidermis, "material", "layers.epidermis"), "layers.epidermis.material", model);
     e.thickness = in.positive(in.required(epidermis, "thickness", "layers.epidermis"), "layers.epidermis.thickness");
     spec.epidermis = e;
   }
@@ -240,7 +240,8 @@ LayersSpec readLayers(const YamlReader& in, const YAML::Node& node, const ModelD
     layer.material = knownMaterial(in, in.required(layers[l], "material", key), key + ".material", model);
     const YAML::Node start = in.required(layers[l], "start_depth", key);
     layer.startDepth = in.number(start, key + ".start_depth");
-    if (layer.startDepth < 0) in.fail(start, key + ".start_depth", fmt::format("must be 0 or more, got {}", layer.startDepth));
+    if (layer.startDepth < 0)
+      in.fail(start, key + ".start_depth", fmt::format("must be 0 or more, got {}", layer.startDepth));
     layer.thickness = in.positive(in.required(layers[l], "thickness", key), key + ".thickness");
     spec.layers.push_back(std::move(layer));
   }
@@ -254,14 +255,20 @@ RestrictionSpec readRestriction(const YamlReader& in, const YAML::Node& node, co
   spec.surface = knownSurface(in, in.required(node, "surface", key), key + ".surface", model);
   const YAML::Node kind = in.required(node, "kind", key);
   const std::string kindName = in.text(kind, key + ".kind");
-  if (kindName == "rigid") spec.kind = RestrictionKind::Rigid;
-  else if (kindName == "sliding") spec.kind = RestrictionKind::Sliding;
-  else in.fail(kind, key + ".kind", "unknown kind '" + kindName + "' (known: rigid, sliding)");
+  if (kindName == "rigid")
+    spec.kind = RestrictionKind::Rigid;
+  else if (kindName == "sliding")
+    spec.kind = RestrictionKind::Sliding;
+  else
+    in.fail(kind, key + ".kind", "unknown kind '" + kindName + "' (known: rigid, sliding)");
   const YAML::Node placement = in.required(node, "placement", key);
   const std::string placementName = in.text(placement, key + ".placement");
-  if (placementName == "internal") spec.placement = RestrictionPlacement::Internal;
-  else if (placementName == "external") spec.placement = RestrictionPlacement::External;
-  else in.fail(placement, key + ".placement", "unknown placement '" + placementName + "' (known: internal, external)");
+  if (placementName == "internal")
+    spec.placement = RestrictionPlacement::Internal;
+  else if (placementName == "external")
+    spec.placement = RestrictionPlacement::External;
+  else
+    in.fail(placement, key + ".placement", "unknown placement '" + placementName + "' (known: internal, external)");
   if (node["max_angle"]) {
     if (spec.placement == RestrictionPlacement::Internal)
       in.fail(node["max_angle"], key + ".max_angle", "only external surfaces have an angle threshold");
@@ -294,7 +301,8 @@ RigidRegionSpec readRigidRegion(const YamlReader& in, const YAML::Node& node, co
   spec.boxMax = in.triple(in.required(box, "max", boxKey), boxKey + ".max");
   for (int a = 0; a < 3; ++a)
     if (!(spec.boxMin[a] < spec.boxMax[a]))
-      in.fail(box, boxKey, fmt::format("min[{0}] = {1} must be below max[{0}] = {2}", a, spec.boxMin[a], spec.boxMax[a]));
+      in.fail(box, boxKey,
+              fmt::format("min[{0}] = {1} must be below max[{0}] = {2}", a, spec.boxMin[a], spec.boxMax[a]));
   return spec;
 }
 
@@ -330,7 +338,8 @@ BoundarySpec readBoundary(const YamlReader& in, const YAML::Node& node, const Mo
   return spec;
 }
 
-std::vector<std::string> readVisualSurfaces(const YamlReader& in, const YAML::Node& node, const ModelDescription& model) {
+std::vector<std::string> readVisualSurfaces(const YamlReader& in, const YAML::Node& node,
+                                            const ModelDescription& model) {
   if (!node.IsSequence() || node.size() == 0)
     in.fail(node, "visual_surfaces", "expected a non-empty list of surface names");
   std::vector<std::string> names;
@@ -385,14 +394,15 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::Exception& error) {
-    throw Error(fmt::format("{}:{}:{}: not valid YAML: {}", file.string(), error.mark.line + 1,
-                            error.mark.column + 1, error.msg));
+    throw Error(fmt::format("{}:{}:{}: not valid YAML: {}", file.string(), error.mark.line + 1, error.mark.column + 1,
+                            error.msg));
   }
   const YamlReader in(file);
   ModelDescription model;
   model.file = file;
   model.materials = defaultTissueMaterials();
-  in.requireMap(root, "", {"units", "surfaces", "materials", "volumes", "grid", "layers", "boundary", "visual_surfaces"});
+  in.requireMap(root, "",
+                {"units", "surfaces", "materials", "volumes", "grid", "layers", "boundary", "visual_surfaces"});
   readUnits(in, in.required(root, "units", ""));
 
   const YAML::Node surfaces = in.required(root, "surfaces", "");

@@ -17,8 +17,8 @@ struct SurfaceSpec {
 
 /// Contraction properties of a volume that is a muscle.
 struct MuscleSpec {
-  double maxActiveStress = 0;  ///< MPa, the stress along the fibres at full activation
-  std::filesystem::path nurbs; ///< NURBS surface of the muscle (docs/nurbs-format.md); may be empty
+  double maxActiveStress = 0;   ///< MPa, the stress along the fibres at full activation
+  std::filesystem::path nurbs;  ///< NURBS surface of the muscle (docs/nurbs-format.md); may be empty
 };
 
 /// A volume: the region enclosed by a closed collection of surfaces, on a level of the hierarchy
@@ -34,10 +34,10 @@ struct VolumeSpec {
 /// The voxel grid and its sampling.
 struct GridSpec {
   std::array<double, 3> voxelSize{0.5, 0.5, 0.5};  ///< mm per axis (cubes or cuboids)
-  int samplesPerAxis = 4;                           ///< n: n³ samples per voxel
-  double minInsideFraction = 0.5;  ///< a voxel becomes an element if more than this share of its
-                                   ///< samples lies inside the union of level-0 volumes
-  std::optional<std::array<double, 3>> origin;  ///< lowest grid corner; default the level-0 bounds' minimum
+  int samplesPerAxis = 4;                          ///< n: n³ samples per voxel
+  double minInsideFraction = 0.5;                  ///< a voxel becomes an element if more than this share of its
+                                                   ///< samples lies inside the union of level-0 volumes
+  std::optional<std::array<double, 3>> origin;     ///< lowest grid corner; default the level-0 bounds' minimum
 };
 
 /// A constant-thickness layer of the volume that carries the layers (paper section 4.2).
@@ -103,7 +103,7 @@ struct ModelDescription {
   std::vector<Material> materials;  ///< Table 1 defaults, then the file's overrides and additions
   std::vector<VolumeSpec> volumes;  ///< in file order; a volume's index is its position here
   GridSpec grid;
-  std::optional<LayersSpec> layers;  ///< the `layers:` section, if any
+  std::optional<LayersSpec> layers;      ///< the `layers:` section, if any
   std::optional<BoundarySpec> boundary;  ///< the `boundary:` section, if any
   /// Surfaces bound to the hex mesh for display (`visual_surfaces:`); default: the layers' outer
   /// surface if there is one, else the surfaces of the level-0 volumes. Never empty after loading.

@@ -76,8 +76,7 @@ void basisFunctionsWithDerivatives(int span, double u, int degree, const double*
   values[degree] = saved;
 }
 
-void basisFunctionDerivatives(int span, double u, int degree, const double* knots, int order,
-                              double* result) {
+void basisFunctionDerivatives(int span, double u, int degree, const double* knots, int order, double* result) {
   constexpr int kSize = kMaxNurbsDegree + 1;
   double ndu[kSize][kSize];  // ndu[j][r]: basis values (upper triangle) and knot differences (lower)
   double left[kSize], right[kSize];

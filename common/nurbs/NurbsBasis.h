@@ -36,7 +36,6 @@ void basisFunctionsWithDerivatives(int span, double u, int degree, const double*
 /// Basis functions and all derivatives up to order `order` (A2.3).
 /// @param[in]  order   highest derivative wanted, 0 <= order; orders above degree come out zero
 /// @param[out] result  (order+1) x (degree+1) row-major: result[k*(degree+1)+r] = d^k N_{span-degree+r}/du^k
-void basisFunctionDerivatives(int span, double u, int degree, const double* knots, int order,
-                              double* result);
+void basisFunctionDerivatives(int span, double u, int degree, const double* knots, int order, double* result);
 
 }  // namespace hexflesh

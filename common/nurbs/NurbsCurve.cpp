@@ -4,13 +4,12 @@
 
 #include <cmath>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/nurbs/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 
-void evaluateNurbsCurve(const NurbsCurve& curve, double u, int order,
-                        std::vector<Eigen::Vector3d>& derivatives) {
+void evaluateNurbsCurve(const NurbsCurve& curve, double u, int order, std::vector<Eigen::Vector3d>& derivatives) {
   const int p = curve.degree;
   const int n = curve.controlCount();
   u = std::min(std::max(u, curve.domainStart()), curve.domainEnd());
@@ -51,26 +50,22 @@ void checkNurbsCurve(const NurbsCurve& curve, const std::string& context) {
   if (p < 1 || p > kMaxNurbsDegree)
     throw Error(fmt::format("{}: degree {} is outside 1..{}", context, p, kMaxNurbsDegree));
   if (n < p + 1)
-    throw Error(fmt::format("{}: {} control points, a degree {} curve needs at least {}", context, n, p,
-                            p + 1));
+    throw Error(fmt::format("{}: {} control points, a degree {} curve needs at least {}", context, n, p, p + 1));
   if (static_cast<int>(curve.weights.size()) != n)
     throw Error(fmt::format("{}: {} weights for {} control points", context, curve.weights.size(), n));
   if (static_cast<int>(curve.knots.size()) != n + p + 1)
-    throw Error(fmt::format("{}: knot vector has {} values but control count {} + degree {} + 1 = {}",
-                            context, curve.knots.size(), n, p, n + p + 1));
+    throw Error(fmt::format("{}: knot vector has {} values but control count {} + degree {} + 1 = {}", context,
+                            curve.knots.size(), n, p, n + p + 1));
   for (std::size_t i = 1; i < curve.knots.size(); ++i)
     if (!(curve.knots[i] >= curve.knots[i - 1]))
-      throw Error(fmt::format("{}: knots decrease at index {} ({} after {})", context, i, curve.knots[i],
-                              curve.knots[i - 1]));
+      throw Error(
+          fmt::format("{}: knots decrease at index {} ({} after {})", context, i, curve.knots[i], curve.knots[i - 1]));
   if (!(curve.domainEnd() > curve.domainStart()))
-    throw Error(fmt::format("{}: empty parametric domain [{}, {}]", context, curve.domainStart(),
-                            curve.domainEnd()));
+    throw Error(fmt::format("{}: empty parametric domain [{}, {}]", context, curve.domainStart(), curve.domainEnd()));
   for (int i = 0; i < n; ++i) {
     if (!(curve.weights[i] > 0.0) || !std::isfinite(curve.weights[i]))
-      throw Error(fmt::format("{}: weight {} of control point {} is not positive", context,
-                              curve.weights[i], i));
-    if (!curve.controlPoints[i].allFinite())
-      throw Error(fmt::format("{}: control point {} is not finite", context, i));
+      throw Error(fmt::format("{}: weight {} of control point {} is not positive", context, curve.weights[i], i));
+    if (!curve.controlPoints[i].allFinite()) throw Error(fmt::format("{}: control point {} is not finite", context, i));
   }
 }
 

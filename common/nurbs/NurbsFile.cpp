@@ -83,8 +83,8 @@ class Parser {
       fail(first.number, fmt::format("not a hexflesh NURBS surface (first line must be '{} {}')", kMagic, kVersion));
     expectWords(first, 2, "hexflesh-nurbs-surface <version>");
     if (integer(first, 1, "version") != kVersion)
-      fail(first.number, fmt::format("version {} is not supported (this program reads version {})",
-                                     first.words[1], kVersion));
+      fail(first.number,
+           fmt::format("version {} is not supported (this program reads version {})", first.words[1], kVersion));
     NurbsSurface surface;
     std::map<std::string, int> seen;  // keyword -> line, to reject repeats and report missing ones
     std::array<int, 2> knotLines{0, 0};
@@ -148,8 +148,7 @@ class Parser {
     if (static_cast<int>(pointLines.size()) < total)
       fail(lines_.back().number, fmt::format("{} control points, but counts {} x {} need {}", pointLines.size(),
                                              surface.counts[0], surface.counts[1], total));
-    if (index < lines_.size())
-      fail(lines_[index].number, fmt::format("content after the {} control points", total));
+    if (index < lines_.size()) fail(lines_[index].number, fmt::format("content after the {} control points", total));
     if (auto defect = findNurbsSurfaceDefect(surface)) {
       int lineNumber = seen["degrees"];
       if (defect->where == NurbsSurfaceDefect::Where::Knots) lineNumber = knotLines[defect->direction];

@@ -110,7 +110,8 @@ struct NearestList {
   }
 };
 
-void searchTree(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x, int begin, int end, NearestList& nearest) {
+void searchTree(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x, int begin, int end,
+                NearestList& nearest) {
   if (end - begin <= kLeafSize) {
     for (int i = begin; i < end; ++i) nearest.offer((lattice.points[i] - x).squaredNorm(), i);
     return;
@@ -167,8 +168,8 @@ int reseedAroundTheCentralCurve(const NurbsVolume& volume, const Eigen::Vector3d
     }
   }
   u[around] = bestAngle;
-  u[depth] = volume.domainEnd(depth) - std::min(std::max(bestRatio, 0.0), 1.0) *
-                                           (volume.domainEnd(depth) - volume.domainStart(depth));
+  u[depth] = volume.domainEnd(depth) -
+             std::min(std::max(bestRatio, 0.0), 1.0) * (volume.domainEnd(depth) - volume.domainStart(depth));
   return kRingSamples + 1;
 }
 
@@ -177,7 +178,8 @@ int reseedAroundTheCentralCurve(const NurbsVolume& volume, const Eigen::Vector3d
 void NurbsInverseOptions::check() const {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance))
     throw Error(fmt::format("NURBS inversion: tolerance {} mm must be positive", tolerance));
-  if (maxIterations < 1) throw Error(fmt::format("NURBS inversion: maxIterations {} must be at least 1", maxIterations));
+  if (maxIterations < 1)
+    throw Error(fmt::format("NURBS inversion: maxIterations {} must be at least 1", maxIterations));
   if (coldStarts < 1) throw Error(fmt::format("NURBS inversion: coldStarts {} must be at least 1", coldStarts));
 }
 
@@ -185,8 +187,8 @@ NurbsInverseLattice buildNurbsInverseLattice(const NurbsVolume& volume, std::arr
   for (int d = 0; d < 3; ++d) {
     if (samples[d] == 0) samples[d] = d == volume.collapsedDirection ? 4 : std::max(8, 4 * knotSpanCount(volume, d));
     if (samples[d] < 1 || samples[d] > 4096)
-      throw Error(fmt::format("muscle '{}': lattice size {} in direction {} is outside 1..4096", volume.name,
-                              samples[d], d));
+      throw Error(
+          fmt::format("muscle '{}': lattice size {} in direction {} is outside 1..4096", volume.name, samples[d], d));
   }
   NurbsInverseLattice lattice;
   lattice.evaluator = NurbsVolumeEvaluator(volume);
@@ -199,7 +201,8 @@ NurbsInverseLattice buildNurbsInverseLattice(const NurbsVolume& volume, std::arr
         Eigen::Vector3d u;
         for (int d = 0; d < 3; ++d) {
           const double offset = d == volume.closedDirection ? 0.0 : 0.5;
-          u[d] = volume.domainStart(d) + (index[d] + offset) / samples[d] * (volume.domainEnd(d) - volume.domainStart(d));
+          u[d] =
+              volume.domainStart(d) + (index[d] + offset) / samples[d] * (volume.domainEnd(d) - volume.domainStart(d));
         }
         Eigen::Vector3d point;
         evaluateNurbsVolume(volume, u, point);
@@ -336,8 +339,8 @@ NurbsInverse invertNurbsVolume(const NurbsInverseLattice& lattice, const Eigen::
     const bool better = run.converged() ||
                         (run.status == NurbsInverseStatus::Outside &&
                          (best.status != NurbsInverseStatus::Outside || run.residual < best.residual)) ||
-                        (best.status == NurbsInverseStatus::NotConverged && run.status == NurbsInverseStatus::NotConverged &&
-                         run.residual < best.residual);
+                        (best.status == NurbsInverseStatus::NotConverged &&
+                         run.status == NurbsInverseStatus::NotConverged && run.residual < best.residual);
     if (better) best = run;
     if (run.converged()) break;
   }

@@ -12,9 +12,9 @@ namespace hexflesh {
 
 /// Settings of the inversion x -> u = V^-1(x).
 struct NurbsInverseOptions {
-  double tolerance = 1e-9;   ///< mm: converged when |x - V(u)| <= tolerance
-  int maxIterations = 40;    ///< Newton steps per start before the start counts as failed
-  int coldStarts = 4;        ///< lattice points tried, nearest first, before a sample counts as failed
+  double tolerance = 1e-9;  ///< mm: converged when |x - V(u)| <= tolerance
+  int maxIterations = 40;   ///< Newton steps per start before the start counts as failed
+  int coldStarts = 4;       ///< lattice points tried, nearest first, before a sample counts as failed
   /// Throws Error naming the option if a value is out of range.
   void check() const;
 };
@@ -33,9 +33,9 @@ struct NurbsInverse {
   Eigen::Vector3d parameter = Eigen::Vector3d::Zero();  ///< u; for Outside the boundary point nearest found
   Eigen::Vector3d point = Eigen::Vector3d::Zero();      ///< V(parameter), mm
   Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();   ///< column a = dV/du_a at parameter
-  double residual = 0.0;   ///< |x - point|, mm
-  int iterations = 0;      ///< Newton steps taken in this call (over all starts)
-  int evaluations = 0;     ///< evaluations of V and its Jacobian in this call
+  double residual = 0.0;                                ///< |x - point|, mm
+  int iterations = 0;                                   ///< Newton steps taken in this call (over all starts)
+  int evaluations = 0;                                  ///< evaluations of V and its Jacobian in this call
   NurbsInverseStatus status = NurbsInverseStatus::NotConverged;
   bool converged() const { return status == NurbsInverseStatus::Converged; }
 };
@@ -45,7 +45,7 @@ struct NurbsInverse {
 /// images, to start inversions from the nearest one.
 struct NurbsInverseLattice {
   NurbsVolumeEvaluator evaluator;           ///< the volume, ready for the hot loop
-  std::array<int, 3> samples{0, 0, 0};    ///< samples per direction
+  std::array<int, 3> samples{0, 0, 0};      ///< samples per direction
   std::vector<Eigen::Vector3d> parameters;  ///< lattice parameters, in k-d tree order
   std::vector<Eigen::Vector3d> points;      ///< V(parameters), same order
   std::vector<std::uint8_t> splitAxis;      ///< per tree node (indexed by its middle element)
@@ -69,8 +69,8 @@ std::vector<int> nearestLatticePoints(const NurbsInverseLattice& lattice, const 
 /// collapsed end (the central curve) continues on the opposite side, half a turn round the closed
 /// direction. Near the central curve, where Newton in (around, depth) behaves like polar coordinates at
 /// their pole, an iteration that fails to halve the residual re-seeds the angle and depth from 16
-/// directions round the central point (at most twice per run). Stops when converged, when stationary on a boundary face with x - V pointing outwards
-/// (Outside), when no decrease can be found or at the iteration cap (NotConverged).
+/// directions round the central point (at most twice per run). Stops when converged, when stationary on a boundary face
+/// with x - V pointing outwards (Outside), when no decrease can be found or at the iteration cap (NotConverged).
 /// @param[in] evaluator  the volume (NurbsInverseLattice::evaluator)
 /// @param[in] x          spatial point, mm
 /// @param[in] start      starting parameter (wrapped and clamped into the domain first)

@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/nurbs/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -52,8 +52,7 @@ std::optional<NurbsSurfaceDefect> findNurbsSurfaceDefect(const NurbsSurface& sur
     return atHeader(fmt::format("closed direction {} and along direction {} must be u and v, one each",
                                 surface.closedDirection, surface.alongDirection));
   const int total = surface.counts[0] * surface.counts[1];
-  if (static_cast<int>(surface.controlPoints.size()) != total ||
-      static_cast<int>(surface.weights.size()) != total)
+  if (static_cast<int>(surface.controlPoints.size()) != total || static_cast<int>(surface.weights.size()) != total)
     return atHeader(fmt::format("{} control points and {} weights, but count {} x {} = {}",
                                 surface.controlPoints.size(), surface.weights.size(), surface.counts[0],
                                 surface.counts[1], total));
@@ -64,15 +63,14 @@ std::optional<NurbsSurfaceDefect> findNurbsSurfaceDefect(const NurbsSurface& sur
       return atKnots(d, fmt::format("knot vector {} has {} values but control count {} + degree {} + 1 = {}",
                                     kDirectionName[d], knots.size(), n, p, n + p + 1));
     for (std::size_t k = 0; k < knots.size(); ++k) {
-      if (!std::isfinite(knots[k]))
-        return atKnots(d, fmt::format("knot {} of {} is not finite", k, kDirectionName[d]));
+      if (!std::isfinite(knots[k])) return atKnots(d, fmt::format("knot {} of {} is not finite", k, kDirectionName[d]));
       if (k > 0 && knots[k] < knots[k - 1])
-        return atKnots(d, fmt::format("knot vector {} decreases at position {} ({} after {})", kDirectionName[d],
-                                      k, knots[k], knots[k - 1]));
+        return atKnots(d, fmt::format("knot vector {} decreases at position {} ({} after {})", kDirectionName[d], k,
+                                      knots[k], knots[k - 1]));
     }
     if (!(knots[n] > knots[p]))
-      return atKnots(d, fmt::format("knot vector {} has an empty domain [{}, {}]", kDirectionName[d], knots[p],
-                                    knots[n]));
+      return atKnots(d,
+                     fmt::format("knot vector {} has an empty domain [{}, {}]", kDirectionName[d], knots[p], knots[n]));
     for (int k = p + 1; k < n;) {
       int multiplicity = 1;
       while (k + multiplicity < n && knots[k + multiplicity] == knots[k]) ++multiplicity;
@@ -85,8 +83,7 @@ std::optional<NurbsSurfaceDefect> findNurbsSurfaceDefect(const NurbsSurface& sur
   }
   Eigen::AlignedBox3d box;
   for (int i = 0; i < total; ++i) {
-    if (!surface.controlPoints[i].allFinite())
-      return atPoint(i, fmt::format("control point {} is not finite", i));
+    if (!surface.controlPoints[i].allFinite()) return atPoint(i, fmt::format("control point {} is not finite", i));
     if (!(surface.weights[i] > 0.0) || !std::isfinite(surface.weights[i]))
       return atPoint(i, fmt::format("weight {} of control point {} is not positive", surface.weights[i], i));
     box.extend(surface.controlPoints[i]);
@@ -107,8 +104,8 @@ std::optional<NurbsSurfaceDefect> findNurbsSurfaceDefect(const NurbsSurface& sur
       if (distance > pointTolerance || weightDifference > 1e-9 * surface.weights[i0])
         return atPoint(i1, fmt::format("net is not closed along {} ({}): control point {} (row {} of {}) "
                                        "differs from control point {} (row {}) by {:.3g} mm, weight {} vs {}",
-                                       kDirectionName[c], form, i1, second, kDirectionName[c], i0, first,
-                                       distance, surface.weights[i1], surface.weights[i0]));
+                                       kDirectionName[c], form, i1, second, kDirectionName[c], i0, first, distance,
+                                       surface.weights[i1], surface.weights[i0]));
     }
     return std::nullopt;
   };
@@ -117,16 +114,16 @@ std::optional<NurbsSurfaceDefect> findNurbsSurfaceDefect(const NurbsSurface& sur
   } else {
     const int distinct = n - p;
     if (distinct < p + 1)
-      return atHeader(fmt::format("periodic direction {} has {} distinct control rows (count {} - degree {}), "
-                                  "it needs at least degree + 1 = {}",
-                                  kDirectionName[c], distinct, n, p, p + 1));
+      return atHeader(
+          fmt::format("periodic direction {} has {} distinct control rows (count {} - degree {}), "
+                      "it needs at least degree + 1 = {}",
+                      kDirectionName[c], distinct, n, p, p + 1));
     const double period = knots[n] - knots[p];
     for (int k = 0; k <= 2 * p; ++k)
       if (std::abs(knots[k + distinct] - knots[k] - period) > 1e-9 * period)
         return atKnots(c, fmt::format("net is not closed along {}: the knot vector is neither clamped at both "
                                       "ends nor periodic (knot {} - knot {} = {} but the period is {})",
-                                      kDirectionName[c], k + distinct, k, knots[k + distinct] - knots[k],
-                                      period));
+                                      kDirectionName[c], k + distinct, k, knots[k + distinct] - knots[k], period));
     for (int k = 0; k < p; ++k)
       if (auto defect = sameRow(k, distinct + k, "periodic form: the last degree rows must repeat the first"))
         return defect;
@@ -140,12 +137,11 @@ void checkNurbsSurface(const NurbsSurface& surface, const std::string& context) 
 
 NurbsClosure nurbsSurfaceClosure(const NurbsSurface& surface) {
   const int c = surface.closedDirection;
-  return clampedAtBothEnds(surface.knots[c], surface.degrees[c]) ? NurbsClosure::Clamped
-                                                                  : NurbsClosure::Periodic;
+  return clampedAtBothEnds(surface.knots[c], surface.degrees[c]) ? NurbsClosure::Clamped : NurbsClosure::Periodic;
 }
 
-void evaluateNurbsSurface(const NurbsSurface& surface, const Eigen::Vector2d& parameter,
-                          Eigen::Vector3d& point, Eigen::Matrix<double, 3, 2>* partials) {
+void evaluateNurbsSurface(const NurbsSurface& surface, const Eigen::Vector2d& parameter, Eigen::Vector3d& point,
+                          Eigen::Matrix<double, 3, 2>* partials) {
   double values[2][kMaxNurbsDegree + 1], derivatives[2][kMaxNurbsDegree + 1];
   int spans[2];
   for (int d = 0; d < 2; ++d) {
@@ -153,8 +149,7 @@ void evaluateNurbsSurface(const NurbsSurface& surface, const Eigen::Vector2d& pa
     double u = parameter[d];
     u = d == surface.closedDirection ? wrapParameter(u, start, end) : std::min(std::max(u, start), end);
     spans[d] = findKnotSpan(surface.degrees[d], surface.knots[d].data(), surface.counts[d], u);
-    basisFunctionsWithDerivatives(spans[d], u, surface.degrees[d], surface.knots[d].data(), values[d],
-                                  derivatives[d]);
+    basisFunctionsWithDerivatives(spans[d], u, surface.degrees[d], surface.knots[d].data(), values[d], derivatives[d]);
   }
   // Homogeneous sums: A = sum N_i N_j w P, W = sum N_i N_j w, and their derivatives.
   Eigen::Vector4d sum = Eigen::Vector4d::Zero(), sumU = Eigen::Vector4d::Zero(), sumV = Eigen::Vector4d::Zero();

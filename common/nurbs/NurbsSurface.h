@@ -11,14 +11,14 @@ namespace hexflesh {
 /// A NURBS surface S(u0,u1) = sum_ij R_ij(u0,u1) P_ij describing a muscle as a tube: one parametric
 /// direction closes around the muscle, the other runs along it (docs/nurbs-format.md). Positions in mm.
 struct NurbsSurface {
-  std::string name;                              ///< muscle name, for messages
-  std::array<int, 2> degrees{3, 3};              ///< p0, p1, each 1..kMaxNurbsDegree
-  std::array<int, 2> counts{0, 0};               ///< n0, n1 control points per direction
-  std::array<std::vector<double>, 2> knots;      ///< n_d + p_d + 1 non-decreasing knots per direction
-  std::vector<Eigen::Vector3d> controlPoints;    ///< n0*n1 points, index i + n0*j (direction 0 fastest)
-  std::vector<double> weights;                   ///< n0*n1 positive weights, same indexing
-  int closedDirection = 0;                       ///< 0 or 1: the direction that wraps around the muscle
-  int alongDirection = 1;                        ///< the other one: runs from one end of the muscle to the other
+  std::string name;                            ///< muscle name, for messages
+  std::array<int, 2> degrees{3, 3};            ///< p0, p1, each 1..kMaxNurbsDegree
+  std::array<int, 2> counts{0, 0};             ///< n0, n1 control points per direction
+  std::array<std::vector<double>, 2> knots;    ///< n_d + p_d + 1 non-decreasing knots per direction
+  std::vector<Eigen::Vector3d> controlPoints;  ///< n0*n1 points, index i + n0*j (direction 0 fastest)
+  std::vector<double> weights;                 ///< n0*n1 positive weights, same indexing
+  int closedDirection = 0;                     ///< 0 or 1: the direction that wraps around the muscle
+  int alongDirection = 1;                      ///< the other one: runs from one end of the muscle to the other
 
   int index(int i, int j) const { return i + counts[0] * j; }
   double domainStart(int direction) const { return knots[direction][degrees[direction]]; }

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/nurbs/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -74,33 +74,44 @@ void contract(const NurbsVolume& volume, const DirectionBasis (&basis)[3], Eigen
   }
 }
 
-using ContractFunction = void (*)(const NurbsVolume&, const DirectionBasis (&)[3], Eigen::Vector3d&,
-                                  Eigen::Matrix3d*);
+using ContractFunction = void (*)(const NurbsVolume&, const DirectionBasis (&)[3], Eigen::Vector3d&, Eigen::Matrix3d*);
 
 template <int P0, int P1>
 ContractFunction pickThird(int p2) {
   switch (p2) {
-    case 1: return &contract<P0, P1, 1>;
-    case 2: return &contract<P0, P1, 2>;
-    case 3: return &contract<P0, P1, 3>;
-    default: return &contract<P0, P1, -1>;
+    case 1:
+      return &contract<P0, P1, 1>;
+    case 2:
+      return &contract<P0, P1, 2>;
+    case 3:
+      return &contract<P0, P1, 3>;
+    default:
+      return &contract<P0, P1, -1>;
   }
 }
 template <int P0>
 ContractFunction pickSecond(int p1, int p2) {
   switch (p1) {
-    case 1: return pickThird<P0, 1>(p2);
-    case 2: return pickThird<P0, 2>(p2);
-    case 3: return pickThird<P0, 3>(p2);
-    default: return pickThird<P0, -1>(p2);
+    case 1:
+      return pickThird<P0, 1>(p2);
+    case 2:
+      return pickThird<P0, 2>(p2);
+    case 3:
+      return pickThird<P0, 3>(p2);
+    default:
+      return pickThird<P0, -1>(p2);
   }
 }
 ContractFunction pickContraction(const std::array<int, 3>& degrees) {
   switch (degrees[0]) {
-    case 1: return pickSecond<1>(degrees[1], degrees[2]);
-    case 2: return pickSecond<2>(degrees[1], degrees[2]);
-    case 3: return pickSecond<3>(degrees[1], degrees[2]);
-    default: return pickSecond<-1>(degrees[1], degrees[2]);
+    case 1:
+      return pickSecond<1>(degrees[1], degrees[2]);
+    case 2:
+      return pickSecond<2>(degrees[1], degrees[2]);
+    case 3:
+      return pickSecond<3>(degrees[1], degrees[2]);
+    default:
+      return pickSecond<-1>(degrees[1], degrees[2]);
   }
 }
 
@@ -159,11 +170,11 @@ void checkNurbsVolume(const NurbsVolume& volume, const std::string& context) {
     if (p < 1 || p > kMaxNurbsDegree)
       throw Error(fmt::format("{}: degree {} of direction {} is outside 1..{}", context, p, d, kMaxNurbsDegree));
     if (n < p + 1)
-      throw Error(fmt::format("{}: {} control points in direction {}, degree {} needs at least {}", context, n,
-                              d, p, p + 1));
+      throw Error(
+          fmt::format("{}: {} control points in direction {}, degree {} needs at least {}", context, n, d, p, p + 1));
     if (static_cast<int>(knots.size()) != n + p + 1)
-      throw Error(fmt::format("{}: knot vector {} has {} values but control count {} + degree {} + 1 = {}",
-                              context, d, knots.size(), n, p, n + p + 1));
+      throw Error(fmt::format("{}: knot vector {} has {} values but control count {} + degree {} + 1 = {}", context, d,
+                              knots.size(), n, p, n + p + 1));
     for (std::size_t k = 1; k < knots.size(); ++k)
       if (!(knots[k] >= knots[k - 1]))
         throw Error(fmt::format("{}: knot vector {} decreases at position {}", context, d, k));
@@ -171,17 +182,16 @@ void checkNurbsVolume(const NurbsVolume& volume, const std::string& context) {
     total *= static_cast<std::size_t>(n);
   }
   if (volume.homogeneousControlPoints.size() != total)
-    throw Error(fmt::format("{}: {} control points but counts give {}", context,
-                            volume.homogeneousControlPoints.size(), total));
+    throw Error(fmt::format("{}: {} control points but counts give {}", context, volume.homogeneousControlPoints.size(),
+                            total));
   for (std::size_t i = 0; i < total; ++i) {
     const auto& h = volume.homogeneousControlPoints[i];
     if (!(h[3] > 0.0) || !h.allFinite())
       throw Error(fmt::format("{}: control point {} has weight {} (must be positive and finite)", context, i, h[3]));
   }
-  const bool rolesValid = volume.alongDirection >= 0 && volume.alongDirection < 3 &&
-                          volume.closedDirection >= -1 && volume.closedDirection < 3 &&
-                          volume.collapsedDirection >= -1 && volume.collapsedDirection < 3 &&
-                          volume.closedDirection != volume.alongDirection &&
+  const bool rolesValid = volume.alongDirection >= 0 && volume.alongDirection < 3 && volume.closedDirection >= -1 &&
+                          volume.closedDirection < 3 && volume.collapsedDirection >= -1 &&
+                          volume.collapsedDirection < 3 && volume.closedDirection != volume.alongDirection &&
                           volume.collapsedDirection != volume.alongDirection &&
                           (volume.closedDirection < 0 || volume.closedDirection != volume.collapsedDirection);
   if (!rolesValid)

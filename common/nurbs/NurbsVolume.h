@@ -12,14 +12,14 @@ namespace hexflesh {
 /// A trivariate NURBS volume V(u) = sum_ijk R_ijk(u) c_ijk (paper equation 5), positions in mm.
 /// Volumes made by makeNurbsVolumeFromSurface use the directions (0 around, 1 along, 2 depth).
 struct NurbsVolume {
-  std::string name;                                   ///< muscle name, for messages
-  std::array<int, 3> degrees{3, 3, 1};                ///< p0, p1, p2, each 1..kMaxNurbsDegree
-  std::array<int, 3> counts{0, 0, 0};                 ///< n0, n1, n2 control points per direction
-  std::array<std::vector<double>, 3> knots;           ///< n_d + p_d + 1 non-decreasing knots per direction
+  std::string name;                          ///< muscle name, for messages
+  std::array<int, 3> degrees{3, 3, 1};       ///< p0, p1, p2, each 1..kMaxNurbsDegree
+  std::array<int, 3> counts{0, 0, 0};        ///< n0, n1, n2 control points per direction
+  std::array<std::vector<double>, 3> knots;  ///< n_d + p_d + 1 non-decreasing knots per direction
   /// n0*n1*n2 homogeneous control points (w x, w y, w z, w), index i + n0*(j + n1*k)
   std::vector<Eigen::Vector4d> homogeneousControlPoints;
-  int closedDirection = 0;     ///< direction that wraps around (its end equals its start), -1 for none
-  int alongDirection = 1;      ///< direction along the muscle: the fibre direction is dV/du_along
+  int closedDirection = 0;  ///< direction that wraps around (its end equals its start), -1 for none
+  int alongDirection = 1;   ///< direction along the muscle: the fibre direction is dV/du_along
   /// Direction whose upper end is collapsed onto the central curve (not a boundary of the volume: an
   /// inversion that reaches it continues on the opposite side of the curve), -1 for none.
   int collapsedDirection = 2;

@@ -66,7 +66,8 @@ NurbsVolumeEvaluator::NurbsVolumeEvaluator(const NurbsVolume& volume) : volume_(
       for (int m = 0; m <= p; ++m) {
         if (m > 0) scale *= length / m;
         for (int r = 0; r <= p; ++r)
-          direction.coefficients[static_cast<std::size_t>(span) * width + r * (p + 1) + m] = derivatives[m * (p + 1) + r] * scale;
+          direction.coefficients[static_cast<std::size_t>(span) * width + r * (p + 1) + m] =
+              derivatives[m * (p + 1) + r] * scale;
       }
     }
   }
@@ -77,7 +78,8 @@ NurbsVolumeEvaluator::NurbsVolumeEvaluator(const NurbsVolume& volume) : volume_(
     const int n0 = volume.counts[0], n1 = volume.counts[1];
     for (int j = 0; j < n1 && tube_; ++j)
       for (int i = 1; i < n0; ++i)
-        if (volume.homogeneousControlPoints[volume.index(i, j, 1)] != volume.homogeneousControlPoints[volume.index(0, j, 1)])
+        if (volume.homogeneousControlPoints[volume.index(i, j, 1)] !=
+            volume.homogeneousControlPoints[volume.index(0, j, 1)])
           tube_ = false;
   }
   if (tube_) {

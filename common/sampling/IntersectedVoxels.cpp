@@ -47,7 +47,8 @@ std::vector<std::array<std::int32_t, 3>> intersectedVoxels(const SurfaceMesh& su
                               const Eigen::Vector3d centre(frame.planeCoordinate(0, i) + half[0],
                                                            frame.planeCoordinate(1, j) + half[1],
                                                            frame.planeCoordinate(2, k) + half[2]);
-                              if (triangleOverlapsBox(a, b, c, centre, half)) keys.push_back(tileOrderKey(tiles, i, j, k));
+                              if (triangleOverlapsBox(a, b, c, centre, half))
+                                keys.push_back(tileOrderKey(tiles, i, j, k));
                             }
                       }
                     });

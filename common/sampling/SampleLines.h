@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/voxel/LevelRules.h"
-#include "hexflesh/scene/RayScene.h"
 #include "hexflesh/sampling/VoxeliseVolumes.h"
+#include "hexflesh/scene/RayScene.h"
+#include "hexflesh/voxel/LevelRules.h"
 
 namespace hexflesh {
 
@@ -40,7 +40,8 @@ struct TileColumns {
   std::int32_t tileC(std::size_t column) const { return firstC + std::int32_t(column % std::size_t(countC)); }
   /// The column that holds voxel `v` (which must lie in the box).
   std::size_t columnOf(const std::array<std::int32_t, 3>& v) const {
-    return std::size_t(v[axes.b] / kTileSize - firstB) * std::size_t(countC) + std::size_t(v[axes.c] / kTileSize - firstC);
+    return std::size_t(v[axes.b] / kTileSize - firstB) * std::size_t(countC) +
+           std::size_t(v[axes.c] / kTileSize - firstC);
   }
 
   RayAxes axes;

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <limits>
 
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/Log.h"
 #include "hexflesh/sampling/PlaceGrid.h"
 #include "hexflesh/sampling/SampleLines.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
 #include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
@@ -127,8 +127,7 @@ VoxelModel voxeliseVolumes(const RayScene& scene, const LevelRules& rules, const
   std::vector<ColumnResult> columns(tileColumns.size());
   Progress progress("voxelise: tracing", columns.size());
   tbb::parallel_for(std::size_t{0}, columns.size(), [&](std::size_t column) {
-    columns[column] =
-        traceColumn(scene, rules, setup, axes, tileColumns.tileB(column), tileColumns.tileC(column));
+    columns[column] = traceColumn(scene, rules, setup, axes, tileColumns.tileB(column), tileColumns.tileC(column));
     progress.advance();
   });
   progress.finish();
@@ -138,8 +137,8 @@ VoxelModel voxeliseVolumes(const RayScene& scene, const LevelRules& rules, const
   Stopwatch numberClock;
   std::vector<OccupiedVoxels> parts(columns.size());
   for (std::size_t c = 0; c < columns.size(); ++c) parts[c] = std::move(columns[c].voxels);
-  VoxelModel model = assembleVoxelModel(frame, setup.minInsideFraction, setup.volumeNames, setup.box, setup.owned,
-                                        std::move(parts));
+  VoxelModel model =
+      assembleVoxelModel(frame, setup.minInsideFraction, setup.volumeNames, setup.box, setup.owned, std::move(parts));
 
   if (stats) {
     stats->rayAxis = axes.a;

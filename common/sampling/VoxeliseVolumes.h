@@ -1,9 +1,9 @@
 #pragma once
 #include <vector>
 
-#include "hexflesh/voxel/LevelRules.h"
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/scene/RayScene.h"
+#include "hexflesh/voxel/LevelRules.h"
 #include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {

@@ -61,17 +61,15 @@ RayScene::RayScene(const std::vector<const SurfaceMesh*>& surfaces) : impl_(new 
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
     const SurfaceMesh& mesh = *surfaces[s];
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                                 RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                                 mesh.vertices.size()));
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), mesh.vertices.size()));
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
       for (int a = 0; a < 3; ++a) vertices[3 * v + a] = static_cast<float>(mesh.vertices[v][a]);
       low = low.cwiseMin(mesh.vertices[v]);
       high = high.cwiseMax(mesh.vertices[v]);
     }
-    auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
-                                                                        RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
-                                                                        mesh.triangles.size()));
+    auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), mesh.triangles.size()));
     std::vector<std::array<std::int8_t, 3>> facing(mesh.triangles.size());
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& tri = mesh.triangles[t];
@@ -144,9 +142,8 @@ void RayScene::crossings(const std::array<double, 3>& origin, int axis, std::vec
     }
     first = last + 1;
   }
-  std::sort(out.begin(), out.end(), [](const Crossing& a, const Crossing& b) {
-    return a.t != b.t ? a.t < b.t : a.surface < b.surface;
-  });
+  std::sort(out.begin(), out.end(),
+            [](const Crossing& a, const Crossing& b) { return a.t != b.t ? a.t < b.t : a.surface < b.surface; });
 }
 
 }  // namespace hexflesh

@@ -9,9 +9,9 @@ namespace hexflesh {
 
 /// One place where an axis-aligned line passes through a surface.
 struct Crossing {
-  double t;             ///< distance from the line's origin, mm
-  std::int32_t surface; ///< index of the surface in the scene
-  std::int8_t entering; ///< +1 where the line enters the surface's inside, −1 where it leaves
+  double t;              ///< distance from the line's origin, mm
+  std::int32_t surface;  ///< index of the surface in the scene
+  std::int8_t entering;  ///< +1 where the line enters the surface's inside, −1 where it leaves
 };
 
 /// An Embree scene (robust mode) of several closed surfaces that answers one question fast: where

@@ -1,6 +1,6 @@
 #pragma once
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <memory>

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/stage/StageCache.h"
+#include "hexflesh/util/AtomicOutput.h"
 
 namespace hexflesh {
 

@@ -52,7 +52,9 @@ class StageRun {
     return work();
   }
   /// Adds seconds timed elsewhere (by the stage's library) to `seconds.<phase>`.
-  void recordSeconds(const std::string& phase, double seconds) { seconds_[phase] = seconds_.value(phase, 0.0) + seconds; }
+  void recordSeconds(const std::string& phase, double seconds) {
+    seconds_[phase] = seconds_.value(phase, 0.0) + seconds;
+  }
 
   /// The temporary path to write output `name` (a file of the folder) to. The first output creates the
   /// folder, removes the cache's manifest and starts the write clock.

@@ -12,11 +12,11 @@ namespace hexflesh {
 
 /// The model's column of Table 2.
 struct ModelFigures {
-  std::string name;                    ///< the model (its folder's name)
+  std::string name;  ///< the model (its folder's name)
   std::int64_t nodes = 0, elements = 0;
-  std::array<double, 3> voxelSize{};   ///< mm
-  std::int32_t samplesPerAxis = 0;     ///< n (n³ samples per voxel)
-  double criticalTimeStep = 0;         ///< ms, the solver's stability limit (docs/solver.md)
+  std::array<double, 3> voxelSize{};  ///< mm
+  std::int32_t samplesPerAxis = 0;    ///< n (n³ samples per voxel)
+  double criticalTimeStep = 0;        ///< ms, the solver's stability limit (docs/solver.md)
 };
 
 /// Gathers the summary: `model`, then for each of `stages` (in pipeline order) the wall time

@@ -2,13 +2,12 @@
 
 #include <fmt/core.h>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
-
 
 static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "positions are contiguous rows");
 
@@ -18,7 +17,8 @@ std::vector<Row> readRows(const TableFile& file, const std::string& name, std::s
   std::vector<std::uint64_t> shape;
   const std::vector<T> flat = file.read<T>(name, &shape);
   if (shape.size() != 2 || shape[1] != 3 || (rows && shape[0] != rows))
-    throw Error(fmt::format("{}: '{}' should be {} x 3", file.path().string(), name, rows ? std::to_string(rows) : "V"));
+    throw Error(
+        fmt::format("{}: '{}' should be {} x 3", file.path().string(), name, rows ? std::to_string(rows) : "V"));
   std::vector<Row> out(shape[0]);
   for (std::size_t r = 0; r < out.size(); ++r)
     for (int c = 0; c < 3; ++c) out[r][c] = flat[3 * r + std::size_t(c)];
@@ -87,9 +87,10 @@ Binding readCurrentBinding(const std::filesystem::path& folder, const std::strin
   Provenance provenance;
   Binding binding = readBinding(file, &provenance);
   if (provenance.inputHash != bindKey)
-    throw Error(fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
-                            "hexflesh-bind again",
-                            file.string()));
+    throw Error(
+        fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
+                    "hexflesh-bind again",
+                    file.string()));
   return binding;
 }
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/grid/GridFrame.h"
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/tables/ReadTable.h"
 
 namespace hexflesh {
@@ -23,11 +23,10 @@ inline constexpr TableFormat kBindingFormat{"hexflesh-binding", 1, "bind", "bind
 /// side of axis i, else 1 − t_i) (docs/solver.md). At rest that reproduces the vertex, and under any
 /// affine map of the nodes the vertex follows the same map, inside the element or not.
 struct BoundSurface {
-  SurfaceMesh mesh;                               ///< the surface, welded vertices
-  std::vector<std::int32_t> element;              ///< #V the element each vertex is bound to
-  std::vector<std::array<double, 3>> weights;     ///< #V equation 6, w_i = 1 − (p_i − x_i) / e_i
+  SurfaceMesh mesh;                            ///< the surface, welded vertices
+  std::vector<std::int32_t> element;           ///< #V the element each vertex is bound to
+  std::vector<std::array<double, 3>> weights;  ///< #V equation 6, w_i = 1 − (p_i − x_i) / e_i
 };
-
 
 /// The contents of binding.h5: the grid frame the weights refer to and the bound visual surfaces, in
 /// `visual_surfaces` order.

@@ -47,8 +47,8 @@ BoundaryTable readBoundaryTable(const TableFile& file) {
   const std::size_t r = table.restrictionNames.size();
   for (const std::uint8_t kind : readColumn<std::uint8_t>(file, "restrictions/kind", r)) {
     if (kind != 1 && kind != 2)
-      throw Error(fmt::format("{}: restrictions/kind holds {}, not 1 (rigid) or 2 (sliding)", file.path().string(),
-                              int(kind)));
+      throw Error(
+          fmt::format("{}: restrictions/kind holds {}, not 1 (rigid) or 2 (sliding)", file.path().string(), int(kind)));
     table.restrictionKind.push_back(kind == 1 ? RestrictionKind::Rigid : RestrictionKind::Sliding);
   }
   table.rigidRegionNames = file.readStrings("rigid_regions/names");
@@ -72,12 +72,14 @@ BoundaryTable readBoundaryTable(const TableFile& file) {
     if (kinds[n] > static_cast<std::uint8_t>(NodeKind::Sliding))
       fail(n, fmt::format("nodes/kind is {}, not 0, 1 or 2", int(kinds[n])));
     const auto kind = static_cast<NodeKind>(kinds[n]);
-    if (restriction < -1 || restriction >= std::int32_t(r)) fail(n, fmt::format("nodes/restriction is {}", restriction));
+    if (restriction < -1 || restriction >= std::int32_t(r))
+      fail(n, fmt::format("nodes/restriction is {}", restriction));
     if (region < -1 || region >= std::int32_t(table.rigidRegionNames.size()))
       fail(n, fmt::format("nodes/rigid_region is {}", region));
     if (kind == NodeKind::Sliding && !onSurfaceOf(restriction, RestrictionKind::Sliding))
       fail(n, "sliding, but its restriction is not a sliding surface");
-    if (kind == NodeKind::Sliding && !std::isfinite(nodes.signedDistance[n])) fail(n, "nodes/signed_distance is not finite");
+    if (kind == NodeKind::Sliding && !std::isfinite(nodes.signedDistance[n]))
+      fail(n, "nodes/signed_distance is not finite");
     if (kind == NodeKind::Rigid && region < 0 && !onSurfaceOf(restriction, RestrictionKind::Rigid))
       fail(n, "rigid, but neither a rigid region nor a rigid surface holds it");
     nodes.kind.push_back(kind);

@@ -1,12 +1,12 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <string>
 #include <filesystem>
+#include <string>
 #include <vector>
 
-#include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/tables/ReadTable.h"
 #include "hexflesh/voxel/VoxelModel.h"
 
@@ -20,13 +20,12 @@ enum class NodeKind : std::uint8_t { Free = 0, Rigid = 1, Sliding = 2 };
 
 /// Per node of a voxel model (rows in its node order): what holds it.
 struct BoundaryNodes {
-  std::vector<std::uint8_t> owned;          ///< #N 1 if the node belongs to an owned element
-  std::vector<NodeKind> kind;               ///< #N
-  std::vector<std::int32_t> restriction;    ///< #N the restricting surface (index into boundary.surfaces), or −1
-  std::vector<std::int32_t> rigidRegion;    ///< #N the rigid region (index into boundary.rigid_regions), or −1
-  std::vector<double> signedDistance;       ///< #N for sliding nodes, mm, else 0
+  std::vector<std::uint8_t> owned;        ///< #N 1 if the node belongs to an owned element
+  std::vector<NodeKind> kind;             ///< #N
+  std::vector<std::int32_t> restriction;  ///< #N the restricting surface (index into boundary.surfaces), or −1
+  std::vector<std::int32_t> rigidRegion;  ///< #N the rigid region (index into boundary.rigid_regions), or −1
+  std::vector<double> signedDistance;     ///< #N for sliding nodes, mm, else 0
 };
-
 
 /// Writes the boundary stage's table, boundary.h5 (layout in docs/formats.md): the grid frame, the
 /// restricting surfaces (name, kind, placement) and rigid regions (name) of `spec`, and per node of

@@ -2,13 +2,12 @@
 
 #include <fmt/core.h>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
-
 
 /// Writes rows of N values as a #rows × N table, straight from the rows' contiguous storage.
 template <typename T, std::size_t N>
@@ -23,7 +22,8 @@ std::vector<std::int64_t> boxAttribute(const std::array<std::int32_t, 3>& corner
 
 std::array<std::int32_t, 3> boxCorner(const TableFile& file, const char* name) {
   const auto values = file.intAttribute("grid", name);
-  if (values.size() != 3) throw Error(fmt::format("{}: grid attribute '{}' must hold 3 values", file.path().string(), name));
+  if (values.size() != 3)
+    throw Error(fmt::format("{}: grid attribute '{}' must hold 3 values", file.path().string(), name));
   return {std::int32_t(values[0]), std::int32_t(values[1]), std::int32_t(values[2])};
 }
 
@@ -67,15 +67,17 @@ namespace {
 std::filesystem::path existingElementsFile(const std::filesystem::path& folder) {
   const std::filesystem::path file = folder / "elements.h5";
   if (!std::filesystem::exists(file))
-    throw Error(fmt::format("{}: missing; run hexflesh-voxelise with the same --model and --work first", file.string()));
+    throw Error(
+        fmt::format("{}: missing; run hexflesh-voxelise with the same --model and --work first", file.string()));
   return file;
 }
 
 void requireInputs(const std::filesystem::path& file, const Provenance& provenance, const std::string& voxeliseKey) {
   if (provenance.inputHash != voxeliseKey)
-    throw Error(fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
-                            "hexflesh-voxelise again",
-                            file.string()));
+    throw Error(
+        fmt::format("{}: made from other inputs than this model description (its input hash differs); run "
+                    "hexflesh-voxelise again",
+                    file.string()));
 }
 
 }  // namespace

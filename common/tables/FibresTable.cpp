@@ -62,7 +62,8 @@ FibresTable readFibresTable(const TableFile& file) {
     const std::size_t k = fibres.element.size();
     muscle.elementIndex = readRows<std::int32_t, 3>(file, group + "/element_index", k);
     fibres.weight = readColumn<double>(file, group + "/weight", k);
-    for (const auto& d : readRows<double, 3>(file, group + "/direction", k)) fibres.direction.emplace_back(d[0], d[1], d[2]);
+    for (const auto& d : readRows<double, 3>(file, group + "/direction", k))
+      fibres.direction.emplace_back(d[0], d[1], d[2]);
     const auto sources = readColumn<std::uint8_t>(file, group + "/source", k);
     fibres.samples = readColumn<std::int32_t>(file, group + "/samples", k);
     fibres.converged = readColumn<std::int32_t>(file, group + "/converged_samples", k);

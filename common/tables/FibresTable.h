@@ -33,14 +33,13 @@ enum class FibreSource : std::uint8_t {
 
 /// The elements one muscle owns part of, with its weight and fibre direction in each.
 struct MuscleFibres {
-  std::vector<std::int32_t> element;    ///< #K element ids (rows of VoxelModel::elements), ascending
-  std::vector<double> weight;           ///< #K equation 2 for the muscle's volume
+  std::vector<std::int32_t> element;       ///< #K element ids (rows of VoxelModel::elements), ascending
+  std::vector<double> weight;              ///< #K equation 2 for the muscle's volume
   std::vector<Eigen::Vector3d> direction;  ///< #K unit fibre directions (zero for FibreSource::None)
-  std::vector<FibreSource> source;      ///< #K
-  std::vector<std::int32_t> samples;    ///< #K samples of the element inside the muscle
-  std::vector<std::int32_t> converged;  ///< #K of which the inversion converged
+  std::vector<FibreSource> source;         ///< #K
+  std::vector<std::int32_t> samples;       ///< #K samples of the element inside the muscle
+  std::vector<std::int32_t> converged;     ///< #K of which the inversion converged
 };
-
 
 /// Writes fibres.h5 (docs/formats.md): per muscle, the elements it owns part of with their weight,
 /// fibre direction, its source and sample counts, and the element grid indices for merging chunks.

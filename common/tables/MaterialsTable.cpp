@@ -45,8 +45,9 @@ void writeLayerMaterials(const std::filesystem::path& path, const VoxelModel& mo
   file.write("layers/start_depth", start, {start.size()});
   file.write("layers/thickness", thickness, {thickness.size()});
   file.setAttribute("layers", "carrier_volume", model.volumeNames.at(std::size_t(setup.carrier)));
-  file.setAttribute("layers", "epidermis_material",
-                    setup.epidermisMaterial >= 0 ? setup.materials[std::size_t(setup.epidermisMaterial)].name : std::string());
+  file.setAttribute(
+      "layers", "epidermis_material",
+      setup.epidermisMaterial >= 0 ? setup.materials[std::size_t(setup.epidermisMaterial)].name : std::string());
   file.setAttribute("layers", "epidermis_thickness", setup.epidermisThickness);
 
   const std::uint64_t count = model.elements.voxel.size();

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/model/LayerMaterialSetup.h"
-#include "hexflesh/voxel/VoxelModel.h"
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/model/LayerMaterialSetup.h"
 #include "hexflesh/tables/ReadTable.h"
+#include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 
@@ -25,8 +25,8 @@ enum class EpidermisType : std::uint8_t {
 
 /// Per element materials: weights of every material and the blended parameters.
 struct LayerMaterials {
-  std::vector<double> weights;               ///< #E × #M, each row sums to 1
-  std::vector<EpidermisType> epidermisType;  ///< #E
+  std::vector<double> weights;                             ///< #E × #M, each row sums to 1
+  std::vector<EpidermisType> epidermisType;                ///< #E
   std::vector<double> shearModulus, bulkModulus, density;  ///< #E, weight-blended μ, κ (MPa), ρ (g/mm³)
   std::vector<double> youngsModulus, poissonRatio;         ///< #E, E and ν of the blended μ, κ
 };

@@ -31,9 +31,10 @@ TableFile openCurrentTable(const std::filesystem::path& folder, const TableForma
   requireTableFormat(file, format);
   const Provenance provenance = readProvenance(file);
   if (!provenance.chunk.empty())
-    throw Error(fmt::format("{}: made for chunk {} only; whole-model stages read whole-model tables (merge the "
-                            "chunks first)",
-                            path.string(), provenance.chunk));
+    throw Error(
+        fmt::format("{}: made for chunk {} only; whole-model stages read whole-model tables (merge the "
+                    "chunks first)",
+                    path.string(), provenance.chunk));
   if (provenance.inputHash != key)
     throw Error(
         fmt::format("{}: made from other inputs than this model description (its input hash differs); run "

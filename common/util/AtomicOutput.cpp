@@ -26,8 +26,7 @@ void AtomicOutput::commit() {
   for (const auto& entry : entries_) {
     std::error_code error;
     std::filesystem::rename(entry.temporary, entry.final, error);
-    if (error)
-      throw Error(fmt::format("{}: cannot move into place: {}", entry.final.string(), error.message()));
+    if (error) throw Error(fmt::format("{}: cannot move into place: {}", entry.final.string(), error.message()));
   }
   committed_ = true;
 }

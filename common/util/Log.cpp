@@ -34,8 +34,7 @@ void Progress::advance(std::uint64_t done) {
   if (!lock.owns_lock() || elapsed - lastPrint_.load() < 1.0) return;
   lastPrint_ = elapsed;
   printed_ = true;
-  logInfo("{}: {:.0f}% ({}/{}), {:.1f} s", label_, total_ ? 100.0 * now / total_ : 100.0, now, total_,
-          elapsed);
+  logInfo("{}: {:.0f}% ({}/{}), {:.1f} s", label_, total_ ? 100.0 * now / total_ : 100.0, now, total_, elapsed);
 }
 
 void Progress::finish() {

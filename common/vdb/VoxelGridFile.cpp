@@ -64,11 +64,11 @@ void writeVoxelGrids(const std::filesystem::path& path, const VoxelModel& model,
   }));
   const std::size_t volumes = model.volumeCount();
   for (std::size_t volume = 0; volume < volumes; ++volume)
-    grids.push_back(buildGrid<openvdb::FloatGrid>(model, "weight." + model.volumeNames[volume], 0.0f,
-                                                  [&](std::size_t row, float& v) {
-                                                    v = static_cast<float>(model.voxels.volumeWeights[row * volumes + volume]);
-                                                    return v > 0.0f;
-                                                  }));
+    grids.push_back(buildGrid<openvdb::FloatGrid>(
+        model, "weight." + model.volumeNames[volume], 0.0f, [&](std::size_t row, float& v) {
+          v = static_cast<float>(model.voxels.volumeWeights[row * volumes + volume]);
+          return v > 0.0f;
+        }));
   grids.push_back(buildGrid<openvdb::Int32Grid>(model, "element_index", -1, [&](std::size_t row, std::int32_t& v) {
     v = model.voxels.element[row];
     return v >= 0;

@@ -85,9 +85,8 @@ VoxelModel assembleVoxelModel(const GridFrame& frame, double minInsideFraction,
         order[next[voxelTiles.tileOf(parts[p].index[row])]++] = {p, row};
   }
   tbb::parallel_for(std::size_t{0}, voxelTiles.tiles(), [&](std::size_t t) {
-    std::sort(order.begin() + tileStart[t], order.begin() + tileStart[t + 1], [&](Source a, Source b) {
-      return TileLattice::localOf(indexOf(a)) < TileLattice::localOf(indexOf(b));
-    });
+    std::sort(order.begin() + tileStart[t], order.begin() + tileStart[t + 1],
+              [&](Source a, Source b) { return TileLattice::localOf(indexOf(a)) < TileLattice::localOf(indexOf(b)); });
   });
   for (std::size_t r = 1; r < occupiedCount; ++r)
     if (indexOf(order[r]) == indexOf(order[r - 1])) {

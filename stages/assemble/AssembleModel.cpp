@@ -7,20 +7,20 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/inputs/BindInputs.h"
-#include "hexflesh/tables/BindingTable.h"
-#include "hexflesh/inputs/BoundaryInputs.h"
-#include "hexflesh/util/Error.h"
-#include "hexflesh/inputs/LayersInputs.h"
-#include "hexflesh/util/Log.h"
 #include "hexflesh/assemble/SampleSlidingSurface.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/inputs/LayersInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/solver/DistanceGrid.h"
+#include "hexflesh/tables/BindingTable.h"
 #include "hexflesh/tables/BoundaryTable.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/tables/FibresTable.h"
 #include "hexflesh/tables/MaterialsTable.h"
-#include "hexflesh/solver/DistanceGrid.h"
-#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
 
 namespace hexflesh {
 namespace {
@@ -177,7 +177,8 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
   // first step pull the node onto another level set, which tears the thin elements around it.
   for (std::size_t n = 0; n < nodes; ++n)
     if (s.slidingSurface[n] >= 0)
-      s.slidingDistance[n] = fieldDistanceAt(s.slidingSurfaces[std::size_t(s.slidingSurface[n])], model.nodePosition[n]);
+      s.slidingDistance[n] =
+          fieldDistanceAt(s.slidingSurfaces[std::size_t(s.slidingSurface[n])], model.nodePosition[n]);
 }
 
 void takeBindings(const ModelDescription& description, const std::filesystem::path& folder, AssembledModel& model) {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/inputs/FibresInputs.h"
 #include "hexflesh/model/ModelDescription.h"
-#include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/solver/SolverModel.h"
 
 namespace hexflesh {

@@ -1,7 +1,7 @@
 #include "hexflesh/assemble/ModelInp.h"
 
-#include <fmt/core.h>
 #include <fmt/compile.h>
+#include <fmt/core.h>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -94,8 +94,8 @@ InpStatistics writeModelInp(const std::filesystem::path& path, const AssembledMo
   out.put(std::string("*ELEMENT, TYPE=C3D8R, ELSET=EALL\n"));
   for (const auto& block : formatBlocks(e, [&](std::size_t i, fmt::memory_buffer&b) {
          const auto& c = s.elementNodes[i];
-         fmt::format_to(std::back_inserter(b), FMT_COMPILE("{}, {}, {}, {}, {}, {}, {}, {}, {}\n"), i + 1, c[0] + 1, c[1] + 1,
-                        c[2] + 1, c[3] + 1, c[4] + 1, c[5] + 1, c[6] + 1, c[7] + 1);
+         fmt::format_to(std::back_inserter(b), FMT_COMPILE("{}, {}, {}, {}, {}, {}, {}, {}, {}\n"), i + 1, c[0] + 1,
+                        c[1] + 1, c[2] + 1, c[3] + 1, c[4] + 1, c[5] + 1, c[6] + 1, c[7] + 1);
        }))
     out.put(block);
 

@@ -6,25 +6,25 @@
 // the work folder, each checked against the stage key recomputed from model.yaml, and writes model.h5
 // (docs/solver.md), model.xdmf, model.inp, assemble.report.json, summary.json and summary.md beside
 // them; prints the summary (the paper's Table 2). Does nothing if the outputs are up to date.
-#include <CLI/CLI.hpp>
 #include <tbb/task_group.h>
+#include <CLI/CLI.hpp>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "hexflesh/Version.h"
 #include "hexflesh/assemble/AssembleModel.h"
+#include "hexflesh/assemble/ModelInp.h"
+#include "hexflesh/assemble/ModelXdmf.h"
+#include "hexflesh/solver/SolverData.h"
+#include "hexflesh/stage/StageOptions.h"
+#include "hexflesh/stage/StageRun.h"
+#include "hexflesh/stage/StageSummary.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/assemble/ModelInp.h"
-#include "hexflesh/assemble/ModelXdmf.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageRun.h"
-#include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageSummary.h"
-#include "hexflesh/Version.h"
-#include "hexflesh/solver/SolverData.h"
 
 namespace hexflesh {
 namespace {
@@ -73,9 +73,9 @@ int runAssemble(const AssembleStageOptions& options) {
   });
   {
     Stopwatch clock;
-    inpStats = writeModelInp(
-        inp, model, options.assemble.gravity,
-        fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), run.key()));
+    inpStats =
+        writeModelInp(inp, model, options.assemble.gravity,
+                      fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), run.key()));
     inpSeconds = clock.seconds();
   }
   writers.wait();

@@ -30,8 +30,7 @@ struct NearestElement::Best {
   }
 };
 
-NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::int32_t>& elementIndex)
-    : frame_(frame) {
+NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::int32_t>& elementIndex) : frame_(frame) {
   for (int a = 0; a < 3; ++a) tiles_[a] = frame.tiles(a);
   tileBlock_.assign(std::size_t(tiles_[0]) * tiles_[1] * tiles_[2], -1);
   if (elementIndex.size() % 3)
@@ -51,8 +50,8 @@ NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::in
     const std::int32_t* v = &elementIndex[3 * e];
     for (int a = 0; a < 3; ++a) {
       if (v[a] < 0 || v[a] >= frame.voxels[a])
-        throw Error(fmt::format("element {} at voxel ({}, {}, {}) lies outside the grid of {} x {} x {} voxels", e, v[0],
-                                v[1], v[2], frame.voxels[0], frame.voxels[1], frame.voxels[2]));
+        throw Error(fmt::format("element {} at voxel ({}, {}, {}) lies outside the grid of {} x {} x {} voxels", e,
+                                v[0], v[1], v[2], frame.voxels[0], frame.voxels[1], frame.voxels[2]));
       lo_[a] = std::min<std::int64_t>(lo_[a], v[a]);
       hi_[a] = std::max<std::int64_t>(hi_[a], v[a]);
     }
@@ -64,8 +63,7 @@ NearestElement::NearestElement(const GridFrame& frame, const std::vector<std::in
     const std::int32_t* v = &elementIndex[3 * e];
     std::int32_t& slot = blocks_[std::size_t(tileOf(v)) * kTileVoxels +
                                  ((v[0] % kTileSize) * kTileSize + v[1] % kTileSize) * kTileSize + v[2] % kTileSize];
-    if (slot >= 0)
-      throw Error(fmt::format("elements {} and {} share voxel ({}, {}, {})", slot, e, v[0], v[1], v[2]));
+    if (slot >= 0) throw Error(fmt::format("elements {} and {} share voxel ({}, {}, {})", slot, e, v[0], v[1], v[2]));
     slot = std::int32_t(e);
   }
 }
@@ -80,7 +78,8 @@ void NearestElement::visitBox(const Eigen::Vector3d& point, std::array<std::int6
   for (std::int64_t ti = lo[0] / kTileSize; ti <= hi[0] / kTileSize; ++ti)
     for (std::int64_t tj = lo[1] / kTileSize; tj <= hi[1] / kTileSize; ++tj)
       for (std::int64_t tk = lo[2] / kTileSize; tk <= hi[2] / kTileSize; ++tk) {
-        const std::int32_t block = tileBlock_[(std::size_t(ti) * tiles_[1] + std::size_t(tj)) * tiles_[2] + std::size_t(tk)];
+        const std::int32_t block =
+            tileBlock_[(std::size_t(ti) * tiles_[1] + std::size_t(tj)) * tiles_[2] + std::size_t(tk)];
         if (block < 0) continue;
         const std::int32_t* ids = blocks_.data() + std::size_t(block) * kTileVoxels;
         const std::int64_t i0 = std::max(lo[0], ti * kTileSize), i1 = std::min(hi[0], ti * kTileSize + kTileSize - 1);

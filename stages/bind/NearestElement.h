@@ -14,9 +14,9 @@ namespace hexflesh {
 ///
 /// The index holds what the voxelise stage's `element_index` grid holds, the way OpenVDB holds it, built
 /// from the elements' grid indices: tiles of kTileSize³ voxels, only the tiles holding an element
-/// stored, each a block of element ids (−1 where the voxel is no element). A query visits the voxels in shells of growing Chebyshev radius around
-/// the point's voxel (whole empty tiles skipped) and stops as soon as no unvisited voxel of the
-/// elements' bounding box can hold a centre as close as the best found, so points outside the model,
+/// stored, each a block of element ids (−1 where the voxel is no element). A query visits the voxels in shells of
+/// growing Chebyshev radius around the point's voxel (whole empty tiles skipped) and stops as soon as no unvisited
+/// voxel of the elements' bounding box can hold a centre as close as the best found, so points outside the model,
 /// however far, get the exact answer too. Cuboid voxels are allowed: the stopping test is the
 /// Euclidean distance to the unvisited part of the box.
 ///

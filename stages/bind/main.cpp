@@ -12,28 +12,29 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "hexflesh/util/AtomicOutput.h"
-#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/Version.h"
 #include "hexflesh/bind/BindSurface.h"
-#include "hexflesh/tables/BindingTable.h"
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/Log.h"
 #include "hexflesh/bind/NearestElement.h"
-#include "hexflesh/util/RunMain.h"
+#include "hexflesh/inputs/BindInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
-#include "hexflesh/Version.h"
+#include "hexflesh/tables/BindingTable.h"
 #include "hexflesh/tables/ElementsTable.h"
-#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {
 
 int runBind(const StageOptions& options) {
   if (!options.chunk.empty())
-    throw Error(fmt::format("--chunk {}: hexflesh-bind binds to the whole model; merge the chunks first and run it "
-                            "without --chunk",
-                            options.chunk));
+    throw Error(
+        fmt::format("--chunk {}: hexflesh-bind binds to the whole model; merge the chunks first and run it "
+                    "without --chunk",
+                    options.chunk));
   const ModelDescription description = loadModelDescription(options.model);
   StageRun run("bind", options, hashBindInputs(description));
   if (run.skip()) return 0;
@@ -99,9 +100,10 @@ int runBind(const StageOptions& options) {
 
 int main(int argc, char** argv) {
   hexflesh::StageOptions options;
-  CLI::App app{"Binds the vertices of the visual surfaces to the hex mesh (paper section 4.5, equation 6).\n"
-               "Reads elements.h5 of hexflesh-voxelise; writes binding.h5 and bind.report.json.\n"
-               "Works on the whole model: --chunk is refused (merge the chunks first)."};
+  CLI::App app{
+      "Binds the vertices of the visual surfaces to the hex mesh (paper section 4.5, equation 6).\n"
+      "Reads elements.h5 of hexflesh-voxelise; writes binding.h5 and bind.report.json.\n"
+      "Works on the whole model: --chunk is refused (merge the chunks first)."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-bind", [&] { return hexflesh::runBind(options); });

@@ -20,7 +20,8 @@ std::uint8_t ElementLattice::aroundNode(const std::array<std::int32_t, 3>& node)
   for (int dx = 0; dx < 2; ++dx)
     for (int dy = 0; dy < 2; ++dy)
       for (int dz = 0; dz < 2; ++dz)
-        if (isElement(node[0] + dx - 1, node[1] + dy - 1, node[2] + dz - 1)) bits |= std::uint8_t(1 << (dx * 4 + dy * 2 + dz));
+        if (isElement(node[0] + dx - 1, node[1] + dy - 1, node[2] + dz - 1))
+          bits |= std::uint8_t(1 << (dx * 4 + dy * 2 + dz));
   return bits;
 }
 

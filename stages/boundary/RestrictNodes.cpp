@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/sampling/IntersectedVoxels.h"
 #include "hexflesh/boundary/NodeNormals.h"
+#include "hexflesh/sampling/IntersectedVoxels.h"
 #include "hexflesh/scene/RayScene.h"
 
 namespace hexflesh {
@@ -81,7 +81,8 @@ std::vector<std::vector<std::uint8_t>> nodesInsideRegionSurfaces(const VoxelMode
   tbb::parallel_for(std::size_t{0}, rowStart.size() - 1, [&](std::size_t r) {
     thread_local std::vector<Crossing> crossings;
     const auto& first = model.nodeIndex[order[rowStart[r]]];
-    scene.crossings({frame.origin[0], frame.planeCoordinate(1, first[1]), frame.planeCoordinate(2, first[2])}, 0, crossings);
+    scene.crossings({frame.origin[0], frame.planeCoordinate(1, first[1]), frame.planeCoordinate(2, first[2])}, 0,
+                    crossings);
     for (std::size_t s = 0; s < meshes.size(); ++s)
       for (std::size_t m = rowStart[r]; m < rowStart[r + 1]; ++m) {
         const std::uint32_t n = order[m];
@@ -94,8 +95,8 @@ std::vector<std::vector<std::uint8_t>> nodesInsideRegionSurfaces(const VoxelMode
   return inside;
 }
 
-bool insideRegion(const RigidRegionSpec& region, const Eigen::Vector3d& p, const std::vector<std::uint8_t>& insideSurface,
-                  std::size_t node) {
+bool insideRegion(const RigidRegionSpec& region, const Eigen::Vector3d& p,
+                  const std::vector<std::uint8_t>& insideSurface, std::size_t node) {
   switch (region.shape) {
     case RigidRegionSpec::Shape::InsideBox:
       for (int a = 0; a < 3; ++a)
@@ -130,7 +131,8 @@ BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, c
   std::vector<std::vector<std::uint8_t>> intersected(restrictions);
   for (std::size_t r = 0; r < restrictions; ++r)
     if (spec.restrictions[r].placement == RestrictionPlacement::Internal)
-      intersected[r] = nodesOfIntersectedElements(model, inputs.restrictions[r], counts.restrictions[r].intersectedElements);
+      intersected[r] =
+          nodesOfIntersectedElements(model, inputs.restrictions[r], counts.restrictions[r].intersectedElements);
   const auto insideSurface = nodesInsideRegionSurfaces(model, spec, inputs, out.owned);
   const ElementLattice lattice(model);
 
@@ -140,15 +142,17 @@ BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, c
   // half-diagonal (which is also the element's diagonal); the slack covers rounding of that bound.
   const double reach = halfBox.norm() * (1 + 1e-9);
   std::vector<double> cosine(restrictions);
-  for (std::size_t r = 0; r < restrictions; ++r) cosine[r] = std::cos(spec.restrictions[r].maxAngleDegrees * M_PI / 180.0);
+  for (std::size_t r = 0; r < restrictions; ++r)
+    cosine[r] = std::cos(spec.restrictions[r].maxAngleDegrees * M_PI / 180.0);
 
   struct Local {
     std::vector<RestrictionCounts> restrictions;
     std::vector<RegionCounts> regions;
     std::int64_t owned = 0, outermost = 0;
   };
-  tbb::enumerable_thread_specific<Local> locals([&] { return Local{std::vector<RestrictionCounts>(restrictions),
-                                                                   std::vector<RegionCounts>(regions), 0, 0}; });
+  tbb::enumerable_thread_specific<Local> locals([&] {
+    return Local{std::vector<RestrictionCounts>(restrictions), std::vector<RegionCounts>(regions), 0, 0};
+  });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nodes, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
     Local& local = locals.local();
     for (std::size_t n = range.begin(); n != range.end(); ++n) {

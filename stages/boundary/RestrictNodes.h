@@ -2,27 +2,27 @@
 #include <cstdint>
 #include <vector>
 
+#include "hexflesh/boundary/SurfaceProximity.h"
 #include "hexflesh/inputs/BoundaryInputs.h"
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/tables/BoundaryTable.h"
-#include "hexflesh/boundary/SurfaceProximity.h"
 #include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
 
 /// Counts of one restricting surface, over owned nodes.
 struct RestrictionCounts {
-  std::int64_t candidates = 0;       ///< external: outermost nodes tested; internal: nodes of intersected elements
+  std::int64_t candidates = 0;           ///< external: outermost nodes tested; internal: nodes of intersected elements
   std::int64_t intersectedElements = 0;  ///< internal: elements the surface intersects
-  std::int64_t boxHits = 0;          ///< external: candidates whose box the surface meets
-  std::int64_t angleRejections = 0;  ///< external: box hits at or over the angle threshold
-  std::int64_t facingAlong = 0;      ///< external: box hits whose node normal lies under the threshold from the
-                                     ///< surface normal itself (not reversed): the surface faces away from the tissue
-  std::int64_t zeroNormals = 0;      ///< external: box hits of nodes whose normal vanishes (no angle test)
-  std::int64_t behind = 0;           ///< internal: candidates behind the surface
-  std::int64_t claimed = 0;          ///< nodes that pass the surface's test
-  std::int64_t restricted = 0;       ///< nodes it restricts after precedence
-  double largestDistance = 0;        ///< largest |signed distance| of the nodes it restricts, mm
+  std::int64_t boxHits = 0;              ///< external: candidates whose box the surface meets
+  std::int64_t angleRejections = 0;      ///< external: box hits at or over the angle threshold
+  std::int64_t facingAlong = 0;          ///< external: box hits whose node normal lies under the threshold from the
+                                 ///< surface normal itself (not reversed): the surface faces away from the tissue
+  std::int64_t zeroNormals = 0;  ///< external: box hits of nodes whose normal vanishes (no angle test)
+  std::int64_t behind = 0;       ///< internal: candidates behind the surface
+  std::int64_t claimed = 0;      ///< nodes that pass the surface's test
+  std::int64_t restricted = 0;   ///< nodes it restricts after precedence
+  double largestDistance = 0;    ///< largest |signed distance| of the nodes it restricts, mm
 };
 
 /// Counts of one rigid region, over owned nodes.

@@ -22,7 +22,9 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
   initialiseOpenVdb();
   using Leaf = openvdb::FloatTree::LeafNodeType;
   const double edge = std::min({frame.voxelSize[0], frame.voxelSize[1], frame.voxelSize[2]});
-  const auto centreOf = [&](int axis, std::int64_t i) { return frame.origin[std::size_t(axis)] + (double(i) + 0.5) * edge; };
+  const auto centreOf = [&](int axis, std::int64_t i) {
+    return frame.origin[std::size_t(axis)] + (double(i) + 0.5) * edge;
+  };
   // Distance voxels whose centres lie within the band of the box's nodes, and the leaves that hold them.
   std::array<std::int32_t, 3> first, last, leafFirst, leafCount;
   for (int a = 0; a < 3; ++a) {
@@ -68,7 +70,8 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
 
   auto grid = openvdb::FloatGrid::create(float(bandWidth));
   auto transform = openvdb::math::Transform::createLinearTransform(edge);
-  transform->postTranslate(openvdb::Vec3d(frame.origin[0], frame.origin[1], frame.origin[2]) + openvdb::Vec3d(0.5 * edge));
+  transform->postTranslate(openvdb::Vec3d(frame.origin[0], frame.origin[1], frame.origin[2]) +
+                           openvdb::Vec3d(0.5 * edge));
   grid->setTransform(transform);
   grid->setName("distance");
   grid->setGridClass(openvdb::GRID_UNKNOWN);

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <string>
 
-#include "hexflesh/grid/GridFrame.h"
 #include "hexflesh/boundary/SurfaceProximity.h"
+#include "hexflesh/grid/GridFrame.h"
 #include "hexflesh/grid/TileBox.h"
 
 namespace hexflesh {

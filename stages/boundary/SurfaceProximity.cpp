@@ -9,8 +9,8 @@
 #include <limits>
 #include <utility>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/mesh/TriangleBox.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -76,7 +76,8 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
   for (std::size_t first = 0; first < edges.size();) {
     std::size_t end = first;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (; end < edges.size() && edges[end].first == edges[first].first; ++end) sum += impl_->faceNormal[edges[end].second / 3];
+    for (; end < edges.size() && edges[end].first == edges[first].first; ++end)
+      sum += impl_->faceNormal[edges[end].second / 3];
     const Eigen::Vector3d normal = normalisedOrZero(sum);
     for (std::size_t e = first; e < end; ++e) impl_->edgeNormal[edges[e].second] = normal;
     first = end;
@@ -92,8 +93,8 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
                                                                3 * sizeof(float), mesh.vertices.size()));
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
     for (int a = 0; a < 3; ++a) vertices[3 * v + a] = static_cast<float>(mesh.vertices[v][a]);
-  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                      3 * sizeof(std::uint32_t), triangles));
+  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), triangles));
   for (std::size_t t = 0; t < triangles; ++t)
     for (int c = 0; c < 3; ++c) indices[3 * t + c] = static_cast<std::uint32_t>(mesh.triangles[t][std::size_t(c)]);
   rtcCommitGeometry(geometry);
@@ -164,8 +165,8 @@ double SurfaceProximity::triangleDistance(const Eigen::Vector3d& query, std::int
   const auto vdb = [](const Eigen::Vector3d& p) { return openvdb::Vec3d(p.x(), p.y(), p.z()); };
   openvdb::Vec3d uvw;
   const openvdb::Vec3d point = openvdb::math::closestPointOnTriangleToPoint(
-      vdb(mesh_.vertices[std::size_t(t[0])]), vdb(mesh_.vertices[std::size_t(t[1])]), vdb(mesh_.vertices[std::size_t(t[2])]),
-      vdb(query), uvw);
+      vdb(mesh_.vertices[std::size_t(t[0])]), vdb(mesh_.vertices[std::size_t(t[1])]),
+      vdb(mesh_.vertices[std::size_t(t[2])]), vdb(query), uvw);
   return (point - vdb(query)).length();
 }
 
@@ -184,7 +185,14 @@ bool SurfaceProximity::overlapsBox(const Eigen::Vector3d& centre, const Eigen::V
 }
 
 bool SurfaceProximity::closestPoint(const Eigen::Vector3d& query, double maxDistance, SurfacePoint& out) const {
-  ClosestQuery closest{&mesh_, &impl_->faceNormal, query, padding_, maxDistance * maxDistance, std::numeric_limits<std::uint32_t>::max(), {}, {}};
+  ClosestQuery closest{&mesh_,
+                       &impl_->faceNormal,
+                       query,
+                       padding_,
+                       maxDistance * maxDistance,
+                       std::numeric_limits<std::uint32_t>::max(),
+                       {},
+                       {}};
   RTCPointQuery point;
   point.x = float(query.x());
   point.y = float(query.y());
@@ -201,9 +209,12 @@ bool SurfaceProximity::closestPoint(const Eigen::Vector3d& query, double maxDist
   int corners[3], count = 0;
   for (int c = 0; c < 3; ++c)
     if (closest.uvw[c] != 0) corners[count++] = c;
-  if (count == 2) out.normal = impl_->edgeNormal[3 * t + std::size_t(corners[1] - corners[0] == 2 ? 2 : corners[0])];
-  else if (count == 1) out.normal = impl_->vertexNormal[std::size_t(mesh_.triangles[t][std::size_t(corners[0])])];
-  else out.normal = impl_->faceNormal[t];
+  if (count == 2)
+    out.normal = impl_->edgeNormal[3 * t + std::size_t(corners[1] - corners[0] == 2 ? 2 : corners[0])];
+  else if (count == 1)
+    out.normal = impl_->vertexNormal[std::size_t(mesh_.triangles[t][std::size_t(corners[0])])];
+  else
+    out.normal = impl_->faceNormal[t];
   out.point = Eigen::Vector3d(closest.point[0], closest.point[1], closest.point[2]);
   out.distance = std::sqrt(closest.bestSquared);
   out.signedDistance = (query - out.point).dot(out.normal) < 0 ? -out.distance : out.distance;

@@ -11,11 +11,11 @@ namespace hexflesh {
 
 /// The point of a surface closest to a query point, with the surface's normal there.
 struct SurfacePoint {
-  Eigen::Vector3d point;         ///< on the surface, mm
-  Eigen::Vector3d normal;        ///< unit angle-weighted pseudo-normal of the closest feature (see SurfaceProximity)
-  double distance = 0;           ///< |query − point|, mm
-  double signedDistance = 0;     ///< ± distance: negative where (query − point) · normal < 0
-  std::int32_t triangle = -1;    ///< a triangle that holds the closest point
+  Eigen::Vector3d point;       ///< on the surface, mm
+  Eigen::Vector3d normal;      ///< unit angle-weighted pseudo-normal of the closest feature (see SurfaceProximity)
+  double distance = 0;         ///< |query − point|, mm
+  double signedDistance = 0;   ///< ± distance: negative where (query − point) · normal < 0
+  std::int32_t triangle = -1;  ///< a triangle that holds the closest point
 };
 
 /// Proximity queries on one surface (possibly open) through an Embree BVH (rtcPointQuery): which

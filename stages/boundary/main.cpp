@@ -10,18 +10,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/util/AtomicOutput.h"
-#include "hexflesh/tables/BoundaryTable.h"
-#include "hexflesh/inputs/BoundaryInputs.h"
-#include "hexflesh/util/Log.h"
+#include "hexflesh/Version.h"
 #include "hexflesh/boundary/RestrictNodes.h"
-#include "hexflesh/util/RunMain.h"
 #include "hexflesh/boundary/SlidingDistanceGrid.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
-#include "hexflesh/Version.h"
+#include "hexflesh/tables/BoundaryTable.h"
 #include "hexflesh/tables/ElementsTable.h"
-#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {
@@ -32,9 +32,12 @@ const char* placementName(RestrictionPlacement placement) {
 }
 const char* shapeName(RigidRegionSpec::Shape shape) {
   switch (shape) {
-    case RigidRegionSpec::Shape::InsideBox: return "box";
-    case RigidRegionSpec::Shape::OutsideBox: return "outside_box";
-    case RigidRegionSpec::Shape::InsideSurface: return "surface";
+    case RigidRegionSpec::Shape::InsideBox:
+      return "box";
+    case RigidRegionSpec::Shape::OutsideBox:
+      return "outside_box";
+    case RigidRegionSpec::Shape::InsideSurface:
+      return "surface";
   }
   return "";
 }
@@ -46,16 +49,19 @@ std::vector<std::string> restrictionWarnings(const RestrictionSpec& spec, const 
                                              const SurfaceProximity& proximity) {
   std::vector<std::string> warnings;
   if (counts.claimed == 0)
-    warnings.push_back(fmt::format("surface '{}' restricts no node ({} candidate nodes, {} box hits): it misses the model",
-                                   spec.surface, counts.candidates, counts.boxHits));
+    warnings.push_back(
+        fmt::format("surface '{}' restricts no node ({} candidate nodes, {} box hits): it misses the model",
+                    spec.surface, counts.candidates, counts.boxHits));
   if (analyseTopology(proximity.mesh()).closed() && proximity.signedVolume() < 0)
-    warnings.push_back(fmt::format("surface '{}' ({}) is closed but encloses a negative volume ({:.6g} mm³): its "
-                                   "normals point inward; reverse its triangles",
-                                   spec.surface, proximity.mesh().file.string(), proximity.signedVolume()));
+    warnings.push_back(
+        fmt::format("surface '{}' ({}) is closed but encloses a negative volume ({:.6g} mm³): its "
+                    "normals point inward; reverse its triangles",
+                    spec.surface, proximity.mesh().file.string(), proximity.signedVolume()));
   if (spec.placement == RestrictionPlacement::External && counts.boxHits > 0 && 2 * counts.facingAlong > counts.boxHits)
-    warnings.push_back(fmt::format("surface '{}': {} of the {} nodes whose box it meets face along its normals instead "
-                                   "of against them: its normals seem to point away from the tissue",
-                                   spec.surface, counts.facingAlong, counts.boxHits));
+    warnings.push_back(
+        fmt::format("surface '{}': {} of the {} nodes whose box it meets face along its normals instead "
+                    "of against them: its normals seem to point away from the tissue",
+                    spec.surface, counts.facingAlong, counts.boxHits));
   return warnings;
 }
 
@@ -119,7 +125,8 @@ int runBoundary(const StageOptions& options) {
     }
     for (const auto& [index, grid] : grids)
       if (index == r)
-        entry["distance_grid"] = {{"file", restriction.surface + ".sdf.vdb"}, {"active_voxels", grid->activeVoxelCount()}};
+        entry["distance_grid"] = {{"file", restriction.surface + ".sdf.vdb"},
+                                  {"active_voxels", grid->activeVoxelCount()}};
     surfaces.push_back(entry);
   }
   nlohmann::json regions = nlohmann::json::array();
@@ -149,13 +156,14 @@ int runBoundary(const StageOptions& options) {
                 {"rigid", stats.rigidNodes},
                 {"sliding", stats.slidingNodes}}}});
   for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
-    logInfo("surface '{}' ({} {}): {} nodes restricted", spec.restrictions[r].surface, kindName(spec.restrictions[r].kind),
-            placementName(spec.restrictions[r].placement), stats.restrictions[r].restricted);
+    logInfo("surface '{}' ({} {}): {} nodes restricted", spec.restrictions[r].surface,
+            kindName(spec.restrictions[r].kind), placementName(spec.restrictions[r].placement),
+            stats.restrictions[r].restricted);
   for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g)
     logInfo("rigid region '{}': {} nodes", spec.rigidRegions[g].name, stats.regions[g].held);
-  logInfo("{} owned nodes: {} free, {} rigid, {} sliding, in {:.3f} s; peak memory {:.0f} MB; wrote {}", stats.ownedNodes,
-          stats.freeNodes, stats.rigidNodes, stats.slidingNodes, run.seconds(), peakResidentBytes() / 1e6,
-          run.folder().string());
+  logInfo("{} owned nodes: {} free, {} rigid, {} sliding, in {:.3f} s; peak memory {:.0f} MB; wrote {}",
+          stats.ownedNodes, stats.freeNodes, stats.rigidNodes, stats.slidingNodes, run.seconds(),
+          peakResidentBytes() / 1e6, run.folder().string());
   return 0;
 }
 
@@ -164,9 +172,10 @@ int runBoundary(const StageOptions& options) {
 
 int main(int argc, char** argv) {
   hexflesh::StageOptions options;
-  CLI::App app{"Rigid and sliding nodes from the restricting surfaces and rigid regions of model.yaml's boundary:\n"
-               "section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes boundary.h5, one\n"
-               "<surface>.sdf.vdb per sliding surface and boundary.report.json."};
+  CLI::App app{
+      "Rigid and sliding nodes from the restricting surfaces and rigid regions of model.yaml's boundary:\n"
+      "section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes boundary.h5, one\n"
+      "<surface>.sdf.vdb per sliding surface and boundary.report.json."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-boundary", [&] { return hexflesh::runBoundary(options); });

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "hexflesh/nurbs/NurbsInverse.h"
+#include "hexflesh/sampling/VoxeliseVolumes.h"
 #include "hexflesh/tables/FibresTable.h"
 #include "hexflesh/voxel/VoxelModel.h"
-#include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh {
 
@@ -19,8 +19,8 @@ struct MuscleVolume : FibreMuscle {
 
 /// Counters of one fibres computation, per muscle.
 struct FibreStatistics {
-  std::int64_t inversions = 0, converged = 0, outside = 0, notConverged = 0, newtonIterations = 0,
-               coldStarts = 0, elementsWithoutDirection = 0, elementsFromBoundary = 0;
+  std::int64_t inversions = 0, converged = 0, outside = 0, notConverged = 0, newtonIterations = 0, coldStarts = 0,
+               elementsWithoutDirection = 0, elementsFromBoundary = 0;
 };
 
 /// Muscle weights and fibre directions per element (paper section 4.3, equations 2–5).
@@ -35,8 +35,9 @@ struct FibreStatistics {
 /// @param[in] muscles  the muscles; their volume indices refer to model.volumeNames
 /// @param[out] stats   per muscle, same order as `muscles`
 /// @return per muscle, same order as `muscles`
-std::vector<MuscleFibres> computeMuscleFibres(const RayScene& scene, const LevelRules& rules, const VoxeliseSetup& setup,
-                                              const VoxelModel& model, const std::vector<MuscleVolume>& muscles,
+std::vector<MuscleFibres> computeMuscleFibres(const RayScene& scene, const LevelRules& rules,
+                                              const VoxeliseSetup& setup, const VoxelModel& model,
+                                              const std::vector<MuscleVolume>& muscles,
                                               const NurbsInverseOptions& options, std::vector<FibreStatistics>* stats);
 
 }  // namespace hexflesh

@@ -7,19 +7,19 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "hexflesh/Version.h"
 #include "hexflesh/fibres/ComputeFibres.h"
-#include "hexflesh/util/AtomicOutput.h"
-#include "hexflesh/util/Error.h"
-#include "hexflesh/tables/FibresTable.h"
 #include "hexflesh/inputs/FibresInputs.h"
-#include "hexflesh/util/Log.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 #include "hexflesh/nurbs/NurbsFile.h"
-#include "hexflesh/util/RunMain.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
-#include "hexflesh/Version.h"
 #include "hexflesh/tables/ElementsTable.h"
-#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/tables/FibresTable.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {
@@ -77,23 +77,25 @@ int runFibres(const FibresOptions& options) {
   for (std::size_t m = 0; m < muscles.size(); ++m) {
     const FibreStatistics& s = stats[m];
     inversions += s.inversions;
-    report["muscles"].push_back({{"name", muscles[m].name},
-                                 {"elements", fibres[m].element.size()},
-                                 {"inversions", s.inversions},
-                                 {"converged", s.converged},
-                                 {"outside", s.outside},
-                                 {"not_converged", s.notConverged},
-                                 {"cold_starts", s.coldStarts},
-                                 {"mean_newton_iterations", s.inversions ? double(s.newtonIterations) / s.inversions : 0.0},
-                                 {"elements_from_boundary", s.elementsFromBoundary},
-                                 {"elements_without_direction", s.elementsWithoutDirection}});
+    report["muscles"].push_back(
+        {{"name", muscles[m].name},
+         {"elements", fibres[m].element.size()},
+         {"inversions", s.inversions},
+         {"converged", s.converged},
+         {"outside", s.outside},
+         {"not_converged", s.notConverged},
+         {"cold_starts", s.coldStarts},
+         {"mean_newton_iterations", s.inversions ? double(s.newtonIterations) / s.inversions : 0.0},
+         {"elements_from_boundary", s.elementsFromBoundary},
+         {"elements_without_direction", s.elementsWithoutDirection}});
     if (s.notConverged || s.elementsWithoutDirection)
       logWarning("muscle '{}': {} of {} sample inversions did not converge; {} element(s) got no direction",
                  muscles[m].name, s.notConverged, s.inversions, s.elementsWithoutDirection);
-    logInfo("muscle '{}': {} elements, {} samples inverted ({} converged, {} outside its NURBS volume), "
-            "{:.2f} Newton iterations each",
-            muscles[m].name, fibres[m].element.size(), s.inversions, s.converged, s.outside,
-            s.inversions ? double(s.newtonIterations) / s.inversions : 0.0);
+    logInfo(
+        "muscle '{}': {} elements, {} samples inverted ({} converged, {} outside its NURBS volume), "
+        "{:.2f} Newton iterations each",
+        muscles[m].name, fibres[m].element.size(), s.inversions, s.converged, s.outside,
+        s.inversions ? double(s.newtonIterations) / s.inversions : 0.0);
   }
   report["inversions_per_second"] = fibreSeconds > 0 ? inversions / fibreSeconds : 0.0;
   run.finish(std::move(report));
@@ -108,10 +110,13 @@ int runFibres(const FibresOptions& options) {
 
 int main(int argc, char** argv) {
   hexflesh::FibresOptions options;
-  CLI::App app{"Muscle weights and fibre directions per element from the muscles' NURBS volumes (paper section 4.3).\n"
-               "Reads elements.h5 of hexflesh-voxelise; writes fibres.h5 and fibres.report.json."};
+  CLI::App app{
+      "Muscle weights and fibre directions per element from the muscles' NURBS volumes (paper section 4.3).\n"
+      "Reads elements.h5 of hexflesh-voxelise; writes fibres.h5 and fibres.report.json."};
   options.addTo(app);
-  app.add_option("--tolerance", options.tolerance, "Newton tolerance on |x - V(u)|, mm")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--tolerance", options.tolerance, "Newton tolerance on |x - V(u)|, mm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-fibres", [&] { return hexflesh::runFibres(options); });
 }

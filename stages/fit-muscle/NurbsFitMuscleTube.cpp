@@ -7,9 +7,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "hexflesh/nurbs/NurbsBasis.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/nurbs/NurbsBasis.h"
 
 namespace hexflesh {
 namespace {
@@ -92,8 +92,8 @@ std::vector<Segment2> cutMesh(const SurfaceMesh& mesh, const Eigen::Vector3d& or
 // distance. A segment crosses the ray's line when its ends lie on different sides, the side of a point
 // being a function of the point alone (on the line counts as left), so where the ray passes exactly
 // through the end two segments share (bitwise, see cutMesh) exactly one of them counts.
-void rayCrossings(const std::vector<Segment2>& segments, const Eigen::Vector2d& centre, const Eigen::Vector2d& direction,
-                  double& nearest, int& count) {
+void rayCrossings(const std::vector<Segment2>& segments, const Eigen::Vector2d& centre,
+                  const Eigen::Vector2d& direction, double& nearest, int& count) {
   nearest = std::numeric_limits<double>::infinity();
   count = 0;
   for (const auto& segment : segments) {
@@ -160,7 +160,8 @@ void FitMuscleTubeOptions::check() const {
           fmt::format("--rays {} must be at least --around {}", rays, controlPointsAround));
   require(controlRowsAlong >= degreeAlong + 1,
           fmt::format("--rows {} must be at least --degree-along + 1 = {}", controlRowsAlong, degreeAlong + 1));
-  require(stations >= controlRowsAlong, fmt::format("--stations {} must be at least --rows {}", stations, controlRowsAlong));
+  require(stations >= controlRowsAlong,
+          fmt::format("--stations {} must be at least --rows {}", stations, controlRowsAlong));
   require(endInset >= 0.0 && endInset < 0.5, fmt::format("--end-inset {} must be in [0, 0.5)", endInset));
   require(refinementPasses >= 0 && refinementPasses <= 20,
           fmt::format("--refinement-passes {} must be in 0..20", refinementPasses));
@@ -274,9 +275,10 @@ NurbsSurface fitNurbsMuscleTube(const SurfaceMesh& mesh, const FitMuscleTubeOpti
         int crossings = 0;
         rayCrossings(segments, centre, direction, distance, crossings);
         if (crossings % 2 == 0) {
-          failure = fmt::format("{}: its centre lies outside the section (ray {} crosses it {} times); the plane "
-                                "cuts the muscle more than once or the mesh is open; give a centre line (--centre-line)",
-                                station, m, crossings);
+          failure = fmt::format(
+              "{}: its centre lies outside the section (ray {} crosses it {} times); the plane "
+              "cuts the muscle more than once or the mesh is open; give a centre line (--centre-line)",
+              station, m, crossings);
           break;
         }
         const Eigen::Vector2d hit = centre + distance * direction;
@@ -317,7 +319,10 @@ NurbsSurface fitNurbsMuscleTube(const SurfaceMesh& mesh, const FitMuscleTubeOpti
         data.row(f) = centres[firstFit + f].transpose();
       }
       const Eigen::MatrixXd coefficients = leastSquares(design, data);  // 3 x 3: rows 1, t, t^2
-      auto curve = [&](double t) { return Eigen::Vector3d((coefficients.row(0) + t * coefficients.row(1) + t * t * coefficients.row(2)).transpose()); };
+      auto curve = [&](double t) {
+        return Eigen::Vector3d(
+            (coefficients.row(0) + t * coefficients.row(1) + t * t * coefficients.row(2)).transpose());
+      };
       for (int e = 0; e < endStations; ++e) {
         const int k = end == 0 ? e : stations - 1 - e;
         guide[k] = curve((stationArc[k] - reference) / length);

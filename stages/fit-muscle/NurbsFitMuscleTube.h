@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/nurbs/NurbsSurface.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/nurbs/NurbsSurface.h"
 
 namespace hexflesh {
 
@@ -30,7 +30,8 @@ struct FitMuscleTubeOptions {
 /// What the fit found, for the log and the tests.
 struct FitMuscleTubeReport {
   Eigen::Vector3d initialAxisPoint = Eigen::Vector3d::Zero();  ///< centroid of the mesh surface (PCA)
-  Eigen::Vector3d initialAxisDirection = Eigen::Vector3d::Zero();  ///< principal axis (unit), or first segment of the given line
+  Eigen::Vector3d initialAxisDirection =
+      Eigen::Vector3d::Zero();                  ///< principal axis (unit), or first segment of the given line
   std::vector<Eigen::Vector3d> sectionCentres;  ///< #stations cross-section centroids of the last pass, mm
   std::vector<double> sectionMeanRadii;         ///< #stations mean ray length of the last pass, mm
   double maxFitDeviation = 0.0;  ///< largest distance from a ray hit to the fitted surface at its parameter, mm

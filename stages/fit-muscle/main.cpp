@@ -11,12 +11,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/nurbs/NurbsFile.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/nurbs/NurbsFile.h"
-#include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 namespace {
@@ -58,11 +58,12 @@ int runFitMuscle(const FitMuscleCommand& command) {
   if (name.find_first_of(" \t#") != std::string::npos)
     throw Error(fmt::format("--name '{}': a muscle name must be one word without '#'", name));
   logInfo("mesh {}, muscle '{}', output {}", command.mesh.string(), name, command.output.string());
-  logInfo("options: --stations {} --rays {} --around {} --rows {} --degree-around {} --degree-along {} "
-          "--end-inset {} --refinement-passes {}{}",
-          command.fit.stations, command.fit.rays, command.fit.controlPointsAround, command.fit.controlRowsAlong,
-          command.fit.degreeAround, command.fit.degreeAlong, command.fit.endInset, command.fit.refinementPasses,
-          command.centreLine.empty() ? std::string() : " --centre-line " + command.centreLine.string());
+  logInfo(
+      "options: --stations {} --rays {} --around {} --rows {} --degree-around {} --degree-along {} "
+      "--end-inset {} --refinement-passes {}{}",
+      command.fit.stations, command.fit.rays, command.fit.controlPointsAround, command.fit.controlRowsAlong,
+      command.fit.degreeAround, command.fit.degreeAlong, command.fit.endInset, command.fit.refinementPasses,
+      command.centreLine.empty() ? std::string() : " --centre-line " + command.centreLine.string());
   const std::vector<Eigen::Vector3d> centreLine =
       command.centreLine.empty() ? std::vector<Eigen::Vector3d>{} : readCentreLine(command.centreLine);
   SurfaceMesh mesh = loadSurfaceMesh(command.mesh, name);
@@ -94,8 +95,9 @@ int runFitMuscle(const FitMuscleCommand& command) {
 int main(int argc, char** argv) {
   hexflesh::FitMuscleCommand command;
   auto& fit = command.fit;
-  CLI::App app{"Fit a NURBS tube surface (closed round the muscle, running along it) to a muscle's closed surface "
-               "mesh, for the fibres stage (paper section 4.3, Figure 7; format: docs/nurbs-format.md)."};
+  CLI::App app{
+      "Fit a NURBS tube surface (closed round the muscle, running along it) to a muscle's closed surface "
+      "mesh, for the fibres stage (paper section 4.3, Figure 7; format: docs/nurbs-format.md)."};
   app.add_option("--mesh", command.mesh, "closed surface mesh of the muscle (OBJ, STL or PLY, mm)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace hexflesh {
 
 std::vector<EpidermisType> classifyEpidermis(const VoxelModel& model,

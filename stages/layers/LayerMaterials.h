@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "hexflesh/layers/EpidermisTypes.h"
-#include "hexflesh/model/LayerMaterialSetup.h"
 #include "hexflesh/layers/SkinDistance.h"
+#include "hexflesh/model/LayerMaterialSetup.h"
 #include "hexflesh/sampling/VoxeliseVolumes.h"
 
 namespace hexflesh {

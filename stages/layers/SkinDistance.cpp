@@ -46,7 +46,9 @@ std::uint64_t blockKey(const openvdb::Coord& block) {
 
 openvdb::Coord blockOf(const openvdb::Coord& voxel) { return {voxel[0] >> 3, voxel[1] >> 3, voxel[2] >> 3}; }
 
-int offsetInBlock(const openvdb::Coord& voxel) { return ((voxel[0] & 7) << 6) | ((voxel[1] & 7) << 3) | (voxel[2] & 7); }
+int offsetInBlock(const openvdb::Coord& voxel) {
+  return ((voxel[0] & 7) << 6) | ((voxel[1] & 7) << 3) | (voxel[2] & 7);
+}
 
 /// The narrow band of distances to a surface, grown outward from the voxels next to it.
 ///
@@ -107,7 +109,8 @@ class DistanceBand {
   /// Squared distance from `point` to triangle t.
   double squaredDistance(const Eigen::Vector3d& point, std::int32_t t) const {
     const auto& tri = surface_.triangles[std::size_t(t)];
-    return (point - closestPointOnTriangle(point, surface_.vertices[std::size_t(tri[0])], surface_.vertices[std::size_t(tri[1])],
+    return (point - closestPointOnTriangle(point, surface_.vertices[std::size_t(tri[0])],
+                                           surface_.vertices[std::size_t(tri[1])],
                                            surface_.vertices[std::size_t(tri[2])]))
         .squaredNorm();
   }
@@ -217,33 +220,34 @@ class DistanceBand {
       if (i == 0 || binned[i].first != binned[i - 1].first) starts.push_back(i);
     starts.push_back(binned.size());
     const double reachSquared = spacing_ * spacing_;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, starts.size() - 1), [&](const tbb::blocked_range<std::size_t>& range) {
-      std::vector<double> best(kBlockVoxels);
-      for (std::size_t s = range.begin(); s != range.end(); ++s) {
-        Block& block = blocks_[std::size_t(index_.at(binned[starts[s]].first))];
-        std::fill(best.begin(), best.end(), std::numeric_limits<double>::infinity());
-        const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
-        for (std::size_t i = starts[s]; i < starts[s + 1]; ++i) {
-          const std::int32_t t = binned[i].second;
-          const auto& [lo, hi] = reach[std::size_t(t)];
-          for (std::int32_t x = std::max(lo[0], first[0]); x <= std::min(hi[0], first[0] + 7); ++x)
-            for (std::int32_t y = std::max(lo[1], first[1]); y <= std::min(hi[1], first[1] + 7); ++y)
-              for (std::int32_t z = std::max(lo[2], first[2]); z <= std::min(hi[2], first[2] + 7); ++z) {
-                const openvdb::Coord voxel(x, y, z);
-                const Eigen::Vector3d point = centre(voxel);
-                const double squared = squaredDistance(point, t);
-                const int v = offsetInBlock(voxel);
-                if (squared > reachSquared || !(squared < best[std::size_t(v)])) continue;
-                best[std::size_t(v)] = squared;
-                block.value[v] = float(side(point, t) * std::sqrt(squared));
-                block.triangle[v] = t;
-                block.round[v] = 1;
-              }
-        }
-        block.setCount = block.lastRoundCount = std::int32_t(std::count_if(
-            std::begin(block.round), std::end(block.round), [](std::uint8_t r) { return r != 0; }));
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, starts.size() - 1), [&](const tbb::blocked_range<std::size_t>& range) {
+          std::vector<double> best(kBlockVoxels);
+          for (std::size_t s = range.begin(); s != range.end(); ++s) {
+            Block& block = blocks_[std::size_t(index_.at(binned[starts[s]].first))];
+            std::fill(best.begin(), best.end(), std::numeric_limits<double>::infinity());
+            const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
+            for (std::size_t i = starts[s]; i < starts[s + 1]; ++i) {
+              const std::int32_t t = binned[i].second;
+              const auto& [lo, hi] = reach[std::size_t(t)];
+              for (std::int32_t x = std::max(lo[0], first[0]); x <= std::min(hi[0], first[0] + 7); ++x)
+                for (std::int32_t y = std::max(lo[1], first[1]); y <= std::min(hi[1], first[1] + 7); ++y)
+                  for (std::int32_t z = std::max(lo[2], first[2]); z <= std::min(hi[2], first[2] + 7); ++z) {
+                    const openvdb::Coord voxel(x, y, z);
+                    const Eigen::Vector3d point = centre(voxel);
+                    const double squared = squaredDistance(point, t);
+                    const int v = offsetInBlock(voxel);
+                    if (squared > reachSquared || !(squared < best[std::size_t(v)])) continue;
+                    best[std::size_t(v)] = squared;
+                    block.value[v] = float(side(point, t) * std::sqrt(squared));
+                    block.triangle[v] = t;
+                    block.round[v] = 1;
+                  }
+            }
+            block.setCount = block.lastRoundCount = std::int32_t(
+                std::count_if(std::begin(block.round), std::end(block.round), [](std::uint8_t r) { return r != 0; }));
+          }
+        });
   }
 
   /// One round of growth; false if no voxel joined.
@@ -266,86 +270,94 @@ class DistanceBand {
 
     const std::uint8_t previous = std::uint8_t(round - 1);
     std::vector<std::vector<Candidate>> joined(blocks_.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-      // The block and a one-voxel rim of its neighbours: rounds and closest triangles.
-      constexpr int kPadded = kBlockSide + 2;
-      std::uint8_t rounds[kPadded][kPadded][kPadded];
-      std::int32_t closest[kPadded][kPadded][kPadded];
-      for (std::size_t b = range.begin(); b != range.end(); ++b) {
-        const Block& block = blocks_[b];
-        std::int32_t neighbours[3][3][3];
-        bool near = false;
-        for (int dx = -1; dx <= 1; ++dx)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dz = -1; dz <= 1; ++dz) {
-              const std::int32_t n = blockIndex(block.origin.offsetBy(dx, dy, dz));
-              neighbours[dx + 1][dy + 1][dz + 1] = n;
-              near = near || (n >= 0 && blocks_[std::size_t(n)].lastRoundCount > 0);
-            }
-        if (!near || block.setCount == kBlockVoxels) continue;
-        // Copy the rounds and triangles of the block and its rim; note the voxels of the last round.
-        int freshCount = 0;
-        std::array<std::int8_t, 3> fresh[kPadded * kPadded * kPadded];
-        for (int x = 0; x < kPadded; ++x)
-          for (int y = 0; y < kPadded; ++y)
-            for (int z = 0; z < kPadded; ++z) {
-              const int gx = x - 1, gy = y - 1, gz = z - 1;  // voxel offset from the block's first voxel
-              const int bx = gx < 0 ? 0 : gx < kBlockSide ? 1 : 2, by = gy < 0 ? 0 : gy < kBlockSide ? 1 : 2,
-                        bz = gz < 0 ? 0 : gz < kBlockSide ? 1 : 2;
-              const std::int32_t n = neighbours[bx][by][bz];
-              if (n < 0) {
-                rounds[x][y][z] = 0;
-                continue;
-              }
-              const Block& other = blocks_[std::size_t(n)];
-              const int v = ((gx & 7) << 6) | ((gy & 7) << 3) | (gz & 7);
-              const std::uint8_t r = other.round[v];
-              rounds[x][y][z] = r;
-              if (!r) continue;
-              closest[x][y][z] = other.triangle[v];
-              if (r == previous) fresh[freshCount++] = {std::int8_t(x), std::int8_t(y), std::int8_t(z)};
-            }
-        // The voxels of the block next to a voxel of the last round, in offset order.
-        bool marked[kBlockSide][kBlockSide][kBlockSide] = {};
-        for (int f = 0; f < freshCount; ++f)
-          for (int x = std::max(1, fresh[f][0] - 1); x <= std::min(kBlockSide, fresh[f][0] + 1); ++x)
-            for (int y = std::max(1, fresh[f][1] - 1); y <= std::min(kBlockSide, fresh[f][1] + 1); ++y)
-              for (int z = std::max(1, fresh[f][2] - 1); z <= std::min(kBlockSide, fresh[f][2] + 1); ++z)
-                marked[x - 1][y - 1][z - 1] = true;
-        const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
-        std::int32_t candidates[26];
-        for (int x = 1; x <= kBlockSide; ++x)
-          for (int y = 1; y <= kBlockSide; ++y)
-            for (int z = 1; z <= kBlockSide; ++z) {
-              if (!marked[x - 1][y - 1][z - 1] || rounds[x][y][z]) continue;
-              int count = 0;
-              for (int dx = -1; dx <= 1; ++dx)
-                for (int dy = -1; dy <= 1; ++dy)
-                  for (int dz = -1; dz <= 1; ++dz) {
-                    if (!rounds[x + dx][y + dy][z + dz]) continue;
-                    const std::int32_t t = closest[x + dx][y + dy][z + dz];
-                    if (std::find(candidates, candidates + count, t) == candidates + count) candidates[count++] = t;
-                  }
-              std::sort(candidates, candidates + count);  // ties go to the lowest triangle index
-              const openvdb::Coord voxel = first.offsetBy(x - 1, y - 1, z - 1);
-              const Eigen::Vector3d point = centre(voxel);
-              double best = std::numeric_limits<double>::infinity();
-              std::int32_t bestTriangle = -1;
-              for (int c = 0; c < count; ++c) {
-                const double squared = squaredDistance(point, candidates[c]);
-                if (squared < best) {
-                  best = squared;
-                  bestTriangle = candidates[c];
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, blocks_.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+          // The block and a one-voxel rim of its neighbours: rounds and closest triangles.
+          constexpr int kPadded = kBlockSide + 2;
+          std::uint8_t rounds[kPadded][kPadded][kPadded];
+          std::int32_t closest[kPadded][kPadded][kPadded];
+          for (std::size_t b = range.begin(); b != range.end(); ++b) {
+            const Block& block = blocks_[b];
+            std::int32_t neighbours[3][3][3];
+            bool near = false;
+            for (int dx = -1; dx <= 1; ++dx)
+              for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                  const std::int32_t n = blockIndex(block.origin.offsetBy(dx, dy, dz));
+                  neighbours[dx + 1][dy + 1][dz + 1] = n;
+                  near = near || (n >= 0 && blocks_[std::size_t(n)].lastRoundCount > 0);
                 }
-              }
-              walkToClosest(point, bestTriangle, best);
-              const double sign = side(point, bestTriangle);
-              const double width = sign < 0 ? insideWidth_ : outsideWidth_;
-              if (best > width * width) continue;
-              joined[b].push_back({offsetInBlock(voxel), float(sign * std::sqrt(best)), bestTriangle});
-            }
-      }
-    });
+            if (!near || block.setCount == kBlockVoxels) continue;
+            // Copy the rounds and triangles of the block and its rim; note the voxels of the last round.
+            int freshCount = 0;
+            std::array<std::int8_t, 3> fresh[kPadded * kPadded * kPadded];
+            for (int x = 0; x < kPadded; ++x)
+              for (int y = 0; y < kPadded; ++y)
+                for (int z = 0; z < kPadded; ++z) {
+                  const int gx = x - 1, gy = y - 1, gz = z - 1;  // voxel offset from the block's first voxel
+                  const int bx = gx < 0            ? 0
+                                 : gx < kBlockSide ? 1
+                                                   : 2,
+                            by = gy < 0            ? 0
+                                 : gy < kBlockSide ? 1
+                                                   : 2,
+                            bz = gz < 0            ? 0
+                                 : gz < kBlockSide ? 1
+                                                   : 2;
+                  const std::int32_t n = neighbours[bx][by][bz];
+                  if (n < 0) {
+                    rounds[x][y][z] = 0;
+                    continue;
+                  }
+                  const Block& other = blocks_[std::size_t(n)];
+                  const int v = ((gx & 7) << 6) | ((gy & 7) << 3) | (gz & 7);
+                  const std::uint8_t r = other.round[v];
+                  rounds[x][y][z] = r;
+                  if (!r) continue;
+                  closest[x][y][z] = other.triangle[v];
+                  if (r == previous) fresh[freshCount++] = {std::int8_t(x), std::int8_t(y), std::int8_t(z)};
+                }
+            // The voxels of the block next to a voxel of the last round, in offset order.
+            bool marked[kBlockSide][kBlockSide][kBlockSide] = {};
+            for (int f = 0; f < freshCount; ++f)
+              for (int x = std::max(1, fresh[f][0] - 1); x <= std::min(kBlockSide, fresh[f][0] + 1); ++x)
+                for (int y = std::max(1, fresh[f][1] - 1); y <= std::min(kBlockSide, fresh[f][1] + 1); ++y)
+                  for (int z = std::max(1, fresh[f][2] - 1); z <= std::min(kBlockSide, fresh[f][2] + 1); ++z)
+                    marked[x - 1][y - 1][z - 1] = true;
+            const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
+            std::int32_t candidates[26];
+            for (int x = 1; x <= kBlockSide; ++x)
+              for (int y = 1; y <= kBlockSide; ++y)
+                for (int z = 1; z <= kBlockSide; ++z) {
+                  if (!marked[x - 1][y - 1][z - 1] || rounds[x][y][z]) continue;
+                  int count = 0;
+                  for (int dx = -1; dx <= 1; ++dx)
+                    for (int dy = -1; dy <= 1; ++dy)
+                      for (int dz = -1; dz <= 1; ++dz) {
+                        if (!rounds[x + dx][y + dy][z + dz]) continue;
+                        const std::int32_t t = closest[x + dx][y + dy][z + dz];
+                        if (std::find(candidates, candidates + count, t) == candidates + count) candidates[count++] = t;
+                      }
+                  std::sort(candidates, candidates + count);  // ties go to the lowest triangle index
+                  const openvdb::Coord voxel = first.offsetBy(x - 1, y - 1, z - 1);
+                  const Eigen::Vector3d point = centre(voxel);
+                  double best = std::numeric_limits<double>::infinity();
+                  std::int32_t bestTriangle = -1;
+                  for (int c = 0; c < count; ++c) {
+                    const double squared = squaredDistance(point, candidates[c]);
+                    if (squared < best) {
+                      best = squared;
+                      bestTriangle = candidates[c];
+                    }
+                  }
+                  walkToClosest(point, bestTriangle, best);
+                  const double sign = side(point, bestTriangle);
+                  const double width = sign < 0 ? insideWidth_ : outsideWidth_;
+                  if (best > width * width) continue;
+                  joined[b].push_back({offsetInBlock(voxel), float(sign * std::sqrt(best)), bestTriangle});
+                }
+          }
+        });
     bool any = false;
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       Block& block = blocks_[b];
@@ -365,7 +377,7 @@ class DistanceBand {
   std::array<double, 3> origin_;
   double spacing_, insideWidth_, outsideWidth_;
   std::vector<std::int32_t> ringStart_, rings_;  // the triangles around each triangle
-  std::deque<Block> blocks_;  // a deque: adding blocks keeps references to the others valid
+  std::deque<Block> blocks_;                     // a deque: adding blocks keeps references to the others valid
   std::unordered_map<std::uint64_t, std::int32_t> index_;
 };
 
@@ -392,7 +404,8 @@ double SkinDistance::Cursor::depth(const Eigen::Vector3d& point) {
   const SkinDistance& d = distance_;
   const double u[3] = {(point.x() - d.origin_[0]) / d.spacing_ - 0.5, (point.y() - d.origin_[1]) / d.spacing_ - 0.5,
                        (point.z() - d.origin_[2]) / d.spacing_ - 0.5};
-  const openvdb::Coord low(std::int32_t(std::floor(u[0])), std::int32_t(std::floor(u[1])), std::int32_t(std::floor(u[2])));
+  const openvdb::Coord low(std::int32_t(std::floor(u[0])), std::int32_t(std::floor(u[1])),
+                           std::int32_t(std::floor(u[2])));
   if (low != cell_) {
     cell_ = low;
     complete_ = true;
@@ -417,8 +430,8 @@ double SkinDistance::Cursor::depth(const Eigen::Vector3d& point) {
 namespace {
 
 /// The distance voxels whose cells meet the box centre ± halfExtent: index ranges lo..hi per axis.
-void cellVoxels(const Eigen::Vector3d& centre, const std::array<double, 3>& halfExtent, const std::array<double, 3>& origin,
-                double spacing, openvdb::Coord& lo, openvdb::Coord& hi) {
+void cellVoxels(const Eigen::Vector3d& centre, const std::array<double, 3>& halfExtent,
+                const std::array<double, 3>& origin, double spacing, openvdb::Coord& lo, openvdb::Coord& hi) {
   for (int a = 0; a < 3; ++a) {
     lo[a] = std::int32_t(std::floor((centre[a] - halfExtent[a] - origin[a]) / spacing - 0.5));
     hi[a] = std::int32_t(std::floor((centre[a] + halfExtent[a] - origin[a]) / spacing - 0.5)) + 1;

@@ -1,6 +1,6 @@
 #pragma once
-#include <Eigen/Core>
 #include <openvdb/openvdb.h>
+#include <Eigen/Core>
 
 #include <filesystem>
 #include <limits>
@@ -39,7 +39,8 @@ class SkinDistance {
   /// consecutive samples along a line read the grid once per cell.
   class Cursor {
    public:
-    explicit Cursor(const SkinDistance& distance) : distance_(distance), accessor_(distance.grid_->getConstAccessor()) {}
+    explicit Cursor(const SkinDistance& distance)
+        : distance_(distance), accessor_(distance.grid_->getConstAccessor()) {}
     /// Trilinear depth |d| of a point below the surface, mm: the values at the cell's eight voxel
     /// centres interpolated along x, then y, then z (the weights of tools::BoxSampler); clamped at
     /// bandWidth(). A point whose cell has a corner beyond the band (where the value has no sign)

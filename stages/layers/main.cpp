@@ -11,18 +11,18 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "hexflesh/util/AtomicOutput.h"
-#include "hexflesh/util/Error.h"
-#include "hexflesh/layers/LayerMaterials.h"
-#include "hexflesh/tables/MaterialsTable.h"
+#include "hexflesh/Version.h"
 #include "hexflesh/inputs/LayersInputs.h"
-#include "hexflesh/util/Log.h"
-#include "hexflesh/util/RunMain.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/layers/LayerMaterials.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
-#include "hexflesh/Version.h"
 #include "hexflesh/tables/ElementsTable.h"
-#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/tables/MaterialsTable.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {
@@ -41,8 +41,8 @@ int runLayers(const StageOptions& options) {
 
   const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description); });
   const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });
-  const VoxeliseSetup setup = run.time(
-      "prepare", [&] { return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk); });
+  const VoxeliseSetup setup =
+      run.time("prepare", [&] { return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk); });
   std::vector<int> levels;
   for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
   const SurfaceMesh outer = run.time(
@@ -72,34 +72,38 @@ int runLayers(const StageOptions& options) {
                            {"thickness_mm", layer.endDepth - layer.startDepth},
                            {"samples", stats.layerSamples[l]}});
     if (stats.layerSamples[l] == 0)
-      logWarning("layer '{}' (from {} mm) holds no sample: it lies deeper than the tissue of volume '{}' (deepest "
-                 "sample {:.3f} mm below '{}')",
-                 layer.name, layer.startDepth, spec.volume, stats.deepestDepth, spec.outerSurface);
+      logWarning(
+          "layer '{}' (from {} mm) holds no sample: it lies deeper than the tissue of volume '{}' (deepest "
+          "sample {:.3f} mm below '{}')",
+          layer.name, layer.startDepth, spec.volume, stats.deepestDepth, spec.outerSurface);
   }
 
   writeLayerMaterials(run.output("materials.h5"), model, layers, materials, run.provenance());
   distance.write(run.output("skin.sdf.vdb"), run.key());
 
   run.finish({{"carrier_volume", spec.volume},
-                           {"outer_surface", spec.outerSurface},
-                           {"outer_triangles", outer.triangles.size()},
-                           {"distance_grid", {{"spacing_mm", spacing}, {"band_mm", distance.bandWidth()},
-                                              {"active_voxels", distance.grid().activeVoxelCount()}}},
-                           {"layers", layerReport},
-                           {"counts",
-                            {{"elements", model.elements.voxel.size()},
-                             {"carrier_samples", stats.carrierSamples},
-                             {"depth_queries", stats.depthQueries},
-                             {"uniform_voxels", stats.uniformVoxels},
-                             {"deepest_depth_mm", stats.deepestDepth},
-                             {"intersected_voxels", intersected.size()},
-                             {"epidermis_type_1", stats.typeOne},
-                             {"epidermis_type_2_voxels", stats.typeTwo},
-                             {"epidermis_type_3", stats.typeThree}}}});
-  logInfo("{} elements ({} type 1, {} type 3 epidermis; {} type-2 voxels), {} depth queries in {:.3f} s; peak "
-          "memory {:.0f} MB; wrote {}",
-          model.elements.voxel.size(), stats.typeOne, stats.typeThree, stats.typeTwo, stats.depthQueries,
-          run.seconds(), peakResidentBytes() / 1e6, run.folder().string());
+              {"outer_surface", spec.outerSurface},
+              {"outer_triangles", outer.triangles.size()},
+              {"distance_grid",
+               {{"spacing_mm", spacing},
+                {"band_mm", distance.bandWidth()},
+                {"active_voxels", distance.grid().activeVoxelCount()}}},
+              {"layers", layerReport},
+              {"counts",
+               {{"elements", model.elements.voxel.size()},
+                {"carrier_samples", stats.carrierSamples},
+                {"depth_queries", stats.depthQueries},
+                {"uniform_voxels", stats.uniformVoxels},
+                {"deepest_depth_mm", stats.deepestDepth},
+                {"intersected_voxels", intersected.size()},
+                {"epidermis_type_1", stats.typeOne},
+                {"epidermis_type_2_voxels", stats.typeTwo},
+                {"epidermis_type_3", stats.typeThree}}}});
+  logInfo(
+      "{} elements ({} type 1, {} type 3 epidermis; {} type-2 voxels), {} depth queries in {:.3f} s; peak "
+      "memory {:.0f} MB; wrote {}",
+      model.elements.voxel.size(), stats.typeOne, stats.typeThree, stats.typeTwo, stats.depthQueries, run.seconds(),
+      peakResidentBytes() / 1e6, run.folder().string());
   return 0;
 }
 
@@ -108,8 +112,9 @@ int runLayers(const StageOptions& options) {
 
 int main(int argc, char** argv) {
   hexflesh::StageOptions options;
-  CLI::App app{"Skin layers, the epidermis and per-element material weights and parameters (paper section 4.2).\n"
-               "Reads elements.h5 of hexflesh-voxelise; writes materials.h5, skin.sdf.vdb and layers.report.json."};
+  CLI::App app{
+      "Skin layers, the epidermis and per-element material weights and parameters (paper section 4.2).\n"
+      "Reads elements.h5 of hexflesh-voxelise; writes materials.h5, skin.sdf.vdb and layers.report.json."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-layers", [&] { return hexflesh::runLayers(options); });

@@ -7,22 +7,22 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "hexflesh/util/AtomicOutput.h"
-#include "hexflesh/tables/BoundaryTable.h"
-#include "hexflesh/inputs/BoundaryInputs.h"
-#include "hexflesh/util/Error.h"
-#include "hexflesh/tables/FibresTable.h"
-#include "hexflesh/inputs/FibresInputs.h"
-#include "hexflesh/hdf5/GridFrameFile.h"
-#include "hexflesh/tables/MaterialsTable.h"
-#include "hexflesh/inputs/LayersInputs.h"
-#include "hexflesh/util/Log.h"
-#include "hexflesh/stage/StageCache.h"
-#include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/Version.h"
-#include "hexflesh/vdb/VoxelGridFile.h"
-#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/hdf5/GridFrameFile.h"
+#include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/inputs/FibresInputs.h"
+#include "hexflesh/inputs/LayersInputs.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/stage/StageCache.h"
+#include "hexflesh/tables/BoundaryTable.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/tables/FibresTable.h"
+#include "hexflesh/tables/MaterialsTable.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
 namespace {
@@ -73,13 +73,14 @@ std::vector<ChunkInput> chunkInputs(const ModelDescription& model, ChunkedStage 
     const std::string name = stageName(stage);
     chunk.label = fmt::format("chunk {}/{} of stage {} ({})", k, request.chunks, name, chunk.folder.string());
     if (!std::filesystem::is_directory(chunk.folder))
-      throw Error(fmt::format("{}: the chunk folder is missing; run hexflesh-{} --chunk {}/{} first", chunk.label,
-                              name, k, request.chunks));
+      throw Error(fmt::format("{}: the chunk folder is missing; run hexflesh-{} --chunk {}/{} first", chunk.label, name,
+                              k, request.chunks));
     if (!StageCache(chunk.folder, name, chunk.key).upToDate())
-      throw Error(fmt::format("{}: no complete run of these inputs (the manifest {}.manifest.json is missing, lists "
-                              "a missing output, or was made from another model description, chunk count or "
-                              "program version); run hexflesh-{} --chunk {}/{} again",
-                              chunk.label, name, name, k, request.chunks));
+      throw Error(
+          fmt::format("{}: no complete run of these inputs (the manifest {}.manifest.json is missing, lists "
+                      "a missing output, or was made from another model description, chunk count or "
+                      "program version); run hexflesh-{} --chunk {}/{} again",
+                      chunk.label, name, name, k, request.chunks));
     chunks.push_back(std::move(chunk));
   }
   return chunks;
@@ -90,8 +91,8 @@ std::vector<ChunkInput> chunkInputs(const ModelDescription& model, ChunkedStage 
 TableFile openChunkTable(const ChunkInput& chunk, const std::string& name) {
   TableFile file(chunk.folder / name, TableFile::Mode::Read);
   if (readProvenance(file).inputHash != chunk.key)
-    throw Error(fmt::format("{}: {} was made from other inputs (its input_hash is not this chunk's key)", chunk.label,
-                            name));
+    throw Error(
+        fmt::format("{}: {} was made from other inputs (its input_hash is not this chunk's key)", chunk.label, name));
   return file;
 }
 
@@ -129,14 +130,16 @@ openvdb::GridPtrVec mergeFloatGrids(const std::vector<ChunkInput>& chunks, const
     if (merged.empty()) {
       for (const auto& base : *grids) {
         auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
-        if (!grid) throw Error(fmt::format("{}: {}: grid '{}' is not a float grid", chunk.label, name, base->getName()));
+        if (!grid)
+          throw Error(fmt::format("{}: {}: grid '{}' is not a float grid", chunk.label, name, base->getName()));
         grid->insertMeta("input_hash", openvdb::StringMetadata(key));
         merged.push_back(grid);
       }
       continue;
     }
     if (grids->size() != merged.size())
-      throw Error(fmt::format("{}: {} holds {} grids, chunk 0 holds {}", chunk.label, name, grids->size(), merged.size()));
+      throw Error(
+          fmt::format("{}: {} holds {} grids, chunk 0 holds {}", chunk.label, name, grids->size(), merged.size()));
     for (std::size_t g = 0; g < merged.size(); ++g) {
       auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>((*grids)[g]);
       if (!grid || grid->getName() != merged[g]->getName())
@@ -319,7 +322,8 @@ void mergeFibres(const ModelDescription& description, const MergeRequest& reques
   for (MuscleFibres& muscle : fibres) {
     std::vector<std::size_t> order(muscle.element.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return muscle.element[a] < muscle.element[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return muscle.element[a] < muscle.element[b]; });
     MuscleFibres sorted;
     for (const std::size_t r : order) {
       sorted.element.push_back(muscle.element[r]);
@@ -392,10 +396,14 @@ std::vector<std::string> slidingGridFiles(const BoundarySpec& spec) {
 
 std::string stageName(ChunkedStage stage) {
   switch (stage) {
-    case ChunkedStage::Voxelise: return "voxelise";
-    case ChunkedStage::Layers: return "layers";
-    case ChunkedStage::Fibres: return "fibres";
-    case ChunkedStage::Boundary: return "boundary";
+    case ChunkedStage::Voxelise:
+      return "voxelise";
+    case ChunkedStage::Layers:
+      return "layers";
+    case ChunkedStage::Fibres:
+      return "fibres";
+    case ChunkedStage::Boundary:
+      return "boundary";
   }
   throw Error("unknown chunked stage");
 }
@@ -408,11 +416,15 @@ ChunkedStage parseChunkedStage(const std::string& name) {
 
 bool stageApplies(const ModelDescription& model, ChunkedStage stage) {
   switch (stage) {
-    case ChunkedStage::Voxelise: return true;
-    case ChunkedStage::Layers: return model.layers.has_value();
+    case ChunkedStage::Voxelise:
+      return true;
+    case ChunkedStage::Layers:
+      return model.layers.has_value();
     case ChunkedStage::Fibres:
-      return std::any_of(model.volumes.begin(), model.volumes.end(), [](const VolumeSpec& v) { return v.muscle.has_value(); });
-    case ChunkedStage::Boundary: return model.boundary.has_value();
+      return std::any_of(model.volumes.begin(), model.volumes.end(),
+                         [](const VolumeSpec& v) { return v.muscle.has_value(); });
+    case ChunkedStage::Boundary:
+      return model.boundary.has_value();
   }
   throw Error("unknown chunked stage");
 }
@@ -420,17 +432,22 @@ bool stageApplies(const ModelDescription& model, ChunkedStage stage) {
 std::string chunkedStageKey(const ModelDescription& model, ChunkedStage stage, const ChunkSpec& chunk,
                             double fibresTolerance) {
   switch (stage) {
-    case ChunkedStage::Voxelise: return hashVoxeliseInputs(model, chunk);
-    case ChunkedStage::Layers: return hashLayersInputs(model, chunk);
-    case ChunkedStage::Fibres: return hashFibresInputs(model, chunk, fibresTolerance);
-    case ChunkedStage::Boundary: return hashBoundaryInputs(model, chunk);
+    case ChunkedStage::Voxelise:
+      return hashVoxeliseInputs(model, chunk);
+    case ChunkedStage::Layers:
+      return hashLayersInputs(model, chunk);
+    case ChunkedStage::Fibres:
+      return hashFibresInputs(model, chunk, fibresTolerance);
+    case ChunkedStage::Boundary:
+      return hashBoundaryInputs(model, chunk);
   }
   throw Error("unknown chunked stage");
 }
 
 void mergeChunks(const ModelDescription& model, ChunkedStage stage, const MergeRequest& request) {
   const std::string name = stageName(stage);
-  if (request.chunks < 1) throw Error(fmt::format("stage {}: --chunks must be at least 1, not {}", name, request.chunks));
+  if (request.chunks < 1)
+    throw Error(fmt::format("stage {}: --chunks must be at least 1, not {}", name, request.chunks));
   const std::string key = chunkedStageKey(model, stage, ChunkSpec{}, request.fibresTolerance);
   const StageCache cache(request.work, name, key);
   if (!request.force && cache.upToDate()) {

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/grid/TileBox.h"
+#include "hexflesh/model/ModelDescription.h"
 
 namespace hexflesh {
 

@@ -14,20 +14,20 @@
 #include <nlohmann/json.hpp>
 
 #include "hexflesh/inputs/BindInputs.h"
-#include "hexflesh/util/Error.h"
 #include "hexflesh/inputs/FibresInputs.h"
-#include "hexflesh/util/Log.h"
 #include "hexflesh/merge/MergeChunks.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
 
 namespace hexflesh {
 namespace {
 
 struct MergeOptions {
-  std::filesystem::path model;                 ///< model.yaml
-  std::filesystem::path work;                  ///< the work folder of the chunked runs
-  int chunks = 0;                              ///< N
-  std::string stage = "all";                   ///< a chunked stage, or all of them
+  std::filesystem::path model;                       ///< model.yaml
+  std::filesystem::path work;                        ///< the work folder of the chunked runs
+  int chunks = 0;                                    ///< N
+  std::string stage = "all";                         ///< a chunked stage, or all of them
   double fibresTolerance = kDefaultFibresTolerance;  ///< mm, the fibres chunks' --tolerance
   bool force = false;
   bool printKeys = false;
@@ -81,12 +81,15 @@ int runMerge(const MergeOptions& options) {
 
 int main(int argc, char** argv) {
   hexflesh::MergeOptions options;
-  CLI::App app{"Stitch the per-chunk outputs of voxelise, layers, fibres and boundary (<work>/chunk-K-of-N/) into\n"
-               "the outputs one unchunked run writes into <work>: elements.h5, voxels.vdb, materials.h5,\n"
-               "skin.sdf.vdb, fibres.h5, boundary.h5 and the sliding surfaces' <surface>.sdf.vdb."};
+  CLI::App app{
+      "Stitch the per-chunk outputs of voxelise, layers, fibres and boundary (<work>/chunk-K-of-N/) into\n"
+      "the outputs one unchunked run writes into <work>: elements.h5, voxels.vdb, materials.h5,\n"
+      "skin.sdf.vdb, fibres.h5, boundary.h5 and the sliding surfaces' <surface>.sdf.vdb."};
   app.add_option("--model", options.model, "model description (model.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--work", options.work, "folder of the chunked runs; the merged outputs go here");
-  app.add_option("--chunks", options.chunks, "N, the chunk count of the chunked runs")->required()->check(CLI::PositiveNumber);
+  app.add_option("--chunks", options.chunks, "N, the chunk count of the chunked runs")
+      ->required()
+      ->check(CLI::PositiveNumber);
   app.add_option("--stage", options.stage, "voxelise, layers, fibres, boundary or all (in that order)")
       ->capture_default_str()
       ->check(CLI::IsMember({"voxelise", "layers", "fibres", "boundary", "all"}));

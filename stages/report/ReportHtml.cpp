@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hexflesh/stage/StageSummary.h"
 #include "hexflesh/Version.h"
+#include "hexflesh/stage/StageSummary.h"
 
 namespace hexflesh::report {
 namespace {
@@ -14,7 +14,9 @@ std::string row(const std::string& name, const std::string& value) {
   return fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", name, value);
 }
 
-std::string section(const std::string& name) { return fmt::format("<tr class=\"section\"><th colspan=\"2\">{}</th></tr>\n", name); }
+std::string section(const std::string& name) {
+  return fmt::format("<tr class=\"section\"><th colspan=\"2\">{}</th></tr>\n", name);
+}
 
 std::string elementSize(const nlohmann::json& size) {
   const auto s = size.get<std::array<double, 3>>();
@@ -52,13 +54,14 @@ std::string tableTwo(const ReportInputs& inputs) {
   if (inputs.simulation) {
     const SimulationFrames& sim = *inputs.simulation;
     table += row("Time step (ms)", fmt::format("{:.4g}", sim.timeStep));
-    table += row("Steps, frames", fmt::format("{}, {} ({:.4g} ms simulated)", groupedDigits(sim.steps), sim.frames,
-                                              sim.lastTime));
+    table += row("Steps, frames",
+                 fmt::format("{}, {} ({:.4g} ms simulated)", groupedDigits(sim.steps), sim.frames, sim.lastTime));
     table += row("Backend", escapeHtml(sim.backend));
-    table += row("Milliseconds per step",
-                 sim.msPerStep ? fmt::format("{:.4g} (wall time, outputs included)", *sim.msPerStep)
-                               : std::string("not recorded (logs/simulate.log, which the pipeline writes, is missing or "
-                                             "has no timing line)"));
+    table +=
+        row("Milliseconds per step",
+            sim.msPerStep ? fmt::format("{:.4g} (wall time, outputs included)", *sim.msPerStep)
+                          : std::string("not recorded (logs/simulate.log, which the pipeline writes, is missing or "
+                                        "has no timing line)"));
   } else {
     table += row("Time step, ms per step", "not simulated (no sim/sim.h5)");
   }
@@ -71,11 +74,20 @@ std::string escapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -83,7 +95,8 @@ std::string escapeHtml(const std::string& text) {
 
 std::string reportHtml(const ReportInputs& inputs, const std::vector<Picture>& pictures,
                        const std::vector<std::string>& notes) {
-  std::string page = fmt::format(R"(<!DOCTYPE html>
+  std::string page =
+      fmt::format(R"(<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
@@ -107,14 +120,14 @@ p.note {{ background: #f4f1e8; padding: 0.6em 0.9em; }}
 <p class="meta">Model assembled on {1} (model.h5); report by hexflesh-report {2} from <code>{3}</code>.</p>
 <h2>Figures (the paper's Table 2)</h2>
 )",
-                                 escapeHtml(inputs.name), inputs.assembledOn, kVersion,
-                                 escapeHtml(inputs.work.string()));
+                  escapeHtml(inputs.name), inputs.assembledOn, kVersion, escapeHtml(inputs.work.string()));
   page += tableTwo(inputs);
   page += "<h2>Pictures</h2>\n";
   for (const std::string& note : notes) page += fmt::format("<p class=\"note\">{}</p>\n", escapeHtml(note));
   for (const Picture& picture : pictures)
-    page += fmt::format("<figure>\n<h3>{0}</h3>\n<img src=\"{1}\" alt=\"{0}\">\n<figcaption>{2}</figcaption>\n</figure>\n",
-                        escapeHtml(picture.heading), escapeHtml(picture.file), escapeHtml(picture.caption));
+    page +=
+        fmt::format("<figure>\n<h3>{0}</h3>\n<img src=\"{1}\" alt=\"{0}\">\n<figcaption>{2}</figcaption>\n</figure>\n",
+                    escapeHtml(picture.heading), escapeHtml(picture.file), escapeHtml(picture.caption));
   return page + "</body>\n</html>\n";
 }
 

@@ -9,10 +9,10 @@
 #include <regex>
 #include <sstream>
 
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/Hash.h"
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/Hash.h"
 
 namespace hexflesh::report {
 namespace {
@@ -30,9 +30,10 @@ void requireSameInputs(const TableFile& table, const TableFile& model, const cha
   const std::string expected = model.stringAttribute("/", modelAttribute);
   const std::string found = readProvenance(table).inputHash;
   if (found != expected)
-    throw Error(fmt::format("{}: made from other inputs than {} (input_hash {}, model.h5 records {}); run {} and "
-                            "hexflesh-assemble again",
-                            table.path().string(), model.path().string(), found, expected, stage));
+    throw Error(
+        fmt::format("{}: made from other inputs than {} (input_hash {}, model.h5 records {}); run {} and "
+                    "hexflesh-assemble again",
+                    table.path().string(), model.path().string(), found, expected, stage));
 }
 
 std::string modificationDate(const fs::path& path) {
@@ -70,8 +71,8 @@ std::optional<SimulationFrames> readSimulation(const fs::path& work, const fs::p
   if (!fs::exists(path)) return std::nullopt;
   const TableFile sim(path, TableFile::Mode::Read);
   if (!sim.hasAttribute("/", "format") || sim.stringAttribute("/", "format") != "hexflesh-sim")
-    throw Error(fmt::format("{}: not a hexflesh-simulate output (root attribute format is not 'hexflesh-sim')",
-                            path.string()));
+    throw Error(
+        fmt::format("{}: not a hexflesh-simulate output (root attribute format is not 'hexflesh-sim')", path.string()));
   const std::string modelHash = hashFile(modelPath);
   if (sim.stringAttribute("/", "modelFileHash") != modelHash)
     throw Error(fmt::format("{}: simulates another model than {} (modelFileHash differs); run hexflesh-simulate again",
@@ -121,10 +122,11 @@ std::optional<double> msPerStepFromLog(const std::string& log) {
   return value;
 }
 
-ElementCategories dominantLayers(const std::vector<double>& materialWeights, const std::vector<std::string>& materialNames,
+ElementCategories dominantLayers(const std::vector<double>& materialWeights,
+                                 const std::vector<std::string>& materialNames,
                                  const std::vector<double>& carrierWeight, const std::string& carrierName,
-                                 const std::vector<std::string>& layerNames, const std::vector<std::int32_t>& layerMaterials,
-                                 std::int32_t epidermisMaterial) {
+                                 const std::vector<std::string>& layerNames,
+                                 const std::vector<std::int32_t>& layerMaterials, std::int32_t epidermisMaterial) {
   const std::size_t m = materialNames.size(), e = carrierWeight.size();
   ElementCategories categories;
   // Category columns: the epidermis, the layers, the carrier's rest, other volumes.
@@ -189,24 +191,29 @@ ReportInputs readReportInputs(const fs::path& work) {
   const std::size_t n = inputs.model.nodeCount(), e = inputs.model.elementCount();
   if (inputs.summary["nodes"].get<std::int64_t>() != std::int64_t(n) ||
       inputs.summary["elements"].get<std::int64_t>() != std::int64_t(e))
-    throw Error(fmt::format("{}: counts ({} nodes, {} elements) are not model.h5's ({} nodes, {} elements); run "
-                            "hexflesh-assemble again",
-                            summaryPath.string(), inputs.summary["nodes"].dump(), inputs.summary["elements"].dump(), n, e));
+    throw Error(
+        fmt::format("{}: counts ({} nodes, {} elements) are not model.h5's ({} nodes, {} elements); run "
+                    "hexflesh-assemble again",
+                    summaryPath.string(), inputs.summary["nodes"].dump(), inputs.summary["elements"].dump(), n, e));
 
   const TableFile modelFile(modelPath, TableFile::Mode::Read);
   if (!modelFile.exists("display/elements/dominant_material"))
     throw Error(fmt::format("{}: no display/ datasets (not written by hexflesh-assemble); run hexflesh-assemble",
                             modelPath.string()));
   const std::vector<double> positions = modelFile.read<double>("display/nodes/position");
-  if (positions.size() != 3 * n) throw Error(fmt::format("{}: display/nodes/position is not {} × 3", modelPath.string(), n));
+  if (positions.size() != 3 * n)
+    throw Error(fmt::format("{}: display/nodes/position is not {} × 3", modelPath.string(), n));
   inputs.nodePositions.resize(n);
-  for (std::size_t i = 0; i < n; ++i) inputs.nodePositions[i] = {positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]};
+  for (std::size_t i = 0; i < n; ++i)
+    inputs.nodePositions[i] = {positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]};
   const std::vector<std::string> materialNames = modelFile.readStrings("display/materials/names");
   const std::vector<std::int32_t> dominant = modelFile.read<std::int32_t>("display/elements/dominant_material");
-  if (dominant.size() != e) throw Error(fmt::format("{}: display/elements/dominant_material has not {} rows", modelPath.string(), e));
+  if (dominant.size() != e)
+    throw Error(fmt::format("{}: display/elements/dominant_material has not {} rows", modelPath.string(), e));
   for (std::int32_t m : dominant)
     if (m < 0 || m >= std::int32_t(materialNames.size()))
-      throw Error(fmt::format("{}: display/elements/dominant_material {} is not a material column", modelPath.string(), m));
+      throw Error(
+          fmt::format("{}: display/elements/dominant_material {} is not a material column", modelPath.string(), m));
   inputs.materials = materialCategories(materialNames, dominant);
   inputs.restrictionNames = modelFile.readStrings("display/restrictions/names");
   inputs.nodeRestriction = modelFile.read<std::int32_t>("display/nodes/restriction");
@@ -234,12 +241,14 @@ ReportInputs readReportInputs(const fs::path& work) {
     if (row.size() != e) throw Error(fmt::format("{}: elements/voxel has not {} rows", elementsPath.string(), e));
     const std::size_t v = volumes.size(), column = volume - volumes.begin();
     std::vector<double> carrierWeight(e);
-    for (std::size_t element = 0; element < e; ++element) carrierWeight[element] = volumeWeights.at(row[element] * v + column);
+    for (std::size_t element = 0; element < e; ++element)
+      carrierWeight[element] = volumeWeights.at(row[element] * v + column);
     std::int32_t epidermisColumn = -1;
     if (!epidermis.empty()) {
       const auto it = std::find(materialNames.begin(), materialNames.end(), epidermis);
       if (it == materialNames.end())
-        throw Error(fmt::format("{}: epidermis material '{}' is not among model.h5's materials", materialsPath.string(), epidermis));
+        throw Error(fmt::format("{}: epidermis material '{}' is not among model.h5's materials", materialsPath.string(),
+                                epidermis));
       epidermisColumn = static_cast<std::int32_t>(it - materialNames.begin());
     }
     const std::vector<double> materialWeights = modelFile.read<double>("display/elements/material_weights");

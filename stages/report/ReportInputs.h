@@ -17,34 +17,34 @@ namespace hexflesh::report {
 /// A colouring of the elements by category (a material, a layer): names and, per element, the index
 /// of its category.
 struct ElementCategories {
-  std::vector<std::string> names;        ///< C category names, in legend order
-  std::vector<std::string> colourKeys;   ///< C names to pick each category's colour by (a material)
-  std::vector<std::int32_t> ofElement;   ///< E category indices
+  std::vector<std::string> names;       ///< C category names, in legend order
+  std::vector<std::string> colourKeys;  ///< C names to pick each category's colour by (a material)
+  std::vector<std::int32_t> ofElement;  ///< E category indices
 };
 
 /// The two frames of a simulation the report shows.
 struct SimulationFrames {
   std::int64_t frames = 0, steps = 0;
-  double firstTime = 0, lastTime = 0;                 ///< ms
+  double firstTime = 0, lastTime = 0;                      ///< ms
   std::vector<float> firstDisplacement, lastDisplacement;  ///< N × 3, mm
   std::vector<float> firstVonMises, lastVonMises;          ///< E, MPa
-  double timeStep = 0, criticalTimeStep = 0;          ///< ms
+  double timeStep = 0, criticalTimeStep = 0;               ///< ms
   std::string backend;
-  std::optional<double> msPerStep;                    ///< wall ms per step, from logs/simulate.log
+  std::optional<double> msPerStep;  ///< wall ms per step, from logs/simulate.log
 };
 
 struct ReportInputs {
   std::filesystem::path work;
-  std::string name;                                   ///< the model (summary.json "model")
-  solver::SolverModel model;                          ///< model.h5 as the solver reads it
-  std::vector<std::array<double, 3>> nodePositions;   ///< N, mm
-  ElementCategories materials;                        ///< by dominant material (model.h5 display/)
-  std::optional<ElementCategories> layers;            ///< by dominant layer, if the model has layers
-  std::vector<std::string> restrictionNames;          ///< the restricting surfaces (model.h5 display/)
-  std::vector<std::int32_t> nodeRestriction;          ///< N: index into restrictionNames, or −1
-  nlohmann::json summary;                             ///< summary.json (docs/assemble.md)
-  std::string assembledOn;                            ///< model.h5's modification date, UTC, YYYY-MM-DD
-  std::optional<SimulationFrames> simulation;         ///< sim/sim.h5, if there is one
+  std::string name;                                  ///< the model (summary.json "model")
+  solver::SolverModel model;                         ///< model.h5 as the solver reads it
+  std::vector<std::array<double, 3>> nodePositions;  ///< N, mm
+  ElementCategories materials;                       ///< by dominant material (model.h5 display/)
+  std::optional<ElementCategories> layers;           ///< by dominant layer, if the model has layers
+  std::vector<std::string> restrictionNames;         ///< the restricting surfaces (model.h5 display/)
+  std::vector<std::int32_t> nodeRestriction;         ///< N: index into restrictionNames, or −1
+  nlohmann::json summary;                            ///< summary.json (docs/assemble.md)
+  std::string assembledOn;                           ///< model.h5's modification date, UTC, YYYY-MM-DD
+  std::optional<SimulationFrames> simulation;        ///< sim/sim.h5, if there is one
 };
 
 /// Reads `work`: model.h5, summary.json, materials.h5 and elements.h5 (for the layers, if the model
@@ -62,10 +62,11 @@ ReportInputs readReportInputs(const std::filesystem::path& work);
 /// @param[in] carrierWeight    E weights of the carrying volume (elements.h5 volume weights)
 /// @param[in] layerNames, layerMaterials  L layers and their material columns
 /// @param[in] epidermisMaterial  the epidermis's material column, or −1
-ElementCategories dominantLayers(const std::vector<double>& materialWeights, const std::vector<std::string>& materialNames,
+ElementCategories dominantLayers(const std::vector<double>& materialWeights,
+                                 const std::vector<std::string>& materialNames,
                                  const std::vector<double>& carrierWeight, const std::string& carrierName,
-                                 const std::vector<std::string>& layerNames, const std::vector<std::int32_t>& layerMaterials,
-                                 std::int32_t epidermisMaterial);
+                                 const std::vector<std::string>& layerNames,
+                                 const std::vector<std::int32_t>& layerMaterials, std::int32_t epidermisMaterial);
 
 /// The wall milliseconds per step that hexflesh-simulate printed in `log` ("… (X ms/step, outputs
 /// included) …"), if it did.

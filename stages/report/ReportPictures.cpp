@@ -38,8 +38,8 @@
 #include <map>
 #include <optional>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/solver/SimulationOutput.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::report {
 namespace {
@@ -58,11 +58,11 @@ constexpr double kLegendWidth = 0.22;  ///< 1 − kLegendLeft, written out so th
 constexpr double kLegendTop = 0.97;    ///< the legend's heading, within the legend
 // The cut's panels leave a gap under the title bar and a caption strip under each panel.
 constexpr double kPanelTop = 0.92;
-constexpr double kPanelBottom = 0.07;          ///< above the bottom caption strip
-constexpr double kCaptionStrip = 0.05;         ///< height of the strip under a panel (label, scale bar)
-constexpr double kStackedWholeBottom = 0.66;   ///< stacked: the whole cut above, kStackedWholeBottom … kPanelTop
-constexpr double kStackedDetailTop = 0.59;     ///< and the detail below, kPanelBottom … kStackedDetailTop
-constexpr double kPanelGap = 0.005;            ///< side by side: half the gap between the two panels
+constexpr double kPanelBottom = 0.07;         ///< above the bottom caption strip
+constexpr double kCaptionStrip = 0.05;        ///< height of the strip under a panel (label, scale bar)
+constexpr double kStackedWholeBottom = 0.66;  ///< stacked: the whole cut above, kStackedWholeBottom … kPanelTop
+constexpr double kStackedDetailTop = 0.59;    ///< and the detail below, kPanelBottom … kStackedDetailTop
+constexpr double kPanelGap = 0.005;           ///< side by side: half the gap between the two panels
 // The skin's pictures: the colour bar at the right, notes under the scene.
 constexpr double kColourBarLeft = 0.86;
 constexpr double kSkinNotesTop = 0.08;
@@ -70,9 +70,9 @@ constexpr double kSkinNotesTop = 0.08;
 /// Tissue colours a reader expects (fat yellow, muscle red, ...); other names take the palette.
 std::optional<Colour> tissueColour(const std::string& key) {
   static const std::map<std::string, Colour> known{
-      {"stratum_corneum", {0.55, 0.36, 0.20}}, {"epidermis", {0.55, 0.36, 0.20}}, {"dermis", {0.93, 0.60, 0.55}},
-      {"hypodermis", {0.98, 0.86, 0.45}},      {"fat", {0.98, 0.86, 0.45}},       {"muscle", {0.78, 0.13, 0.16}},
-      {"tendon", {0.62, 0.74, 0.86}},          {"galea", {0.62, 0.74, 0.86}},     {"bone", {0.90, 0.88, 0.80}},
+      {"stratum_corneum", {0.55, 0.36, 0.20}},  {"epidermis", {0.55, 0.36, 0.20}},    {"dermis", {0.93, 0.60, 0.55}},
+      {"hypodermis", {0.98, 0.86, 0.45}},       {"fat", {0.98, 0.86, 0.45}},          {"muscle", {0.78, 0.13, 0.16}},
+      {"tendon", {0.62, 0.74, 0.86}},           {"galea", {0.62, 0.74, 0.86}},        {"bone", {0.90, 0.88, 0.80}},
       {"below the layers", {0.98, 0.86, 0.45}}, {"other volumes", {0.70, 0.70, 0.72}}};
   if (const auto it = known.find(key); it != known.end()) return it->second;
   return std::nullopt;
@@ -85,7 +85,6 @@ Colour paletteColour(std::size_t index) {
                                    {0.74, 0.74, 0.13}, {0.50, 0.50, 0.50}};
   return palette[index % (sizeof(palette) / sizeof(palette[0]))];
 }
-
 
 vtkSmartPointer<vtkRenderWindow> newWindow(const PictureSize& size) {
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
@@ -227,7 +226,8 @@ void frameBox(vtkRenderer* renderer, const ViewDirection& view, const Box& box, 
   double halfWidth = 0, halfHeight = 0, depth = 0;
   const Vec3 centre = box.centre();
   for (int corner = 0; corner < 8; ++corner) {
-    const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1], corner & 4 ? box.hi[2] : box.lo[2]};
+    const Vec3 p{corner & 1 ? box.hi[0] : box.lo[0], corner & 2 ? box.hi[1] : box.lo[1],
+                 corner & 4 ? box.hi[2] : box.lo[2]};
     const Vec3 d{p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]};
     halfWidth = std::max(halfWidth, std::abs(dot(d, right)));
     halfHeight = std::max(halfHeight, std::abs(dot(d, view.up)));
@@ -319,8 +319,7 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
                const std::string& title, const PictureSize& size, const fs::path& png) {
   const solver::SolverModel& model = inputs.model;
   const std::vector<std::int32_t> elements = cutElements(model, cut);
-  if (elements.empty())
-    throw Error(fmt::format("the cut at {} = {} mm crosses no element", "xyz"[cut.axis], cut.at));
+  if (elements.empty()) throw Error(fmt::format("the cut at {} = {} mm crosses no element", "xyz"[cut.axis], cut.at));
   const std::vector<Colour> colours = categoryColours(categories);
 
   // One quad per cut element, its voxel's cross-section, in the plane itself.
@@ -402,8 +401,9 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
     if (shown[c]) labels.push_back(categories.names[c]), legendColours.push_back(colours[c]);
   addLegend(legend, "In the cut", labels, legendColours, kLegendTop, kLegendWidth * size.width,
             kTitleBottom * size.height);
-  addText(legend, fmt::format("{} elements cut\nvoxel {} x {} mm", elements.size(), model.frame.voxelSize[cut.horizontal],
-                              model.frame.voxelSize[cut.vertical]),
+  addText(legend,
+          fmt::format("{} elements cut\nvoxel {} x {} mm", elements.size(), model.frame.voxelSize[cut.horizontal],
+                      model.frame.voxelSize[cut.vertical]),
           0.06, 0.04, 14, false, 0, false);
 
   // Stacked views for a long, thin cut; side by side otherwise.
@@ -449,8 +449,8 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
     vtkNew<vtkActor> actor;
     actor->SetMapper(mapper);
     actor->GetProperty()->LightingOff();
-    const double pixelsPerVoxel = (panel.x1 - panel.x0) * size.width / (panel.h1 - panel.h0) *
-                                  model.frame.voxelSize[cut.horizontal];
+    const double pixelsPerVoxel =
+        (panel.x1 - panel.x0) * size.width / (panel.h1 - panel.h0) * model.frame.voxelSize[cut.horizontal];
     if (pixelsPerVoxel >= 8) {
       vtkNew<vtkPolyDataMapper> gridMapper;
       gridMapper->SetInputData(grid);
@@ -519,7 +519,8 @@ void renderFibres(const ReportInputs& inputs, const ViewDirection& view, const P
   std::vector<Vec3> ends;
   for (const FibreGlyph& glyph : glyphs) {
     Vec3 a{}, b{};
-    for (int i = 0; i < 3; ++i) a[i] = glyph.centre[i] - half * glyph.direction[i], b[i] = glyph.centre[i] + half * glyph.direction[i];
+    for (int i = 0; i < 3; ++i)
+      a[i] = glyph.centre[i] - half * glyph.direction[i], b[i] = glyph.centre[i] + half * glyph.direction[i];
     const vtkIdType ids[2] = {points->InsertNextPoint(a.data()), points->InsertNextPoint(b.data())};
     lines->InsertNextCell(2, ids);
     const Colour c = paletteColour(glyph.muscle);
@@ -542,8 +543,8 @@ void renderFibres(const ReportInputs& inputs, const ViewDirection& view, const P
   addLegend(legend, "Muscles (glyphs)", labels, legendColours, kLegendTop, kLegendWidth * size.width,
             kTitleBottom * size.height);
   addText(legend,
-          fmt::format("one glyph per {0} x {0} x {0}\nvoxels where a muscle's\nweight > 0.5; length\n{1:.3g} mm", stride,
-                      2 * half),
+          fmt::format("one glyph per {0} x {0} x {0}\nvoxels where a muscle's\nweight > 0.5; length\n{1:.3g} mm",
+                      stride, 2 * half),
           0.06, 0.04, 14, false, 0, false);
 
   vtkNew<vtkPolyData> outline;
@@ -593,7 +594,8 @@ void renderFibres(const ReportInputs& inputs, const ViewDirection& view, const P
   writePng(window, png);
 }
 
-void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const PictureSize& size, const fs::path& png) {
+void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const PictureSize& size,
+                    const fs::path& png) {
   const Colour sliding{0.12, 0.47, 0.71}, rigid{0.84, 0.15, 0.16};
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> vertices;
@@ -616,7 +618,8 @@ void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const
   auto scene = addRenderer(window, 0, 0, kLegendLeft, kTitleBottom);
   // Which surfaces slide and which regions hold, for the legend.
   std::vector<std::string> slidingOn, rigidBy;
-  std::vector<bool> surfaceSliding(inputs.restrictionNames.size(), false), surfaceRigid(inputs.restrictionNames.size(), false);
+  std::vector<bool> surfaceSliding(inputs.restrictionNames.size(), false),
+      surfaceRigid(inputs.restrictionNames.size(), false);
   std::vector<bool> groupUsed(inputs.model.rigidGroupNames.size(), false);
   bool fixed = false;
   for (std::size_t n = 0; n < inputs.model.nodeCount(); ++n) {
@@ -625,8 +628,10 @@ void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const
     if (kind == solver::NodeKindCode::Sliding && r >= 0) surfaceSliding[r] = true;
     if (kind == solver::NodeKindCode::Rigid) {
       if (r >= 0) surfaceRigid[r] = true;
-      if (inputs.model.rigidGroup[n] >= 0) groupUsed[inputs.model.rigidGroup[n]] = true;
-      else if (r < 0) fixed = true;
+      if (inputs.model.rigidGroup[n] >= 0)
+        groupUsed[inputs.model.rigidGroup[n]] = true;
+      else if (r < 0)
+        fixed = true;
     }
   }
   for (std::size_t r = 0; r < inputs.restrictionNames.size(); ++r) {
@@ -642,8 +647,8 @@ void renderBoundary(const ReportInputs& inputs, const ViewDirection& view, const
     return text.empty() ? std::string("-") : text;
   };
   addLegend(legend, "Restricted nodes",
-            {fmt::format("sliding ({})", slidingCount), fmt::format("rigid ({})", rigidCount)}, {sliding, rigid}, kLegendTop,
-            kLegendWidth * size.width, kTitleBottom * size.height);
+            {fmt::format("sliding ({})", slidingCount), fmt::format("rigid ({})", rigidCount)}, {sliding, rigid},
+            kLegendTop, kLegendWidth * size.width, kTitleBottom * size.height);
   addText(legend,
           fmt::format("sliding over:\n  {}\nrigid: \n  {}\nfree: {} of {} nodes", joined(slidingOn), joined(rigidBy),
                       inputs.model.nodeCount() - slidingCount - rigidCount, inputs.model.nodeCount()),
@@ -701,7 +706,8 @@ void renderSkin(const ReportInputs& inputs, bool after, double scaleTop, const V
       const vtkIdType ids[3] = {t[0], t[1], t[2]};
       triangles->InsertNextCell(3, ids);
     }
-    const std::vector<double> stress = surfaceStress(inputs.model, surface, after ? sim.lastVonMises : sim.firstVonMises);
+    const std::vector<double> stress =
+        surfaceStress(inputs.model, surface, after ? sim.lastVonMises : sim.firstVonMises);
     vtkNew<vtkDoubleArray> values;
     values->SetName("von Mises");
     for (double value : stress) values->InsertNextValue(value);

@@ -4,10 +4,10 @@
 
 #include <fstream>
 
+#include "hexflesh/report/ReportHtml.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/report/ReportHtml.h"
 
 namespace hexflesh::report {
 namespace {
@@ -29,7 +29,7 @@ void ReportOptions::check() const {
 }
 
 const std::vector<std::string>& reportFileNames() {
-  static const std::vector<std::string> names{"cut.png",          "cut-layers.png",  "fibres.png", "boundary.png",
+  static const std::vector<std::string> names{"cut.png",         "cut-layers.png", "fibres.png", "boundary.png",
                                               "skin-before.png", "skin-after.png", "report.html"};
   return names;
 }
@@ -95,7 +95,8 @@ std::vector<std::string> writeReport(const ReportOptions& options) {
     // One camera box and one colour scale for both frames, so the pictures compare directly.
     std::vector<Vec3> all;
     for (bool after : {false, true})
-      for (const auto& positions : skinPositions(inputs, after)) all.insert(all.end(), positions.begin(), positions.end());
+      for (const auto& positions : skinPositions(inputs, after))
+        all.insert(all.end(), positions.begin(), positions.end());
     const Box frame = boundingBox(all);
     std::vector<double> stresses;
     for (const auto& surface : model.boundSurfaces) {

@@ -12,13 +12,13 @@
 namespace hexflesh::report {
 
 struct ReportOptions {
-  std::filesystem::path work;          ///< the pipeline's work folder
-  std::filesystem::path output;        ///< where the pictures and report.html go; empty: <work>/report
-  PictureSize size;                    ///< pixels of every picture
-  std::optional<int> cutAxis;          ///< 0, 1, 2 for x, y, z; default: the model's longest axis
-  std::optional<double> cutAt;         ///< mm along the cut axis; default: the model's centre
-  std::optional<Vec3> view;            ///< direction from the model towards the camera; default: chooseView
-  Vec3 up{0, 0, 1};                    ///< the pictures' up direction
+  std::filesystem::path work;    ///< the pipeline's work folder
+  std::filesystem::path output;  ///< where the pictures and report.html go; empty: <work>/report
+  PictureSize size;              ///< pixels of every picture
+  std::optional<int> cutAxis;    ///< 0, 1, 2 for x, y, z; default: the model's longest axis
+  std::optional<double> cutAt;   ///< mm along the cut axis; default: the model's centre
+  std::optional<Vec3> view;      ///< direction from the model towards the camera; default: chooseView
+  Vec3 up{0, 0, 1};              ///< the pictures' up direction
   /// Throws Error naming the bad option.
   void check() const;
 };

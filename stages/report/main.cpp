@@ -2,14 +2,15 @@
 //
 // Sample runs (Debian's VTK renders through X; without a display, under xvfb-run):
 //   xvfb-run -a hexflesh-report --work work/skin_block
-//   xvfb-run -a hexflesh-report --work work/skin_block --cut-axis y --cut-at 30 --view 1,-1,1 --width 1600 --height 1200
+//   xvfb-run -a hexflesh-report --work work/skin_block --cut-axis y --cut-at 30 --view 1,-1,1 --width 1600 --height
+//   1200
 #include <CLI/CLI.hpp>
 
 #include <sstream>
 
+#include "hexflesh/report/WriteReport.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/report/WriteReport.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 //   hexflesh-simulate --model work/model.h5 --work work/sim --backend cpu --duration 20 --frame-every 0.5
 #include <CLI/CLI.hpp>
 
-#include "hexflesh/util/RunMain.h"
 #include "hexflesh/solver/Simulation.h"
+#include "hexflesh/util/RunMain.h"
 
 int main(int argc, char** argv) {
   return hexflesh::runMain("hexflesh-simulate", [&]() -> int {

@@ -8,16 +8,16 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "hexflesh/Version.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/stage/StageOptions.h"
+#include "hexflesh/stage/StageRun.h"
+#include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageOptions.h"
-#include "hexflesh/stage/StageRun.h"
-#include "hexflesh/Version.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
-#include "hexflesh/tables/ElementsTable.h"
-#include "hexflesh/inputs/VoxeliseInputs.h"
 
 namespace hexflesh {
 namespace {
@@ -88,8 +88,9 @@ int runVoxelise(const StageOptions& options) {
 
 int main(int argc, char** argv) {
   hexflesh::StageOptions options;
-  CLI::App app{"Voxelise closed surface meshes into a level-based, non-conforming hexahedral model (paper section 4.1).\n"
-               "Writes elements.h5, voxels.vdb and voxelise.report.json into the work folder."};
+  CLI::App app{
+      "Voxelise closed surface meshes into a level-based, non-conforming hexahedral model (paper section 4.1).\n"
+      "Writes elements.h5, voxels.vdb and voxelise.report.json into the work folder."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-voxelise", [&] { return hexflesh::runVoxelise(options); });

@@ -45,8 +45,8 @@ SurfaceMesh readSurfaceFrame(const std::filesystem::path& path, const std::strin
       const std::size_t count = corners.size() - first;
       if (count < 3) throw Error(fmt::format("{}:{}: a face needs at least 3 vertices", path.string(), number));
       for (std::size_t c = 1; c + 1 < count; ++c)
-        mesh.triangles.push_back({std::int32_t(corners[first]), std::int32_t(corners[first + c]),
-                                  std::int32_t(corners[first + c + 1])});
+        mesh.triangles.push_back(
+            {std::int32_t(corners[first]), std::int32_t(corners[first + c]), std::int32_t(corners[first + c + 1])});
     }
   }
   if (mesh.triangles.empty()) throw Error(fmt::format("{}: surface '{}' has no triangles", path.string(), name));

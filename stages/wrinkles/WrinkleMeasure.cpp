@@ -29,7 +29,8 @@ class ProjectedSurface {
  public:
   ProjectedSurface(const SurfaceMesh& mesh, const WrinkleFrame& frame) : mesh_(mesh) {
     projected_.reserve(mesh.vertices.size());
-    for (const auto& p : mesh.vertices) projected_.push_back({p.dot(frame.across), p.dot(frame.up), p.dot(frame.outward)});
+    for (const auto& p : mesh.vertices)
+      projected_.push_back({p.dot(frame.across), p.dot(frame.up), p.dot(frame.outward)});
     low_ = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
     Eigen::Vector2d high = -low_;
     for (const auto& q : projected_) {
@@ -116,7 +117,7 @@ class ProjectedSurface {
   std::vector<Eigen::Vector3d> projected_;  ///< (across, up, outward) coordinates of each vertex
   Eigen::Vector2d low_, cellSize_;
   std::array<int, 2> cells_{};
-  std::vector<std::int64_t> start_;   ///< cell c's triangles are entries start_[c] … start_[c + 1] − 1
+  std::vector<std::int64_t> start_;    ///< cell c's triangles are entries start_[c] … start_[c + 1] − 1
   std::vector<std::int32_t> entries_;  ///< triangles per cell
 };
 
@@ -133,9 +134,10 @@ std::vector<Eigen::Vector3d> vertexNormals(const SurfaceMesh& mesh) {
 
 void requireSameTopology(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
   const auto mismatch = [&](const std::string& what) {
-    return Error(fmt::format("{} and {}: {}; the deformed surface must be a frame of the rest surface (same vertices "
-                             "in the same order, same triangles)",
-                             rest.file.string(), deformed.file.string(), what));
+    return Error(
+        fmt::format("{} and {}: {}; the deformed surface must be a frame of the rest surface (same vertices "
+                    "in the same order, same triangles)",
+                    rest.file.string(), deformed.file.string(), what));
   };
   if (rest.vertices.size() != deformed.vertices.size())
     throw mismatch(fmt::format("{} vertices against {}", rest.vertices.size(), deformed.vertices.size()));
@@ -147,10 +149,10 @@ void requireSameTopology(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
 
 /// One sample of a profile that hit the rest surface.
 struct ProfileSample {
-  double at;                 ///< coordinate along the profile's direction
-  Eigen::Vector3d rest;      ///< rest position
+  double at;                  ///< coordinate along the profile's direction
+  Eigen::Vector3d rest;       ///< rest position
   double normalDisplacement;  ///< (deformed − rest) · rest normal
-  bool inRegion;             ///< whether a furrow here counts (the samples beyond only steady the low-pass)
+  bool inRegion;              ///< whether a furrow here counts (the samples beyond only steady the low-pass)
 };
 
 struct ProfileSpacing {
@@ -162,7 +164,11 @@ class ProfileSampler {
  public:
   ProfileSampler(const SurfaceMesh& rest, const SurfaceMesh& deformed, const WrinkleFrame& frame,
                  const WrinkleOptions& options)
-      : rest_(rest), deformed_(deformed), frame_(frame), options_(options), surface_(rest, frame),
+      : rest_(rest),
+        deformed_(deformed),
+        frame_(frame),
+        options_(options),
+        surface_(rest, frame),
         normals_(vertexNormals(rest)) {}
 
   const ProjectedSurface& surface() const { return surface_; }
@@ -179,8 +185,9 @@ class ProfileSampler {
       deformedPoint += hit->barycentric[k] * deformed_.vertices[tri[k]];
       normal += hit->barycentric[k] * normals_[tri[k]];
     }
-    const bool inRegion = inRectangle && (!options_.region || ((restPoint.array() >= options_.region->low.array()).all() &&
-                                                                (restPoint.array() <= options_.region->high.array()).all()));
+    const bool inRegion =
+        inRectangle && (!options_.region || ((restPoint.array() >= options_.region->low.array()).all() &&
+                                             (restPoint.array() <= options_.region->high.array()).all()));
     if (normal.squaredNorm() == 0.0)  // vertex normals that cancel: the facet's own normal
       normal = (rest_.vertices[tri[1]] - rest_.vertices[tri[0]]).cross(rest_.vertices[tri[2]] - rest_.vertices[tri[0]]);
     normal.normalize();
@@ -219,7 +226,8 @@ class ProfileSampler {
   }
 
  private:
-  void analyseStretch(const std::vector<ProfileSample>& stretch, WrinkleProfile& profile, ProfileSpacing& spacing) const {
+  void analyseStretch(const std::vector<ProfileSample>& stretch, WrinkleProfile& profile,
+                      ProfileSpacing& spacing) const {
     std::vector<double> arc(stretch.size(), 0.0), displacement(stretch.size());
     int inRegion = 0;
     for (std::size_t j = 0; j < stretch.size(); ++j) {
@@ -313,7 +321,8 @@ nlohmann::json directionJson(const WrinkleDirection& direction, const char* alon
   for (const WrinkleProfile& p : direction.profiles) {
     nlohmann::json furrows = nlohmann::json::array();
     for (const Furrow& f : p.furrows)
-      furrows.push_back({{along, f.at}, {"arc", f.arc}, {"point", {f.point.x(), f.point.y(), f.point.z()}}, {"depth", f.depth}});
+      furrows.push_back(
+          {{along, f.at}, {"arc", f.arc}, {"point", {f.point.x(), f.point.y(), f.point.z()}}, {"depth", f.depth}});
     profiles.push_back({{across, p.position},
                         {"samples", p.samples},
                         {"stretches", p.stretches},
@@ -348,18 +357,19 @@ void WrinkleOptions::check() const {
   if (!(spacing > 0) || !std::isfinite(spacing))
     throw Error(fmt::format("--spacing {}: must be a positive length (mm)", spacing));
   if (!(window >= 4 * spacing) || !std::isfinite(window))
-    throw Error(fmt::format("--window {}: must be at least 4 × --spacing ({} mm), so that the low-pass spans "
-                            "several samples",
-                            window, 4 * spacing));
+    throw Error(
+        fmt::format("--window {}: must be at least 4 × --spacing ({} mm), so that the low-pass spans "
+                    "several samples",
+                    window, 4 * spacing));
   if (!(minWavelength >= 0) || !(minWavelength < window) || !std::isfinite(minWavelength))
-    throw Error(fmt::format("--min-wavelength {}: must be 0 (off) or a length below --window ({} mm)", minWavelength,
-                            window));
+    throw Error(
+        fmt::format("--min-wavelength {}: must be 0 (off) or a length below --window ({} mm)", minWavelength, window));
   if (!(minDepth > 0) || !std::isfinite(minDepth))
     throw Error(fmt::format("--min-depth {}: must be a positive depth (mm)", minDepth));
   if (!(margin >= 0) || !std::isfinite(margin))
     throw Error(fmt::format("--margin {}: must be a length of 0 or more (mm)", margin));
-  if (region && (!region->low.allFinite() || !region->high.allFinite() ||
-                 (region->low.array() >= region->high.array()).any()))
+  if (region &&
+      (!region->low.allFinite() || !region->high.allFinite() || (region->low.array() >= region->high.array()).any()))
     throw Error(fmt::format("--region {},{}: each minimum must be below its maximum", formatVector(region->low),
                             formatVector(region->high)));
 }
@@ -437,15 +447,17 @@ std::vector<ProfileDip> findProfileDips(const std::vector<double>& values, doubl
   return dips;
 }
 
-WrinkleMeasurement measureWrinkles(const SurfaceMesh& rest, const SurfaceMesh& deformed, const WrinkleOptions& options) {
+WrinkleMeasurement measureWrinkles(const SurfaceMesh& rest, const SurfaceMesh& deformed,
+                                   const WrinkleOptions& options) {
   WrinkleMeasurement m;
   m.frame = makeWrinkleFrame(options);
   requireSameTopology(rest, deformed);
   const MeshTopology topology = analyseTopology(rest);
   if (topology.inconsistentEdges > 0)
-    throw Error(fmt::format("{}: the rest surface is not consistently oriented ({} edge(s) traversed the same way by "
-                            "both of their triangles), so its normals are not defined",
-                            rest.file.string(), topology.inconsistentEdges));
+    throw Error(
+        fmt::format("{}: the rest surface is not consistently oriented ({} edge(s) traversed the same way by "
+                    "both of their triangles), so its normals are not defined",
+                    rest.file.string(), topology.inconsistentEdges));
 
   const ProfileSampler sampler(rest, deformed, m.frame, options);
   if (options.region) {
@@ -482,10 +494,10 @@ WrinkleMeasurement measureWrinkles(const SurfaceMesh& rest, const SurfaceMesh& d
   summarise(m.vertical, verticalSpacing);
   summarise(m.horizontal, horizontalSpacing);
   if (m.vertical.sampledProfiles == 0 && m.horizontal.sampledProfiles == 0)
-    throw Error(fmt::format("{}: no profile hits the rest surface inside the region (across {:.6g} to {:.6g} mm, up "
-                            "{:.6g} to {:.6g} mm, looking against outward {})",
-                            rest.file.string(), m.acrossLow, m.acrossHigh, m.upLow, m.upHigh,
-                            formatVector(options.outward)));
+    throw Error(
+        fmt::format("{}: no profile hits the rest surface inside the region (across {:.6g} to {:.6g} mm, up "
+                    "{:.6g} to {:.6g} mm, looking against outward {})",
+                    rest.file.string(), m.acrossLow, m.acrossHigh, m.upLow, m.upHigh, formatVector(options.outward)));
   judge(m);
   return m;
 }
@@ -505,8 +517,10 @@ nlohmann::json wrinkleMeasurementJson(const WrinkleMeasurement& m, const Wrinkle
                                                                            {"max", vectorJson(options.region->high)}}
                                                           : nlohmann::json()}};
   return {{"options", optionsJson},
-          {"frame", {{"outward", vectorJson(m.frame.outward)}, {"up", vectorJson(m.frame.up)},
-                     {"across", vectorJson(m.frame.across)}}},
+          {"frame",
+           {{"outward", vectorJson(m.frame.outward)},
+            {"up", vectorJson(m.frame.up)},
+            {"across", vectorJson(m.frame.across)}}},
           {"extent", {{"across", {m.acrossLow, m.acrossHigh}}, {"up", {m.upLow, m.upHigh}}}},
           {"vertical", directionJson(m.vertical, "up", "across")},
           {"horizontal", directionJson(m.horizontal, "across", "up")},

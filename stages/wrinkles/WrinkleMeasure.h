@@ -21,11 +21,11 @@ struct WrinkleOptions {
   Eigen::Vector3d up{0, 0, 1};        ///< "up" on the surface; its part along `outward` is dropped
   int profiles = 9;                   ///< profiles in each of the two directions
   double spacing = 0.25;              ///< mm between samples along a profile, measured across the rays
-  double window = 10;                 ///< mm: the wavelength the low-pass keeps half of (shorter: kept, longer: removed)
-  double minWavelength = 0;           ///< mm: the wavelength a second low-pass keeps half of (shorter relief, such as
-                                      ///< the voxel mesh's, is removed); 0: no such low-pass
-  double minDepth = 0.05;             ///< mm: a furrow is a dip at least this deep below its lower neighbouring crest
-  double margin = 5;                  ///< mm left out on each side of the surface's extent (default region only)
+  double window = 10;        ///< mm: the wavelength the low-pass keeps half of (shorter: kept, longer: removed)
+  double minWavelength = 0;  ///< mm: the wavelength a second low-pass keeps half of (shorter relief, such as
+                             ///< the voxel mesh's, is removed); 0: no such low-pass
+  double minDepth = 0.05;    ///< mm: a furrow is a dip at least this deep below its lower neighbouring crest
+  double margin = 5;         ///< mm left out on each side of the surface's extent (default region only)
   std::optional<WrinkleRegion> region;  ///< rest-coordinate box the samples must lie in; default: extent − margin
 
   /// Throws Error naming the option (--outward, --up, --profiles, ...) that is out of range.
@@ -82,10 +82,10 @@ struct Furrow {
 
 /// One profile line and what was found on it.
 struct WrinkleProfile {
-  double position = 0;      ///< the line's coordinate across its direction (across for vertical profiles), mm
-  int samples = 0;          ///< samples that hit the rest surface inside the region
-  int stretches = 0;        ///< runs of consecutive hits analysed separately (a gap splits the profile)
-  double sampledLength = 0;  ///< rest arc length of the stretches inside the region, mm
+  double position = 0;               ///< the line's coordinate across its direction (across for vertical profiles), mm
+  int samples = 0;                   ///< samples that hit the rest surface inside the region
+  int stretches = 0;                 ///< runs of consecutive hits analysed separately (a gap splits the profile)
+  double sampledLength = 0;          ///< rest arc length of the stretches inside the region, mm
   double maxNormalDisplacement = 0;  ///< largest |normal displacement| inside the region, before the high-pass, mm
   std::vector<Furrow> furrows;
 };
@@ -93,10 +93,10 @@ struct WrinkleProfile {
 /// The profiles of one direction and their summary.
 struct WrinkleDirection {
   std::vector<WrinkleProfile> profiles;
-  int sampledProfiles = 0;    ///< profiles with at least one stretch (the summary is over these)
+  int sampledProfiles = 0;  ///< profiles with at least one stretch (the summary is over these)
   int furrows = 0;
-  double meanFurrows = 0;     ///< furrows per sampled profile
-  double shareWithFurrow = 0;  ///< fraction of sampled profiles with at least one furrow
+  double meanFurrows = 0;              ///< furrows per sampled profile
+  double shareWithFurrow = 0;          ///< fraction of sampled profiles with at least one furrow
   double meanDepth = 0, maxDepth = 0;  ///< over all furrows, mm (0 if none)
   std::optional<double> meanSpacing;   ///< mean arc distance between successive furrows of a stretch, mm
 };

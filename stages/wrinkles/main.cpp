@@ -11,14 +11,14 @@
 #include <cctype>
 #include <sstream>
 
+#include "hexflesh/Version.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
-#include "hexflesh/stage/StageReport.h"
 #include "hexflesh/wrinkles/SurfaceFrame.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
-#include "hexflesh/Version.h"
 #include "hexflesh/wrinkles/WrinkleMeasure.h"
 
 namespace hexflesh {
@@ -51,7 +51,8 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
     numbers.push_back(value);
   }
   if (numbers.size() != count)
-    throw Error(fmt::format("{} {}: expected {} comma-separated numbers, found {}", option, text, count, numbers.size()));
+    throw Error(
+        fmt::format("{} {}: expected {} comma-separated numbers, found {}", option, text, count, numbers.size()));
   return numbers;
 }
 
@@ -120,10 +121,11 @@ int runWrinkles(WrinklesCommand& command) {
 int main(int argc, char** argv) {
   hexflesh::WrinklesCommand command;
   auto& measure = command.measure;
-  CLI::App app{"Counts and measures the furrows on a deformed surface (docs/wrinkles.md): vertical profiles (along\n"
-               "--up) cross horizontal furrows, horizontal ones (across) vertical furrows. The two surfaces must be\n"
-               "frames of one surface (same vertices and triangles), e.g. hexflesh-simulate's\n"
-               "sim/surfaces/<name>/<name>_00000.obj (rest) and a later frame. Lengths in mm."};
+  CLI::App app{
+      "Counts and measures the furrows on a deformed surface (docs/wrinkles.md): vertical profiles (along\n"
+      "--up) cross horizontal furrows, horizontal ones (across) vertical furrows. The two surfaces must be\n"
+      "frames of one surface (same vertices and triangles), e.g. hexflesh-simulate's\n"
+      "sim/surfaces/<name>/<name>_00000.obj (rest) and a later frame. Lengths in mm."};
   app.add_option("--rest", command.rest, "surface at rest (OBJ, STL or PLY)")->required()->check(CLI::ExistingFile);
   app.add_option("--deformed", command.deformed, "the same surface deformed")->required()->check(CLI::ExistingFile);
   app.add_option("--output", command.output, "JSON file to write")->required();

@@ -10,12 +10,12 @@
 #include <sstream>
 
 #include "Scratch.h"
-#include "hexflesh/tables/BindingTable.h"
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/hdf5/TableFile.h"
-#include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/solver/SolverModel.h"
+#include "hexflesh/tables/BindingTable.h"
+#include "hexflesh/tables/ElementsTable.h"
 
 namespace hexflesh {
 namespace {
@@ -25,7 +25,6 @@ using test::stageCommand;
 
 const std::string& kSkinBlock = test::kSkinBlockModel;
 constexpr double kSkullTop = -0.2;  // the skull slab's top face (data/small/skin_block/generate.py)
-
 
 std::string readText(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -39,7 +38,8 @@ class AssembleSkinBlock : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // ctest runs each test in a process of its own, in parallel: each process makes its own tables.
-    work_ = std::filesystem::temp_directory_path() / "hexflesh-tests" / ("AssembleSkinBlock-" + std::to_string(getpid()));
+    work_ =
+        std::filesystem::temp_directory_path() / "hexflesh-tests" / ("AssembleSkinBlock-" + std::to_string(getpid()));
     std::filesystem::remove_all(work_);
     std::filesystem::create_directories(work_);
     for (const char* name : {"voxelise", "layers", "fibres", "boundary", "bind"}) {

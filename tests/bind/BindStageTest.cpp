@@ -11,8 +11,8 @@
 #include "TestMeshes.h"
 #include "hexflesh/inputs/BindInputs.h"
 #include "hexflesh/tables/BindingTable.h"
-#include "hexflesh/util/Error.h"
 #include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -34,12 +34,18 @@ std::filesystem::path writeModel(const std::filesystem::path& folder, const std:
                                  const std::string& voxelSize = "0.5") {
   test::writeObj(test::makeBox({-5, -4, -3}, {66, 63, 9.5}, "halo"), (folder / "halo.obj").string());
   const auto path = folder / "model.yaml";
-  test::writeText(path, "units: {length: mm, time: ms, mass: g}\n"
-                        "surfaces:\n  skin: " + kData + "skin.ply\n  muscle: " + kData + "muscle.ply\n"
-                        "  skin_top: " + kData + "skin_top.ply\n  halo: halo.obj\n"
-                        "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
-                        "  - {name: muscle, level: 1, surfaces: [muscle], material: muscle}\n"
-                        "grid: {voxel_size: " + voxelSize + ", samples_per_axis: 2}\n" + visual);
+  test::writeText(path,
+                  "units: {length: mm, time: ms, mass: g}\n"
+                  "surfaces:\n  skin: " +
+                      kData + "skin.ply\n  muscle: " + kData +
+                      "muscle.ply\n"
+                      "  skin_top: " +
+                      kData +
+                      "skin_top.ply\n  halo: halo.obj\n"
+                      "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
+                      "  - {name: muscle, level: 1, surfaces: [muscle], material: muscle}\n"
+                      "grid: {voxel_size: " +
+                      voxelSize + ", samples_per_axis: 2}\n" + visual);
   return path;
 }
 
@@ -59,14 +65,16 @@ Nodes readNodes(const std::filesystem::path& elements) {
     nodes.position.push_back(x);
   }
   nodes.ofElement = model.elements.nodes;
-  for (const std::int32_t row : model.elements.voxel) nodes.elementIndex.push_back(model.voxels.index[std::size_t(row)]);
+  for (const std::int32_t row : model.elements.voxel)
+    nodes.elementIndex.push_back(model.voxels.index[std::size_t(row)]);
   return nodes;
 }
 
 /// docs/solver.md: x(p) = Σ_c N_c(t) x_c over the element's nodes in corner order, t_i = 1 − w_i.
 Eigen::Vector3d follow(const std::vector<Eigen::Vector3d>& nodePosition, const std::array<std::int32_t, 8>& corners,
                        const std::array<double, 3>& w) {
-  static constexpr int kFar[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  static constexpr int kFar[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                     {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   for (int c = 0; c < 8; ++c) {
     double n = 1;
@@ -138,8 +146,10 @@ TEST(BindStage, SkinBlockTopAndAHaloFollowTheNodesAtRestAndUnderAnAffineMap) {
     for (std::size_t v = 0; v < surface.mesh.vertices.size(); ++v) {
       const auto& corners = nodes.ofElement.at(std::size_t(surface.element[v]));
       const Eigen::Vector3d& p = surface.mesh.vertices[v];
-      ASSERT_LT((follow(nodes.position, corners, surface.weights[v]) - p).norm(), 1e-6) << surface.mesh.name << " " << v;
-      ASSERT_LT((follow(moved, corners, surface.weights[v]) - (a * p + b)).norm(), 1e-6) << surface.mesh.name << " " << v;
+      ASSERT_LT((follow(nodes.position, corners, surface.weights[v]) - p).norm(), 1e-6)
+          << surface.mesh.name << " " << v;
+      ASSERT_LT((follow(moved, corners, surface.weights[v]) - (a * p + b)).norm(), 1e-6)
+          << surface.mesh.name << " " << v;
     }
 
   const nlohmann::json report = readJson(work / "bind.report.json");
@@ -219,7 +229,8 @@ TEST(BindStage, UnchangedInputsAreSkippedAndAChangedSurfaceIsBoundAgain) {
 TEST(BindStage, BadInputsAreClearErrorsAndWriteNothing) {
   const auto folder = scratchFolder();
   const auto work = folder / "work";
-  const auto expectError = [&](const std::filesystem::path& model, const std::string& extra, const std::string& expected) {
+  const auto expectError = [&](const std::filesystem::path& model, const std::string& extra,
+                               const std::string& expected) {
     const auto run = runCommand(stage("bind", model, work, extra));
     EXPECT_EQ(run.exitCode, 1) << run.output;
     EXPECT_NE(run.output.find(expected), std::string::npos) << run.output;

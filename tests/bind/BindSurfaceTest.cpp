@@ -37,8 +37,8 @@ struct LBlock {
     for (std::int32_t i = 0; i < 30; ++i)
       for (std::int32_t j = 0; j < 24; ++j)
         for (std::int32_t k = 0; k < 14; ++k) {
-          if (i >= 15 && k >= 6) continue;                               // the L's notch
-          if (j >= 10 && j < 13 && k >= 2 && k < 4) continue;            // the tunnel along x
+          if (i >= 15 && k >= 6) continue;                     // the L's notch
+          if (j >= 10 && j < 13 && k >= 2 && k < 4) continue;  // the tunnel along x
           keyed.push_back({tileOrderKey(tiles, i, j, k), {i, j, k}});
         }
     std::sort(keyed.begin(), keyed.end());
@@ -94,8 +94,8 @@ TEST(BindSurface, AtRestTheBoundPositionsReproduceTheVertices) {
     const auto& voxel = block.index[std::size_t(bound.element[v])];
     const Eigen::Vector3d x = followElement([&](int c) { return block.node(voxel, c); }, bound.weights[v]);
     ASSERT_LT((x - mesh.vertices[v]).norm(), 1e-6) << "vertex " << v;
-    const bool extrapolated = std::any_of(bound.weights[v].begin(), bound.weights[v].end(),
-                                          [](double w) { return w < 0 || w > 1; });
+    const bool extrapolated =
+        std::any_of(bound.weights[v].begin(), bound.weights[v].end(), [](double w) { return w < 0 || w > 1; });
     (extrapolated ? outside : inside)++;
   }
   EXPECT_GT(inside, 5000);
@@ -122,10 +122,12 @@ TEST(BindSurface, BoundVerticesFollowAnAffineMapOfTheNodes) {
   int extrapolated = 0;
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
     const auto& voxel = block.index[std::size_t(bound.element[v])];
-    const Eigen::Vector3d x = followElement([&](int c) { return Eigen::Vector3d(a * block.node(voxel, c) + b); },
-                                            bound.weights[v]);
-    ASSERT_LT((x - (a * mesh.vertices[v] + b)).norm(), 1e-6) << "vertex " << v << " at " << mesh.vertices[v].transpose();
-    extrapolated += std::any_of(bound.weights[v].begin(), bound.weights[v].end(), [](double w) { return w < 0 || w > 1; });
+    const Eigen::Vector3d x =
+        followElement([&](int c) { return Eigen::Vector3d(a * block.node(voxel, c) + b); }, bound.weights[v]);
+    ASSERT_LT((x - (a * mesh.vertices[v] + b)).norm(), 1e-6)
+        << "vertex " << v << " at " << mesh.vertices[v].transpose();
+    extrapolated +=
+        std::any_of(bound.weights[v].begin(), bound.weights[v].end(), [](double w) { return w < 0 || w > 1; });
   }
   EXPECT_GT(extrapolated, 9000);
 }

@@ -8,8 +8,8 @@
 #include <numeric>
 #include <random>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/bind/NearestElement.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -102,8 +102,10 @@ TEST(NearestElement, EqualsBruteForceInHolesInGapsAndFarOutside) {
         const double d = model.frame.origin[a] + (v[a] + 0.5) * model.frame.voxelSize[a] - p[a];
         d2 += d * d;
       }
-      if (d2 < best) best = d2, sharing = 1;
-      else if (d2 == best) ++sharing;
+      if (d2 < best)
+        best = d2, sharing = 1;
+      else if (d2 == best)
+        ++sharing;
     }
     ties += sharing > 1;
   }
@@ -126,7 +128,8 @@ TEST(NearestElement, OneElementIsFoundFromAnywhere) {
   frame.voxels = {100, 90, 80};
   frame.voxelSize = {1, 2, 0.5};
   const NearestElement nearest(frame, {99, 0, 40});
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-1e4, 3e4, -2e4), Eigen::Vector3d(50, 90, 20), Eigen::Vector3d(1e6, 0, 0)})
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(-1e4, 3e4, -2e4), Eigen::Vector3d(50, 90, 20), Eigen::Vector3d(1e6, 0, 0)})
     EXPECT_EQ(nearest.find(p).element, 0);
   EXPECT_EQ(NearestElement(frame, {}).find(Eigen::Vector3d(1, 2, 3)).element, -1);
 }

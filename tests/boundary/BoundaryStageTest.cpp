@@ -17,12 +17,11 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
-using test::stageCommand;
 using test::scratchFolder;
+using test::stageCommand;
 
 const std::string kData = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/";
 const std::string kSkinBlock = kData + "model.yaml";
-
 
 struct Nodes {
   std::vector<std::int32_t> index, restriction, region;
@@ -112,10 +111,13 @@ TEST(BoundaryStage, ThreadsAndChunksWriteTheSameNodes) {
     const auto run = runCommand(stageCommand("boundary", work, std::string("--threads ") + threads));
     ASSERT_EQ(run.exitCode, 0) << run.output;
   }
-  EXPECT_EQ(runCommand("h5diff " + (folder / "1/boundary.h5").string() + " " + (folder / "2/boundary.h5").string()).exitCode, 0);
+  EXPECT_EQ(
+      runCommand("h5diff " + (folder / "1/boundary.h5").string() + " " + (folder / "2/boundary.h5").string()).exitCode,
+      0);
   const Nodes whole = readNodes(folder / "1/boundary.h5");
   std::map<std::array<std::int32_t, 3>, std::size_t> row;
-  for (std::size_t n = 0; n < whole.kind.size(); ++n) row[{whole.index[3 * n], whole.index[3 * n + 1], whole.index[3 * n + 2]}] = n;
+  for (std::size_t n = 0; n < whole.kind.size(); ++n)
+    row[{whole.index[3 * n], whole.index[3 * n + 1], whole.index[3 * n + 2]}] = n;
   std::vector<bool> seen(whole.kind.size(), false);
   for (int c = 0; c < 3; ++c) {
     const std::string spec = "--chunk " + std::to_string(c) + "/3";
@@ -139,11 +141,16 @@ TEST(BoundaryStage, ThreadsAndChunksWriteTheSameNodes) {
 /// The skin block's model.yaml with its own `boundary:` section and extra surfaces, mesh paths absolute.
 std::filesystem::path writeModel(const std::filesystem::path& folder, const std::string& boundary,
                                  const std::string& surfaces = "") {
-  const std::string text = "units: {length: mm, time: ms, mass: g}\n"
-                           "surfaces:\n  skin: " + kData + "skin.ply\n  skin_top: " + kData + "skin_top.ply\n"
-                           "  skull: " + kData + "skull.ply\n" + surfaces +
-                           "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
-                           "grid: {voxel_size: 0.5, samples_per_axis: 2}\n" + boundary;
+  const std::string text =
+      "units: {length: mm, time: ms, mass: g}\n"
+      "surfaces:\n  skin: " +
+      kData + "skin.ply\n  skin_top: " + kData +
+      "skin_top.ply\n"
+      "  skull: " +
+      kData + "skull.ply\n" + surfaces +
+      "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
+      "grid: {voxel_size: 0.5, samples_per_axis: 2}\n" +
+      boundary;
   const auto path = folder / "model.yaml";
   test::writeText(path, text);
   return path;
@@ -155,20 +162,24 @@ TEST(BoundaryStage, ASurfaceThatMissesAndOneFacingInwardAreReported) {
   for (auto& t : flipped.triangles) std::swap(t[1], t[2]);
   test::writeObj(flipped, (folder / "inward.obj").string());
   test::writeObj(test::makeBox({100, 100, 100}, {110, 110, 110}, "far"), (folder / "far.obj").string());
-  const auto model = writeModel(folder,
-                                "boundary:\n  surfaces:\n"
-                                "    - {surface: far, kind: rigid, placement: external}\n"
-                                "    - {surface: inward, kind: sliding, placement: external}\n",
-                                "  far: " + (folder / "far.obj").string() + "\n  inward: " + (folder / "inward.obj").string() + "\n");
+  const auto model =
+      writeModel(folder,
+                 "boundary:\n  surfaces:\n"
+                 "    - {surface: far, kind: rigid, placement: external}\n"
+                 "    - {surface: inward, kind: sliding, placement: external}\n",
+                 "  far: " + (folder / "far.obj").string() + "\n  inward: " + (folder / "inward.obj").string() + "\n");
   ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model.string())).exitCode, 0);
   const auto run = runCommand(stageCommand("boundary", folder / "work", "", model.string()));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("warning: surface 'far' restricts no node"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("warning: surface 'inward' restricts no node"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("surface 'inward' (" + (folder / "inward.obj").string() + ") is closed but encloses a negative"),
-            std::string::npos) << run.output;
+  EXPECT_NE(
+      run.output.find("surface 'inward' (" + (folder / "inward.obj").string() + ") is closed but encloses a negative"),
+      std::string::npos)
+      << run.output;
   EXPECT_NE(run.output.find("surface 'inward': 14641 of the 14641 nodes whose box it meets face along its normals"),
-            std::string::npos) << run.output;
+            std::string::npos)
+      << run.output;
   EXPECT_EQ(run.output.find("surface 'far' (" + (folder / "far.obj").string() + ") is closed but"), std::string::npos);
   const nlohmann::json report = readJson(folder / "work/boundary.report.json");
   EXPECT_EQ(report["surfaces"][0]["warnings"].size(), 1u);
@@ -200,7 +211,8 @@ TEST(BoundaryStage, BadInputFailsNamingTheCulpritAndWritesNothing) {
        {"model.yaml:11:", "boundary.surfaces[0].surface: no surface named 'bone'"}},
       {head + "{surface: skull, kind: glued, placement: external}\n",
        {"boundary.surfaces[0].kind: unknown kind 'glued' (known: rigid, sliding)"}},
-      {head + "{surface: skull, kind: rigid, placement: beside}\n", {"boundary.surfaces[0].placement: unknown placement"}},
+      {head + "{surface: skull, kind: rigid, placement: beside}\n",
+       {"boundary.surfaces[0].placement: unknown placement"}},
       {head + "{surface: skull, kind: sliding, placement: external, max_angle: 0}\n",
        {"boundary.surfaces[0].max_angle: must lie in (0, 180) degrees, got 0"}},
       {head + "{surface: skull, kind: sliding, placement: external, max_angle: 180}\n",

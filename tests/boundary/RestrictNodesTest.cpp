@@ -56,7 +56,8 @@ struct Boundary {
 
 Vector3d position(const VoxelModel& model, std::size_t n) {
   const auto& i = model.nodeIndex[n];
-  return {model.frame.planeCoordinate(0, i[0]), model.frame.planeCoordinate(1, i[1]), model.frame.planeCoordinate(2, i[2])};
+  return {model.frame.planeCoordinate(0, i[0]), model.frame.planeCoordinate(1, i[1]),
+          model.frame.planeCoordinate(2, i[2])};
 }
 
 // The block [0, 10] × [0, 8] × [0, 4] at 0.5 mm: nodes 0 … 20, 0 … 16, 0 … 8.
@@ -144,7 +145,8 @@ TEST(RestrictNodes, TiltedPlaneBesideASideFaceRestrictsItsNodesOnlyAboveTheTilt)
         expectedHits += hit;
         expected = hit && angleDegrees(outward, -normal) < threshold;
       }
-      ASSERT_EQ(nodes.kind[n], expected ? NodeKind::Rigid : NodeKind::Free) << index[0] << " " << index[1] << " " << index[2];
+      ASSERT_EQ(nodes.kind[n], expected ? NodeKind::Rigid : NodeKind::Free)
+          << index[0] << " " << index[1] << " " << index[2];
       const bool sideFace = index[0] == 20 && index[1] > 0 && index[1] < 16 && index[2] > 0 && index[2] < 8;
       faceNodes += sideFace && nodes.kind[n] == NodeKind::Rigid;
     }
@@ -196,8 +198,10 @@ TEST(RestrictNodes, InternalPlaneRestrictsTheFrontNodesOfTheElementsItIntersects
 TEST(RestrictNodes, ASurfaceThatMissesTheModelRestrictsNothing) {
   const VoxelModel model = block();
   Boundary boundary;
-  boundary.restrict(makeSquare({5, 4, -3}, {0, 0, 1}, 20, "far"), RestrictionKind::Sliding, RestrictionPlacement::External);
-  boundary.restrict(makeSquare({5, 4, 9}, {0, 0, 1}, 20, "above"), RestrictionKind::Rigid, RestrictionPlacement::Internal);
+  boundary.restrict(makeSquare({5, 4, -3}, {0, 0, 1}, 20, "far"), RestrictionKind::Sliding,
+                    RestrictionPlacement::External);
+  boundary.restrict(makeSquare({5, 4, 9}, {0, 0, 1}, 20, "above"), RestrictionKind::Rigid,
+                    RestrictionPlacement::Internal);
   BoundaryStatistics stats;
   const BoundaryNodes nodes = boundary.run(model, &stats);
   for (const NodeKind kind : nodes.kind) ASSERT_EQ(kind, NodeKind::Free);
@@ -225,10 +229,12 @@ TEST(RestrictNodes, InwardNormalsShowAsNodesFacingAlongTheSurface) {
 TEST(RestrictNodes, RigidRegionsComeFirstThenRigidSurfacesThenTheFirstSlidingSurface) {
   const VoxelModel model = block();
   Boundary boundary;
-  boundary.restrict(makeSquare({5, 4, -0.3}, {0, 0, 1}, 40, "lower"), RestrictionKind::Sliding, RestrictionPlacement::External);
+  boundary.restrict(makeSquare({5, 4, -0.3}, {0, 0, 1}, 40, "lower"), RestrictionKind::Sliding,
+                    RestrictionPlacement::External);
   boundary.restrict(test::makeBox({-5, -5, -3}, {15, 13, -0.2}, "skull"), RestrictionKind::Sliding,
                     RestrictionPlacement::External);
-  boundary.restrict(makeSquare({10.2, 4, 2}, {-1, 0, 0}, 40, "wall"), RestrictionKind::Rigid, RestrictionPlacement::External);
+  boundary.restrict(makeSquare({10.2, 4, 2}, {-1, 0, 0}, 40, "wall"), RestrictionKind::Rigid,
+                    RestrictionPlacement::External);
   RigidRegionSpec jaw{"jaw", RigidRegionSpec::Shape::InsideBox, {-1, -1, -1}, {2, 100, 100}, ""};
   RigidRegionSpec rim{"rim", RigidRegionSpec::Shape::OutsideBox, {-1, 0.1, -1}, {100, 100, 100}, ""};
   boundary.region(jaw);
@@ -240,12 +246,18 @@ TEST(RestrictNodes, RigidRegionsComeFirstThenRigidSurfacesThenTheFirstSlidingSur
     NodeKind kind = NodeKind::Free;
     std::int32_t region = -1, restriction = -1;
     double distance = 0;
-    if (index[0] <= 4) region = 0;  // x ≤ 2, boundary included
-    else if (index[1] == 0) region = 1;  // y < 0.1
-    else if (index[0] == 20) restriction = 2;
-    else if (index[2] == 0) restriction = 0, distance = 0.3;
-    if (region >= 0 || restriction == 2) kind = NodeKind::Rigid;
-    else if (restriction == 0) kind = NodeKind::Sliding;
+    if (index[0] <= 4)
+      region = 0;  // x ≤ 2, boundary included
+    else if (index[1] == 0)
+      region = 1;  // y < 0.1
+    else if (index[0] == 20)
+      restriction = 2;
+    else if (index[2] == 0)
+      restriction = 0, distance = 0.3;
+    if (region >= 0 || restriction == 2)
+      kind = NodeKind::Rigid;
+    else if (restriction == 0)
+      kind = NodeKind::Sliding;
     ASSERT_EQ(nodes.kind[n], kind) << index[0] << " " << index[1] << " " << index[2];
     ASSERT_EQ(nodes.rigidRegion[n], region);
     ASSERT_EQ(nodes.restriction[n], restriction);

@@ -101,7 +101,8 @@ TEST(SurfaceProximity, BoxOverlapMatchesTestingEveryTriangle) {
     const Vector3d half(size(random), size(random), size(random));
     bool expected = false;
     for (const auto& t : sphere.triangles)
-      expected |= triangleOverlapsBox(sphere.vertices[t[0]], sphere.vertices[t[1]], sphere.vertices[t[2]], centre, half);
+      expected |=
+          triangleOverlapsBox(sphere.vertices[t[0]], sphere.vertices[t[1]], sphere.vertices[t[2]], centre, half);
     ASSERT_EQ(proximity.overlapsBox(centre, half), expected) << centre.transpose();
     hits += expected;
   }

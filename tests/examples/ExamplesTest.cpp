@@ -13,10 +13,10 @@
 #include <sstream>
 
 #include "Scratch.h"
-#include "hexflesh/model/ModelDescription.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/boundary/SurfaceProximity.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/model/ModelDescription.h"
 
 #include <nlohmann/json.hpp>
 
@@ -30,8 +30,8 @@ using test::stageCommand;
 
 const fs::path kRealData = HEXFLESH_REAL_DATA;
 const std::string kPrepare = std::string(HEXFLESH_BINARY_DIR) + "/tools/prepare-example/hexflesh-prepare-example";
-const std::vector<std::string> kMuscles = {"frontalis_left",  "frontalis_right", "procerus_left",
-                                           "procerus_right",  "corrugator_left", "corrugator_right"};
+const std::vector<std::string> kMuscles = {"frontalis_left", "frontalis_right", "procerus_left",
+                                           "procerus_right", "corrugator_left", "corrugator_right"};
 
 std::string readBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -78,7 +78,8 @@ TEST(ForeheadPrepare, TissueIsClosedOutwardWithinTheThicknessAndPreparationIsDet
   }
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(folder / "a")) files.push_back(entry.path().filename().string());
-  EXPECT_EQ(files.size(), 4u + 2u * kMuscles.size() + 4u + 2u);  // 4 surfaces, muscles, centre lines, 4 strips, 2 models
+  EXPECT_EQ(files.size(),
+            4u + 2u * kMuscles.size() + 4u + 2u);  // 4 surfaces, muscles, centre lines, 4 strips, 2 models
   for (const auto& file : files) EXPECT_EQ(readBytes(folder / "a" / file), readBytes(folder / "b" / file)) << file;
 
   const SurfaceMesh bone = loadSurfaceMesh(kRealData / "bodyparts3d_head/FMA52734.stl", "bone");
@@ -114,7 +115,8 @@ TEST(ForeheadPrepare, TissueIsClosedOutwardWithinTheThicknessAndPreparationIsDet
   // the outer skin's area times T and that area times T shrunk by the curvature (the bone is convex).
   double skinArea = 0.0;
   for (const auto& t : skin.triangles)
-    skinArea += 0.5 * (skin.vertices[t[1]] - skin.vertices[t[0]]).cross(skin.vertices[t[2]] - skin.vertices[t[0]]).norm();
+    skinArea +=
+        0.5 * (skin.vertices[t[1]] - skin.vertices[t[0]]).cross(skin.vertices[t[2]] - skin.vertices[t[0]]).norm();
   EXPECT_LT(volume, skinArea * thickness);
   EXPECT_GT(volume, 0.85 * skinArea * thickness);
   for (const auto& muscle : kMuscles) {
@@ -175,8 +177,8 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
   const auto kind = boundary.read<std::uint8_t>("nodes/kind");
   std::int64_t sliding = 0, held = 0;
   for (std::size_t n = 0; n < kind.size(); ++n) {
-    const Eigen::Vector3d p = grid.origin + Eigen::Vector3d(index[3 * n], index[3 * n + 1], index[3 * n + 2])
-                                                .cwiseProduct(grid.voxel);
+    const Eigen::Vector3d p =
+        grid.origin + Eigen::Vector3d(index[3 * n], index[3 * n + 1], index[3 * n + 2]).cwiseProduct(grid.voxel);
     if (kind[n] == 1) {
       // Beyond the box but by less than a voxel: a node on a cut face, not one inside the forehead.
       double beyond = -1e300;

@@ -27,7 +27,8 @@ SurfaceMesh arcTube() {
     const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0.0), centre = kArcCentre + kArcRadius * radial;
     for (int a = 0; a < around; ++a) {
       const double phi = 2 * M_PI * a / around;
-      mesh.vertices.push_back(centre + kTubeRadius * (std::cos(phi) * radial + std::sin(phi) * Eigen::Vector3d::UnitZ()));
+      mesh.vertices.push_back(centre +
+                              kTubeRadius * (std::cos(phi) * radial + std::sin(phi) * Eigen::Vector3d::UnitZ()));
     }
   }
   const int first = int(mesh.vertices.size());

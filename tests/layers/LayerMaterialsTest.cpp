@@ -24,8 +24,11 @@ enum MaterialColumn { kBase = 0, kLayerA = 1, kLayerB = 2, kEpidermis = 3, kMusc
 
 LayerMaterialSetup testSetup(std::vector<LayerBand> layers, int volumes) {
   LayerMaterialSetup setup;
-  setup.materials = {{"base", 0.034, 0.49, 1.0e-3}, {"a", 0.0814, 0.49, 1.1e-3}, {"b", 0.2, 0.45, 1.2e-3},
-                     {"epi", 48.0, 0.49, 1.3e-3}, {"muscle", 0.5, 0.49, 1.05e-3}};
+  setup.materials = {{"base", 0.034, 0.49, 1.0e-3},
+                     {"a", 0.0814, 0.49, 1.1e-3},
+                     {"b", 0.2, 0.45, 1.2e-3},
+                     {"epi", 48.0, 0.49, 1.3e-3},
+                     {"muscle", 0.5, 0.49, 1.05e-3}};
   setup.volumeMaterial = {kBase, kMuscle};
   setup.volumeMaterial.resize(std::size_t(volumes));
   setup.carrier = 0;
@@ -44,7 +47,7 @@ struct LayerRun {
 };
 
 LayerRun run(const std::vector<test::TestVolume>& volumes, const SurfaceMesh& outer, const GridSpec& grid,
-        const LayerMaterialSetup& setup, ChunkSpec chunk = {}) {
+             const LayerMaterialSetup& setup, ChunkSpec chunk = {}) {
   LayerRun result;
   result.model = test::voxelise(volumes, grid, chunk);
   std::vector<const SurfaceMesh*> meshes;
@@ -58,7 +61,8 @@ LayerRun run(const std::vector<test::TestVolume>& volumes, const SurfaceMesh& ou
   const VoxeliseSetup plan = planVoxelise(meshes, bounds, grid, chunk);
   const RayScene scene(meshes);
   const double spacing = std::min({plan.frame.voxelSize[0], plan.frame.voxelSize[1], plan.frame.voxelSize[2]});
-  const SkinDistance distance(outer, plan.frame.origin, spacing, setup.deepestLayerEnd() + 2 * std::sqrt(3.0) * spacing);
+  const SkinDistance distance(outer, plan.frame.origin, spacing,
+                              setup.deepestLayerEnd() + 2 * std::sqrt(3.0) * spacing);
   const auto intersected = intersectedVoxels(outer, plan.frame, plan.box);
   result.materials =
       computeLayerMaterials(scene, LevelRules(levels), plan, result.model, setup, distance, intersected, &result.stats);
@@ -126,14 +130,17 @@ TEST(LayerMaterials, AMuscleInsideTheDermisKeepsItsMaterial) {
   for (std::size_t e = 0; e < r.model.elements.voxel.size(); ++e) {
     const auto& v = r.index(e);
     const Vector3d centre = (Vector3d(v[0], v[1], v[2]) + Vector3d::Constant(0.5)) * 0.5;
-    const bool inMuscle = centre.x() > 1 && centre.x() < 3 && centre.y() > 1 && centre.y() < 3 && centre.z() > 2.5 &&
-                          centre.z() < 3.5;
+    const bool inMuscle =
+        centre.x() > 1 && centre.x() < 3 && centre.y() > 1 && centre.y() < 3 && centre.z() > 2.5 && centre.z() < 3.5;
     const bool inDermis = centre.z() > 2;
     muscleElements += inMuscle;
     EXPECT_NEAR(r.weight(e, kMuscle), inMuscle ? 1.0 : 0.0, 1e-12);
     EXPECT_NEAR(r.weight(e, kLayerA), inDermis && !inMuscle ? 1.0 : 0.0, 1e-12);
     EXPECT_NEAR(r.weight(e, kBase), !inDermis ? 1.0 : 0.0, 1e-12);
-    EXPECT_DOUBLE_EQ(r.materials.shearModulus[e], setup.materials[inMuscle ? kMuscle : inDermis ? kLayerA : kBase].shearModulus());
+    EXPECT_DOUBLE_EQ(r.materials.shearModulus[e], setup.materials[inMuscle   ? kMuscle
+                                                                  : inDermis ? kLayerA
+                                                                             : kBase]
+                                                      .shearModulus());
   }
   EXPECT_EQ(muscleElements, 4 * 4 * 2);
 }
@@ -164,8 +171,9 @@ TEST_P(EpidermisTypes, TypesAndWeightsOfARowOfElements) {
     EXPECT_EQ(int(r.materials.epidermisType[e]), type);
     EXPECT_NEAR(r.weight(e, kEpidermis), type ? 0.1 : 0.0, 1e-15);
     EXPECT_NEAR(r.weight(e, kBase), type ? 0.9 : 1.0, 1e-15);
-    const double mu = type ? 0.9 * setup.materials[kBase].shearModulus() + 0.1 * setup.materials[kEpidermis].shearModulus()
-                           : setup.materials[kBase].shearModulus();
+    const double mu =
+        type ? 0.9 * setup.materials[kBase].shearModulus() + 0.1 * setup.materials[kEpidermis].shearModulus()
+             : setup.materials[kBase].shearModulus();
     EXPECT_NEAR(r.materials.shearModulus[e], mu, 1e-12 * mu);
   }
 }

@@ -12,12 +12,11 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
-using test::stageCommand;
 using test::scratchFolder;
+using test::stageCommand;
 
 const std::string kData = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/";
 const std::string kSkinBlock = kData + "model.yaml";
-
 
 struct Materials {
   std::vector<std::string> names;
@@ -106,9 +105,12 @@ TEST(LayersStage, ThreadsAndChunksGiveTheSameTables) {
   EXPECT_EQ(one.weights, two.weights);
   EXPECT_EQ(one.type, two.type);
   EXPECT_EQ(one.mu, two.mu);
-  EXPECT_EQ(runCommand("h5diff " + (folder / "1/materials.h5").string() + " " + (folder / "2/materials.h5").string()).exitCode, 0);
+  EXPECT_EQ(runCommand("h5diff " + (folder / "1/materials.h5").string() + " " + (folder / "2/materials.h5").string())
+                .exitCode,
+            0);
   std::map<std::array<std::int32_t, 3>, std::size_t> whole;
-  for (std::size_t e = 0; e < one.type.size(); ++e) whole[{one.index[3 * e], one.index[3 * e + 1], one.index[3 * e + 2]}] = e;
+  for (std::size_t e = 0; e < one.type.size(); ++e)
+    whole[{one.index[3 * e], one.index[3 * e + 1], one.index[3 * e + 2]}] = e;
   const std::size_t columns = one.names.size();
   std::size_t compared = 0;
   for (int c = 0; c < 3; ++c) {
@@ -133,12 +135,17 @@ TEST(LayersStage, ThreadsAndChunksGiveTheSameTables) {
 /// The skin block's model.yaml with `layers` replaced, and the mesh paths made absolute.
 std::filesystem::path writeModel(const std::filesystem::path& folder, const std::string& layers,
                                  const std::string& extraVolume = "") {
-  const std::string text = "units: {length: mm, time: ms, mass: g}\n"
-                           "surfaces:\n  skin: " + kData + "skin.ply\n  muscle: " + kData + "muscle.ply\n"
-                           "  skin_top: " + kData + "skin_top.ply\n"
-                           "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
-                           "  - {name: muscle, level: 1, surfaces: [muscle], material: muscle}\n" + extraVolume +
-                           "grid: {voxel_size: 0.5, samples_per_axis: 4}\n" + layers;
+  const std::string text =
+      "units: {length: mm, time: ms, mass: g}\n"
+      "surfaces:\n  skin: " +
+      kData + "skin.ply\n  muscle: " + kData +
+      "muscle.ply\n"
+      "  skin_top: " +
+      kData +
+      "skin_top.ply\n"
+      "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
+      "  - {name: muscle, level: 1, surfaces: [muscle], material: muscle}\n" +
+      extraVolume + "grid: {voxel_size: 0.5, samples_per_axis: 4}\n" + layers;
   const auto path = folder / "model.yaml";
   test::writeText(path, text);
   return path;

@@ -49,7 +49,8 @@ double segmentDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b) 
 double triangleDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
   const Vector3d n = (b - a).cross(c - a).normalized();
   const Vector3d q = p - n * n.dot(p - a);
-  const bool inside = (b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 && (a - c).cross(q - c).dot(n) >= 0;
+  const bool inside =
+      (b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 && (a - c).cross(q - c).dot(n) >= 0;
   if (inside) return std::abs(n.dot(p - a));
   return std::min({segmentDistance(p, a, b), segmentDistance(p, b, c), segmentDistance(p, c, a)});
 }
@@ -70,7 +71,8 @@ TEST(SkinDistance, TheBandHoldsExactDistancesAndEveryVoxelWithinIt) {
         const Vector3d centre(-6 + (i + 0.5) * h, -6 + (j + 0.5) * h, -6 + (k + 0.5) * h);
         double exact = std::numeric_limits<double>::infinity();
         for (const auto& t : sphere.triangles)
-          exact = std::min(exact, triangleDistance(centre, sphere.vertices[t[0]], sphere.vertices[t[1]], sphere.vertices[t[2]]));
+          exact = std::min(
+              exact, triangleDistance(centre, sphere.vertices[t[0]], sphere.vertices[t[1]], sphere.vertices[t[2]]));
         const bool inside = centre.norm() < radius - 0.01;
         float value = 0;
         const bool active = accessor.probeValue(openvdb::Coord(i, j, k), value);
@@ -94,8 +96,7 @@ TEST(SkinDistance, PlaneDepthsAreExactAlsoNextToTheSurface) {
   top.triangles = {{0, 1, 2}, {0, 2, 3}};
   const SkinDistance distance(top, {0, 0, 0}, 0.5, 2.0);
   SkinDistance::Cursor cursor(distance);
-  for (double z = 0.8; z < 2.3; z += 0.0137)
-    EXPECT_NEAR(cursor.depth({1.13, 0.71, z}), 2.3 - z, 2e-6) << "z " << z;
+  for (double z = 0.8; z < 2.3; z += 0.0137) EXPECT_NEAR(cursor.depth({1.13, 0.71, z}), 2.3 - z, 2e-6) << "z " << z;
   double low = 0, high = 0;
   ASSERT_TRUE(cursor.depthBounds({1.25, 1.25, 1.25}, {0.2, 0.2, 0.2}, low, high));
   EXPECT_NEAR(low, 1.05 - 0.2, 1e-5);  // slope 1 along z only

@@ -86,9 +86,10 @@ TEST(SurfaceMesh, DegenerateTrianglesAreTolerated) {
 TEST(SurfaceMesh, NonFiniteCoordinatesAndEmptyMeshesAreErrors) {
   const auto folder = scratchFolder();
   test::writeText(folder / "nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
-  test::writeText(folder / "inf.ply",
-                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n");
+  test::writeText(
+      folder / "inf.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n");
   test::writeText(folder / "empty.obj", "# nothing here\n");
   const std::string nan = errorOf([&] { loadSurfaceMesh(folder / "nan.obj", "skin"); });
   EXPECT_NE(nan.find("nan.obj"), std::string::npos) << nan;
@@ -97,7 +98,8 @@ TEST(SurfaceMesh, NonFiniteCoordinatesAndEmptyMeshesAreErrors) {
   EXPECT_NE(inf.find("inf.ply"), std::string::npos) << inf;
   const std::string empty = errorOf([&] { loadSurfaceMesh(folder / "empty.obj", "skin"); });
   EXPECT_NE(empty.find("empty.obj"), std::string::npos) << empty;
-  EXPECT_NE(errorOf([&] { loadSurfaceMesh(folder / "missing.stl", "skin"); }).find("does not exist"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadSurfaceMesh(folder / "missing.stl", "skin"); }).find("does not exist"),
+            std::string::npos);
 }
 
 }  // namespace

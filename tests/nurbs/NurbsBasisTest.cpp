@@ -100,7 +100,8 @@ TEST(NurbsBasis, SecondDerivativesMatchFiniteDifferencesOfFirst) {
   const int p = c.degree, n = static_cast<int>(c.knots.size()) - p - 1;
   for (double u : {0.1, 0.3, 0.42, 0.7, 0.95}) {
     const int span = findKnotSpan(p, c.knots.data(), n, u);
-    double all[3 * (kMaxNurbsDegree + 1)], values[kMaxNurbsDegree + 1], plus[kMaxNurbsDegree + 1], minus[kMaxNurbsDegree + 1];
+    double all[3 * (kMaxNurbsDegree + 1)], values[kMaxNurbsDegree + 1], plus[kMaxNurbsDegree + 1],
+        minus[kMaxNurbsDegree + 1];
     basisFunctionDerivatives(span, u, p, c.knots.data(), 2, all);
     const double h = 1e-6;
     basisFunctionsWithDerivatives(span, u + h, p, c.knots.data(), values, plus);

@@ -21,7 +21,8 @@ std::vector<Eigen::Vector3d> interiorPoints(const NurbsVolume& volume, int count
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < count; ++i) {
     Eigen::Vector3d point;
-    evaluateNurbsVolume(volume, Eigen::Vector3d(unit(random), 0.02 + 0.96 * unit(random), 0.02 + 0.98 * unit(random)), point);
+    evaluateNurbsVolume(volume, Eigen::Vector3d(unit(random), 0.02 + 0.96 * unit(random), 0.02 + 0.98 * unit(random)),
+                        point);
     points.push_back(point);
   }
   return points;
@@ -75,7 +76,8 @@ TEST(NurbsFibreDirection, ElementMeanOfSampleDirectionsFollowsTheArcAtTheElement
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b)
         for (int c = 0; c < 4; ++c) {
-          const Eigen::Vector3d sample = centre + 0.5 * Eigen::Vector3d((a + 0.5) / 4 - 0.5, (b + 0.5) / 4 - 0.5, (c + 0.5) / 4 - 0.5);
+          const Eigen::Vector3d sample =
+              centre + 0.5 * Eigen::Vector3d((a + 0.5) / 4 - 0.5, (b + 0.5) / 4 - 0.5, (c + 0.5) / 4 - 0.5);
           const NurbsInverse inverse = invertNurbsVolumeFrom(lattice, sample, previous, options);
           if (!inverse.converged()) continue;  // outside the tube: not a muscle sample
           Eigen::Vector3d direction;

@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/util/Error.h"
 #include "hexflesh/nurbs/NurbsFibreDirection.h"
 #include "hexflesh/nurbs/NurbsFile.h"
 #include "hexflesh/nurbs/NurbsVolume.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -41,7 +41,8 @@ struct ArcTube {
     return test::tubeMesh(
         [&](double s, double phi) {
           const Eigen::Vector3d radial = axisPoint(s).normalized();
-          return Eigen::Vector3d(axisPoint(s) + radius * (std::cos(phi) * radial + std::sin(phi) * Eigen::Vector3d::UnitZ()));
+          return Eigen::Vector3d(axisPoint(s) +
+                                 radius * (std::cos(phi) * radial + std::sin(phi) * Eigen::Vector3d::UnitZ()));
         },
         [&](double s) { return axisPoint(s); }, 161, 96);
   }
@@ -113,8 +114,9 @@ TEST(FitMuscleTube, ArcTubeRecoversAxisRadiusAndFibres) {
       for (double depth : {0.1, 0.5, 0.9}) {
         const double theta = tube.angle * (0.1 + 0.8 * b / 20.0), phi = 2 * test::kPi * a / 12;
         const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0);
-        const Eigen::Vector3d x = tube.bend * radial + (1 - depth) * 0.8 * tube.radius *
-                                                           (std::cos(phi) * radial + std::sin(phi) * Eigen::Vector3d::UnitZ());
+        const Eigen::Vector3d x =
+            tube.bend * radial +
+            (1 - depth) * 0.8 * tube.radius * (std::cos(phi) * radial + std::sin(phi) * Eigen::Vector3d::UnitZ());
         const NurbsInverse inverse = invertNurbsVolume(lattice, x, options);
         ASSERT_TRUE(inverse.converged());
         Eigen::Vector3d direction;
@@ -144,7 +146,8 @@ TEST(FitMuscleTube, BadInputsNameTheMuscleAndTheDefect) {
     fitNurbsMuscleTube(empty, FitMuscleTubeOptions{});
     FAIL();
   } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("muscle 'frontalis' (frontalis.obj): the mesh has no triangles"), std::string::npos)
+    EXPECT_NE(std::string(error.what()).find("muscle 'frontalis' (frontalis.obj): the mesh has no triangles"),
+              std::string::npos)
         << error.what();
   }
   FitMuscleTubeOptions options;
@@ -153,7 +156,8 @@ TEST(FitMuscleTube, BadInputsNameTheMuscleAndTheDefect) {
     options.check();
     FAIL();
   } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("--stations 40 must be at least --rows 50"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("--stations 40 must be at least --rows 50"), std::string::npos)
+        << error.what();
   }
   // A centre line that misses the mesh: the cross-sections are empty.
   const StraightTube tube;

@@ -17,8 +17,8 @@ struct Shape {
 
 std::vector<Shape> shapes() {
   std::vector<Shape> result;
-  for (const NurbsSurface& surface :
-       {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5), test::wavyPeriodicTube(2), test::wavyPeriodicTube(9)}) {
+  for (const NurbsSurface& surface : {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5),
+                                      test::wavyPeriodicTube(2), test::wavyPeriodicTube(9)}) {
     Shape shape;
     shape.volume = makeNurbsVolumeFromSurface(surface);
     shape.lattice = buildNurbsInverseLattice(shape.volume);

@@ -26,7 +26,8 @@ TEST(NurbsSurface, CylinderReproducesExactPoints) {
 }
 
 TEST(NurbsSurface, PartialsMatchCentralDifferences) {
-  for (const NurbsSurface& surface : {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5), test::wavyPeriodicTube(3)}) {
+  for (const NurbsSurface& surface :
+       {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5), test::wavyPeriodicTube(3)}) {
     ASSERT_FALSE(findNurbsSurfaceDefect(surface).has_value()) << surface.name;
     const double h = 1e-6;
     for (double u : {0.013, 0.2, 0.37, 0.61, 0.88}) {
@@ -40,7 +41,8 @@ TEST(NurbsSurface, PartialsMatchCentralDifferences) {
           evaluateNurbsSurface(surface, Eigen::Vector2d(u, v) + step, plus);
           evaluateNurbsSurface(surface, Eigen::Vector2d(u, v) - step, minus);
           const Eigen::Vector3d difference = (plus - minus) / (2 * h);
-          EXPECT_LE((partials.col(d) - difference).norm(), 1e-6 * (1 + difference.norm())) << surface.name << " " << u << " " << v;
+          EXPECT_LE((partials.col(d) - difference).norm(), 1e-6 * (1 + difference.norm()))
+              << surface.name << " " << u << " " << v;
         }
       }
     }

@@ -7,9 +7,9 @@
 #include <functional>
 #include <random>
 
+#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/nurbs/NurbsCurve.h"
 #include "hexflesh/nurbs/NurbsSurface.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh::test {
 
@@ -81,11 +81,12 @@ inline NurbsSurface bentTube(double bendRadius, double tubeRadius, double angle)
   surface.knots[1] = {0, 0, 0, 1, 1, 1};
   const double half = 0.5 * angle;
   for (int j = 0; j < 3; ++j) {
-    const double rotation = j * half, scale = j == 1 ? 1.0 / std::cos(half) : 1.0, weight = j == 1 ? std::cos(half) : 1.0;
+    const double rotation = j * half, scale = j == 1 ? 1.0 / std::cos(half) : 1.0,
+                 weight = j == 1 ? std::cos(half) : 1.0;
     for (int i = 0; i < 9; ++i) {
       const Eigen::Vector3d generatrix(bendRadius + circle.controlPoints[i].x(), 0.0, circle.controlPoints[i].y());
-      const Eigen::Vector3d point(scale * generatrix.x() * std::cos(rotation), scale * generatrix.x() * std::sin(rotation),
-                                  generatrix.z());
+      const Eigen::Vector3d point(scale * generatrix.x() * std::cos(rotation),
+                                  scale * generatrix.x() * std::sin(rotation), generatrix.z());
       surface.controlPoints.push_back(point);
       surface.weights.push_back(circle.weights[i] * weight);
     }
@@ -110,8 +111,8 @@ inline NurbsSurface wavyPeriodicTube(unsigned seed) {
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < distinct; ++i) {
       const double angle = 2 * kPi * i / distinct, radius = 5.0 + 1.5 * std::sin(0.9 * j) + jitter(random);
-      points[i + distinct * j] = Eigen::Vector3d(3.0 * std::sin(0.7 * j) + radius * std::cos(angle),
-                                                 radius * std::sin(angle), 8.0 * j);
+      points[i + distinct * j] =
+          Eigen::Vector3d(3.0 * std::sin(0.7 * j) + radius * std::cos(angle), radius * std::sin(angle), 8.0 * j);
       weights[i + distinct * j] = weight(random);
     }
   for (int j = 0; j < rows; ++j)

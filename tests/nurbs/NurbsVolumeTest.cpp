@@ -6,8 +6,8 @@
 #include <random>
 
 #include "NurbsTestShapes.h"
-#include "hexflesh/util/Error.h"
 #include "hexflesh/nurbs/NurbsBasis.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 namespace {
@@ -59,7 +59,8 @@ NurbsVolume randomVolume(std::array<int, 3> degrees, unsigned seed) {
   }
   for (int i = 0; i < volume.counts[0] * volume.counts[1] * volume.counts[2]; ++i) {
     const double w = 0.5 + unit(random);
-    volume.homogeneousControlPoints.emplace_back(w * 10 * unit(random), w * 10 * unit(random), w * 10 * unit(random), w);
+    volume.homogeneousControlPoints.emplace_back(w * 10 * unit(random), w * 10 * unit(random), w * 10 * unit(random),
+                                                 w);
   }
   return volume;
 }
@@ -118,7 +119,8 @@ TEST(NurbsVolume, CylinderVolumeBlendsSurfaceAndAxisAlongStraightLines) {
       }
   for (double v : {0.0, 0.3, 1.0})
     EXPECT_LE((nurbsVolumeCentralPoint(volume, v) - Eigen::Vector3d(0, 0, height * v)).norm(), 1e-12 * height);
-  for (const Eigen::Vector3d& u : {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.6, 0.7, 0.05), Eigen::Vector3d(0.93, 0.5, 0.9)})
+  for (const Eigen::Vector3d& u :
+       {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.6, 0.7, 0.05), Eigen::Vector3d(0.93, 0.5, 0.9)})
     expectJacobianMatchesCentralDifferences(volume, u);
 }
 
@@ -144,7 +146,8 @@ TEST(NurbsVolume, BentTubeCentralCurveIsTheExactArc) {
       EXPECT_LT(along, tube);
       EXPECT_NEAR((onSurface - onAxis).norm(), tube, 1e-12 * bend);
     }
-  for (const Eigen::Vector3d& u : {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.6, 0.7, 0.05), Eigen::Vector3d(0.93, 0.5, 0.9)})
+  for (const Eigen::Vector3d& u :
+       {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.6, 0.7, 0.05), Eigen::Vector3d(0.93, 0.5, 0.9)})
     expectJacobianMatchesCentralDifferences(volume, u);
 }
 
@@ -163,7 +166,8 @@ TEST(NurbsVolume, PeriodicSurfaceVolumeWrapsAndUsesDistinctPointsForTheCentre) {
   evaluateNurbsVolume(volume, Eigen::Vector3d(0.25, 0.5, 0.5), a);
   evaluateNurbsVolume(volume, Eigen::Vector3d(-0.75, 0.5, 0.5), b);
   EXPECT_LE((a - b).norm(), 1e-12 * 50);
-  for (const Eigen::Vector3d& u : {Eigen::Vector3d(0.01, 0.2, 0.3), Eigen::Vector3d(0.6, 0.7, 0.05), Eigen::Vector3d(0.99, 0.5, 0.9)})
+  for (const Eigen::Vector3d& u :
+       {Eigen::Vector3d(0.01, 0.2, 0.3), Eigen::Vector3d(0.6, 0.7, 0.05), Eigen::Vector3d(0.99, 0.5, 0.9)})
     expectJacobianMatchesCentralDifferences(volume, u);
 }
 
@@ -177,8 +181,9 @@ TEST(NurbsVolume, CheckNamesTheDefect) {
     checkNurbsVolume(volume, "muscle 'm'");
     FAIL();
   } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("muscle 'm': knot vector 1 has 8 values but control count 5 + degree 3 + 1 = 9"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(error.what()).find("muscle 'm': knot vector 1 has 8 values but control count 5 + degree 3 + 1 = 9"),
+        std::string::npos)
         << error.what();
   }
   NurbsSurface bad = test::nurbsCylinder(1, 1);
@@ -196,7 +201,8 @@ TEST(NurbsVolumeEvaluator, AgreesWithTheGeneralEvaluation) {
   std::mt19937 random(17);
   std::uniform_real_distribution<double> unit(-0.1, 1.1);  // also outside the domain: clamped and wrapped alike
   std::vector<NurbsVolume> volumes;
-  for (const NurbsSurface& surface : {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5), test::wavyPeriodicTube(6)})
+  for (const NurbsSurface& surface :
+       {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5), test::wavyPeriodicTube(6)})
     volumes.push_back(makeNurbsVolumeFromSurface(surface));
   volumes.push_back(randomVolume({3, 2, 2}, 5));
   for (const auto& volume : volumes) {

@@ -67,7 +67,8 @@ std::map<std::string, int> withReport(std::map<std::string, int> jobs) {
 class Pipeline : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!haveSnakemake()) GTEST_SKIP() << "snakemake is not installed (scripts/install-deps.sh): pipeline tests skipped";
+    if (!haveSnakemake())
+      GTEST_SKIP() << "snakemake is not installed (scripts/install-deps.sh): pipeline tests skipped";
     for (const std::string stage : {"bind", "assemble", "simulate"})
       if (!fs::exists(executable(stage, "hexflesh-" + stage)))
         GTEST_SKIP() << "hexflesh-" << stage << " is not built: pipeline tests skipped";
@@ -82,10 +83,10 @@ class Pipeline : public ::testing::Test {
 TEST_F(Pipeline, DryRunListsEveryStageAndChunk) {
   const CommandResult result = runCommand(run(model(), folder_ / "work", "--chunks 4 --dry-run"));
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  const std::map<std::string, int> expected = {
-      {"voxelise_chunk", 4}, {"layers_chunk", 4}, {"fibres_chunk", 4}, {"boundary_chunk", 4},
-      {"merge_voxelise", 1}, {"merge_layers", 1}, {"merge_fibres", 1}, {"merge_boundary", 1},
-      {"bind", 1},           {"assemble", 1},     {"simulate", 1},     {"all", 1}};
+  const std::map<std::string, int> expected = {{"voxelise_chunk", 4}, {"layers_chunk", 4},   {"fibres_chunk", 4},
+                                               {"boundary_chunk", 4}, {"merge_voxelise", 1}, {"merge_layers", 1},
+                                               {"merge_fibres", 1},   {"merge_boundary", 1}, {"bind", 1},
+                                               {"assemble", 1},       {"simulate", 1},       {"all", 1}};
   EXPECT_EQ(jobCounts(result.output), withReport(expected)) << result.output;
   EXPECT_FALSE(fs::exists(folder_ / "work" / "elements.h5"));
 }
@@ -131,7 +132,8 @@ TEST_F(Pipeline, FourChunksGiveTheUnchunkedModel) {
   ASSERT_EQ(whole.exitCode, 0) << whole.output;
   const CommandResult chunked = runCommand(run(model(), folder_ / "chunked", "--chunks 4"));
   ASSERT_EQ(chunked.exitCode, 0) << chunked.output;
-  for (const std::string table : {"elements.h5", "materials.h5", "fibres.h5", "boundary.h5", "binding.h5", "model.h5"}) {
+  for (const std::string table :
+       {"elements.h5", "materials.h5", "fibres.h5", "boundary.h5", "binding.h5", "model.h5"}) {
     const CommandResult diff =
         runCommand("h5diff " + (folder_ / "whole" / table).string() + " " + (folder_ / "chunked" / table).string());
     EXPECT_EQ(diff.exitCode, 0) << table << ":\n" << diff.output;
@@ -178,7 +180,9 @@ TEST_F(Pipeline, KilledStageResumesToTheSameResults) {
                         " 2>&1 &\nrun=$!\n"
                         "stage=\nwhile [ -z \"$stage\" ]; do\n"
                         "  kill -0 $run 2> /dev/null || exit 3\n"
-                        "  stage=$(pgrep -f 'hexflesh-layers --model " + model().string() + "')\n"
+                        "  stage=$(pgrep -f 'hexflesh-layers --model " +
+                        model().string() +
+                        "')\n"
                         "  sleep 0.01\n"
                         "done\n"
                         "kill -KILL $run $stage\nwait $run\nexit 0\n");

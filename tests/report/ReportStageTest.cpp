@@ -17,13 +17,13 @@
 #include <sstream>
 
 #include "Scratch.h"
-#include "hexflesh/stage/StageSummary.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/report/ReportHtml.h"
 #include "hexflesh/report/ReportInputs.h"
 #include "hexflesh/report/ReportPictures.h"
 #include "hexflesh/solver/SolverModel.h"
 #include "hexflesh/solver/SyntheticModels.h"
+#include "hexflesh/stage/StageSummary.h"
 
 namespace hexflesh {
 namespace {
@@ -117,8 +117,8 @@ TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
   const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + out.string() + " --width " +
                                             std::to_string(kWidth) + " --height " + std::to_string(kHeight)));
   ASSERT_EQ(run.exitCode, 0) << run.output;
-  const std::set<std::string> pictures{"cut.png", "cut-layers.png", "fibres.png", "boundary.png", "skin-before.png",
-                                       "skin-after.png"};
+  const std::set<std::string> pictures{"cut.png",      "cut-layers.png",  "fibres.png",
+                                       "boundary.png", "skin-before.png", "skin-after.png"};
   std::set<std::string> files;
   for (const auto& entry : fs::directory_iterator(out)) files.insert(entry.path().filename().string());
   std::set<std::string> expected = pictures;

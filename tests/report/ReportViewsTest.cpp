@@ -4,10 +4,10 @@
 #include <cmath>
 #include <set>
 
-#include "hexflesh/util/Error.h"
 #include "hexflesh/report/ReportInputs.h"
 #include "hexflesh/report/ReportViews.h"
 #include "hexflesh/solver/SyntheticModels.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::report {
 namespace {
@@ -132,10 +132,10 @@ TEST(ReportInputs, DominantLayerSplitsTheCarrierByItsLayersMaterials) {
   // Materials: 0 stratum, 1 dermis, 2 hypodermis, 3 muscle. Carrier "skin" with the epidermis (0) and
   // one layer (1); its own material 2; muscle another volume.
   const std::vector<std::string> materials{"stratum_corneum", "dermis", "hypodermis", "muscle"};
-  const std::vector<double> weights{0.6, 0.4, 0, 0,    // mostly epidermis
-                                    0.1, 0.5, 0.4, 0,  // dermis
-                                    0, 0.2, 0.3, 0.5,  // half muscle: other volumes
-                                    0, 0.1, 0.9, 0};   // below the layers
+  const std::vector<double> weights{0.6, 0.4, 0,   0,    // mostly epidermis
+                                    0.1, 0.5, 0.4, 0,    // dermis
+                                    0,   0.2, 0.3, 0.5,  // half muscle: other volumes
+                                    0,   0.1, 0.9, 0};   // below the layers
   const std::vector<double> carrier{1, 1, 0.5, 1};
   const ElementCategories layers = dominantLayers(weights, materials, carrier, "skin", {"dermis"}, {1}, 0);
   ASSERT_EQ(layers.names.size(), 4u);

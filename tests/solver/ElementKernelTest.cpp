@@ -40,8 +40,9 @@ Result evaluate(const Vec3 (&u)[kCorners], double mu, double kappa, double hourg
                 std::vector<FibreStress> fibres = {}) {
   const ElementShape shape = computeElementShape(kVoxel);
   Result result;
-  computeElementForces(shape, u, float(mu), float(kappa), float(hourglass), int(fibres.size()),
-                       [&](int k) { return fibres[k]; }, result.force, &result.diagnostics);
+  computeElementForces(
+      shape, u, float(mu), float(kappa), float(hourglass), int(fibres.size()), [&](int k) { return fibres[k]; },
+      result.force, &result.diagnostics);
   return result;
 }
 
@@ -118,7 +119,7 @@ TEST(ElementKernel, AffineDeformationGivesTheAnalyticStressAndNoHourglassForce) 
 }
 
 TEST(ElementKernel, RigidRotationOfNinetyDegreesGivesNoForce) {
-  const Matrix R{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};  // 90° about z
+  const Matrix R{{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}};                                  // 90° about z
   const Matrix R2 = testing::multiply(R, Matrix{{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}});  // then 90° about x
   for (const Matrix& rotation : {R, R2}) {
     Vec3 u[kCorners];
@@ -177,8 +178,9 @@ TEST(ElementKernel, ACubeInPureBendingStoresTheBendingEnergyOfAnIncompressiblePl
     u[c][0] = static_cast<float>(curvature * x * z);
   }
   ElementDiagnostics diagnostics;
-  computeElementForces(shape, u, float(mu), float(kappa), float(Scenario{}.hourglassCoefficient), 0,
-                       [](int) { return FibreStress{}; }, force, &diagnostics);
+  computeElementForces(
+      shape, u, float(mu), float(kappa), float(Scenario{}.hourglassCoefficient), 0, [](int) { return FibreStress{}; },
+      force, &diagnostics);
   const double plateEnergy = 4.0 * mu * curvature * curvature * std::pow(h, 5) / 24.0;
   EXPECT_NEAR(diagnostics.strainEnergy, 0.0, 1e-12);
   EXPECT_NEAR(diagnostics.hourglassEnergy, plateEnergy, 1e-4 * plateEnergy);

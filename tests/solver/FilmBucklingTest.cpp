@@ -17,7 +17,7 @@ namespace {
 
 using testing::prepareNodeArrays;
 
-constexpr double kVoxel = 0.5, kLength = 40.0, kDepth = 10.0;  // mm
+constexpr double kVoxel = 0.5, kLength = 40.0, kDepth = 10.0;                  // mm
 constexpr double kFilmYoung = 2.0, kSubstrateYoung = 0.0814, kPoisson = 0.49;  // the forehead's outer layer and dermis
 
 double criticalStrain() { return 0.25 * std::pow(3.0 * kSubstrateYoung / kFilmYoung, 2.0 / 3.0); }
@@ -64,9 +64,9 @@ SolverModel filmStrip() {
 }
 
 struct Wrinkles {
-  double rms = 0;       ///< of the top's height over the middle 60% after removing a parabola, mm
-  int crests = 0;       ///< local maxima standing at least 0.02 mm above the lower of their two sides
-  double spacing = 0;   ///< mean distance between successive crests, mm (0 with fewer than two)
+  double rms = 0;      ///< of the top's height over the middle 60% after removing a parabola, mm
+  int crests = 0;      ///< local maxima standing at least 0.02 mm above the lower of their two sides
+  double spacing = 0;  ///< mean distance between successive crests, mm (0 with fewer than two)
 };
 
 /// Compresses the strip by `strain` over 10 ms, holds it for 10 ms and measures the top surface.
@@ -128,7 +128,8 @@ Wrinkles compress(BackendKind backend, double strain) {
   std::vector<double> crestAt;
   for (std::size_t i = 1; i + 1 < r.size(); ++i) {
     if (!(r[i] > r[i - 1] && r[i] >= r[i + 1])) continue;
-    const double left = *std::min_element(r.begin(), r.begin() + i), right = *std::min_element(r.begin() + i + 1, r.end());
+    const double left = *std::min_element(r.begin(), r.begin() + i),
+                 right = *std::min_element(r.begin() + i + 1, r.end());
     if (r[i] - std::max(left, right) >= 0.02) crestAt.push_back(xs[i]);
   }
   result.crests = int(crestAt.size());

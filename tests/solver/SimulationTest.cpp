@@ -9,10 +9,10 @@
 #include <iterator>
 
 #include "SolverTestSupport.h"
-#include "hexflesh/util/Error.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/solver/Simulation.h"
 #include "hexflesh/solver/SimulationOutput.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
 namespace {
@@ -127,9 +127,9 @@ TEST(ScenarioFile, CurvesInterpolateAndMistakesAreNamed) {
 
   EXPECT_NE(expectError([] { parseScenario(R"({"dampng": 1})", "s.json"); }).find("unknown key 'dampng'"),
             std::string::npos);
-  EXPECT_NE(expectError([] { parseScenario(R"({"activations": {"m": [[1, 0], [0, 1]]}})", "s.json"); })
-                .find("activations.m"),
-            std::string::npos);
+  EXPECT_NE(
+      expectError([] { parseScenario(R"({"activations": {"m": [[1, 0], [0, 1]]}})", "s.json"); }).find("activations.m"),
+      std::string::npos);
   EXPECT_NE(expectError([] { parseScenario(R"({"activations": {"m": [[0, 2]]}})", "s.json"); }).find("outside [0, 1]"),
             std::string::npos);
   EXPECT_NE(expectError([] { parseScenario("{not json", "s.json"); }).find("not valid JSON"), std::string::npos);
@@ -218,7 +218,8 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
   }
   EXPECT_EQ(vertex, skin.element.size());
   EXPECT_EQ(faces, skin.triangles.size());
-  EXPECT_TRUE(std::filesystem::exists(folder / "sim" / "surfaces" / "skin" / fmt::format("skin_{:05d}.obj", frames - 1)));
+  EXPECT_TRUE(
+      std::filesystem::exists(folder / "sim" / "surfaces" / "skin" / fmt::format("skin_{:05d}.obj", frames - 1)));
 }
 
 TEST(Simulate, StopsOnABlowUpNamingTheStepAndTheWorstElementAndKeepsTheFrames) {

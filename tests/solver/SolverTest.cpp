@@ -72,7 +72,8 @@ TEST_P(SolverOnBackend, UniaxialStretchMatchesTheAnalyticNeoHookeanStressAndForc
       EXPECT_NEAR(element.cauchy[2], 0.0, 0.005 * reference.axialCauchy);
     }
     // The width shrinks by the analytic lateral stretch.
-    const double width = frame.displacement[findNode(model, n, n, n)].y - frame.displacement[findNode(model, n, 0, n)].y;
+    const double width =
+        frame.displacement[findNode(model, n, n, n)].y - frame.displacement[findNode(model, n, 0, n)].y;
     EXPECT_NEAR(width, (reference.lateralStretch - 1.0) * n, 0.005 * std::abs(reference.lateralStretch - 1.0) * n);
   }
 }
@@ -300,9 +301,11 @@ TEST_P(SolverOnBackend, SlidingNodesKeepTheirSignedDistanceAndRigidNodesStayPut)
   const double radius = 20.0;
   auto sphere = [&](double x, double y, double z) {
     return std::sqrt((x - centre[0]) * (x - centre[0]) + (y - centre[1]) * (y - centre[1]) +
-                     (z - centre[2]) * (z - centre[2])) - radius;
+                     (z - centre[2]) * (z - centre[2])) -
+           radius;
   };
-  model.slidingSurfaces.push_back(sampleDistanceField("sphere", {-1, -1, -1}, {0.05, 0.05, 0.05}, {141, 141, 41}, sphere));
+  model.slidingSurfaces.push_back(
+      sampleDistanceField("sphere", {-1, -1, -1}, {0.05, 0.05, 0.05}, {141, 141, 41}, sphere));
   for (std::size_t n = 0; n < model.nodeCount(); ++n) {
     const auto& ijk = model.nodeIjk[n];
     if (ijk[0] == 0) {
@@ -326,7 +329,8 @@ TEST_P(SolverOnBackend, SlidingNodesKeepTheirSignedDistanceAndRigidNodesStayPut)
     for (std::size_t n = 0; n < model.nodeCount(); ++n) {
       const auto X = model.nodePosition(n);
       if (model.nodeKind[n] == NodeKindCode::Sliding) {
-        EXPECT_NEAR(sphere(X[0] + u[n][0], X[1] + u[n][1], X[2] + u[n][2]), model.slidingDistance[n], 1e-4) << "node " << n;
+        EXPECT_NEAR(sphere(X[0] + u[n][0], X[1] + u[n][1], X[2] + u[n][2]), model.slidingDistance[n], 1e-4)
+            << "node " << n;
         maxSlide = std::max(maxSlide, std::hypot(u[n][0], u[n][1]));
       } else if (model.nodeKind[n] == NodeKindCode::Rigid) {
         EXPECT_EQ(u[n][0], 0.0);

@@ -43,7 +43,8 @@ inline Matrix neoHookeanCauchy(const Matrix& F, double mu, double kappa) {
   Matrix sigma{};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      sigma[i][j] = mu * std::pow(J, -5.0 / 3.0) * (B[i][j] - (i == j ? I1 / 3.0 : 0.0)) + (i == j ? kappa * (J - 1.0) : 0.0);
+      sigma[i][j] =
+          mu * std::pow(J, -5.0 / 3.0) * (B[i][j] - (i == j ? I1 / 3.0 : 0.0)) + (i == j ? kappa * (J - 1.0) : 0.0);
   return sigma;
 }
 
@@ -110,10 +111,10 @@ inline std::string backendName(const ::testing::TestParamInfo<BackendKind>& info
 }
 
 /// Skips the test when it asks for CUDA but no device is present.
-#define HEXFLESH_SKIP_WITHOUT_DEVICE(kind)                                                    \
-  do {                                                                                        \
+#define HEXFLESH_SKIP_WITHOUT_DEVICE(kind)                                                             \
+  do {                                                                                                 \
     if ((kind) == ::hexflesh::solver::BackendKind::Cuda && !::hexflesh::solver::cudaDeviceAvailable()) \
-      GTEST_SKIP() << "no CUDA device";                                                       \
+      GTEST_SKIP() << "no CUDA device";                                                                \
   } while (0)
 
 }  // namespace hexflesh::solver::testing

@@ -11,11 +11,10 @@ namespace hexflesh {
 namespace {
 
 using test::runCommand;
-using test::stageCommand;
 using test::scratchFolder;
+using test::stageCommand;
 
 const std::string& kSkinBlock = test::kSkinBlockModel;
-
 
 struct Fibres {
   std::vector<std::int32_t> index;  ///< K × 3 element grid indices
@@ -38,7 +37,8 @@ TEST(FibresStage, StraightTubeFibresLieWithinATenthOfADegreeOfItsAxis) {
   const VoxelModel model = readVoxelModel(work / "elements.h5");
   ASSERT_GT(fibres.weight.size(), 1000u);
   double muscleWeight = 0;
-  for (std::size_t row = 0; row < model.voxels.index.size(); ++row) muscleWeight += model.voxels.volumeWeights[2 * row + 1];
+  for (std::size_t row = 0; row < model.voxels.index.size(); ++row)
+    muscleWeight += model.voxels.volumeWeights[2 * row + 1];
   double listed = 0;
   for (std::size_t k = 0; k < fibres.weight.size(); ++k) {
     listed += fibres.weight[k];
@@ -64,8 +64,8 @@ TEST(FibresStage, ThreadsAndChunksGiveTheSameFibres) {
   // Chunks: each owned element's direction is bitwise the whole run's.
   std::map<std::array<std::int32_t, 3>, std::array<double, 3>> whole;
   for (std::size_t k = 0; k < one.weight.size(); ++k)
-    whole[{one.index[3 * k], one.index[3 * k + 1], one.index[3 * k + 2]}] = {one.direction[3 * k], one.direction[3 * k + 1],
-                                                                             one.direction[3 * k + 2]};
+    whole[{one.index[3 * k], one.index[3 * k + 1], one.index[3 * k + 2]}] = {
+        one.direction[3 * k], one.direction[3 * k + 1], one.direction[3 * k + 2]};
   std::size_t compared = 0;
   for (int c = 0; c < 3; ++c) {
     const std::string spec = "--chunk " + std::to_string(c) + "/3";
@@ -76,7 +76,8 @@ TEST(FibresStage, ThreadsAndChunksGiveTheSameFibres) {
     for (std::size_t k = 0; k < chunk.weight.size(); ++k) {
       const auto it = whole.find({chunk.index[3 * k], chunk.index[3 * k + 1], chunk.index[3 * k + 2]});
       ASSERT_NE(it, whole.end());
-      EXPECT_EQ(it->second, (std::array<double, 3>{chunk.direction[3 * k], chunk.direction[3 * k + 1], chunk.direction[3 * k + 2]}));
+      EXPECT_EQ(it->second, (std::array<double, 3>{chunk.direction[3 * k], chunk.direction[3 * k + 1],
+                                                   chunk.direction[3 * k + 2]}));
       ++compared;
     }
   }

@@ -6,8 +6,8 @@
 
 #include "Scratch.h"
 #include "TestMeshes.h"
-#include "hexflesh/vdb/VoxelGridFile.h"
 #include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
 namespace {
@@ -18,7 +18,8 @@ using test::scratchFolder;
 const std::string kVoxelise = test::executable("voxelise", "hexflesh-voxelise");
 const std::string kSkinBlock = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml";
 
-std::string voxeliseCommand(const std::string& model, const std::filesystem::path& work, const std::string& extra = "") {
+std::string voxeliseCommand(const std::string& model, const std::filesystem::path& work,
+                            const std::string& extra = "") {
   return kVoxelise + " --model " + model + " --work " + work.string() + " " + extra;
 }
 
@@ -37,9 +38,11 @@ std::map<std::string, std::map<std::array<int, 3>, double>> gridValues(const std
   for (const auto& base : *grids) {
     auto& grid = values[base->getName()];
     if (auto floats = openvdb::gridPtrCast<openvdb::FloatGrid>(base))
-      for (auto it = floats->cbeginValueOn(); it; ++it) grid[{it.getCoord().x(), it.getCoord().y(), it.getCoord().z()}] = *it;
+      for (auto it = floats->cbeginValueOn(); it; ++it)
+        grid[{it.getCoord().x(), it.getCoord().y(), it.getCoord().z()}] = *it;
     if (auto ints = openvdb::gridPtrCast<openvdb::Int32Grid>(base))
-      for (auto it = ints->cbeginValueOn(); it; ++it) grid[{it.getCoord().x(), it.getCoord().y(), it.getCoord().z()}] = *it;
+      for (auto it = ints->cbeginValueOn(); it; ++it)
+        grid[{it.getCoord().x(), it.getCoord().y(), it.getCoord().z()}] = *it;
   }
   return values;
 }
@@ -152,10 +155,13 @@ TEST(VoxeliseStage, BadInputFailsNamingTheCulpritAndLeavesNoOutput) {
     return (folder / name).string();
   };
   test::writeObj(test::makeBox({0, 0, 0}, {2, 2, 2}), folder / "box.obj");
-  const std::string open = write("open.yaml", "  skin: " + std::string(HEXFLESH_REAL_DATA) + "/demosthenes-low-res.obj\n");
-  expectFailureNaming(voxeliseCommand(open, folder / "w1"), folder / "w1", {"'skin'", "67 boundary edge", "demosthenes"});
+  const std::string open =
+      write("open.yaml", "  skin: " + std::string(HEXFLESH_REAL_DATA) + "/demosthenes-low-res.obj\n");
+  expectFailureNaming(voxeliseCommand(open, folder / "w1"), folder / "w1",
+                      {"'skin'", "67 boundary edge", "demosthenes"});
   const std::string missing = write("missing.yaml", "  skin: nowhere.obj\n");
-  expectFailureNaming(voxeliseCommand(missing, folder / "w2"), folder / "w2", {"missing.yaml:3", "surfaces.skin", "nowhere.obj"});
+  expectFailureNaming(voxeliseCommand(missing, folder / "w2"), folder / "w2",
+                      {"missing.yaml:3", "surfaces.skin", "nowhere.obj"});
   test::writeText(folder / "nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
   const std::string nan = write("nan.yaml", "  skin: nan.obj\n");
   expectFailureNaming(voxeliseCommand(nan, folder / "w3"), folder / "w3", {"nan.obj", "non-finite"});

@@ -58,8 +58,8 @@ TEST(Voxelise, SkinBlockOfThePaperHasItsElementAndNodeCounts) {
 }
 
 TEST(Voxelise, MuscleInsideSkinOverwritesIt) {
-  const VoxelModel model =
-      voxelise({{makeBox({0, 0, 0}, {10, 10, 10}, "skin"), 0}, {makeBox({2, 2, 2}, {5, 5, 5}, "muscle"), 1}}, cubes(1.0));
+  const VoxelModel model = voxelise(
+      {{makeBox({0, 0, 0}, {10, 10, 10}, "skin"), 0}, {makeBox({2, 2, 2}, {5, 5, 5}, "muscle"), 1}}, cubes(1.0));
   int muscleVoxels = 0;
   for (std::size_t row = 0; row < model.voxels.index.size(); ++row) {
     const auto& v = model.voxels.index[row];
@@ -73,8 +73,8 @@ TEST(Voxelise, MuscleInsideSkinOverwritesIt) {
 }
 
 TEST(Voxelise, MusclePokingOutOfTheSkinIsIgnoredOutside) {
-  const VoxelModel model =
-      voxelise({{makeBox({0, 0, 0}, {10, 10, 10}, "skin"), 0}, {makeBox({8, 2, 2}, {14, 5, 5}, "muscle"), 1}}, cubes(1.0));
+  const VoxelModel model = voxelise(
+      {{makeBox({0, 0, 0}, {10, 10, 10}, "skin"), 0}, {makeBox({8, 2, 2}, {14, 5, 5}, "muscle"), 1}}, cubes(1.0));
   EXPECT_EQ(model.frame.voxels, (std::array<std::int32_t, 3>{10, 10, 10}));  // the grid covers level 0 only
   double muscle = 0;
   for (std::size_t row = 0; row < model.voxels.index.size(); ++row) muscle += weightOf(model, row, 1);

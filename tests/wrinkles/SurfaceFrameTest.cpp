@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "Scratch.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/wrinkles/SurfaceFrame.h"
-#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 namespace {

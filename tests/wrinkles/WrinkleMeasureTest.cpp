@@ -249,9 +249,11 @@ TEST(WrinkleMeasure, FurrowsShallowerThanTheMinimumDepthAreNotCounted) {
   const SurfaceMesh rest = makeSheet(kSize, kStep, flatSheet);
   const WrinkleOptions options;  // 0.05 mm
   // 2A = 0.04 mm (0.0375 after the high-pass): none; 2A = 0.06 mm (0.05625): all ten.
-  const WrinkleMeasurement shallow = measureWrinkles(rest, makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.02, 5)), options);
+  const WrinkleMeasurement shallow =
+      measureWrinkles(rest, makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.02, 5)), options);
   EXPECT_EQ(shallow.vertical.furrows + shallow.horizontal.furrows, 0);
-  const WrinkleMeasurement deeper = measureWrinkles(rest, makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.03, 5)), options);
+  const WrinkleMeasurement deeper =
+      measureWrinkles(rest, makeSheet(kSize, kStep, flatSheet, horizontalFurrows(0.03, 5)), options);
   EXPECT_EQ(deeper.vertical.furrows, 10 * options.profiles);
 }
 
@@ -286,7 +288,8 @@ TEST(WrinkleMeasure, EitherOrientationOfTheMeshReadsTheSame) {
   SurfaceMesh flippedRest = rest, flippedDeformed = deformed;
   for (auto* mesh : {&flippedRest, &flippedDeformed})
     for (auto& t : mesh->triangles) std::swap(t[1], t[2]);
-  const WrinkleMeasurement a = measureWrinkles(rest, deformed, {}), b = measureWrinkles(flippedRest, flippedDeformed, {});
+  const WrinkleMeasurement a = measureWrinkles(rest, deformed, {}),
+                           b = measureWrinkles(flippedRest, flippedDeformed, {});
   ASSERT_EQ(a.vertical.furrows, b.vertical.furrows);
   for (std::size_t p = 0; p < a.vertical.profiles.size(); ++p)
     for (std::size_t k = 0; k < a.vertical.profiles[p].furrows.size(); ++k)

@@ -32,7 +32,8 @@ inline SheetPlacement cylinderSheet(double radius) {
 /// The sheet over s, t in [0, size] with vertices every `step`, each moved by height(s, t) along its normal;
 /// triangles split along the same diagonal, facing the outward side.
 inline SurfaceMesh makeSheet(double size, double step, const SheetPlacement& place,
-                             const std::function<double(double s, double t)>& height = {}, const std::string& name = "sheet") {
+                             const std::function<double(double s, double t)>& height = {},
+                             const std::string& name = "sheet") {
   SurfaceMesh mesh;
   mesh.name = name;
   const int n = int(std::lround(size / step));

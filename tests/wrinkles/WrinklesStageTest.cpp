@@ -25,16 +25,18 @@ struct Files {
 Files writeSheets(const std::filesystem::path& folder) {
   Files files{folder / "rest.obj", folder / "deformed.obj", folder / "small.obj", folder / "out" / "wrinkles.json"};
   test::writeObj(test::makeSheet(60, 0.5, test::flatSheet), files.rest.string());
-  test::writeObj(test::makeSheet(60, 0.5, test::flatSheet, [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
-                 files.deformed.string());
+  test::writeObj(
+      test::makeSheet(60, 0.5, test::flatSheet, [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
+      files.deformed.string());
   test::writeObj(test::makeSheet(30, 0.5, test::flatSheet), files.small.string());
   return files;
 }
 
 TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
   const Files files = writeSheets(scratchFolder());
-  const auto result = runCommand(kWrinkles + " --rest " + files.rest.string() + " --deformed " + files.deformed.string() +
-                                 " --outward 0,-1,0 --up 0,0,1 --profiles 5 --output " + files.output.string());
+  const auto result =
+      runCommand(kWrinkles + " --rest " + files.rest.string() + " --deformed " + files.deformed.string() +
+                 " --outward 0,-1,0 --up 0,0,1 --profiles 5 --output " + files.output.string());
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_NE(result.output.find("verdict: horizontal furrows"), std::string::npos) << result.output;
   std::ifstream in(files.output);
@@ -44,7 +46,8 @@ TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
   EXPECT_EQ(report["options"]["profiles"], 5);
   EXPECT_DOUBLE_EQ(report["options"]["window"].get<double>(), 10.0);
   ASSERT_EQ(report["vertical"]["profiles"].size(), 5u);
-  const double kept = 1 - std::exp(-2 * M_PI * M_PI * std::pow(report["options"]["low_pass_sigma"].get<double>(), 2) / 25);
+  const double kept =
+      1 - std::exp(-2 * M_PI * M_PI * std::pow(report["options"]["low_pass_sigma"].get<double>(), 2) / 25);
   for (const auto& profile : report["vertical"]["profiles"]) {
     ASSERT_EQ(profile["furrow_count"], 10);
     EXPECT_NEAR(profile["furrows"][0]["up"].get<double>(), 7.5, 0.26);
@@ -62,7 +65,8 @@ TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
                 .exitCode,
             0);
   std::ifstream first(files.output), second(again);
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(first), {}), std::string(std::istreambuf_iterator<char>(second), {}));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(first), {}),
+            std::string(std::istreambuf_iterator<char>(second), {}));
 }
 
 TEST(WrinklesStage, RefusesBadInputsNamingTheFileOrOption) {

@@ -6,10 +6,10 @@
 #include <fstream>
 
 #include "VolumeMesh.h"
+#include "hexflesh/mesh/WriteBinaryPly.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/mesh/WriteBinaryPly.h"
 
 namespace hexflesh::prepare {
 
@@ -33,7 +33,8 @@ int prepareArmadillo(const ArmadilloOptions& o) {
   SurfaceMesh body = loadSurfaceMesh(o.source, "body");
   requireClosed(body);
   const double sourceVolume = enclosedVolume(body);
-  if (!(sourceVolume > 0.0)) throw Error(fmt::format("{}: the mesh encloses no volume (normals inward?)", o.source.string()));
+  if (!(sourceVolume > 0.0))
+    throw Error(fmt::format("{}: the mesh encloses no volume (normals inward?)", o.source.string()));
   // Millimetres: the scale that makes the volume `elements` voxels, so that the grid has about that many
   // elements (a voxel becomes one when more than half of it lies inside).
   const double scale = std::cbrt(o.elements * o.modelVoxel * o.modelVoxel * o.modelVoxel / sourceVolume);
@@ -47,10 +48,11 @@ int prepareArmadillo(const ArmadilloOptions& o) {
   low = scaled.min();
   high = scaled.max();
   const double volume = enclosedVolume(body);
-  logInfo("body: {} triangles, scale {:.4f} mm per unit, {:.1f} x {:.1f} x {:.1f} mm, volume {:.0f} mm³ = {:.0f} voxels of "
-          "{} mm",
-          body.triangles.size(), scale, high.x() - low.x(), high.y() - low.y(), high.z() - low.z(), volume,
-          volume / std::pow(o.modelVoxel, 3), o.modelVoxel);
+  logInfo(
+      "body: {} triangles, scale {:.4f} mm per unit, {:.1f} x {:.1f} x {:.1f} mm, volume {:.0f} mm³ = {:.0f} voxels of "
+      "{} mm",
+      body.triangles.size(), scale, high.x() - low.x(), high.y() - low.y(), high.z() - low.z(), volume,
+      volume / std::pow(o.modelVoxel, 3), o.modelVoxel);
 
   // The core: the body shrunk by coreDepth (inside the distance grid's band, or deeper, where it is
   // negative throughout). Thin limbs have none.
@@ -92,7 +94,8 @@ int prepareArmadillo(const ArmadilloOptions& o) {
       "layers:\n  volume: body\n  outer_surface: body\n"
       "  layers:\n    - {{name: dermis, material: dermis, start_depth: 0, thickness: {3}}}\n\n"
       "# The soles are rigid: every node within {4} mm of the ground.\n"
-      "boundary:\n  rigid_regions:\n    - {{name: feet, box: {{min: [{5:.2f}, -1.00, {6:.2f}], max: [{7:.2f}, {4}, {8:.2f}]}}}}\n",
+      "boundary:\n  rigid_regions:\n    - {{name: feet, box: {{min: [{5:.2f}, -1.00, {6:.2f}], max: [{7:.2f}, {4}, "
+      "{8:.2f}]}}}}\n",
       o.coreDepth, o.modelVoxel, o.samples, o.dermis, o.feet, low.x() - 1.0, low.z() - 1.0, high.x() + 1.0,
       high.z() + 1.0);
   output.commit();

@@ -9,10 +9,10 @@
 #include <fstream>
 
 #include "VolumeMesh.h"
+#include "hexflesh/mesh/WriteBinaryPly.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
-#include "hexflesh/mesh/WriteBinaryPly.h"
 
 namespace hexflesh::prepare {
 namespace {
@@ -143,7 +143,8 @@ SurfaceMesh muscleStrip(const SurfaceMesh& muscle, const Eigen::Vector3d& axis, 
   const auto muscleGrid = meshDistanceGrid(muscle, voxel, closing + 4.0 * voxel, 4.0 * voxel);
   DenseField dilated = DenseField::covering(bounds.min(), bounds.max(), voxel, int(std::ceil(closing / voxel)) + 4);
   const auto& muscleTree = muscleGrid->tree();
-  dilated.fill([&](const openvdb::Coord& c, const Eigen::Vector3d&) { return float(muscleTree.getValue(c) - closing); });
+  dilated.fill(
+      [&](const openvdb::Coord& c, const Eigen::Vector3d&) { return float(muscleTree.getValue(c) - closing); });
   const SurfaceMesh dilatedMesh = levelSetMesh(dilated, {}, 0.0, muscle.name + " dilated");
   const auto dilatedGrid = meshDistanceGrid(dilatedMesh, voxel, 4.0 * voxel, closing + 4.0 * voxel);
   const auto& dilatedTree = dilatedGrid->tree();
@@ -171,11 +172,13 @@ SurfaceMesh boneSheetStrip(const SurfaceMesh& muscle, const openvdb::FloatGrid& 
   low.x() = centre - halfWidth;
   high.x() = centre + halfWidth;
   const double voxel = bone.voxelSize().x();
-  DenseField sheet = DenseField::covering(low - Eigen::Vector3d(0, outer, 0), high + Eigen::Vector3d(0, outer, 0), voxel, 4);
+  DenseField sheet =
+      DenseField::covering(low - Eigen::Vector3d(0, outer, 0), high + Eigen::Vector3d(0, outer, 0), voxel, 4);
   const auto& boneTree = bone.tree();
   sheet.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
     const double d = boneTree.getValue(c);
-    return float(std::max({inner - d, d - outer, std::abs(p.x() - centre) - halfWidth, low.z() - p.z(), p.z() - high.z()}));
+    return float(
+        std::max({inner - d, d - outer, std::abs(p.x() - centre) - halfWidth, low.z() - p.z(), p.z() - high.z()}));
   });
   const SurfaceMesh all = levelSetMesh(sheet, {}, adaptivity, muscle.name + " sheet");
   SurfaceMesh largest = subMesh(all, triangleComponents(all).front(), muscle.name);
@@ -195,8 +198,8 @@ std::string vector3(const Eigen::Vector3d& v) { return fmt::format("[{:.2f}, {:.
 
 /// model.yaml (layered) or model-single-layer.yaml: the same but for the layers section and the skin
 /// volume's material.
-std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& rigidLow, const Eigen::Vector3d& rigidHigh,
-                             bool layered) {
+std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& rigidLow,
+                             const Eigen::Vector3d& rigidHigh, bool layered) {
   std::string text = fmt::format(
       "# The forehead of issue 9 from BodyParts3D meshes (README.md), written by\n"
       "# hexflesh-prepare-example forehead (prepare.sh). Soft tissue {0} mm thick in front of the frontal bone,\n"
@@ -209,8 +212,7 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
       "  skin_outer: skin_outer.ply\n"
       "  bone: frontal_bone.ply\n"
       "  galea: galea.ply\n",
-      o.thickness,
-      layered ? "" : "# Single-layer variant: no layers, the whole skin volume one material (dermis).\n");
+      o.thickness, layered ? "" : "# Single-layer variant: no layers, the whole skin volume one material (dermis).\n");
   for (const auto& m : kMuscles) text += fmt::format("  {0}: {0}.ply\n", m.name);
   text += fmt::format("\nvolumes:\n  - {{name: skin, level: 0, surfaces: [tissue], material: {}}}\n",
                       layered ? "hypodermis" : "dermis");
@@ -246,7 +248,8 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
 
 void ForeheadOptions::check() const {
   if (!(thickness > 0.0)) throw Error("--thickness must be positive");
-  if (!(voxel > 0.0 && voxel <= 0.1 * thickness)) throw Error("--voxel must be positive and at most a tenth of --thickness");
+  if (!(voxel > 0.0 && voxel <= 0.1 * thickness))
+    throw Error("--voxel must be positive and at most a tenth of --thickness");
   if (!(adaptivity >= 0.0 && adaptivity <= 1.0)) throw Error("--adaptivity must lie in [0, 1]");
   if (!(halfWidth > 0.0 && top > bottom)) throw Error("the crop box is empty (--half-width, --bottom, --top)");
   if (!(galeaOuter > galeaInner && galeaInner >= 0.0 && galeaOuter < thickness))
@@ -326,7 +329,8 @@ int prepareForehead(const ForeheadOptions& o) {
       const Eigen::Vector3d c =
           (tissueMesh.vertices[t[0]] + tissueMesh.vertices[t[1]] + tissueMesh.vertices[t[2]]) / 3.0;
       const double d = sampleDistance(*boneGrid, c);
-      const openvdb::Coord nearest(int(std::lround(c.x() / h)), int(std::lround(c.y() / h)), int(std::lround(c.z() / h)));
+      const openvdb::Coord nearest(int(std::lround(c.x() / h)), int(std::lround(c.y() / h)),
+                                   int(std::lround(c.z() / h)));
       if (d - T >= -d && d - T >= boxDistance(c, low, high) && d - T >= facing(nearest)) {
         outer.push_back(f);
         worst = std::max(worst, std::abs(d - T));
@@ -342,7 +346,8 @@ int prepareForehead(const ForeheadOptions& o) {
   DenseField galea(tissue.lo, tissue.hi, h);
   galea.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
     const double d = boneTree.getValue(c);
-    return float(std::max({o.galeaInner - d, d - o.galeaOuter, o.galeaBottom - p.z(), boxDistance(p, low, high), facing(c)}));
+    return float(
+        std::max({o.galeaInner - d, d - o.galeaOuter, o.galeaBottom - p.z(), boxDistance(p, low, high), facing(c)}));
   });
   const SurfaceMesh galeaMesh = levelSetMesh(galea, front, o.adaptivity, "galea");
   logInfo("galea: volume {:.0f} mm³", enclosedVolume(galeaMesh));
@@ -377,9 +382,9 @@ int prepareForehead(const ForeheadOptions& o) {
     const SurfaceMesh muscle = cleanMuscle(o.source / (std::string(source.fma) + ".stl"), source.name);
     writeMesh(muscle, std::string(source.name) + ".ply");
     const Eigen::Vector3d axis = fibreAxis(muscle, source.fibres, o.midline);
-    std::string how = fmt::format("slab means of the {} along ({:.3f}, {:.3f}, {:.3f})",
-                                  source.fit == MuscleSource::Fit::Muscle ? "muscle" : "fitting strip", axis.x(),
-                                  axis.y(), axis.z());
+    std::string how =
+        fmt::format("slab means of the {} along ({:.3f}, {:.3f}, {:.3f})",
+                    source.fit == MuscleSource::Fit::Muscle ? "muscle" : "fitting strip", axis.x(), axis.y(), axis.z());
     std::vector<Eigen::Vector3d> line;
     if (source.fit != MuscleSource::Fit::Muscle) {
       const SurfaceMesh strip = source.fit == MuscleSource::Fit::BoneSheet

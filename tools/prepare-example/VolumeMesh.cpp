@@ -123,9 +123,10 @@ SurfaceMesh levelSetMesh(const DenseField& field, const std::vector<bool>& keep,
   canonicalise(mesh);
   const MeshTopology topology = analyseTopology(mesh);
   if (!topology.closed() || topology.inconsistentEdges != 0)
-    throw Error(fmt::format("surface '{}': the level-set mesh is not closed and consistently oriented ({} boundary, "
-                            "{} non-manifold, {} inconsistent edges); try a smaller adaptivity",
-                            name, topology.boundaryEdges, topology.nonManifoldEdges, topology.inconsistentEdges));
+    throw Error(
+        fmt::format("surface '{}': the level-set mesh is not closed and consistently oriented ({} boundary, "
+                    "{} non-manifold, {} inconsistent edges); try a smaller adaptivity",
+                    name, topology.boundaryEdges, topology.nonManifoldEdges, topology.inconsistentEdges));
   return mesh;
 }
 
@@ -198,7 +199,8 @@ void canonicalise(SurfaceMesh& mesh) {
     if (p.y() != q.y()) return p.y() < q.y();
     return p.x() < q.x();
   };
-  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return less(a, b) || (!less(b, a) && a < b); });
+  std::sort(order.begin(), order.end(),
+            [&](std::int32_t a, std::int32_t b) { return less(a, b) || (!less(b, a) && a < b); });
   std::vector<std::int32_t> renumbered(mesh.vertices.size());
   std::vector<Eigen::Vector3d> vertices;
   for (std::size_t k = 0; k < order.size(); ++k) {

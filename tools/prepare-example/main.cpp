@@ -12,8 +12,9 @@
 #include "hexflesh/util/RunMain.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Make the example models' surfaces and model descriptions from third-party meshes: the BodyParts3D "
-               "forehead (data/small/forehead) and the Stanford Armadillo (data/small/armadillo)."};
+  CLI::App app{
+      "Make the example models' surfaces and model descriptions from third-party meshes: the BodyParts3D "
+      "forehead (data/small/forehead) and the Stanford Armadillo (data/small/armadillo)."};
   app.require_subcommand(1);
 
   hexflesh::prepare::ForeheadOptions forehead;
@@ -43,7 +44,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   f->add_option("--model-voxel", forehead.modelVoxel, "grid.voxel_size of the model descriptions, mm")
       ->capture_default_str();
-  f->add_option("--samples", forehead.samples, "grid.samples_per_axis of the model descriptions")->capture_default_str();
+  f->add_option("--samples", forehead.samples, "grid.samples_per_axis of the model descriptions")
+      ->capture_default_str();
 
   hexflesh::prepare::ArmadilloOptions armadillo;
   auto* a = app.add_subcommand("armadillo", "the multi-material Stanford Armadillo of the paper's Figure 13");
@@ -51,14 +53,16 @@ int main(int argc, char** argv) {
   a->add_option("--output", armadillo.output, "folder to write into")->required();
   a->add_option("--model-voxel", armadillo.modelVoxel, "grid.voxel_size of model.yaml, mm")->capture_default_str();
   a->add_option("--samples", armadillo.samples, "grid.samples_per_axis of model.yaml")->capture_default_str();
-  a->add_option("--elements", armadillo.elements, "scale so that the volume is this many voxels")->capture_default_str();
+  a->add_option("--elements", armadillo.elements, "scale so that the volume is this many voxels")
+      ->capture_default_str();
   a->add_option("--core-depth", armadillo.coreDepth, "the stiffer core is the body shrunk by this, mm")
       ->capture_default_str();
   a->add_option("--voxel", armadillo.voxel, "voxel edge of the core's distance grid, mm")->capture_default_str();
   a->add_option("--adaptivity", armadillo.adaptivity, "OpenVDB mesh adaptivity of the core in [0, 1]")
       ->capture_default_str();
   a->add_option("--dermis", armadillo.dermis, "dermis thickness under the outer surface, mm")->capture_default_str();
-  a->add_option("--feet", armadillo.feet, "nodes this close above the lowest point are rigid, mm")->capture_default_str();
+  a->add_option("--feet", armadillo.feet, "nodes this close above the lowest point are rigid, mm")
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-prepare-example", [&] {
