@@ -29,127 +29,146 @@ struct ColumnResult {
   LayerStatistics stats;
 };
 
-}  // namespace
+/// What every column's sums share: the model, the layers, the distance and the fixed quantities of
+/// the grid.
+struct LayerSampling {
+  const VoxeliseSetup& setup;
+  const RayAxes axes;
+  const LayerMaterialSetup& layers;
+  const SkinDistance& distance;
+  const ElementLookup& lookup;
+  std::array<double, 3> sampleReach;  ///< half the extent of a voxel's samples about its centre, mm
+  double deepestEnd;                  ///< deepest end of any layer, mm
+  VolumeMask carrierBit;
+};
 
-LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& rules, const VoxeliseSetup& setup,
-                                     const VoxelModel& model, const LayerMaterialSetup& layers,
-                                     const SkinDistance& distance,
-                                     const std::vector<std::array<std::int32_t, 3>>& intersected,
-                                     LayerStatistics* stats) {
-  const GridFrame& frame = setup.frame;
-  const RayAxes axes = chooseRayAxes(frame);
-  const std::size_t materials = layers.materials.size();
-  const std::size_t elementCount = model.elements.voxel.size();
-  const ElementLookup lookup(model);
+/// The material sums of one column of tiles: each run of samples the walk reports is shared among its
+/// owners, the carrier's share among the layers at the samples' depths (one depth for a whole voxel
+/// whose samples all lie in the same layers, else each sample's own).
+class ColumnLayerSums {
+ public:
+  ColumnLayerSums(const LayerSampling& sampling, ColumnResult& out)
+      : s_(sampling),
+        frame_(sampling.setup.frame),
+        a0_(sampling.setup.box.firstVoxel(sampling.axes.a)),
+        slot_(std::size_t(sampling.setup.box.endVoxel(sampling.axes.a, frame_) - a0_) * kTileSize * kTileSize, -1),
+        cellState_(slot_.size(), 0),
+        cellMask_(slot_.size(), 0),
+        cursor_(sampling.distance),
+        out_(out) {
+    out_.stats.layerSamples.assign(s_.layers.layers.size(), 0);
+  }
 
-  // Half the extent of a voxel's samples about its centre.
-  std::array<double, 3> sampleReach;
-  for (int axis = 0; axis < 3; ++axis) sampleReach[axis] = (0.5 - 0.5 / frame.samplesPerAxis) * frame.voxelSize[axis];
-  const double deepestEnd = layers.deepestLayerEnd();
-  const VolumeMask carrierBit = VolumeMask{1} << layers.carrier;
+  /// One run of samples of the walk (walkSampleLines' visitor).
+  void visit(std::int32_t ib, int sb, std::int32_t ic, int sc, const SampleRun& run) {
+    const RayAxes& axes = s_.axes;
+    const std::size_t cell = (std::size_t(run.voxel - a0_) * kTileSize + std::size_t(ib % kTileSize)) * kTileSize +
+                             std::size_t(ic % kTileSize);
+    std::array<std::int32_t, 3> voxel;
+    voxel[axes.a] = run.voxel;
+    voxel[axes.b] = ib;
+    voxel[axes.c] = ic;
+    const std::int32_t local = slotOf(cell, voxel);
+    if (local < 0) return;
+    double* sums = &out_.sums[std::size_t(local) * s_.layers.materials.size()];
+    const double share = 1.0 / double(__builtin_popcountll(run.owners));
+    for (VolumeMask rest = run.owners & ~s_.carrierBit; rest; rest &= rest - 1)
+      sums[s_.layers.volumeMaterial[std::size_t(__builtin_ctzll(rest))]] += run.count * share;
+    if (!(run.owners & s_.carrierBit)) return;
+    out_.stats.carrierSamples += run.count;
+    if (s_.layers.layers.empty()) {
+      sums[carrierMaterial()] += run.count * share;
+      return;
+    }
+    if (!cellState_[cell]) classifyCell(cell, voxel);
+    if (cellState_[cell] == 1) {
+      addToLayers(sums, share, cellMask_[cell], run.count);
+      return;
+    }
+    Eigen::Vector3d x;
+    x[axes.b] = frame_.sampleCoordinate(axes.b, ib, sb);
+    x[axes.c] = frame_.sampleCoordinate(axes.c, ic, sc);
+    for (int sample = run.first; sample < run.first + run.count; ++sample) {
+      x[axes.a] = frame_.sampleCoordinate(axes.a, run.voxel, sample);
+      const double d = cursor_.depth(x);
+      out_.stats.deepestDepth = std::max(out_.stats.deepestDepth, d);
+      ++out_.stats.depthQueries;
+      addToLayers(sums, share, layersAt(s_.layers.layers, d), 1);
+    }
+  }
 
-  const TileColumns tileColumns(setup, axes);
-  std::vector<ColumnResult> columns(tileColumns.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, columns.size(), 1),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t column = range.begin(); column != range.end(); ++column) {
-          ColumnResult& out = columns[column];
-          out.stats.layerSamples.assign(layers.layers.size(), 0);
-          const std::int32_t tileB = tileColumns.tileB(column), tileC = tileColumns.tileC(column);
-          const std::int32_t a0 = setup.box.firstVoxel(axes.a), lengthA = setup.box.endVoxel(axes.a, frame) - a0;
-          std::vector<std::int32_t> slot(std::size_t(lengthA) * kTileSize * kTileSize, -1);  // −2: not an element
-          SkinDistance::Cursor cursor(distance);
-          // Per cell: 0 not yet looked at, 1 all samples share `cellMask`, 2 each sample on its own.
-          std::vector<std::uint8_t> cellState(slot.size(), 0);
-          std::vector<std::uint64_t> cellMask(slot.size(), 0);
-          walkSampleLines(scene, rules, setup, axes, tileB, tileC,
-                          [&](std::int32_t ib, int sb, std::int32_t ic, int sc, const SampleRun& run) {
-                            const std::size_t cell =
-                                (std::size_t(run.voxel - a0) * kTileSize + std::size_t(ib % kTileSize)) * kTileSize +
-                                std::size_t(ic % kTileSize);
-                            std::int32_t& local = slot[cell];
-                            std::array<std::int32_t, 3> voxel;
-                            voxel[axes.a] = run.voxel;
-                            voxel[axes.b] = ib;
-                            voxel[axes.c] = ic;
-                            if (local == -1) {
-                              const std::int32_t element = lookup.element(voxel);
-                              if (element < 0) {
-                                local = -2;
-                              } else {
-                                local = std::int32_t(out.elements.size());
-                                out.elements.push_back(element);
-                                out.sums.resize(out.sums.size() + materials, 0.0);
-                              }
-                            }
-                            if (local < 0) return;
-                            double* sums = &out.sums[std::size_t(local) * materials];
-                            const double share = 1.0 / double(__builtin_popcountll(run.owners));
-                            for (VolumeMask rest = run.owners & ~carrierBit; rest; rest &= rest - 1)
-                              sums[layers.volumeMaterial[std::size_t(__builtin_ctzll(rest))]] += run.count * share;
-                            if (!(run.owners & carrierBit)) return;
-                            out.stats.carrierSamples += run.count;
-                            const int carrierMaterial = layers.volumeMaterial[std::size_t(layers.carrier)];
-                            if (layers.layers.empty()) {
-                              sums[carrierMaterial] += run.count * share;
-                              return;
-                            }
-                            const auto add = [&](std::uint64_t mask, int count) {
-                              if (!mask) {
-                                sums[carrierMaterial] += count * share;
-                                return;
-                              }
-                              const double each = share / double(__builtin_popcountll(mask));
-                              for (std::uint64_t rest = mask; rest; rest &= rest - 1) {
-                                const int l = __builtin_ctzll(rest);
-                                sums[layers.layers[std::size_t(l)].material] += count * each;
-                                out.stats.layerSamples[std::size_t(l)] += count;
-                              }
-                            };
-                            if (!cellState[cell]) {
-                              Eigen::Vector3d centre;
-                              for (int axis = 0; axis < 3; ++axis)
-                                centre[axis] = frame.planeCoordinate(axis, voxel[axis]) + 0.5 * frame.voxelSize[axis];
-                              double low = 0, high = 0, d = distance.bandWidth();
-                              bool clear = false;
-                              if (cursor.depthBounds(centre, sampleReach, low, high)) {
-                                d = cursor.depth(centre);
-                                clear = true;
-                                for (const auto& layer : layers.layers)
-                                  clear = clear && !(low <= layer.startDepth && layer.startDepth <= high) &&
-                                          !(low <= layer.endDepth && layer.endDepth <= high);
-                              } else {
-                                clear = cursor.deeperThan(centre, sampleReach, deepestEnd);
-                              }
-                              cellState[cell] = clear ? 1 : 2;
-                              cellMask[cell] = layersAt(layers.layers, d);
-                              if (clear) out.stats.deepestDepth = std::max(out.stats.deepestDepth, d);
-                              out.stats.uniformVoxels += clear;
-                            }
-                            if (cellState[cell] == 1) {
-                              add(cellMask[cell], run.count);
-                              return;
-                            }
-                            Eigen::Vector3d x;
-                            x[axes.b] = frame.sampleCoordinate(axes.b, ib, sb);
-                            x[axes.c] = frame.sampleCoordinate(axes.c, ic, sc);
-                            for (int s = run.first; s < run.first + run.count; ++s) {
-                              x[axes.a] = frame.sampleCoordinate(axes.a, run.voxel, s);
-                              const double d = cursor.depth(x);
-                              out.stats.deepestDepth = std::max(out.stats.deepestDepth, d);
-                              ++out.stats.depthQueries;
-                              add(layersAt(layers.layers, d), 1);
-                            }
-                          });
-        }
-      },
-      tbb::simple_partitioner());
+ private:
+  int carrierMaterial() const { return s_.layers.volumeMaterial[std::size_t(s_.layers.carrier)]; }
 
-  LayerMaterials result;
-  result.weights.assign(elementCount * materials, 0.0);
-  LayerStatistics totals;
-  totals.layerSamples.assign(layers.layers.size(), 0);
+  /// The column's row of the voxel's element, made on first sight; −2 if the voxel is not an element.
+  std::int32_t slotOf(std::size_t cell, const std::array<std::int32_t, 3>& voxel) {
+    std::int32_t& local = slot_[cell];
+    if (local == -1) {
+      const std::int32_t element = s_.lookup.element(voxel);
+      if (element < 0) {
+        local = -2;
+      } else {
+        local = std::int32_t(out_.elements.size());
+        out_.elements.push_back(element);
+        out_.sums.resize(out_.sums.size() + s_.layers.materials.size(), 0.0);
+      }
+    }
+    return local;
+  }
+
+  /// `count` samples' shares to the layers of `mask`, 1/k each of k, or to the carrier's material.
+  void addToLayers(double* sums, double share, std::uint64_t mask, int count) {
+    if (!mask) {
+      sums[carrierMaterial()] += count * share;
+      return;
+    }
+    const double each = share / double(__builtin_popcountll(mask));
+    for (std::uint64_t rest = mask; rest; rest &= rest - 1) {
+      const int l = __builtin_ctzll(rest);
+      sums[s_.layers.layers[std::size_t(l)].material] += count * each;
+      out_.stats.layerSamples[std::size_t(l)] += count;
+    }
+  }
+
+  /// Whether all of a voxel's samples lie in the same layers (state 1, their mask that of the centre),
+  /// or must be looked at one by one (state 2).
+  void classifyCell(std::size_t cell, const std::array<std::int32_t, 3>& voxel) {
+    Eigen::Vector3d centre;
+    for (int axis = 0; axis < 3; ++axis)
+      centre[axis] = frame_.planeCoordinate(axis, voxel[axis]) + 0.5 * frame_.voxelSize[axis];
+    double low = 0, high = 0, d = s_.distance.bandWidth();
+    bool clear = false;
+    if (cursor_.depthBounds(centre, s_.sampleReach, low, high)) {
+      d = cursor_.depth(centre);
+      clear = true;
+      for (const auto& layer : s_.layers.layers)
+        clear = clear && !(low <= layer.startDepth && layer.startDepth <= high) &&
+                !(low <= layer.endDepth && layer.endDepth <= high);
+    } else {
+      clear = cursor_.deeperThan(centre, s_.sampleReach, s_.deepestEnd);
+    }
+    cellState_[cell] = clear ? 1 : 2;
+    cellMask_[cell] = layersAt(s_.layers.layers, d);
+    if (clear) out_.stats.deepestDepth = std::max(out_.stats.deepestDepth, d);
+    out_.stats.uniformVoxels += clear;
+  }
+
+  const LayerSampling& s_;
+  const GridFrame& frame_;
+  const std::int32_t a0_;
+  std::vector<std::int32_t> slot_;       ///< per cell of the column, the element's row; −1 unseen, −2 none
+  std::vector<std::uint8_t> cellState_;  ///< per cell: 0 not yet looked at, 1 uniform, 2 sample by sample
+  std::vector<std::uint64_t> cellMask_;  ///< per uniform cell, the layers of all its samples
+  SkinDistance::Cursor cursor_;
+  ColumnResult& out_;
+};
+
+/// Element weights from the columns' sums (equation 2: over the element's samples inside the model),
+/// and the columns' counters added up.
+void gatherColumns(const std::vector<ColumnResult>& columns, const VoxelModel& model, std::size_t materials,
+                   std::size_t layerCount, LayerMaterials& result, LayerStatistics& totals) {
+  result.weights.assign(model.elements.voxel.size() * materials, 0.0);
+  totals.layerSamples.assign(layerCount, 0);
   for (const ColumnResult& column : columns) {
     for (std::size_t k = 0; k < column.elements.size(); ++k) {
       const std::size_t element = std::size_t(column.elements[k]);
@@ -157,18 +176,24 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
       for (std::size_t m = 0; m < materials; ++m)
         result.weights[element * materials + m] = column.sums[k * materials + m] / inside;
     }
-    for (std::size_t l = 0; l < layers.layers.size(); ++l) totals.layerSamples[l] += column.stats.layerSamples[l];
+    for (std::size_t l = 0; l < layerCount; ++l) totals.layerSamples[l] += column.stats.layerSamples[l];
     totals.carrierSamples += column.stats.carrierSamples;
     totals.depthQueries += column.stats.depthQueries;
     totals.uniformVoxels += column.stats.uniformVoxels;
     totals.deepestDepth = std::max(totals.deepestDepth, column.stats.deepestDepth);
   }
+}
 
-  // The epidermis (Figure 6).
+/// The epidermis (Figure 6): types 1 and 3 take the epidermal weight t / e_avg and scale the others.
+void applyEpidermis(const VoxelModel& model, const LayerMaterialSetup& layers,
+                    const std::vector<std::array<std::int32_t, 3>>& intersected, LayerMaterials& result,
+                    LayerStatistics& totals) {
+  const std::size_t materials = layers.materials.size();
   result.epidermisType = classifyEpidermis(model, intersected, &totals.typeTwo);
-  const double edge = (frame.voxelSize[0] + frame.voxelSize[1] + frame.voxelSize[2]) / 3.0;
+  const auto& size = model.frame.voxelSize;
+  const double edge = (size[0] + size[1] + size[2]) / 3.0;
   const double epidermal = std::min(1.0, layers.epidermisThickness / edge);
-  for (std::size_t e = 0; e < elementCount; ++e) {
+  for (std::size_t e = 0; e < result.epidermisType.size(); ++e) {
     const EpidermisType type = result.epidermisType[e];
     totals.typeOne += type == EpidermisType::Intersected;
     totals.typeThree += type == EpidermisType::Adjacent;
@@ -177,8 +202,11 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
     for (std::size_t m = 0; m < materials; ++m) w[m] *= 1.0 - epidermal;
     w[layers.epidermisMaterial] += epidermal;
   }
+}
 
-  // Blended parameters.
+/// μ, κ and ρ blended linearly by weight; E and ν from the blended μ and κ.
+void blendParameters(const LayerMaterialSetup& layers, LayerMaterials& result) {
+  const std::size_t materials = layers.materials.size(), elementCount = result.epidermisType.size();
   result.shearModulus.resize(elementCount);
   result.bulkModulus.resize(elementCount);
   result.density.resize(elementCount);
@@ -199,6 +227,48 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
     result.youngsModulus[e] = 9.0 * kappa * mu / (3.0 * kappa + mu);
     result.poissonRatio[e] = (3.0 * kappa - 2.0 * mu) / (2.0 * (3.0 * kappa + mu));
   }
+}
+
+}  // namespace
+
+LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& rules, const VoxeliseSetup& setup,
+                                     const VoxelModel& model, const LayerMaterialSetup& layers,
+                                     const SkinDistance& distance,
+                                     const std::vector<std::array<std::int32_t, 3>>& intersected,
+                                     LayerStatistics* stats) {
+  const GridFrame& frame = setup.frame;
+  const ElementLookup lookup(model);
+  LayerSampling sampling{setup,
+                         chooseRayAxes(frame),
+                         layers,
+                         distance,
+                         lookup,
+                         {},
+                         layers.deepestLayerEnd(),
+                         VolumeMask{1} << layers.carrier};
+  for (int axis = 0; axis < 3; ++axis)
+    sampling.sampleReach[axis] = (0.5 - 0.5 / frame.samplesPerAxis) * frame.voxelSize[axis];
+
+  const TileColumns tileColumns(setup, sampling.axes);
+  std::vector<ColumnResult> columns(tileColumns.size());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, columns.size(), 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t column = range.begin(); column != range.end(); ++column) {
+          ColumnLayerSums sums(sampling, columns[column]);
+          walkSampleLines(scene, rules, setup, sampling.axes, tileColumns.tileB(column), tileColumns.tileC(column),
+                          [&](std::int32_t ib, int sb, std::int32_t ic, int sc, const SampleRun& run) {
+                            sums.visit(ib, sb, ic, sc, run);
+                          });
+        }
+      },
+      tbb::simple_partitioner());
+
+  LayerMaterials result;
+  LayerStatistics totals;
+  gatherColumns(columns, model, layers.materials.size(), layers.layers.size(), result, totals);
+  applyEpidermis(model, layers, intersected, result, totals);
+  blendParameters(layers, result);
   if (stats) *stats = totals;
   return result;
 }
