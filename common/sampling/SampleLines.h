@@ -31,6 +31,8 @@ inline RayAxes chooseRayAxes(const GridFrame& frame) {
 struct TileColumns {
   TileColumns(const VoxeliseSetup& setup, const RayAxes& axes)
       : axes(axes),
+        firstA(setup.box.firstVoxel(axes.a)),
+        lengthA(setup.box.endVoxel(axes.a, setup.frame) - firstA),
         firstB(setup.box.lo[axes.b]),
         firstC(setup.box.lo[axes.c]),
         countB(setup.box.hi[axes.b] - firstB),
@@ -44,7 +46,16 @@ struct TileColumns {
            std::size_t(v[axes.c] / kTileSize - firstC);
   }
 
+  /// The cells of one column, its voxels in the box: lengthA along the rays, one tile across.
+  std::size_t cellsPerColumn() const { return std::size_t(lengthA) * kTileSize * kTileSize; }
+  /// The cell of voxel (ia, ib, ic) within its column (ia along the rays, ib and ic across).
+  std::size_t cellOf(std::int32_t ia, std::int32_t ib, std::int32_t ic) const {
+    return (std::size_t(ia - firstA) * kTileSize + std::size_t(ib % kTileSize)) * kTileSize +
+           std::size_t(ic % kTileSize);
+  }
+
   RayAxes axes;
+  std::int32_t firstA, lengthA;  ///< the box's voxels along the rays
   std::int32_t firstB, firstC, countB, countC;
 };
 

@@ -37,6 +37,7 @@ struct LayerSampling {
   const LayerMaterialSetup& layers;
   const SkinDistance& distance;
   const ElementLookup& lookup;
+  const TileColumns& columns;
   std::array<double, 3> sampleReach;  ///< half the extent of a voxel's samples about its centre, mm
   double deepestEnd;                  ///< deepest end of any layer, mm
   VolumeMask carrierBit;
@@ -50,8 +51,7 @@ class ColumnLayerSums {
   ColumnLayerSums(const LayerSampling& sampling, ColumnResult& out)
       : s_(sampling),
         frame_(sampling.setup.frame),
-        a0_(sampling.setup.box.firstVoxel(sampling.axes.a)),
-        slot_(std::size_t(sampling.setup.box.endVoxel(sampling.axes.a, frame_) - a0_) * kTileSize * kTileSize, -1),
+        slot_(sampling.columns.cellsPerColumn(), -1),
         cellState_(slot_.size(), 0),
         cellMask_(slot_.size(), 0),
         cursor_(sampling.distance),
@@ -62,8 +62,7 @@ class ColumnLayerSums {
   /// One run of samples of the walk (walkSampleLines' visitor).
   void visit(std::int32_t ib, int sb, std::int32_t ic, int sc, const SampleRun& run) {
     const RayAxes& axes = s_.axes;
-    const std::size_t cell = (std::size_t(run.voxel - a0_) * kTileSize + std::size_t(ib % kTileSize)) * kTileSize +
-                             std::size_t(ic % kTileSize);
+    const std::size_t cell = s_.columns.cellOf(run.voxel, ib, ic);
     std::array<std::int32_t, 3> voxel;
     voxel[axes.a] = run.voxel;
     voxel[axes.b] = ib;
@@ -155,7 +154,6 @@ class ColumnLayerSums {
 
   const LayerSampling& s_;
   const GridFrame& frame_;
-  const std::int32_t a0_;
   std::vector<std::int32_t> slot_;       ///< per cell of the column, the element's row; −1 unseen, −2 none
   std::vector<std::uint8_t> cellState_;  ///< per cell: 0 not yet looked at, 1 uniform, 2 sample by sample
   std::vector<std::uint64_t> cellMask_;  ///< per uniform cell, the layers of all its samples
@@ -238,18 +236,20 @@ LayerMaterials computeLayerMaterials(const RayScene& scene, const LevelRules& ru
                                      LayerStatistics* stats) {
   const GridFrame& frame = setup.frame;
   const ElementLookup lookup(model);
+  const RayAxes axes = chooseRayAxes(frame);
+  const TileColumns tileColumns(setup, axes);
   LayerSampling sampling{setup,
-                         chooseRayAxes(frame),
+                         axes,
                          layers,
                          distance,
                          lookup,
+                         tileColumns,
                          {},
                          layers.deepestLayerEnd(),
                          VolumeMask{1} << layers.carrier};
   for (int axis = 0; axis < 3; ++axis)
     sampling.sampleReach[axis] = (0.5 - 0.5 / frame.samplesPerAxis) * frame.voxelSize[axis];
 
-  const TileColumns tileColumns(setup, sampling.axes);
   std::vector<ColumnResult> columns(tileColumns.size());
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, columns.size(), 1),
