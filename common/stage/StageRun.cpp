@@ -1,28 +1,39 @@
 #include "hexflesh/stage/StageRun.h"
 
+#include <fmt/core.h>
 #include "hexflesh/Version.h"
+
 #include "hexflesh/stage/StageReport.h"
+#include "hexflesh/util/Error.h"
 
 namespace hexflesh {
 
-StageRun::StageRun(std::string stage, const StageOptions& options, std::string key)
+StageRun::StageRun(std::string stage, const StageOptions& options)
     : stage_(std::move(stage)),
       chunkText_(options.chunk),
       threads_(options.threads),
       chunk_(options.chunkSpec()),
       folder_(options.folder()),
       threadLimit_(options.limitThreads()),
-      cache_(folder_, stage_, std::move(key)),
       force_(options.force) {}
 
-bool StageRun::skip() const { return cache_.skipRun(force_); }
+bool StageRun::skip(std::string key) {
+  if (cache_) throw Error(fmt::format("{}: the run's key was given twice", stage_));
+  cache_.emplace(folder_, stage_, std::move(key));
+  return cache_->skipRun(force_);
+}
 
-Provenance StageRun::provenance() const { return {stage_, kVersion, cache_.key(), chunk_.whole() ? "" : chunkText_}; }
+const StageCache& StageRun::cache() const {
+  if (!cache_) throw Error(fmt::format("{}: the run was used before its key was given (StageRun::skip)", stage_));
+  return *cache_;
+}
+
+Provenance StageRun::provenance() const { return {stage_, kVersion, key(), chunk_.whole() ? "" : chunkText_}; }
 
 std::filesystem::path StageRun::output(const std::string& name) {
   if (!write_) {
     std::filesystem::create_directories(folder_);
-    cache_.invalidate();
+    cache().invalidate();
     write_ = std::make_unique<Stopwatch>();
   }
   outputs_.push_back(name);
@@ -33,7 +44,7 @@ nlohmann::json StageRun::report(nlohmann::json fields) const {
   nlohmann::json report = std::move(fields);
   report["stage"] = stage_;
   report["program_version"] = kVersion;
-  report["input_hash"] = cache_.key();
+  report["input_hash"] = key();
   report["chunk"] = chunk_.whole() ? "" : chunkText_;
   report["threads"] = threads_;
   for (auto& [phase, seconds] : seconds_.items()) report["seconds"][phase] = seconds;
@@ -43,9 +54,14 @@ nlohmann::json StageRun::report(nlohmann::json fields) const {
   return report;
 }
 
-void StageRun::finish(nlohmann::json fields) {
-  finishStageRun(output_, cache_, report(std::move(fields)), write_ ? write_->seconds() : 0.0, total_.seconds(),
-                 outputs_);
+void StageRun::finish(nlohmann::json fields, const std::function<void(const nlohmann::json& report)>& writeFromReport) {
+  const nlohmann::json full = report(std::move(fields));
+  if (writeFromReport) writeFromReport(full);
+  const std::string name = stage_ + ".report.json";
+  writeStageReport(output_, folder_ / name, full);
+  output_.commit();
+  outputs_.push_back(name);
+  cache().record(outputs_);
 }
 
 }  // namespace hexflesh

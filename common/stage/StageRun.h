@@ -2,8 +2,10 @@
 #include <tbb/global_control.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,8 +23,9 @@ namespace hexflesh {
 /// options' thread limit, the stage cache, the phase clocks, the atomic outputs and the report's
 /// header, so that a main keeps only its own work and counts:
 ///
-///   StageRun run("boundary", options, hashBoundaryInputs(description, options.chunkSpec()));
-///   if (run.skip()) return 0;
+///   StageRun run("boundary", options);
+///   const ModelDescription description = loadModelDescription(options.model);
+///   if (run.skip(hashBoundaryInputs(description, run.chunk()))) return 0;
 ///   const VoxelModel model = run.time("read_elements", [&] { return readCurrentVoxelModel(...); });
 ///   ...
 ///   writeBoundaryNodes(run.output("boundary.h5"), model, spec, nodes, run.provenance());
@@ -33,15 +36,16 @@ namespace hexflesh {
 /// leaves the folder as it was, and is never taken as done.
 class StageRun {
  public:
-  /// Starts a run of `stage` (its name: "layers") in options.folder(), whose cache key is `key`.
-  StageRun(std::string stage, const StageOptions& options, std::string key);
+  /// Starts a run of `stage` (its name: "layers") in options.folder(): its clock and thread limit.
+  StageRun(std::string stage, const StageOptions& options);
 
-  /// Whether the run stops here: its outputs are current and --force was not given (says so).
-  bool skip() const;
+  /// Takes the run's cache key and says whether the run stops here: its outputs are current and
+  /// --force was not given (it says so). Call once, before anything else of the run but chunk().
+  bool skip(std::string key);
 
   const std::filesystem::path& folder() const { return folder_; }
   const ChunkSpec& chunk() const { return chunk_; }
-  const std::string& key() const { return cache_.key(); }
+  const std::string& key() const { return cache().key(); }
   /// What every table of the run records: the stage, the program version, the key and the chunk.
   Provenance provenance() const;
 
@@ -62,18 +66,21 @@ class StageRun {
 
   /// The report as far as the run has got: `fields` under the header (stage, program version, key,
   /// chunk, threads) with the seconds of every phase, of the writing and of the run so far, and the
-  /// peak memory. For a stage whose other outputs are made from its own report (assemble's summary).
+  /// peak memory.
   nlohmann::json report(nlohmann::json fields) const;
 
-  /// Ends the run: writes the report, `fields` under a header of the stage, program version, key,
-  /// chunk and threads, with the seconds of every phase, of the writing and of the whole run and the
-  /// peak memory; commits every output and records them in the stage cache.
-  void finish(nlohmann::json fields);
+  /// Ends the run: writes the report (report(fields), now), commits every output and records them in
+  /// the stage cache. `writeFromReport`, if given, writes outputs made from that same report first
+  /// (assemble's summary), so that they agree with it to the last digit.
+  void finish(nlohmann::json fields,
+              const std::function<void(const nlohmann::json& report)>& writeFromReport = nullptr);
 
   /// Seconds since the run started.
   double seconds() const { return total_.seconds(); }
 
  private:
+  const StageCache& cache() const;
+
   struct PhaseClock {
     StageRun& run;
     const std::string& phase;
@@ -87,8 +94,8 @@ class StageRun {
   ChunkSpec chunk_;
   std::filesystem::path folder_;
   std::unique_ptr<tbb::global_control> threadLimit_;
-  StageCache cache_;
   bool force_;
+  std::optional<StageCache> cache_;
   Stopwatch total_;
   std::unique_ptr<Stopwatch> write_;
   AtomicOutput output_;

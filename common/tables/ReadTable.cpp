@@ -12,7 +12,7 @@ void writeTableFormat(TableFile& file, const TableFormat& format) {
 
 void requireTableFormat(const TableFile& file, const TableFormat& format) {
   if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != format.name)
-    throw Error(fmt::format("{}: not a {} table of hexflesh-{} (root attribute 'format' is not '{}')",
+    throw Error(fmt::format("{}: not the {} that hexflesh-{} writes (root attribute 'format' is not '{}')",
                             file.path().string(), format.file, format.stage, format.name));
   if (!file.hasAttribute("/", "format_version") || file.intAttribute("/", "format_version").at(0) != format.version)
     throw Error(fmt::format("{}: format version {} is not {}", file.path().string(),

@@ -44,6 +44,7 @@ int runAssemble(const AssembleStageOptions& options) {
   if (!options.chunk.empty())
     throw Error("--chunk: assemble builds the whole model; merge the chunks' tables first and run it without --chunk");
   options.assemble.check();
+  StageRun run("assemble", options);
   const ModelDescription description = loadModelDescription(options.model);
   const nlohmann::json params = parameters(options.assemble);
 
@@ -52,8 +53,7 @@ int runAssemble(const AssembleStageOptions& options) {
   hasher.text("assemble").text(kVersion).text(params.dump());
   for (const std::string* key : {&keys.voxelise, &keys.layers, &keys.fibres, &keys.boundary, &keys.bind})
     hasher.text(*key);
-  StageRun run("assemble", options, hasher.hex());
-  if (run.skip()) return 0;
+  if (run.skip(hasher.hex())) return 0;
   const std::filesystem::path& folder = run.folder();
 
   AssembledModel model = run.time("read", [&] { return assembleModel(description, folder, options.assemble, keys); });
@@ -125,20 +125,20 @@ int runAssemble(const AssembleStageOptions& options) {
                              s.frame.voxelSize,
                              s.frame.samplesPerAxis,
                              step.criticalStep};
-  // The summary's assemble row is this run's report as it stands before the summary is written.
-  const nlohmann::json summary = summariseStages(folder, stages, figures, run.report(fields));
-  const std::string table = summaryMarkdown(summary);
-  {
-    std::ofstream out(run.output("summary.json"));
-    out << summary.dump(2) << '\n';
-    if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.json").string()));
-  }
-  {
+  // The summary's assemble row is this run's report itself.
+  std::string table;
+  run.finish(std::move(fields), [&](const nlohmann::json& report) {
+    const nlohmann::json summary = summariseStages(folder, stages, figures, report);
+    table = summaryMarkdown(summary);
+    {
+      std::ofstream out(run.output("summary.json"));
+      out << summary.dump(2) << '\n';
+      if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.json").string()));
+    }
     std::ofstream out(run.output("summary.md"));
     out << table;
     if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.md").string()));
-  }
-  run.finish(std::move(fields));
+  });
   logInfo(
       "{} nodes ({} rigid, {} sliding), {} elements, {} fibres, {} bound vertices in {:.3f} s; peak memory {:.0f} MB; "
       "wrote {}",

@@ -35,9 +35,9 @@ int runBind(const StageOptions& options) {
         fmt::format("--chunk {}: hexflesh-bind binds to the whole model; merge the chunks first and run it "
                     "without --chunk",
                     options.chunk));
+  StageRun run("bind", options);
   const ModelDescription description = loadModelDescription(options.model);
-  StageRun run("bind", options, hashBindInputs(description));
-  if (run.skip()) return 0;
+  if (run.skip(hashBindInputs(description))) return 0;
   const std::filesystem::path& folder = run.folder();
 
   // The elements and the surfaces are independent inputs, so they are read side by side.

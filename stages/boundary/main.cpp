@@ -66,9 +66,9 @@ std::vector<std::string> restrictionWarnings(const RestrictionSpec& spec, const 
 }
 
 int runBoundary(const StageOptions& options) {
+  StageRun run("boundary", options);
   const ModelDescription description = loadModelDescription(options.model);
-  StageRun run("boundary", options, hashBoundaryInputs(description, options.chunkSpec()));
-  if (run.skip()) return 0;
+  if (run.skip(hashBoundaryInputs(description, run.chunk()))) return 0;
   const BoundarySpec& spec = *description.boundary;
 
   const VoxelModel model = run.time("read_elements", [&] {

@@ -33,14 +33,14 @@ int runFibres(const FibresOptions& options) {
   inverseOptions.tolerance = options.tolerance;
   inverseOptions.check();
 
-  const ModelDescription description = loadModelDescription(options.model);
-  StageRun run("fibres", options, hashFibresInputs(description, options.chunkSpec(), options.tolerance));
-  if (run.skip()) return 0;
+  StageRun run("fibres", options);
   const ChunkSpec& chunk = run.chunk();
+  const ModelDescription description = loadModelDescription(options.model);
+  const std::string voxeliseKey = hashVoxeliseInputs(description, chunk);
+  if (run.skip(hashFibresInputs(description, chunk, options.tolerance))) return 0;
 
-  const VoxelModel model = run.time("read_elements", [&] {
-    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, chunk), VoxelTables::WithoutNodes);
-  });
+  const VoxelModel model = run.time(
+      "read_elements", [&] { return readCurrentVoxelModel(run.folder(), voxeliseKey, VoxelTables::WithoutNodes); });
 
   const Stopwatch prepareClock;
   std::vector<MuscleVolume> muscles;

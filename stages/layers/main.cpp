@@ -28,16 +28,16 @@ namespace hexflesh {
 namespace {
 
 int runLayers(const StageOptions& options) {
+  StageRun run("layers", options);
+  const ChunkSpec& chunk = run.chunk();
   const ModelDescription description = loadModelDescription(options.model);
   const LayerMaterialSetup layers = makeLayerMaterialSetup(description);
   const LayersSpec& spec = *description.layers;
-  StageRun run("layers", options, hashLayersInputs(description, options.chunkSpec()));
-  if (run.skip()) return 0;
-  const ChunkSpec& chunk = run.chunk();
+  const std::string voxeliseKey = hashVoxeliseInputs(description, chunk);
+  if (run.skip(hashLayersInputs(description, chunk))) return 0;
 
-  const VoxelModel model = run.time("read_elements", [&] {
-    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, chunk), VoxelTables::WithoutNodes);
-  });
+  const VoxelModel model = run.time(
+      "read_elements", [&] { return readCurrentVoxelModel(run.folder(), voxeliseKey, VoxelTables::WithoutNodes); });
 
   const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description); });
   const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });

@@ -23,10 +23,10 @@ namespace hexflesh {
 namespace {
 
 int runVoxelise(const StageOptions& options) {
+  StageRun run("voxelise", options);
   const ModelDescription model = loadModelDescription(options.model);
   std::vector<std::pair<std::filesystem::path, std::string>> meshHashes;
-  StageRun run("voxelise", options, hashVoxeliseInputs(model, options.chunkSpec(), &meshHashes));
-  if (run.skip()) return 0;
+  if (run.skip(hashVoxeliseInputs(model, run.chunk(), &meshHashes))) return 0;
   const ChunkSpec& chunk = run.chunk();
 
   auto inputs = run.time("load_meshes", [&] { return std::make_unique<VoxeliseInputs>(loadVoxeliseInputs(model)); });
@@ -35,8 +35,12 @@ int runVoxelise(const StageOptions& options) {
 
   std::vector<int> levels;
   for (const auto& volume : inputs->volumes) levels.push_back(volume.level);
-  auto scene = run.time("build_scene", [&] { return std::make_unique<RayScene>(inputs->meshPointers()); });
-  const VoxeliseSetup setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk);
+  VoxeliseSetup setup;
+  auto scene = run.time("build_scene", [&] {
+    auto built = std::make_unique<RayScene>(inputs->meshPointers());
+    setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk);
+    return built;
+  });
   logInfo("grid {} x {} x {} voxels of {} x {} x {} mm, {}^3 samples each; {} surfaces, {} triangles{}",
           setup.frame.voxels[0], setup.frame.voxels[1], setup.frame.voxels[2], setup.frame.voxelSize[0],
           setup.frame.voxelSize[1], setup.frame.voxelSize[2], setup.frame.samplesPerAxis, inputs->meshes.size(),
