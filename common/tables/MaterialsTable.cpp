@@ -82,6 +82,8 @@ MaterialsTable readMaterialsTable(const TableFile& file) {
   for (const std::int32_t column : table.layerMaterial)
     if (column < 0 || std::size_t(column) >= m)
       throw Error(fmt::format("{}: layers/material names column {} of {}", file.path().string(), column, m));
+  table.carrierVolume = file.stringAttribute("layers", "carrier_volume");
+  table.epidermisMaterial = file.stringAttribute("layers", "epidermis_material");
   table.elementIndex = readIndexRows(file, "elements/index");
   const std::size_t count = table.elementIndex.size();
   table.owned = readColumn<std::uint8_t>(file, "elements/owned", count);

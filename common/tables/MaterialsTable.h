@@ -46,6 +46,8 @@ struct MaterialsTable {
   std::vector<double> materialDensity;                    ///< M, ρ, g/mm³
   std::vector<std::string> layerNames;                    ///< L
   std::vector<std::int32_t> layerMaterial;                ///< L, column of the layer's material
+  std::string carrierVolume;                              ///< the volume that carries the layers
+  std::string epidermisMaterial;                          ///< the epidermis' material, or "" for none
   std::vector<std::array<std::int32_t, 3>> elementIndex;  ///< E, voxel grid indices
   std::vector<std::uint8_t> owned;                        ///< E, 1 if the run owned the element
   LayerMaterials elements;                                ///< E rows (weights E × M)

@@ -21,7 +21,7 @@ endif()
 # The work folder's contents and the page are plain C++; only ReportPictures.cpp sees VTK.
 hexflesh_add_library(hexflesh_report FOLDER report
   SOURCES ReportInputs.cpp ReportViews.cpp ReportPictures.cpp ReportHtml.cpp WriteReport.cpp
-  PUBLIC hexflesh_voxel hexflesh_stage hexflesh_solver
+  PUBLIC hexflesh_tables hexflesh_stage hexflesh_solver
   PRIVATE ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS hexflesh_report MODULES ${VTK_LIBRARIES})
 

@@ -11,6 +11,8 @@
 
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/tables/ElementsTable.h"
+#include "hexflesh/tables/MaterialsTable.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 
@@ -225,24 +227,28 @@ ReportInputs readReportInputs(const fs::path& work) {
     const fs::path materialsPath = work / "materials.h5", elementsPath = work / "elements.h5";
     requireFile(materialsPath, "hexflesh-layers");
     requireFile(elementsPath, "hexflesh-voxelise");
-    const TableFile materials(materialsPath, TableFile::Mode::Read);
-    requireSameInputs(materials, modelFile, "layers_input_hash", "hexflesh-layers");
-    const TableFile elements(elementsPath, TableFile::Mode::Read);
-    requireSameInputs(elements, modelFile, "voxelise_input_hash", "hexflesh-voxelise");
-    const std::string carrier = materials.stringAttribute("layers", "carrier_volume");
-    const std::string epidermis = materials.stringAttribute("layers", "epidermis_material");
-    const std::vector<std::string> volumes = elements.readStrings("volumes/names");
-    const auto volume = std::find(volumes.begin(), volumes.end(), carrier);
-    if (volume == volumes.end())
+    std::string carrier, epidermis;
+    {
+      const TableFile materials(materialsPath, TableFile::Mode::Read);
+      requireSameInputs(materials, modelFile, "layers_input_hash", "hexflesh-layers");
+      const MaterialsTable table = readMaterialsTable(materials);
+      carrier = table.carrierVolume;
+      epidermis = table.epidermisMaterial;
+    }
+    requireSameInputs(TableFile(elementsPath, TableFile::Mode::Read), modelFile, "voxelise_input_hash",
+                      "hexflesh-voxelise");
+    const VoxelModel elements = readVoxelModel(elementsPath, nullptr, VoxelTables::WithoutNodes);
+    const auto volume = std::find(elements.volumeNames.begin(), elements.volumeNames.end(), carrier);
+    if (volume == elements.volumeNames.end())
       throw Error(fmt::format("{}: the carrying volume '{}' is not among {}'s volumes", materialsPath.string(), carrier,
                               elementsPath.string()));
-    const std::vector<std::int32_t> row = elements.read<std::int32_t>("elements/voxel");
-    const std::vector<double> volumeWeights = elements.read<double>("voxels/volume_weights");
-    if (row.size() != e) throw Error(fmt::format("{}: elements/voxel has not {} rows", elementsPath.string(), e));
-    const std::size_t v = volumes.size(), column = volume - volumes.begin();
+    if (elements.elements.voxel.size() != e)
+      throw Error(fmt::format("{}: elements/voxel has not {} rows", elementsPath.string(), e));
+    const std::size_t v = elements.volumeCount(), column = std::size_t(volume - elements.volumeNames.begin());
     std::vector<double> carrierWeight(e);
     for (std::size_t element = 0; element < e; ++element)
-      carrierWeight[element] = volumeWeights.at(row[element] * v + column);
+      carrierWeight[element] =
+          elements.voxels.volumeWeights.at(std::size_t(elements.elements.voxel[element]) * v + column);
     std::int32_t epidermisColumn = -1;
     if (!epidermis.empty()) {
       const auto it = std::find(materialNames.begin(), materialNames.end(), epidermis);
