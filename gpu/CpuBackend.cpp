@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "hexflesh/solver/Backend.h"
+#include "hexflesh/solver/BindSolverArrays.h"
 #include "hexflesh/solver/StepKernels.h"
 
 namespace hexflesh::solver {
@@ -19,47 +20,18 @@ namespace {
 
 class CpuBackend final : public Backend {
  public:
-  explicit CpuBackend(const SolverData& data) : data_(data) {
-    arrays_.elementCount = data_.elementCount;
-    arrays_.nodeCount = data_.nodeCount;
-    arrays_.shape = data_.shape;
-    arrays_.elementNodes = data_.elementNodes.data();
-    arrays_.elementMu = data_.elementMu.data();
-    arrays_.elementKappa = data_.elementKappa.data();
-    arrays_.fibreOffsets = data_.fibreOffsets.data();
-    arrays_.fibreDirectionWeight = data_.fibreDirectionWeight.data();
-    arrays_.fibreMuscle = data_.fibreMuscle.data();
-    arrays_.nodeSlotOffsets = data_.nodeSlotOffsets.data();
-    arrays_.nodeSlots = data_.nodeSlots.data();
-    arrays_.nodeInverseMass = data_.nodeInverseMass.data();
-    arrays_.nodeConstraint = data_.nodeConstraint.data();
-    arrays_.slidingReference = data_.slidingReference.data();
-    arrays_.slidingAnchor = data_.slidingAnchor.data();
-    for (std::size_t s = 0; s < data_.surfaceFrames.size(); ++s) {
-      arrays_.surfaces[s] = data_.surfaceFrames[s];
-      arrays_.surfaces[s].values = data_.surfaceValues[s].data();
-    }
-    const std::size_t E = data_.elementCount, N = data_.nodeCount;
-    cornerForces_.resize(E * kCorners);
-    displacement_.assign(N, Vec4{});
-    increment_.assign(N, Vec4{});
-    diagnostics_.strainEnergy.assign(E, 0);
-    diagnostics_.hourglassEnergy.assign(E, 0);
-    diagnostics_.vonMises.assign(E, 0);
-    diagnostics_.kineticEnergy.assign(N, 0);
-    diagnostics_.internalForce.assign(N, Vec4{});
-    diagnostics_.displacement.assign(N, Vec4{});
-    arrays_.cornerForces = cornerForces_.data();
-    arrays_.elementStrainEnergy = diagnostics_.strainEnergy.data();
-    arrays_.elementHourglassEnergy = diagnostics_.hourglassEnergy.data();
-    arrays_.elementVonMises = diagnostics_.vonMises.data();
-    arrays_.nodeKineticEnergy = diagnostics_.kineticEnergy.data();
-    arrays_.nodeInternalForce = diagnostics_.internalForce.data();
-    arrays_.frameDisplacement = diagnostics_.displacement.data();
-    arrays_.displacement = displacement_.data();
-    arrays_.increment = increment_.data();
-    arrays_.blowupNode = &blowupNode_;
-  }
+  explicit CpuBackend(const SolverData& data)
+      : data_(data),
+        state_{std::vector<Vec4>(std::size_t(data.elementCount) * kCorners),
+               std::vector<float>(std::size_t(data.elementCount)),
+               std::vector<float>(std::size_t(data.elementCount)),
+               std::vector<float>(std::size_t(data.elementCount)),
+               std::vector<float>(std::size_t(data.nodeCount)),
+               std::vector<Vec4>(std::size_t(data.nodeCount)),
+               std::vector<Vec4>(std::size_t(data.nodeCount)),
+               std::vector<Vec4>(std::size_t(data.nodeCount)),
+               std::vector<Vec4>(std::size_t(data.nodeCount))},
+        arrays_(bindSolverArrays(data_, data_, data_.surfaceValues, state_, &blowupNode_)) {}
 
   std::string description() const override {
     // A tbb::global_control limit (hexflesh-bench-simulate --threads) is below the arena's concurrency.
@@ -70,8 +42,8 @@ class CpuBackend final : public Backend {
   }
 
   void setState(const std::vector<Vec4>& displacement, const std::vector<Vec4>& increment) override {
-    std::copy(displacement.begin(), displacement.end(), displacement_.begin());
-    std::copy(increment.begin(), increment.end(), increment_.begin());
+    std::copy(displacement.begin(), displacement.end(), state_.displacement.begin());
+    std::copy(increment.begin(), increment.end(), state_.increment.begin());
   }
 
   void step(const StepLoads& loads) override {
@@ -87,20 +59,28 @@ class CpuBackend final : public Backend {
   }
 
   void getState(std::vector<Vec4>* displacement, std::vector<Vec4>* increment) override {
-    if (displacement) *displacement = displacement_;
-    if (increment) *increment = increment_;
+    if (displacement) *displacement = state_.displacement;
+    if (increment) *increment = state_.increment;
   }
-  void getDiagnostics(DiagnosticArrays& out) override { out = diagnostics_; }
+  void getDiagnostics(DiagnosticArrays& out) override {
+    out.strainEnergy = state_.strainEnergy;
+    out.hourglassEnergy = state_.hourglassEnergy;
+    out.vonMises = state_.vonMises;
+    out.kineticEnergy = state_.kineticEnergy;
+    out.internalForce = state_.internalForce;
+    out.displacement = state_.frameDisplacement;
+  }
   std::int32_t blowupNode() override { return blowupNode_ == INT32_MAX ? -1 : blowupNode_; }
   void synchronize() override {}
 
  private:
+  template <typename T>
+  using HostArray = std::vector<T>;
+
   const SolverData& data_;
-  SolverArrays arrays_;
-  std::vector<Vec4> cornerForces_;
-  std::vector<Vec4> displacement_, increment_;
-  DiagnosticArrays diagnostics_;
   std::int32_t blowupNode_ = INT32_MAX;
+  StepStorage<HostArray> state_;
+  SolverArrays arrays_;
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "hexflesh/solver/Backend.h"
+#include "hexflesh/solver/BindSolverArrays.h"
 #include "hexflesh/solver/StepKernels.h"
 #include "hexflesh/util/Error.h"
 
@@ -70,6 +71,32 @@ class DeviceBuffer {
   std::size_t count_ = 0;
 };
 
+/// The model's arrays on the device, under SolverData's names (bindSolverArrays reads them by name).
+struct DeviceModel {
+  explicit DeviceModel(const SolverData& data)
+      : elementNodes(data.elementNodes),
+        elementMu(data.elementMu),
+        elementKappa(data.elementKappa),
+        fibreOffsets(data.fibreOffsets),
+        fibreDirectionWeight(data.fibreDirectionWeight),
+        fibreMuscle(data.fibreMuscle),
+        nodeSlotOffsets(data.nodeSlotOffsets),
+        nodeSlots(data.nodeSlots),
+        nodeInverseMass(data.nodeInverseMass),
+        nodeConstraint(data.nodeConstraint),
+        slidingReference(data.slidingReference),
+        slidingAnchor(data.slidingAnchor) {}
+  DeviceBuffer<std::int32_t> elementNodes;
+  DeviceBuffer<float> elementMu, elementKappa;
+  DeviceBuffer<std::int32_t> fibreOffsets;
+  DeviceBuffer<Vec4> fibreDirectionWeight;
+  DeviceBuffer<std::int32_t> fibreMuscle, nodeSlotOffsets, nodeSlots;
+  DeviceBuffer<float> nodeInverseMass;
+  DeviceBuffer<std::int32_t> nodeConstraint;
+  DeviceBuffer<Vec4> slidingReference;
+  DeviceBuffer<SlidingAnchor> slidingAnchor;
+};
+
 constexpr int kElementBlock = 128;
 constexpr int kNodeBlock = 256;
 
@@ -86,73 +113,33 @@ __global__ void __launch_bounds__(kNodeBlock) nodeKernel(const SolverArrays a, c
 class CudaBackend final : public Backend {
  public:
   explicit CudaBackend(const SolverData& data)
-      : elementNodes_(data.elementNodes),
-        elementMu_(data.elementMu),
-        elementKappa_(data.elementKappa),
-        fibreOffsets_(data.fibreOffsets),
-        fibreDirectionWeight_(data.fibreDirectionWeight),
-        fibreMuscle_(data.fibreMuscle),
-        nodeSlotOffsets_(data.nodeSlotOffsets),
-        nodeSlots_(data.nodeSlots),
-        nodeInverseMass_(data.nodeInverseMass),
-        nodeConstraint_(data.nodeConstraint),
-        slidingReference_(data.slidingReference),
-        slidingAnchor_(data.slidingAnchor),
-        cornerForces_(std::size_t(data.elementCount) * kCorners),
-        strainEnergy_(data.elementCount),
-        hourglassEnergy_(data.elementCount),
-        vonMises_(data.elementCount),
-        kineticEnergy_(data.nodeCount),
-        internalForce_(data.nodeCount),
-        frameDisplacement_(data.nodeCount),
-        displacement_(data.nodeCount),
-        increment_(data.nodeCount),
+      : model_(data),
+        state_{DeviceBuffer<Vec4>(std::size_t(data.elementCount) * kCorners),
+               DeviceBuffer<float>(std::size_t(data.elementCount)),
+               DeviceBuffer<float>(std::size_t(data.elementCount)),
+               DeviceBuffer<float>(std::size_t(data.elementCount)),
+               DeviceBuffer<float>(std::size_t(data.nodeCount)),
+               DeviceBuffer<Vec4>(std::size_t(data.nodeCount)),
+               DeviceBuffer<Vec4>(std::size_t(data.nodeCount)),
+               DeviceBuffer<Vec4>(std::size_t(data.nodeCount)),
+               DeviceBuffer<Vec4>(std::size_t(data.nodeCount))},
         blowup_(std::vector<std::int32_t>{INT32_MAX}) {
     cudaDeviceProp properties{};
     int device = 0;
     HEXFLESH_CUDA_CHECK(cudaGetDevice(&device));
     HEXFLESH_CUDA_CHECK(cudaGetDeviceProperties(&properties, device));
     deviceName_ = properties.name;
-    for (DeviceBuffer<Vec4>* buffer : {&displacement_, &increment_, &frameDisplacement_})
+    for (DeviceBuffer<Vec4>* buffer : {&state_.displacement, &state_.increment, &state_.frameDisplacement})
       HEXFLESH_CUDA_CHECK(cudaMemset(buffer->data(), 0, buffer->size() * sizeof(Vec4)));
     for (const auto& values : data.surfaceValues) surfaceValues_.emplace_back(values);
-
-    arrays_.elementCount = data.elementCount;
-    arrays_.nodeCount = data.nodeCount;
-    arrays_.shape = data.shape;
-    arrays_.elementNodes = elementNodes_.data();
-    arrays_.elementMu = elementMu_.data();
-    arrays_.elementKappa = elementKappa_.data();
-    arrays_.fibreOffsets = fibreOffsets_.data();
-    arrays_.fibreDirectionWeight = fibreDirectionWeight_.data();
-    arrays_.fibreMuscle = fibreMuscle_.data();
-    arrays_.nodeSlotOffsets = nodeSlotOffsets_.data();
-    arrays_.nodeSlots = nodeSlots_.data();
-    arrays_.nodeInverseMass = nodeInverseMass_.data();
-    arrays_.nodeConstraint = nodeConstraint_.data();
-    arrays_.slidingReference = slidingReference_.data();
-    arrays_.slidingAnchor = slidingAnchor_.data();
-    for (std::size_t s = 0; s < data.surfaceFrames.size(); ++s) {
-      arrays_.surfaces[s] = data.surfaceFrames[s];
-      arrays_.surfaces[s].values = surfaceValues_[s].data();
-    }
-    arrays_.cornerForces = cornerForces_.data();
-    arrays_.elementStrainEnergy = strainEnergy_.data();
-    arrays_.elementHourglassEnergy = hourglassEnergy_.data();
-    arrays_.elementVonMises = vonMises_.data();
-    arrays_.nodeKineticEnergy = kineticEnergy_.data();
-    arrays_.nodeInternalForce = internalForce_.data();
-    arrays_.frameDisplacement = frameDisplacement_.data();
-    arrays_.displacement = displacement_.data();
-    arrays_.increment = increment_.data();
-    arrays_.blowupNode = blowup_.data();
+    arrays_ = bindSolverArrays(data, model_, surfaceValues_, state_, blowup_.data());
   }
 
   std::string description() const override { return "cuda (" + deviceName_ + ")"; }
 
   void setState(const std::vector<Vec4>& displacement, const std::vector<Vec4>& increment) override {
-    displacement_.upload(displacement);
-    increment_.upload(increment);
+    state_.displacement.upload(displacement);
+    state_.increment.upload(increment);
   }
 
   void step(const StepLoads& loads) override {
@@ -166,17 +153,17 @@ class CudaBackend final : public Backend {
   }
 
   void getState(std::vector<Vec4>* displacement, std::vector<Vec4>* increment) override {
-    if (displacement) displacement_.download(*displacement);
-    if (increment) increment_.download(*increment);
+    if (displacement) state_.displacement.download(*displacement);
+    if (increment) state_.increment.download(*increment);
   }
 
   void getDiagnostics(DiagnosticArrays& out) override {
-    strainEnergy_.download(out.strainEnergy);
-    hourglassEnergy_.download(out.hourglassEnergy);
-    vonMises_.download(out.vonMises);
-    kineticEnergy_.download(out.kineticEnergy);
-    internalForce_.download(out.internalForce);
-    frameDisplacement_.download(out.displacement);
+    state_.strainEnergy.download(out.strainEnergy);
+    state_.hourglassEnergy.download(out.hourglassEnergy);
+    state_.vonMises.download(out.vonMises);
+    state_.kineticEnergy.download(out.kineticEnergy);
+    state_.internalForce.download(out.internalForce);
+    state_.frameDisplacement.download(out.displacement);
   }
 
   std::int32_t blowupNode() override {
@@ -189,19 +176,9 @@ class CudaBackend final : public Backend {
 
  private:
   std::string deviceName_;
-  DeviceBuffer<std::int32_t> elementNodes_;
-  DeviceBuffer<float> elementMu_, elementKappa_;
-  DeviceBuffer<std::int32_t> fibreOffsets_;
-  DeviceBuffer<Vec4> fibreDirectionWeight_;
-  DeviceBuffer<std::int32_t> fibreMuscle_, nodeSlotOffsets_, nodeSlots_;
-  DeviceBuffer<float> nodeInverseMass_;
-  DeviceBuffer<std::int32_t> nodeConstraint_;
-  DeviceBuffer<Vec4> slidingReference_;
-  DeviceBuffer<SlidingAnchor> slidingAnchor_;
+  DeviceModel model_;
   std::vector<DeviceBuffer<float>> surfaceValues_;
-  DeviceBuffer<Vec4> cornerForces_;
-  DeviceBuffer<float> strainEnergy_, hourglassEnergy_, vonMises_, kineticEnergy_;
-  DeviceBuffer<Vec4> internalForce_, frameDisplacement_, displacement_, increment_;
+  StepStorage<DeviceBuffer> state_;
   DeviceBuffer<std::int32_t> blowup_;
   SolverArrays arrays_;
 };
