@@ -109,6 +109,18 @@ void rayCrossings(const std::vector<Segment2>& segments, const Eigen::Vector2d& 
   }
 }
 
+// The signed area enclosed by a section's oriented loops, and its first moment (area x centroid).
+double sectionAreaAndMoment(const std::vector<Segment2>& segments, Eigen::Vector2d& moment) {
+  double area = 0.0;
+  moment = Eigen::Vector2d::Zero();
+  for (const auto& segment : segments) {
+    const double c = cross2(segment.a, segment.b);
+    area += 0.5 * c;
+    moment += (segment.a + segment.b) * c / 6.0;
+  }
+  return area;
+}
+
 std::vector<double> clampedUniformKnots(int count, int degree) {
   std::vector<double> knots;
   const int spans = count - degree;
@@ -144,6 +156,267 @@ Eigen::MatrixXd leastSquares(const Eigen::MatrixXd& design, const Eigen::MatrixX
   return factor.solve(design.transpose() * data);
 }
 
+// Step 1: the given centre line, or the principal axis of the surface (area-weighted PCA) across the
+// mesh's extent. Records the initial axis in `found`.
+std::vector<Eigen::Vector3d> initialCentreLine(const SurfaceMesh& mesh, const std::string& where,
+                                               const std::vector<Eigen::Vector3d>& centreLine,
+                                               FitMuscleTubeReport& found) {
+  double area = 0.0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const double triangleArea = 0.5 * (b - a).cross(c - a).norm();
+    area += triangleArea;
+    centroid += triangleArea * (a + b + c) / 3.0;
+  }
+  if (!(area > 0.0)) throw Error(where + ": the mesh has zero area");
+  centroid /= area;
+  found.initialAxisPoint = centroid;
+  if (!centreLine.empty()) {
+    if (centreLine.size() < 2) throw Error(where + ": the centre line needs at least 2 points");
+    found.initialAxisDirection = (centreLine[1] - centreLine[0]).normalized();
+    return centreLine;
+  }
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const double triangleArea = 0.5 * (b - a).cross(c - a).norm();
+    // Exact second moment of the triangle (uniform density) about the centroid.
+    const Eigen::Vector3d d[3] = {a - centroid, b - centroid, c - centroid};
+    const Eigen::Vector3d sum = d[0] + d[1] + d[2];
+    Eigen::Matrix3d moment = sum * sum.transpose();
+    for (const auto& v : d) moment += v * v.transpose();
+    covariance += triangleArea / 12.0 * moment;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Vector3d axis = solver.eigenvectors().col(2);
+  // Deterministic sign: the largest component positive.
+  Eigen::Index largest = 0;
+  axis.cwiseAbs().maxCoeff(&largest);
+  if (axis[largest] < 0.0) axis = -axis;
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const auto& v : mesh.vertices) {
+    const double t = (v - centroid).dot(axis);
+    low = std::min(low, t);
+    high = std::max(high, t);
+  }
+  found.initialAxisDirection = axis;
+  logInfo("{}: principal axis ({:.4f}, {:.4f}, {:.4f}) through ({:.3f}, {:.3f}, {:.3f}), {:.2f} mm long", mesh.name,
+          axis.x(), axis.y(), axis.z(), centroid.x(), centroid.y(), centroid.z(), high - low);
+  return {centroid + low * axis, centroid + high * axis};
+}
+
+// One pass of step 2: the cross-sections perpendicular to a centre line.
+struct CrossSections {
+  double length = 0.0;                  ///< of the centre line they were cut along, mm
+  std::vector<double> arc;              ///< #stations positions along that line, mm
+  std::vector<Eigen::Vector3d> tangents;  ///< #stations section normals
+  std::vector<Eigen::Vector3d> centres;   ///< #stations area centroids
+  std::vector<double> meanRadii;          ///< #stations mean ray lengths
+  std::vector<Eigen::Vector3d> hits;      ///< #stations x #rays nearest crossings, station-major
+  std::string failure;                    ///< why a section could not be used; empty when all could
+};
+
+CrossSections cutCrossSections(const SurfaceMesh& mesh, const std::string& where, const Polyline& polyline,
+                               const FitMuscleTubeOptions& options, int pass, Progress& progress) {
+  const int stations = options.stations, rays = options.rays;
+  CrossSections sections;
+  const double length = sections.length = polyline.length();
+  if (!(length > 0.0)) throw Error(where + ": the centre line has zero length");
+  const double first = options.endInset * length, last = (1.0 - options.endInset) * length;
+  const double spacing = (last - first) / (stations - 1);
+  // Rotation-minimising frame (projection of the previous frame axis), so rows do not twist.
+  Eigen::Vector3d axisX = Eigen::Vector3d::Zero();
+  sections.arc.resize(stations);
+  sections.tangents.resize(stations);
+  sections.centres.resize(stations);
+  sections.meanRadii.resize(stations);
+  sections.hits.resize(static_cast<std::size_t>(stations) * rays);
+  for (int k = 0; k < stations; ++k) {
+    const double s = sections.arc[k] = first + k * spacing;
+    const Eigen::Vector3d origin = polyline.at(s);
+    const Eigen::Vector3d tangent = polyline.tangent(s, 0.5 * spacing);
+    sections.tangents[k] = tangent;
+    if (k == 0) {
+      Eigen::Index smallest = 0;
+      tangent.cwiseAbs().minCoeff(&smallest);
+      const Eigen::Vector3d seed = Eigen::Vector3d::Unit(smallest);
+      axisX = (seed - seed.dot(tangent) * tangent).normalized();
+    } else {
+      axisX = (axisX - axisX.dot(tangent) * tangent).normalized();
+    }
+    const Eigen::Vector3d axisY = tangent.cross(axisX);
+    const auto segments = cutMesh(mesh, origin, tangent, axisX, axisY);
+    Eigen::Vector2d moment;
+    const double sectionArea = sectionAreaAndMoment(segments, moment);
+    const std::string station = fmt::format("{}: cross-section {} of {} ({:.2f} mm along the centre line, pass {})",
+                                            where, k + 1, stations, s, pass + 1);
+    if (segments.empty() || std::abs(sectionArea) <= 1e-12 * length * length) {
+      sections.failure = station + " is empty: the plane misses the mesh; give a centre line (--centre-line)";
+      return sections;
+    }
+    const Eigen::Vector2d centre = moment / sectionArea;
+    double radiusSum = 0.0;
+    for (int m = 0; m < rays; ++m) {
+      const double angle = 2.0 * kPi * m / rays;
+      const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
+      double distance = 0.0;
+      int crossings = 0;
+      rayCrossings(segments, centre, direction, distance, crossings);
+      if (crossings % 2 == 0) {
+        sections.failure = fmt::format(
+            "{}: its centre lies outside the section (ray {} crosses it {} times); the plane "
+            "cuts the muscle more than once or the mesh is open; give a centre line (--centre-line)",
+            station, m, crossings);
+        return sections;
+      }
+      const Eigen::Vector2d hit = centre + distance * direction;
+      sections.hits[static_cast<std::size_t>(k) * rays + m] = origin + hit.x() * axisX + hit.y() * axisY;
+      radiusSum += distance;
+    }
+    sections.centres[k] = origin + centre.x() * axisX + centre.y() * axisY;
+    sections.meanRadii[k] = radiusSum / rays;
+    progress.advance();
+  }
+  return sections;
+}
+
+// Step 3: the next pass's centre line. The section centres, except near the ends, where a plane that
+// is not yet perpendicular to the muscle cuts through its tip and drags the centroid off (and the next
+// plane with it): there the line continues the quadratic through the nearest interior centres. Then it
+// is extended to the extremes of the mesh along its end tangents.
+std::vector<Eigen::Vector3d> refinedCentreLine(const SurfaceMesh& mesh, const CrossSections& sections) {
+  const int stations = static_cast<int>(sections.centres.size());
+  const std::vector<double>& stationArc = sections.arc;
+  const double length = sections.length;
+  const int endStations = std::min((stations - 3) / 2, static_cast<int>(std::ceil(0.1 * stations)));
+  const int fitStations = std::min(8, stations - 2 * endStations);
+  std::vector<Eigen::Vector3d> guide = sections.centres;
+  Eigen::Vector3d endTangent[2];
+  for (int end = 0; end < 2 && endStations > 0 && fitStations >= 3; ++end) {
+    Eigen::MatrixXd design(fitStations, 3), data(fitStations, 3);
+    const int firstFit = end == 0 ? endStations : stations - endStations - fitStations;
+    const double reference = stationArc[end == 0 ? endStations : stations - endStations - 1];
+    for (int f = 0; f < fitStations; ++f) {
+      const double t = (stationArc[firstFit + f] - reference) / length;
+      design.row(f) << 1.0, t, t * t;
+      data.row(f) = sections.centres[firstFit + f].transpose();
+    }
+    const Eigen::MatrixXd coefficients = leastSquares(design, data);  // 3 x 3: rows 1, t, t^2
+    auto curve = [&](double t) {
+      return Eigen::Vector3d((coefficients.row(0) + t * coefficients.row(1) + t * t * coefficients.row(2)).transpose());
+    };
+    for (int e = 0; e < endStations; ++e) {
+      const int k = end == 0 ? e : stations - 1 - e;
+      guide[k] = curve((stationArc[k] - reference) / length);
+    }
+    const int k = end == 0 ? 0 : stations - 1;
+    const double t = (stationArc[k] - reference) / length;
+    endTangent[end] = (coefficients.row(1) + 2.0 * t * coefficients.row(2)).transpose().normalized();
+  }
+  if (!(endStations > 0 && fitStations >= 3)) {
+    endTangent[0] = sections.tangents.front();
+    endTangent[1] = sections.tangents.back();
+  }
+  double before = 0.0, after = 0.0;
+  for (const auto& v : mesh.vertices) {
+    before = std::max(before, (guide.front() - v).dot(endTangent[0]));
+    after = std::max(after, (v - guide.back()).dot(endTangent[1]));
+  }
+  std::vector<Eigen::Vector3d> line;
+  line.push_back(guide.front() - before * endTangent[0]);
+  line.insert(line.end(), guide.begin(), guide.end());
+  line.push_back(guide.back() + after * endTangent[1]);
+  return line;
+}
+
+// Steps 1 to 3: the cross-sections of the last pass that succeeded.
+CrossSections findCrossSections(const SurfaceMesh& mesh, const std::string& where,
+                                const FitMuscleTubeOptions& options, const std::vector<Eigen::Vector3d>& centreLine,
+                                FitMuscleTubeReport& found) {
+  std::vector<Eigen::Vector3d> line = initialCentreLine(mesh, where, centreLine, found);
+  Progress progress(fmt::format("{}: cross-sections", mesh.name),
+                    static_cast<std::uint64_t>(options.stations) * (options.refinementPasses + 1));
+  CrossSections kept;
+  for (int pass = 0; pass <= options.refinementPasses; ++pass) {
+    CrossSections sections = cutCrossSections(mesh, where, Polyline(line), options, pass, progress);
+    if (!sections.failure.empty()) {
+      // A refinement pass that fails keeps the sections of the pass before, which all succeeded.
+      if (pass == 0) throw Error(sections.failure);
+      logWarning("{}; keeping the cross-sections of pass {}", sections.failure, pass);
+      break;
+    }
+    kept = std::move(sections);
+    if (pass == options.refinementPasses) break;
+    line = refinedCentreLine(mesh, kept);
+  }
+  progress.finish();
+  return kept;
+}
+
+// Step 4: least-squares fit, around (periodic, at equal angle parameters) then along (clamped, at the
+// chord-length parameters of the section centres).
+struct TubeFit {
+  NurbsSurface surface;
+  std::vector<double> angleParameters;    ///< #rays u of the rays
+  std::vector<double> stationParameters;  ///< #stations v of the sections
+};
+
+TubeFit fitTubeSurface(const std::string& name, const FitMuscleTubeOptions& options, const CrossSections& sections) {
+  const int stations = options.stations, rays = options.rays;
+  const int around = options.controlPointsAround, p = options.degreeAround;
+  const int rows = options.controlRowsAlong, q = options.degreeAlong;
+  TubeFit fit;
+  NurbsSurface& surface = fit.surface;
+  surface.name = name;
+  surface.degrees = {p, q};
+  surface.counts = {around + p, rows};
+  surface.knots[0] = periodicUniformKnots(around, p);
+  surface.knots[1] = clampedUniformKnots(rows, q);
+  surface.closedDirection = 0;
+  surface.alongDirection = 1;
+  std::vector<double>& angles = fit.angleParameters;
+  angles.resize(rays);
+  for (int m = 0; m < rays; ++m) angles[m] = static_cast<double>(m) / rays;
+  const Eigen::MatrixXd aroundDesign = designMatrix(surface.knots[0], p, around + p, angles, around);
+  Eigen::MatrixXd rowData(stations, 3 * around);  // station k: the distinct control points of its row
+  for (int k = 0; k < stations; ++k) {
+    Eigen::MatrixXd points(rays, 3);
+    for (int m = 0; m < rays; ++m) points.row(m) = sections.hits[static_cast<std::size_t>(k) * rays + m].transpose();
+    const Eigen::MatrixXd control = leastSquares(aroundDesign, points);  // around x 3
+    for (int i = 0; i < around; ++i) rowData.block(k, 3 * i, 1, 3) = control.row(i);
+  }
+  std::vector<double>& stationParameters = fit.stationParameters;
+  stationParameters.assign(stations, 0.0);
+  for (int k = 1; k < stations; ++k)
+    stationParameters[k] = stationParameters[k - 1] + (sections.centres[k] - sections.centres[k - 1]).norm();
+  for (int k = 0; k < stations; ++k) stationParameters[k] /= stationParameters.back();
+  const Eigen::MatrixXd alongDesign = designMatrix(surface.knots[1], q, rows, stationParameters, rows);
+  const Eigen::MatrixXd net = leastSquares(alongDesign, rowData);  // rows x 3*around
+  surface.controlPoints.resize(static_cast<std::size_t>(surface.counts[0]) * rows);
+  surface.weights.assign(surface.controlPoints.size(), 1.0);
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < around + p; ++i)
+      surface.controlPoints[surface.index(i, j)] = net.block(j, 3 * (i % around), 1, 3).transpose();
+  return fit;
+}
+
+// The fit's deviation from the ray hits it was fitted to, each at its own parameters.
+void measureFitDeviation(const TubeFit& fit, const CrossSections& sections, FitMuscleTubeReport& found) {
+  const std::size_t rays = fit.angleParameters.size(), stations = fit.stationParameters.size();
+  double maxDeviation = 0.0, sumSquares = 0.0;
+  for (std::size_t k = 0; k < stations; ++k)
+    for (std::size_t m = 0; m < rays; ++m) {
+      Eigen::Vector3d point;
+      evaluateNurbsSurface(fit.surface, Eigen::Vector2d(fit.angleParameters[m], fit.stationParameters[k]), point);
+      const double deviation = (point - sections.hits[k * rays + m]).norm();
+      maxDeviation = std::max(maxDeviation, deviation);
+      sumSquares += deviation * deviation;
+    }
+  found.maxFitDeviation = maxDeviation;
+  found.rmsFitDeviation = std::sqrt(sumSquares / (static_cast<double>(stations) * rays));
+}
+
 }  // namespace
 
 void FitMuscleTubeOptions::check() const {
@@ -174,227 +447,13 @@ NurbsSurface fitNurbsMuscleTube(const SurfaceMesh& mesh, const FitMuscleTubeOpti
   if (mesh.triangles.empty()) throw Error(where + ": the mesh has no triangles");
   FitMuscleTubeReport localReport;
   FitMuscleTubeReport& found = report ? *report : localReport;
-
-  // 1. Initial centre line.
-  double area = 0.0;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    const double triangleArea = 0.5 * (b - a).cross(c - a).norm();
-    area += triangleArea;
-    centroid += triangleArea * (a + b + c) / 3.0;
-  }
-  if (!(area > 0.0)) throw Error(where + ": the mesh has zero area");
-  centroid /= area;
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    const double triangleArea = 0.5 * (b - a).cross(c - a).norm();
-    // Exact second moment of the triangle (uniform density) about the centroid.
-    const Eigen::Vector3d d[3] = {a - centroid, b - centroid, c - centroid};
-    const Eigen::Vector3d sum = d[0] + d[1] + d[2];
-    Eigen::Matrix3d moment = sum * sum.transpose();
-    for (const auto& v : d) moment += v * v.transpose();
-    covariance += triangleArea / 12.0 * moment;
-  }
-  std::vector<Eigen::Vector3d> line = centreLine;
-  if (line.empty()) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-    Eigen::Vector3d axis = solver.eigenvectors().col(2);
-    // Deterministic sign: the largest component positive.
-    Eigen::Index largest = 0;
-    axis.cwiseAbs().maxCoeff(&largest);
-    if (axis[largest] < 0.0) axis = -axis;
-    double low = std::numeric_limits<double>::infinity(), high = -low;
-    for (const auto& v : mesh.vertices) {
-      const double t = (v - centroid).dot(axis);
-      low = std::min(low, t);
-      high = std::max(high, t);
-    }
-    line = {centroid + low * axis, centroid + high * axis};
-    found.initialAxisDirection = axis;
-    logInfo("{}: principal axis ({:.4f}, {:.4f}, {:.4f}) through ({:.3f}, {:.3f}, {:.3f}), {:.2f} mm long", mesh.name,
-            axis.x(), axis.y(), axis.z(), centroid.x(), centroid.y(), centroid.z(), high - low);
-  } else {
-    if (line.size() < 2) throw Error(where + ": the centre line needs at least 2 points");
-    found.initialAxisDirection = (line[1] - line[0]).normalized();
-  }
-  found.initialAxisPoint = centroid;
-
-  const int stations = options.stations, rays = options.rays;
-  std::vector<Eigen::Vector3d> hits(static_cast<std::size_t>(stations) * rays);
-  std::vector<Eigen::Vector3d> centres(stations);
-  std::vector<double> meanRadii(stations);
-  Progress progress(fmt::format("{}: cross-sections", mesh.name),
-                    static_cast<std::uint64_t>(stations) * (options.refinementPasses + 1));
-  for (int pass = 0; pass <= options.refinementPasses; ++pass) {
-    const Polyline polyline(line);
-    const double length = polyline.length();
-    if (!(length > 0.0)) throw Error(where + ": the centre line has zero length");
-    const double first = options.endInset * length, last = (1.0 - options.endInset) * length;
-    const double spacing = (last - first) / (stations - 1);
-    // Rotation-minimising frame (projection of the previous frame axis), so rows do not twist.
-    Eigen::Vector3d axisX = Eigen::Vector3d::Zero();
-    std::vector<Eigen::Vector3d> tangents(stations), passHits(hits.size()), passCentres(stations);
-    std::vector<double> passRadii(stations);
-    std::string failure;
-    for (int k = 0; k < stations && failure.empty(); ++k) {
-      const double s = first + k * spacing;
-      const Eigen::Vector3d origin = polyline.at(s);
-      const Eigen::Vector3d tangent = polyline.tangent(s, 0.5 * spacing);
-      tangents[k] = tangent;
-      if (k == 0) {
-        Eigen::Index smallest = 0;
-        tangent.cwiseAbs().minCoeff(&smallest);
-        const Eigen::Vector3d seed = Eigen::Vector3d::Unit(smallest);
-        axisX = (seed - seed.dot(tangent) * tangent).normalized();
-      } else {
-        axisX = (axisX - axisX.dot(tangent) * tangent).normalized();
-      }
-      const Eigen::Vector3d axisY = tangent.cross(axisX);
-      const auto segments = cutMesh(mesh, origin, tangent, axisX, axisY);
-      double sectionArea = 0.0;
-      Eigen::Vector2d moment = Eigen::Vector2d::Zero();
-      for (const auto& segment : segments) {
-        const double c = cross2(segment.a, segment.b);
-        sectionArea += 0.5 * c;
-        moment += (segment.a + segment.b) * c / 6.0;
-      }
-      const std::string station = fmt::format("{}: cross-section {} of {} ({:.2f} mm along the centre line, pass {})",
-                                              where, k + 1, stations, s, pass + 1);
-      if (segments.empty() || std::abs(sectionArea) <= 1e-12 * length * length) {
-        failure = station + " is empty: the plane misses the mesh; give a centre line (--centre-line)";
-        break;
-      }
-      const Eigen::Vector2d centre = moment / sectionArea;
-      double radiusSum = 0.0;
-      for (int m = 0; m < rays; ++m) {
-        const double angle = 2.0 * kPi * m / rays;
-        const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
-        double distance = 0.0;
-        int crossings = 0;
-        rayCrossings(segments, centre, direction, distance, crossings);
-        if (crossings % 2 == 0) {
-          failure = fmt::format(
-              "{}: its centre lies outside the section (ray {} crosses it {} times); the plane "
-              "cuts the muscle more than once or the mesh is open; give a centre line (--centre-line)",
-              station, m, crossings);
-          break;
-        }
-        const Eigen::Vector2d hit = centre + distance * direction;
-        passHits[static_cast<std::size_t>(k) * rays + m] = origin + hit.x() * axisX + hit.y() * axisY;
-        radiusSum += distance;
-      }
-      passCentres[k] = origin + centre.x() * axisX + centre.y() * axisY;
-      passRadii[k] = radiusSum / rays;
-      progress.advance();
-    }
-    if (!failure.empty()) {
-      // A refinement pass that fails keeps the sections of the pass before, which all succeeded.
-      if (pass == 0) throw Error(failure);
-      logWarning("{}; keeping the cross-sections of pass {}", failure, pass);
-      break;
-    }
-    hits = passHits;
-    centres = passCentres;
-    meanRadii = passRadii;
-    if (pass == options.refinementPasses) break;
-    // The next centre line: the section centres, except near the ends, where a plane that is not yet
-    // perpendicular to the muscle cuts through its tip and drags the centroid off (and the next plane
-    // with it): there the line continues the quadratic through the nearest interior centres. Then it is
-    // extended to the extremes of the mesh along its end tangents.
-    std::vector<double> stationArc(stations);
-    for (int k = 0; k < stations; ++k) stationArc[k] = first + k * spacing;
-    const int endStations = std::min((stations - 3) / 2, static_cast<int>(std::ceil(0.1 * stations)));
-    const int fitStations = std::min(8, stations - 2 * endStations);
-    std::vector<Eigen::Vector3d> guide = centres;
-    Eigen::Vector3d endTangent[2];
-    for (int end = 0; end < 2 && endStations > 0 && fitStations >= 3; ++end) {
-      Eigen::MatrixXd design(fitStations, 3), data(fitStations, 3);
-      const int firstFit = end == 0 ? endStations : stations - endStations - fitStations;
-      const double reference = stationArc[end == 0 ? endStations : stations - endStations - 1];
-      for (int f = 0; f < fitStations; ++f) {
-        const double t = (stationArc[firstFit + f] - reference) / length;
-        design.row(f) << 1.0, t, t * t;
-        data.row(f) = centres[firstFit + f].transpose();
-      }
-      const Eigen::MatrixXd coefficients = leastSquares(design, data);  // 3 x 3: rows 1, t, t^2
-      auto curve = [&](double t) {
-        return Eigen::Vector3d(
-            (coefficients.row(0) + t * coefficients.row(1) + t * t * coefficients.row(2)).transpose());
-      };
-      for (int e = 0; e < endStations; ++e) {
-        const int k = end == 0 ? e : stations - 1 - e;
-        guide[k] = curve((stationArc[k] - reference) / length);
-      }
-      const int k = end == 0 ? 0 : stations - 1;
-      const double t = (stationArc[k] - reference) / length;
-      endTangent[end] = (coefficients.row(1) + 2.0 * t * coefficients.row(2)).transpose().normalized();
-    }
-    if (!(endStations > 0 && fitStations >= 3)) {
-      endTangent[0] = tangents.front();
-      endTangent[1] = tangents.back();
-    }
-    double before = 0.0, after = 0.0;
-    for (const auto& v : mesh.vertices) {
-      before = std::max(before, (guide.front() - v).dot(endTangent[0]));
-      after = std::max(after, (v - guide.back()).dot(endTangent[1]));
-    }
-    line.clear();
-    line.push_back(guide.front() - before * endTangent[0]);
-    line.insert(line.end(), guide.begin(), guide.end());
-    line.push_back(guide.back() + after * endTangent[1]);
-  }
-  progress.finish();
-
-  // 4. Least-squares fit, around (periodic) then along (clamped, chord-length parameters).
-  const int around = options.controlPointsAround, p = options.degreeAround;
-  const int rows = options.controlRowsAlong, q = options.degreeAlong;
-  NurbsSurface surface;
-  surface.name = mesh.name;
-  surface.degrees = {p, q};
-  surface.counts = {around + p, rows};
-  surface.knots[0] = periodicUniformKnots(around, p);
-  surface.knots[1] = clampedUniformKnots(rows, q);
-  surface.closedDirection = 0;
-  surface.alongDirection = 1;
-  std::vector<double> angles(rays);
-  for (int m = 0; m < rays; ++m) angles[m] = static_cast<double>(m) / rays;
-  const Eigen::MatrixXd aroundDesign = designMatrix(surface.knots[0], p, around + p, angles, around);
-  Eigen::MatrixXd rowData(stations, 3 * around);  // station k: the distinct control points of its row
-  for (int k = 0; k < stations; ++k) {
-    Eigen::MatrixXd points(rays, 3);
-    for (int m = 0; m < rays; ++m) points.row(m) = hits[static_cast<std::size_t>(k) * rays + m].transpose();
-    const Eigen::MatrixXd control = leastSquares(aroundDesign, points);  // around x 3
-    for (int i = 0; i < around; ++i) rowData.block(k, 3 * i, 1, 3) = control.row(i);
-  }
-  std::vector<double> stationParameters(stations, 0.0);
-  for (int k = 1; k < stations; ++k)
-    stationParameters[k] = stationParameters[k - 1] + (centres[k] - centres[k - 1]).norm();
-  for (int k = 0; k < stations; ++k) stationParameters[k] /= stationParameters.back();
-  const Eigen::MatrixXd alongDesign = designMatrix(surface.knots[1], q, rows, stationParameters, rows);
-  const Eigen::MatrixXd net = leastSquares(alongDesign, rowData);  // rows x 3*around
-  surface.controlPoints.resize(static_cast<std::size_t>(surface.counts[0]) * rows);
-  surface.weights.assign(surface.controlPoints.size(), 1.0);
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < around + p; ++i)
-      surface.controlPoints[surface.index(i, j)] = net.block(j, 3 * (i % around), 1, 3).transpose();
-  checkNurbsSurface(surface, where + ": fitted surface");
-
-  double maxDeviation = 0.0, sumSquares = 0.0;
-  for (int k = 0; k < stations; ++k)
-    for (int m = 0; m < rays; ++m) {
-      Eigen::Vector3d point;
-      evaluateNurbsSurface(surface, Eigen::Vector2d(angles[m], stationParameters[k]), point);
-      const double deviation = (point - hits[static_cast<std::size_t>(k) * rays + m]).norm();
-      maxDeviation = std::max(maxDeviation, deviation);
-      sumSquares += deviation * deviation;
-    }
-  found.sectionCentres = centres;
-  found.sectionMeanRadii = meanRadii;
-  found.maxFitDeviation = maxDeviation;
-  found.rmsFitDeviation = std::sqrt(sumSquares / (static_cast<double>(stations) * rays));
-  return surface;
+  const CrossSections sections = findCrossSections(mesh, where, options, centreLine, found);
+  TubeFit fit = fitTubeSurface(mesh.name, options, sections);
+  checkNurbsSurface(fit.surface, where + ": fitted surface");
+  measureFitDeviation(fit, sections, found);
+  found.sectionCentres = sections.centres;
+  found.sectionMeanRadii = sections.meanRadii;
+  return std::move(fit.surface);
 }
 
 }  // namespace hexflesh

@@ -293,6 +293,182 @@ void addRectangle(vtkRenderer* renderer, const CutPlane& cut, double h0, double 
   renderer->AddActor(actor);
 }
 
+/// The cut drawn in its plane: one quad per cut element (its voxel's cross-section), coloured by
+/// category, and the voxel edges, lifted a little towards the camera so that they do not fight with
+/// the quads for depth.
+struct CutSection {
+  vtkSmartPointer<vtkPolyData> quads;
+  vtkSmartPointer<vtkPolyData> edges;
+  std::vector<bool> shown;  ///< per category: in the cut
+  double hLo = 1e300, hHi = -1e300, vLo = 1e300, vHi = -1e300;
+};
+
+CutSection drawCutSection(const solver::SolverModel& model, const std::vector<std::int32_t>& elements,
+                          const ElementCategories& categories, const std::vector<Colour>& colours,
+                          const CutPlane& cut) {
+  CutSection drawn;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> quads, outlines;
+  vtkNew<vtkUnsignedCharArray> cellColours;
+  cellColours->SetNumberOfComponents(3);
+  drawn.shown.assign(categories.names.size(), false);
+  for (std::int32_t e : elements) {
+    const auto corner = model.nodePosition(model.elementNodes[e][0]);
+    const double h0 = corner[cut.horizontal], v0 = corner[cut.vertical];
+    const double h1 = h0 + model.frame.voxelSize[cut.horizontal], v1 = v0 + model.frame.voxelSize[cut.vertical];
+    drawn.hLo = std::min(drawn.hLo, h0), drawn.hHi = std::max(drawn.hHi, h1);
+    drawn.vLo = std::min(drawn.vLo, v0), drawn.vHi = std::max(drawn.vHi, v1);
+    vtkIdType ids[4];
+    int k = 0;
+    for (const auto& [h, v] : {std::pair{h0, v0}, {h1, v0}, {h1, v1}, {h0, v1}}) {
+      Vec3 p{};
+      p[cut.axis] = cut.at;
+      p[cut.horizontal] = h;
+      p[cut.vertical] = v;
+      ids[k++] = points->InsertNextPoint(p.data());
+    }
+    quads->InsertNextCell(4, ids);
+    for (int edge = 0; edge < 4; ++edge) {
+      const vtkIdType line[2] = {ids[edge], ids[(edge + 1) % 4]};
+      outlines->InsertNextCell(2, line);
+    }
+    const std::int32_t category = categories.ofElement[e];
+    drawn.shown[category] = true;
+    const Colour& c = colours[category];
+    cellColours->InsertNextTuple3(255 * c[0], 255 * c[1], 255 * c[2]);
+  }
+  drawn.quads = vtkSmartPointer<vtkPolyData>::New();
+  drawn.quads->SetPoints(points);
+  drawn.quads->SetPolys(quads);
+  drawn.quads->GetCellData()->SetScalars(cellColours);
+  Vec3 lift{};
+  {
+    Vec3 eh{}, ev{};
+    eh[cut.horizontal] = 1;
+    ev[cut.vertical] = 1;
+    const Vec3 towards = cross(eh, ev);
+    for (int a = 0; a < 3; ++a) lift[a] = 0.01 * model.frame.voxelSize[cut.axis] * towards[a];
+  }
+  vtkNew<vtkPoints> gridPoints;
+  gridPoints->SetNumberOfPoints(points->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) {
+    double p[3];
+    points->GetPoint(i, p);
+    gridPoints->SetPoint(i, p[0] + lift[0], p[1] + lift[1], p[2] + lift[2]);
+  }
+  drawn.edges = vtkSmartPointer<vtkPolyData>::New();
+  drawn.edges->SetPoints(gridPoints);
+  drawn.edges->SetLines(outlines);
+  return drawn;
+}
+
+/// The centre of the cut element nearest (hMid, vMid): the detail is drawn around it, since a curved
+/// shell's cut may be empty in the middle of its box.
+std::pair<double, double> nearestCutElementCentre(const solver::SolverModel& model,
+                                                  const std::vector<std::int32_t>& elements, const CutPlane& cut,
+                                                  double hMid, double vMid) {
+  double best = 1e300, hCentre = hMid, vCentre = vMid;
+  for (std::int32_t e : elements) {
+    const auto corner = model.nodePosition(model.elementNodes[e][0]);
+    const double h = corner[cut.horizontal] + model.frame.voxelSize[cut.horizontal] / 2;
+    const double v = corner[cut.vertical] + model.frame.voxelSize[cut.vertical] / 2;
+    const double d = (h - hMid) * (h - hMid) + (v - vMid) * (v - vMid);
+    if (d < best) best = d, hCentre = h, vCentre = v;
+  }
+  return {hCentre, vCentre};
+}
+
+/// A panel of the cut's picture: where it goes in the window and the part of the plane it shows.
+struct CutPanel {
+  double x0, y0, x1, y1;  ///< viewport
+  double h0, v0, h1, v1;  ///< world window
+  std::string label;
+};
+
+/// The whole cut and a detail (a quarter of the cut's longer side, magnified): stacked for a long, thin
+/// cut, side by side otherwise. A panel's world window is its content (w × h around hc, vc) with a 10%
+/// margin; under each panel a caption strip (y0 − kCaptionStrip … y0) holds its label and scale bar.
+std::vector<CutPanel> layoutCutPanels(const CutSection& drawn, double hCentre, double vCentre,
+                                      const PictureSize& size) {
+  const double cutWidth = drawn.hHi - drawn.hLo, cutHeight = drawn.vHi - drawn.vLo;
+  const double hMid = (drawn.hLo + drawn.hHi) / 2, vMid = (drawn.vLo + drawn.vHi) / 2;
+  const bool stacked = cutWidth >= 2.5 * cutHeight;
+  const double zoom = 4;
+  std::vector<CutPanel> panels;
+  const auto place = [&](double x0, double y0, double x1, double y1, double hc, double vc, double w, double h,
+                         const std::string& label) {
+    const double aspect = (x1 - x0) * size.width / ((y1 - y0) * size.height);
+    const double halfH = 0.55 * std::max(h, w / aspect), halfW = halfH * aspect;
+    panels.push_back({x0, y0, x1, y1, hc - halfW, vc - halfH, hc + halfW, vc + halfH, label});
+  };
+  const std::string detail = fmt::format("detail (x{:g})", zoom);
+  if (stacked) {
+    place(0, kStackedWholeBottom, kLegendLeft, kPanelTop, hMid, vMid, cutWidth, cutHeight, "whole cut");
+    place(0, kPanelBottom, kLegendLeft, kStackedDetailTop, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
+          detail);
+  } else {
+    const double half = kLegendLeft / 2;
+    place(0, kPanelBottom, half - kPanelGap, kPanelTop, hMid, vMid, cutWidth, cutHeight, "whole cut");
+    place(half + kPanelGap, kPanelBottom, kLegendLeft, kPanelTop, hCentre, vCentre,
+          std::max(cutWidth, cutHeight) / zoom, 0, detail);
+  }
+  return panels;
+}
+
+/// One panel: the section (with its voxel edges where an element is large enough on the picture to
+/// show them), an orthographic camera looking along e_vertical × e_horizontal so that horizontal is
+/// right and vertical up, and the caption strip under it.
+vtkSmartPointer<vtkRenderer> renderCutPanel(vtkRenderWindow* window, const CutPanel& panel, const CutSection& drawn,
+                                            const solver::SolverModel& model, const CutPlane& cut,
+                                            const PictureSize& size) {
+  auto renderer = addRenderer(window, panel.x0, panel.y0, panel.x1, panel.y1);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(drawn.quads);
+  mapper->SetColorModeToDirectScalars();
+  mapper->SetScalarModeToUseCellData();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->LightingOff();
+  const double pixelsPerVoxel =
+      (panel.x1 - panel.x0) * size.width / (panel.h1 - panel.h0) * model.frame.voxelSize[cut.horizontal];
+  if (pixelsPerVoxel >= 8) {
+    vtkNew<vtkPolyDataMapper> gridMapper;
+    gridMapper->SetInputData(drawn.edges);
+    vtkNew<vtkActor> gridActor;
+    gridActor->SetMapper(gridMapper);
+    gridActor->GetProperty()->SetColor(0.35, 0.35, 0.38);
+    gridActor->GetProperty()->LightingOff();
+    renderer->AddActor(gridActor);
+  }
+  renderer->AddActor(actor);
+  Vec3 eh{}, ev{};
+  eh[cut.horizontal] = 1;
+  ev[cut.vertical] = 1;
+  const Vec3 towardsCamera = cross(eh, ev);
+  Vec3 centre{};
+  centre[cut.axis] = cut.at;
+  centre[cut.horizontal] = (panel.h0 + panel.h1) / 2;
+  centre[cut.vertical] = (panel.v0 + panel.v1) / 2;
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->ParallelProjectionOn();
+  camera->SetFocalPoint(centre.data());
+  const double distance = 10 * ((drawn.hHi - drawn.hLo) + (drawn.vHi - drawn.vLo));
+  camera->SetPosition(centre[0] + distance * towardsCamera[0], centre[1] + distance * towardsCamera[1],
+                      centre[2] + distance * towardsCamera[2]);
+  camera->SetViewUp(ev.data());
+  camera->SetParallelScale((panel.v1 - panel.v0) / 2);
+  renderer->ResetCameraClippingRange();
+  const double strip = kCaptionStrip;
+  auto caption = addRenderer(window, panel.x0, panel.y0 - strip, panel.x1, panel.y0);
+  addText(caption,
+          fmt::format("{}: {} across, {} up", panel.label, std::string(1, "xyz"[cut.horizontal]),
+                      std::string(1, "xyz"[cut.vertical])),
+          0.01, 0.5 - 7.0 / (strip * size.height), 15, false, 0, false);
+  const double widthPixels = (panel.x1 - panel.x0) * size.width;
+  addScaleBar(caption, widthPixels / (panel.h1 - panel.h0), widthPixels, strip * size.height);
+  return renderer;
+}
+
 }  // namespace
 
 std::vector<Colour> categoryColours(const ElementCategories& categories) {
@@ -321,75 +497,9 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
   const std::vector<std::int32_t> elements = cutElements(model, cut);
   if (elements.empty()) throw Error(fmt::format("the cut at {} = {} mm crosses no element", "xyz"[cut.axis], cut.at));
   const std::vector<Colour> colours = categoryColours(categories);
-
-  // One quad per cut element, its voxel's cross-section, in the plane itself.
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkCellArray> quads, outlines;
-  vtkNew<vtkUnsignedCharArray> cellColours;
-  cellColours->SetNumberOfComponents(3);
-  std::vector<bool> shown(categories.names.size(), false);
-  double hLo = 1e300, hHi = -1e300, vLo = 1e300, vHi = -1e300;
-  for (std::int32_t e : elements) {
-    const auto corner = model.nodePosition(model.elementNodes[e][0]);
-    const double h0 = corner[cut.horizontal], v0 = corner[cut.vertical];
-    const double h1 = h0 + model.frame.voxelSize[cut.horizontal], v1 = v0 + model.frame.voxelSize[cut.vertical];
-    hLo = std::min(hLo, h0), hHi = std::max(hHi, h1), vLo = std::min(vLo, v0), vHi = std::max(vHi, v1);
-    vtkIdType ids[4];
-    int k = 0;
-    for (const auto& [h, v] : {std::pair{h0, v0}, {h1, v0}, {h1, v1}, {h0, v1}}) {
-      Vec3 p{};
-      p[cut.axis] = cut.at;
-      p[cut.horizontal] = h;
-      p[cut.vertical] = v;
-      ids[k++] = points->InsertNextPoint(p.data());
-    }
-    quads->InsertNextCell(4, ids);
-    for (int edge = 0; edge < 4; ++edge) {
-      const vtkIdType line[2] = {ids[edge], ids[(edge + 1) % 4]};
-      outlines->InsertNextCell(2, line);
-    }
-    const std::int32_t category = categories.ofElement[e];
-    shown[category] = true;
-    const Colour& c = colours[category];
-    cellColours->InsertNextTuple3(255 * c[0], 255 * c[1], 255 * c[2]);
-  }
-  vtkNew<vtkPolyData> section;
-  section->SetPoints(points);
-  section->SetPolys(quads);
-  section->GetCellData()->SetScalars(cellColours);
-  // The voxel edges, drawn where an element is large enough on the picture to show them.
-  // Lifted a little towards the camera, so that they do not fight with the quads for depth.
-  Vec3 lift{};
-  {
-    Vec3 eh{}, ev{};
-    eh[cut.horizontal] = 1;
-    ev[cut.vertical] = 1;
-    const Vec3 towards = cross(eh, ev);
-    for (int a = 0; a < 3; ++a) lift[a] = 0.01 * model.frame.voxelSize[cut.axis] * towards[a];
-  }
-  vtkNew<vtkPoints> gridPoints;
-  gridPoints->SetNumberOfPoints(points->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) {
-    double p[3];
-    points->GetPoint(i, p);
-    gridPoints->SetPoint(i, p[0] + lift[0], p[1] + lift[1], p[2] + lift[2]);
-  }
-  vtkNew<vtkPolyData> grid;
-  grid->SetPoints(gridPoints);
-  grid->SetLines(outlines);
-
-  const double cutWidth = hHi - hLo, cutHeight = vHi - vLo;
-  // The detail: a quarter of the cut's longer side, around the cut element nearest the centre (a
-  // curved shell's cut may be empty in the middle of its box).
-  const double hMid = (hLo + hHi) / 2, vMid = (vLo + vHi) / 2;
-  double best = 1e300, hCentre = hMid, vCentre = vMid;
-  for (std::int32_t e : elements) {
-    const auto corner = model.nodePosition(model.elementNodes[e][0]);
-    const double h = corner[cut.horizontal] + model.frame.voxelSize[cut.horizontal] / 2;
-    const double v = corner[cut.vertical] + model.frame.voxelSize[cut.vertical] / 2;
-    const double d = (h - hMid) * (h - hMid) + (v - vMid) * (v - vMid);
-    if (d < best) best = d, hCentre = h, vCentre = v;
-  }
+  const CutSection drawn = drawCutSection(model, elements, categories, colours, cut);
+  const auto [hCentre, vCentre] = nearestCutElementCentre(model, elements, cut, (drawn.hLo + drawn.hHi) / 2,
+                                                          (drawn.vLo + drawn.vHi) / 2);
 
   auto window = newWindow(size);
   auto titleBar = addRenderer(window, 0, kTitleBottom, 1, 1);
@@ -398,7 +508,7 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
   std::vector<std::string> labels;
   std::vector<Colour> legendColours;
   for (std::size_t c = 0; c < categories.names.size(); ++c)
-    if (shown[c]) labels.push_back(categories.names[c]), legendColours.push_back(colours[c]);
+    if (drawn.shown[c]) labels.push_back(categories.names[c]), legendColours.push_back(colours[c]);
   addLegend(legend, "In the cut", labels, legendColours, kLegendTop, kLegendWidth * size.width,
             kTitleBottom * size.height);
   addText(legend,
@@ -406,88 +516,11 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
                       model.frame.voxelSize[cut.vertical]),
           0.06, 0.04, 14, false, 0, false);
 
-  // Stacked views for a long, thin cut; side by side otherwise.
-  const bool stacked = cutWidth >= 2.5 * cutHeight;
-  struct Panel {
-    double x0, y0, x1, y1;
-    double h0, v0, h1, v1;  // world window
-    std::string label;
-  };
-  std::vector<Panel> panels;
-  const double zoom = 4;
-  // A panel's world window: the content (w × h around hc, vc) with a 10% margin; under the panel a
-  // caption strip (y0 − strip … y0) for its label and scale bar.
-  const double strip = kCaptionStrip;
-  const auto window2d = [&](double x0, double y0, double x1, double y1, double hc, double vc, double w, double h,
-                            const std::string& label) {
-    const double aspect = (x1 - x0) * size.width / ((y1 - y0) * size.height);
-    const double halfH = 0.55 * std::max(h, w / aspect), halfW = halfH * aspect;
-    panels.push_back({x0, y0, x1, y1, hc - halfW, vc - halfH, hc + halfW, vc + halfH, label});
-  };
-  if (stacked) {
-    window2d(0, kStackedWholeBottom, kLegendLeft, kPanelTop, hMid, vMid, cutWidth, cutHeight, "whole cut");
-    window2d(0, kPanelBottom, kLegendLeft, kStackedDetailTop, hCentre, vCentre, std::max(cutWidth, cutHeight) / zoom, 0,
-             fmt::format("detail (x{:g})", zoom));
-  } else {
-    const double half = kLegendLeft / 2;
-    window2d(0, kPanelBottom, half - kPanelGap, kPanelTop, hMid, vMid, cutWidth, cutHeight, "whole cut");
-    window2d(half + kPanelGap, kPanelBottom, kLegendLeft, kPanelTop, hCentre, vCentre,
-             std::max(cutWidth, cutHeight) / zoom, 0, fmt::format("detail (x{:g})", zoom));
-  }
-  // The camera looks along e_vertical × e_horizontal, so that horizontal is right and vertical up.
-  Vec3 eh{}, ev{};
-  eh[cut.horizontal] = 1;
-  ev[cut.vertical] = 1;
-  const Vec3 towardsCamera = cross(eh, ev);
+  const std::vector<CutPanel> panels = layoutCutPanels(drawn, hCentre, vCentre, size);
   for (std::size_t p = 0; p < panels.size(); ++p) {
-    const Panel& panel = panels[p];
-    auto renderer = addRenderer(window, panel.x0, panel.y0, panel.x1, panel.y1);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(section);
-    mapper->SetColorModeToDirectScalars();
-    mapper->SetScalarModeToUseCellData();
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(mapper);
-    actor->GetProperty()->LightingOff();
-    const double pixelsPerVoxel =
-        (panel.x1 - panel.x0) * size.width / (panel.h1 - panel.h0) * model.frame.voxelSize[cut.horizontal];
-    if (pixelsPerVoxel >= 8) {
-      vtkNew<vtkPolyDataMapper> gridMapper;
-      gridMapper->SetInputData(grid);
-      vtkNew<vtkActor> gridActor;
-      gridActor->SetMapper(gridMapper);
-      gridActor->GetProperty()->SetColor(0.35, 0.35, 0.38);
-      gridActor->GetProperty()->LightingOff();
-      renderer->AddActor(gridActor);
-    }
-    renderer->AddActor(actor);
-    const Vec3 centre = [&] {
-      Vec3 c{};
-      c[cut.axis] = cut.at;
-      c[cut.horizontal] = (panel.h0 + panel.h1) / 2;
-      c[cut.vertical] = (panel.v0 + panel.v1) / 2;
-      return c;
-    }();
-    vtkCamera* camera = renderer->GetActiveCamera();
-    camera->ParallelProjectionOn();
-    camera->SetFocalPoint(centre.data());
-    const double distance = 10 * (cutWidth + cutHeight);
-    camera->SetPosition(centre[0] + distance * towardsCamera[0], centre[1] + distance * towardsCamera[1],
-                        centre[2] + distance * towardsCamera[2]);
-    camera->SetViewUp(ev.data());
-    camera->SetParallelScale((panel.v1 - panel.v0) / 2);
-    renderer->ResetCameraClippingRange();
-    if (p == 0) {
-      const Panel& detail = panels[1];
-      addRectangle(renderer, cut, detail.h0, detail.v0, detail.h1, detail.v1);
-    }
-    auto caption = addRenderer(window, panel.x0, panel.y0 - strip, panel.x1, panel.y0);
-    addText(caption,
-            fmt::format("{}: {} across, {} up", panel.label, std::string(1, "xyz"[cut.horizontal]),
-                        std::string(1, "xyz"[cut.vertical])),
-            0.01, 0.5 - 7.0 / (strip * size.height), 15, false, 0, false);
-    const double widthPixels = (panel.x1 - panel.x0) * size.width;
-    addScaleBar(caption, widthPixels / (panel.h1 - panel.h0), widthPixels, strip * size.height);
+    auto renderer = renderCutPanel(window, panels[p], drawn, model, cut, size);
+    // The whole cut outlines where the detail is.
+    if (p == 0) addRectangle(renderer, cut, panels[1].h0, panels[1].v0, panels[1].h1, panels[1].v1);
   }
   writePng(window, png);
 }
