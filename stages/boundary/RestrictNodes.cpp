@@ -112,6 +112,92 @@ bool insideRegion(const RigidRegionSpec& region, const Eigen::Vector3d& p,
   return false;
 }
 
+// A node that a restriction may claim, with what the tests need of it.
+struct CandidateNode {
+  std::size_t index;
+  Eigen::Vector3d position;
+  Eigen::Vector3d normal;  ///< outward, from the elements around it (zero where they do not say)
+  bool outermost;
+  Eigen::Vector3d halfBox;  ///< the node's box, half of it in each direction
+  double reach;             ///< how far its box or an element it belongs to reaches
+};
+
+// Whether `restriction` claims the node; counts in `c` why it does not; `closest` is the point of the
+// restriction's surface found for it. An external restriction claims outermost nodes whose box the
+// surface meets and whose normal faces it within the restriction's angle; an internal one claims the
+// nodes of the elements its surface intersects that lie in front of it.
+bool restrictionClaims(const RestrictionSpec& restriction, const SurfaceProximity& proximity,
+                       const std::vector<std::uint8_t>& intersected, double cosine, const CandidateNode& node,
+                       RestrictionCounts& c, SurfacePoint& closest) {
+  if (restriction.placement == RestrictionPlacement::External) {
+    if (!node.outermost) return false;
+    ++c.candidates;
+    if (!proximity.overlapsBox(node.position, node.halfBox) ||
+        !proximity.closestPoint(node.position, node.reach, closest))
+      return false;
+    ++c.boxHits;
+    const double length = node.normal.norm();
+    if (length == 0) {
+      ++c.zeroNormals;
+      return true;
+    }
+    const double along = node.normal.dot(closest.normal);
+    c.facingAlong += along > cosine * length;
+    if (!(-along > cosine * length)) {
+      ++c.angleRejections;
+      return false;
+    }
+    return true;
+  }
+  if (!intersected[node.index]) return false;
+  ++c.candidates;
+  if (!proximity.closestPoint(node.position, node.reach, closest) || closest.signedDistance < 0) {
+    ++c.behind;
+    return false;
+  }
+  return true;
+}
+
+// One thread's counts of the restriction pass.
+struct ThreadCounts {
+  std::vector<RestrictionCounts> restrictions;
+  std::vector<RegionCounts> regions;
+  std::int64_t owned = 0, outermost = 0;
+};
+
+void addThreadCounts(const ThreadCounts& local, BoundaryStatistics& counts) {
+  counts.ownedNodes += local.owned;
+  counts.outermostNodes += local.outermost;
+  for (std::size_t r = 0; r < local.restrictions.size(); ++r) {
+    RestrictionCounts& c = counts.restrictions[r];
+    const RestrictionCounts& l = local.restrictions[r];
+    c.candidates += l.candidates;
+    c.boxHits += l.boxHits;
+    c.angleRejections += l.angleRejections;
+    c.facingAlong += l.facingAlong;
+    c.zeroNormals += l.zeroNormals;
+    c.behind += l.behind;
+    c.claimed += l.claimed;
+  }
+  for (std::size_t g = 0; g < local.regions.size(); ++g) counts.regions[g].claimed += local.regions[g].claimed;
+}
+
+// The counts of what the nodes became, from the finished table.
+void countNodeKinds(const BoundaryNodes& out, BoundaryStatistics& counts) {
+  for (std::size_t n = 0; n < out.kind.size(); ++n) {
+    if (!out.owned[n]) continue;
+    counts.freeNodes += out.kind[n] == NodeKind::Free;
+    counts.rigidNodes += out.kind[n] == NodeKind::Rigid;
+    counts.slidingNodes += out.kind[n] == NodeKind::Sliding;
+    if (out.rigidRegion[n] >= 0) ++counts.regions[std::size_t(out.rigidRegion[n])].held;
+    if (out.restriction[n] >= 0) {
+      RestrictionCounts& c = counts.restrictions[std::size_t(out.restriction[n])];
+      ++c.restricted;
+      c.largestDistance = std::max(c.largestDistance, std::abs(out.signedDistance[n]));
+    }
+  }
+}
+
 }  // namespace
 
 BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, const BoundaryInputs& inputs,
@@ -145,16 +231,11 @@ BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, c
   for (std::size_t r = 0; r < restrictions; ++r)
     cosine[r] = std::cos(spec.restrictions[r].maxAngleDegrees * M_PI / 180.0);
 
-  struct Local {
-    std::vector<RestrictionCounts> restrictions;
-    std::vector<RegionCounts> regions;
-    std::int64_t owned = 0, outermost = 0;
-  };
-  tbb::enumerable_thread_specific<Local> locals([&] {
-    return Local{std::vector<RestrictionCounts>(restrictions), std::vector<RegionCounts>(regions), 0, 0};
+  tbb::enumerable_thread_specific<ThreadCounts> locals([&] {
+    return ThreadCounts{std::vector<RestrictionCounts>(restrictions), std::vector<RegionCounts>(regions), 0, 0};
   });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nodes, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
-    Local& local = locals.local();
+    ThreadCounts& local = locals.local();
     for (std::size_t n = range.begin(); n != range.end(); ++n) {
       if (!out.owned[n]) continue;
       ++local.owned;
@@ -166,39 +247,15 @@ BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, c
           if (out.rigidRegion[n] < 0) out.rigidRegion[n] = std::int32_t(g);
         }
       const std::uint8_t around = lattice.aroundNode(index);
-      const bool outermost = isOutermost(around);
-      local.outermost += outermost;
-      const Eigen::Vector3d normal = nodeNormal(around, frame.voxelSize);
+      const CandidateNode node{n, p, nodeNormal(around, frame.voxelSize), isOutermost(around), halfBox, reach};
+      local.outermost += node.outermost;
       std::int32_t firstRigid = -1, firstSliding = -1;
       double slidingDistance = 0;
       for (std::size_t r = 0; r < restrictions; ++r) {
         const RestrictionSpec& restriction = spec.restrictions[r];
         RestrictionCounts& c = local.restrictions[r];
         SurfacePoint closest;
-        if (restriction.placement == RestrictionPlacement::External) {
-          if (!outermost) continue;
-          ++c.candidates;
-          if (!proximity[r]->overlapsBox(p, halfBox) || !proximity[r]->closestPoint(p, reach, closest)) continue;
-          ++c.boxHits;
-          const double length = normal.norm();
-          if (length == 0) {
-            ++c.zeroNormals;
-          } else {
-            const double along = normal.dot(closest.normal);
-            c.facingAlong += along > cosine[r] * length;
-            if (!(-along > cosine[r] * length)) {
-              ++c.angleRejections;
-              continue;
-            }
-          }
-        } else {
-          if (!intersected[r][n]) continue;
-          ++c.candidates;
-          if (!proximity[r]->closestPoint(p, reach, closest) || closest.signedDistance < 0) {
-            ++c.behind;
-            continue;
-          }
-        }
+        if (!restrictionClaims(restriction, *proximity[r], intersected[r], cosine[r], node, c, closest)) continue;
         ++c.claimed;
         if (restriction.kind == RestrictionKind::Rigid) {
           if (firstRigid < 0) firstRigid = std::int32_t(r);
@@ -221,34 +278,8 @@ BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, c
   });
 
   if (!stats) return out;
-  for (const Local& local : locals) {
-    counts.ownedNodes += local.owned;
-    counts.outermostNodes += local.outermost;
-    for (std::size_t r = 0; r < restrictions; ++r) {
-      RestrictionCounts& c = counts.restrictions[r];
-      const RestrictionCounts& l = local.restrictions[r];
-      c.candidates += l.candidates;
-      c.boxHits += l.boxHits;
-      c.angleRejections += l.angleRejections;
-      c.facingAlong += l.facingAlong;
-      c.zeroNormals += l.zeroNormals;
-      c.behind += l.behind;
-      c.claimed += l.claimed;
-    }
-    for (std::size_t g = 0; g < regions; ++g) counts.regions[g].claimed += local.regions[g].claimed;
-  }
-  for (std::size_t n = 0; n < nodes; ++n) {
-    if (!out.owned[n]) continue;
-    counts.freeNodes += out.kind[n] == NodeKind::Free;
-    counts.rigidNodes += out.kind[n] == NodeKind::Rigid;
-    counts.slidingNodes += out.kind[n] == NodeKind::Sliding;
-    if (out.rigidRegion[n] >= 0) ++counts.regions[std::size_t(out.rigidRegion[n])].held;
-    if (out.restriction[n] >= 0) {
-      RestrictionCounts& c = counts.restrictions[std::size_t(out.restriction[n])];
-      ++c.restricted;
-      c.largestDistance = std::max(c.largestDistance, std::abs(out.signedDistance[n]));
-    }
-  }
+  for (const ThreadCounts& local : locals) addThreadCounts(local, counts);
+  countNodeKinds(out, counts);
   *stats = std::move(counts);
   return out;
 }

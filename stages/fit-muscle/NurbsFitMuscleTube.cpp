@@ -208,8 +208,8 @@ std::vector<Eigen::Vector3d> initialCentreLine(const SurfaceMesh& mesh, const st
 
 // One pass of step 2: the cross-sections perpendicular to a centre line.
 struct CrossSections {
-  double length = 0.0;                  ///< of the centre line they were cut along, mm
-  std::vector<double> arc;              ///< #stations positions along that line, mm
+  double length = 0.0;                    ///< of the centre line they were cut along, mm
+  std::vector<double> arc;                ///< #stations positions along that line, mm
   std::vector<Eigen::Vector3d> tangents;  ///< #stations section normals
   std::vector<Eigen::Vector3d> centres;   ///< #stations area centroids
   std::vector<double> meanRadii;          ///< #stations mean ray lengths
@@ -331,9 +331,8 @@ std::vector<Eigen::Vector3d> refinedCentreLine(const SurfaceMesh& mesh, const Cr
 }
 
 // Steps 1 to 3: the cross-sections of the last pass that succeeded.
-CrossSections findCrossSections(const SurfaceMesh& mesh, const std::string& where,
-                                const FitMuscleTubeOptions& options, const std::vector<Eigen::Vector3d>& centreLine,
-                                FitMuscleTubeReport& found) {
+CrossSections findCrossSections(const SurfaceMesh& mesh, const std::string& where, const FitMuscleTubeOptions& options,
+                                const std::vector<Eigen::Vector3d>& centreLine, FitMuscleTubeReport& found) {
   std::vector<Eigen::Vector3d> line = initialCentreLine(mesh, where, centreLine, found);
   Progress progress(fmt::format("{}: cross-sections", mesh.name),
                     static_cast<std::uint64_t>(options.stations) * (options.refinementPasses + 1));

@@ -498,8 +498,8 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
   if (elements.empty()) throw Error(fmt::format("the cut at {} = {} mm crosses no element", "xyz"[cut.axis], cut.at));
   const std::vector<Colour> colours = categoryColours(categories);
   const CutSection drawn = drawCutSection(model, elements, categories, colours, cut);
-  const auto [hCentre, vCentre] = nearestCutElementCentre(model, elements, cut, (drawn.hLo + drawn.hHi) / 2,
-                                                          (drawn.vLo + drawn.vHi) / 2);
+  const auto [hCentre, vCentre] =
+      nearestCutElementCentre(model, elements, cut, (drawn.hLo + drawn.hHi) / 2, (drawn.vLo + drawn.vHi) / 2);
 
   auto window = newWindow(size);
   auto titleBar = addRenderer(window, 0, kTitleBottom, 1, 1);
