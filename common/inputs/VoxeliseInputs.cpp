@@ -2,9 +2,12 @@
 
 #include <tbb/parallel_for.h>
 
+#include <fmt/core.h>
+
 #include <algorithm>
 
 #include "hexflesh/Version.h"
+#include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 
 namespace hexflesh {
@@ -34,17 +37,78 @@ VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model) {
   const std::vector<std::string> names = boundingSurfaces(model);
   VoxeliseInputs inputs;
   inputs.meshes.resize(names.size());
+  inputs.defects.resize(names.size());
+  const auto firstVolume = [&](const std::string& surface) {
+    for (const auto& volume : model.volumes)
+      if (std::count(volume.surfaces.begin(), volume.surfaces.end(), surface)) return volume.name;
+    return std::string();
+  };
   tbb::parallel_for(std::size_t{0}, names.size(), [&](std::size_t s) {
-    inputs.meshes[s] = loadSurfaceMesh(model.surface(names[s]).file, names[s]);
-    requireClosed(inputs.meshes[s]);
+    try {
+      inputs.meshes[s] = loadSurfaceMesh(model.surface(names[s]).file, names[s]);
+    } catch (const Error& error) {
+      throw Error(fmt::format("volume '{}': {}", firstVolume(names[s]), error.what()));
+    }
+    inputs.defects[s] = findMeshDefects(inputs.meshes[s]);
   });
+  inputs.meshByWinding.assign(names.size(), false);
+  std::vector<std::string> parityVolume(names.size());
   for (const auto& volume : model.volumes) {
     VolumeBounds bounds{volume.name, volume.level, {}};
     for (const auto& surface : volume.surfaces)
       bounds.surfaces.push_back(int(std::find(names.begin(), names.end(), surface) - names.begin()));
+    std::vector<std::string> unclean;
+    for (int s : bounds.surfaces)
+      if (!inputs.defects[std::size_t(s)].clean()) unclean.push_back(names[std::size_t(s)]);
+    InsideTest test = volume.inside;
+    std::string reason;
+    if (test == InsideTest::Parity) {
+      for (int s : bounds.surfaces)
+        if (!inputs.defects[std::size_t(s)].topology.closed())
+          throw Error(fmt::format(
+              "{}: volume '{}' asks for inside: parity, but its surface '{}' is not closed ({} boundary edges in {} "
+              "holes, {} non-manifold edges); use inside: winding (or auto) for a surface that is open",
+              inputs.meshes[std::size_t(s)].file.string(), volume.name, names[std::size_t(s)],
+              inputs.defects[std::size_t(s)].topology.boundaryEdges, inputs.defects[std::size_t(s)].topology.holes,
+              inputs.defects[std::size_t(s)].topology.nonManifoldEdges));
+      reason = "inside: parity";
+    } else if (test == InsideTest::Winding) {
+      reason = "inside: winding";
+    } else if (unclean.empty()) {
+      test = InsideTest::Parity;
+      reason = "auto: every surface is clean";
+    } else {
+      test = InsideTest::Winding;
+      reason = fmt::format("auto: surface '{}' is not clean", unclean.front());
+    }
+    for (int s : bounds.surfaces) {
+      if (test == InsideTest::Winding) inputs.meshByWinding[std::size_t(s)] = true;
+      else parityVolume[std::size_t(s)] = volume.name;
+    }
+    inputs.volumeInside.push_back(test);
+    inputs.insideReason.push_back(reason);
     inputs.volumes.push_back(std::move(bounds));
   }
+  // A surface is crossed once per line for every volume it bounds: one test decides it for all.
+  for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+    if (inputs.volumeInside[v] != InsideTest::Parity) continue;
+    for (int s : inputs.volumes[v].surfaces) {
+      if (!inputs.meshByWinding[std::size_t(s)]) continue;
+      if (model.volumes[v].inside == InsideTest::Parity)
+        throw Error(fmt::format("{}: surface '{}' bounds volume '{}' (inside: parity) and a volume whose inside is "
+                                "decided by winding numbers; give both the same inside test",
+                                inputs.meshes[std::size_t(s)].file.string(), names[std::size_t(s)],
+                                model.volumes[v].name));
+      inputs.volumeInside[v] = InsideTest::Winding;
+      inputs.insideReason[v] = fmt::format("auto: surface '{}' is decided by winding numbers for another volume",
+                                           names[std::size_t(s)]);
+    }
+  }
   return inputs;
+}
+
+SurfaceWindings buildSurfaceWindings(const VoxeliseInputs& inputs) {
+  return SurfaceWindings(inputs.meshPointers(), inputs.meshByWinding);
 }
 
 std::string hashVoxeliseInputs(const ModelDescription& model, const ChunkSpec& chunk,
@@ -59,6 +123,8 @@ std::string hashVoxeliseInputs(const ModelDescription& model, const ChunkSpec& c
   hasher.number(std::int64_t{chunk.index}).number(std::int64_t{chunk.count});
   for (const auto& volume : model.volumes) {
     hasher.text(volume.name).number(std::int64_t{volume.level});
+    // auto follows from the meshes, hashed below; the key of a model that names no test is as before.
+    if (volume.inside != InsideTest::Auto) hasher.text("inside").text(insideTestName(volume.inside));
     for (const auto& surface : volume.surfaces) hasher.text(surface);
   }
   for (const auto& name : boundingSurfaces(model)) {

@@ -6,19 +6,30 @@
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/sampling/VoxeliseVolumes.h"
+#include "hexflesh/scene/MeshDefects.h"
+#include "hexflesh/winding/SurfaceWindings.h"
 
 namespace hexflesh {
 
 /// The meshes that bound the model's volumes, loaded and checked, and the volumes in terms of them.
 struct VoxeliseInputs {
   std::vector<SurfaceMesh> meshes;    ///< the surfaces that bound some volume, in model.yaml order
+  std::vector<MeshDefects> defects;   ///< per mesh
   std::vector<VolumeBounds> volumes;  ///< the model's volumes, surfaces as indices into `meshes`
+  std::vector<InsideTest> volumeInside;  ///< per volume: parity or winding, `auto` resolved
+  std::vector<std::string> insideReason;  ///< per volume: why it got that test, for the log and the report
+  std::vector<bool> meshByWinding;        ///< per mesh: its inside is decided by its winding number
   std::vector<const SurfaceMesh*> meshPointers() const;
 };
 
-/// Loads (in parallel) every surface that bounds a volume and requires it to be closed.
-/// Throws Error naming the surface, its file and the defect.
+/// Loads (in parallel) every surface that bounds a volume, finds its defects (findMeshDefects) and
+/// gives each volume its inside test: `parity` requires its surfaces closed; `auto` takes parity where
+/// every surface of the volume is clean and winding numbers otherwise; a surface shared by a winding
+/// volume and a `parity` one is refused. Throws Error naming the volume, the surface and its file.
 VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model);
+
+/// The winding numbers of the meshes that inputs.meshByWinding names (none built where it names none).
+SurfaceWindings buildSurfaceWindings(const VoxeliseInputs& inputs);
 
 /// The voxelise stage's cache key: program version, grid parameters, chunk, volumes (names, levels,
 /// surfaces) and the content of their mesh files. Materials, muscles and everything the later stages

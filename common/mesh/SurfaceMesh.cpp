@@ -130,6 +130,21 @@ MeshTopology analyseTopology(const SurfaceMesh& mesh) {
       use.direction += from < to ? 1 : -1;
     }
   }
+  // Holes: the boundary edges joined at shared vertices (union–find over their vertices).
+  std::unordered_map<std::uint32_t, std::uint32_t> parent;
+  const auto root = [&](std::uint32_t v) {
+    while (parent.at(v) != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const auto& [key, use] : edges) {
+    if (use.count != 1) continue;
+    const std::uint32_t a = std::uint32_t(key >> 32), b = std::uint32_t(key);
+    parent.emplace(a, a);
+    parent.emplace(b, b);
+    const std::uint32_t ra = root(a), rb = root(b);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  for (const auto& [vertex, up] : parent) topology.holes += root(vertex) == vertex;
   for (const auto& [key, use] : edges) {
     if (use.count == 1) ++topology.boundaryEdges;
     if (use.count > 2) ++topology.nonManifoldEdges;

@@ -31,11 +31,12 @@ struct MeshTopology {
   std::int64_t nonManifoldEdges = 0;     ///< edges of three or more triangles
   std::int64_t degenerateTriangles = 0;  ///< triangles with a repeated vertex or zero area (tolerated)
   std::int64_t inconsistentEdges = 0;    ///< edges whose two triangles traverse them the same way
+  std::int64_t holes = 0;                ///< loops the boundary edges form (connected sets of them)
   bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
 };
 
-/// Counts boundary, non-manifold and inconsistently oriented edges; triangles with a repeated vertex
-/// index are left out of the edge count.
+/// Counts boundary, non-manifold and inconsistently oriented edges and the holes the boundary edges
+/// form; triangles with a repeated vertex index are left out of the edge count.
 MeshTopology analyseTopology(const SurfaceMesh& mesh);
 
 /// Throws Error naming the mesh and the counts of boundary and non-manifold edges unless it is closed.

@@ -148,9 +148,22 @@ std::string knownSurface(const YamlReader& in, const YAML::Node& node, const std
   return name;
 }
 
+}  // namespace
+
+const char* insideTestName(InsideTest test) {
+  switch (test) {
+    case InsideTest::Auto: return "auto";
+    case InsideTest::Parity: return "parity";
+    case InsideTest::Winding: return "winding";
+  }
+  return "?";
+}
+
+namespace {
+
 VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::string& key,
                       const ModelDescription& model) {
-  in.requireMap(node, key, {"name", "level", "surfaces", "material", "muscle"});
+  in.requireMap(node, key, {"name", "level", "surfaces", "material", "muscle", "inside"});
   VolumeSpec volume;
   volume.name = in.text(in.required(node, "name", key), key + ".name");
   volume.level = in.integer(in.required(node, "level", key), key + ".level");
@@ -163,6 +176,13 @@ VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::s
     if (std::count(volume.surfaces.begin(), volume.surfaces.end(), name))
       in.fail(surfaces[s], fmt::format("{}.surfaces[{}]", key, s), "surface '" + name + "' listed twice");
     volume.surfaces.push_back(name);
+  }
+  if (node["inside"]) {
+    const std::string inside = in.text(node["inside"], key + ".inside");
+    if (inside == "auto") volume.inside = InsideTest::Auto;
+    else if (inside == "parity") volume.inside = InsideTest::Parity;
+    else if (inside == "winding") volume.inside = InsideTest::Winding;
+    else in.fail(node["inside"], key + ".inside", "'" + inside + "' is not one of auto, parity, winding");
   }
   volume.material = in.text(in.required(node, "material", key), key + ".material");
   const bool knownMaterial = std::any_of(model.materials.begin(), model.materials.end(),

@@ -23,10 +23,19 @@ struct MuscleSpec {
 
 /// A volume: the region enclosed by a closed collection of surfaces, on a level of the hierarchy
 /// (level 0 is the outermost; a level-k+1 volume lies inside level-k volumes).
+/// How a sample's inside of a volume's surfaces is decided (model.yaml `inside:`).
+enum class InsideTest {
+  Auto,     ///< parity where every surface of the volume is clean (closed, manifold, not self-intersecting), else winding
+  Parity,   ///< the parity of the crossings of one ray per sample line (section 4.1): closed surfaces only
+  Winding,  ///< the generalised winding number is at least ½: open, overlapping and flipped surfaces too
+};
+const char* insideTestName(InsideTest test);
+
 struct VolumeSpec {
   std::string name;
   int level = 0;
   std::vector<std::string> surfaces;  ///< names of the surfaces that together bound it
+  InsideTest inside = InsideTest::Auto;
   std::string material;
   std::optional<MuscleSpec> muscle;
 };

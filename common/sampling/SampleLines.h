@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hexflesh/sampling/VoxeliseVolumes.h"
+#include "hexflesh/sampling/WindingSamples.h"
 #include "hexflesh/scene/RayScene.h"
 #include "hexflesh/voxel/LevelRules.h"
 
@@ -82,7 +83,14 @@ std::int64_t walkSampleLines(const RayScene& scene, const LevelRules& rules, con
   const std::int32_t b0 = tileB * kTileSize, b1 = std::min(b0 + kTileSize, frame.voxels[axes.b]);
   const std::int32_t c0 = tileC * kTileSize, c1 = std::min(c0 + kTileSize, frame.voxels[axes.c]);
   const double rayStart = setup.rayStart[axes.a];
+  const SurfaceWindings* windings = setup.windings && setup.windings->any() ? setup.windings : nullptr;
+  const std::int64_t kFirst = std::int64_t(a0) * n, kEnd = std::int64_t(a1) * n;
   thread_local std::vector<Crossing> crossings;
+  // Per sample of the line within the box: the volumes of the winding surfaces that enclose it, and
+  // where that changes (so that the walk can still jump over what lies outside the model).
+  thread_local std::vector<VolumeMask> windingMask;
+  thread_local std::vector<std::uint8_t> insideSurface;
+  thread_local std::vector<std::int64_t> windingChanges;
   std::int64_t crossingCount = 0;
   for (std::int32_t ib = b0; ib < b1; ++ib)
     for (int sb = 0; sb < n; ++sb)
@@ -94,28 +102,58 @@ std::int64_t walkSampleLines(const RayScene& scene, const LevelRules& rules, con
           origin[axes.c] = frame.sampleCoordinate(axes.c, ic, sc);
           scene.crossings(origin, axes.a, crossings);
           crossingCount += static_cast<std::int64_t>(crossings.size());
+          if (windings) {
+            windingMask.assign(std::size_t(kEnd - kFirst), 0);
+            for (std::size_t s = 0; s < windings->size(); ++s) {
+              if (!windings->decides(s)) continue;
+              insideSurface.assign(std::size_t(kEnd - kFirst), 0);
+              const WindingLine line{frame, axes.a, origin, rayStart, crossings, std::int32_t(s)};
+              windingInsideAlongLine(line, windings->tree(s), windings->rim(s), kFirst, kEnd, insideSurface.data());
+              for (std::size_t k = 0; k < insideSurface.size(); ++k)
+                if (insideSurface[k]) windingMask[k] ^= setup.surfaceVolumes[s];
+            }
+            windingChanges.clear();
+            for (std::size_t k = 0; k < windingMask.size(); ++k)
+              if (windingMask[k] != (k ? windingMask[k - 1] : VolumeMask{0})) windingChanges.push_back(kFirst + k);
+          }
 
-          VolumeMask enclosing = 0, owners = 0;
-          std::size_t next = 0;
+          VolumeMask enclosing = 0, fromWinding = 0, owners = 0;
+          std::size_t next = 0, nextChange = 0;
           for (std::int32_t ia = a0; ia < a1; ++ia) {
             if (!owners) {
-              // Outside the model: nothing to report until the next crossing. Jump to the voxel
-              // before the one it lies in (so a rounding of the division cannot skip a sample).
-              if (next == crossings.size()) break;
-              const double voxels = (crossings[next].t + rayStart - frame.origin[axes.a]) / frame.voxelSize[axes.a];
-              ia = std::max(ia, std::int32_t(std::min<double>(std::floor(voxels) - 1, a1)));
+              // Outside the model: nothing to report until the next crossing or winding change. Jump
+              // to the voxel before the one it lies in (so a rounding of the division cannot skip a
+              // sample).
+              const bool changeAhead = windings && nextChange < windingChanges.size();
+              if (next == crossings.size() && !changeAhead) break;
+              std::int32_t target = a1;
+              if (next < crossings.size()) {
+                const double voxels = (crossings[next].t + rayStart - frame.origin[axes.a]) / frame.voxelSize[axes.a];
+                target = std::int32_t(std::min<double>(std::floor(voxels) - 1, a1));
+              }
+              if (changeAhead) target = std::min(target, std::int32_t(windingChanges[nextChange] / n));
+              ia = std::max(ia, target);
               if (ia >= a1) break;
             }
             SampleRun run{ia, 0, 0, owners};
             for (int sa = 0; sa < n; ++sa) {
               const double t = frame.sampleCoordinate(axes.a, ia, sa) - rayStart;
+              bool changed = false;
               if (next < crossings.size() && crossings[next].t < t) {
                 while (next < crossings.size() && crossings[next].t < t) {
-                  enclosing ^= setup.surfaceVolumes[crossings[next].surface];
+                  if (!windings || !windings->decides(std::size_t(crossings[next].surface)))
+                    enclosing ^= setup.surfaceVolumes[crossings[next].surface];
                   ++next;
                 }
-                owners = rules.owners(enclosing);
+                changed = true;
               }
+              if (windings) {
+                const std::int64_t k = std::int64_t(ia) * n + sa;
+                while (nextChange < windingChanges.size() && windingChanges[nextChange] <= k) ++nextChange;
+                const VolumeMask mask = windingMask[std::size_t(k - kFirst)];
+                if (mask != fromWinding) fromWinding = mask, changed = true;
+              }
+              if (changed) owners = rules.owners(enclosing ^ fromWinding);
               if (owners != run.owners) {
                 if (run.count) visit(ib, sb, ic, sc, run);
                 run = {ia, sa, 0, owners};

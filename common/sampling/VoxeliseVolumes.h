@@ -5,6 +5,7 @@
 #include "hexflesh/scene/RayScene.h"
 #include "hexflesh/voxel/LevelRules.h"
 #include "hexflesh/voxel/VoxelModel.h"
+#include "hexflesh/winding/SurfaceWindings.h"
 
 namespace hexflesh {
 
@@ -19,6 +20,9 @@ struct VoxeliseSetup {
   /// Where every ray starts along each axis: below the scene's bounds, the same for every chunk, so
   /// that a line's crossings (and hence every result) do not depend on the chunking.
   std::array<double, 3> rayStart{0, 0, 0};
+  /// The surfaces whose inside the winding number decides (inside: winding or auto); none if null.
+  /// Not owned: it outlives the walks.
+  const SurfaceWindings* windings = nullptr;
 };
 
 /// A volume as voxelisation sees it: its level and the surfaces (indices into the mesh list) that bound it.
@@ -51,7 +55,7 @@ struct VoxeliseStatistics {
 ///
 /// Rays run along the grid axis with the most voxels, one per line of samples (n per voxel along each
 /// of the two other axes), and each sample's enclosing volumes follow from the parity of crossings
-/// before it; LevelRules give its owners and weights (equation 1), summed per voxel in a fixed order
+/// before it, or, for the surfaces in setup.windings, from their winding numbers (WindingSamples.h); LevelRules give its owners and weights (equation 1), summed per voxel in a fixed order
 /// (equation 2). Work is split per column of tiles along the ray axis (TBB, any thread count, same
 /// bits). Then elements and nodes are numbered in tile order.
 /// @param[in]  scene   the surfaces, indexed as in setup.surfaceVolumes

@@ -6,35 +6,12 @@
 #include <algorithm>
 #include <limits>
 
+#include "hexflesh/scene/EmbreeHits.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh {
-namespace {
-
-struct RawHit {
-  float t;
-  std::uint32_t surface, triangle;
-};
-
-/// Embree passes the context to the filter; extending it carries the hit list (Embree 3 idiom).
-struct CollectingContext {
-  RTCIntersectContext context;
-  std::vector<RawHit>* hits;
-};
-
-void collectHit(const RTCFilterFunctionNArguments* args) {
-  auto* collecting = reinterpret_cast<CollectingContext*>(args->context);
-  const RTCRay ray = rtcGetRayFromRayN(args->ray, args->N, 0);
-  const RTCHit hit = rtcGetHitFromHitN(args->hit, args->N, 0);
-  collecting->hits->push_back({ray.tfar, hit.geomID, hit.primID});
-  args->valid[0] = 0;  // reject, so that traversal goes on and reports every hit along the ray
-}
-
-void throwOnEmbreeError(void*, RTCError code, const char* message) {
-  throw Error(fmt::format("Embree error {}: {}", static_cast<int>(code), message ? message : ""));
-}
-
-}  // namespace
+using embree::CollectingContext;
+using embree::RawHit;
 
 struct RayScene::Impl {
   RTCDevice device = nullptr;
@@ -51,7 +28,7 @@ RayScene::RayScene(const std::vector<const SurfaceMesh*>& surfaces) : impl_(new 
   // No "threads=N": Embree (built on TBB) would then cap the parallelism of the whole process.
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw Error("cannot create an Embree device");
-  rtcSetDeviceErrorFunction(impl_->device, throwOnEmbreeError, nullptr);
+  rtcSetDeviceErrorFunction(impl_->device, embree::throwOnEmbreeError, nullptr);
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
@@ -82,7 +59,7 @@ RayScene::RayScene(const std::vector<const SurfaceMesh*>& surfaces) : impl_(new 
       for (int a = 0; a < 3; ++a) facing[t][a] = static_cast<std::int8_t>((normal[a] > 0) - (normal[a] < 0));
     }
     impl_->facing.push_back(std::move(facing));
-    rtcSetGeometryIntersectFilterFunction(geometry, collectHit);
+    rtcSetGeometryIntersectFilterFunction(geometry, embree::collectHit);
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(impl_->scene, geometry, static_cast<unsigned>(s));
     rtcReleaseGeometry(geometry);
@@ -116,7 +93,7 @@ void RayScene::crossings(const std::array<double, 3>& origin, int axis, std::vec
   // Sort by (surface, t, triangle) so that each surface's hits are contiguous and the order does not
   // depend on the order of BVH traversal.
   std::sort(hits.begin(), hits.end(), [](const RawHit& a, const RawHit& b) {
-    if (a.surface != b.surface) return a.surface < b.surface;
+    if (a.geometry != b.geometry) return a.geometry < b.geometry;
     if (a.t != b.t) return a.t < b.t;
     return a.triangle < b.triangle;
   });
@@ -125,20 +102,20 @@ void RayScene::crossings(const std::array<double, 3>& origin, int axis, std::vec
     std::size_t last = first;
     int entering = 0, leaving = 0;
     for (;;) {
-      const int facing = impl_->facing[hits[last].surface][hits[last].triangle][axis];
+      const int facing = impl_->facing[hits[last].geometry][hits[last].triangle][axis];
       const bool duplicate = last > first && hits[last].triangle == hits[last - 1].triangle;
       if (!duplicate) {
         entering += facing < 0;  // outward normal against the direction of travel: going in
         leaving += facing > 0;
       }
-      if (last + 1 == hits.size() || hits[last + 1].surface != hits[first].surface ||
+      if (last + 1 == hits.size() || hits[last + 1].geometry != hits[first].geometry ||
           double(hits[last + 1].t) - double(hits[last].t) > mergeDistance_)
         break;
       ++last;
     }
     if ((entering > 0) != (leaving > 0)) {
       out.push_back({0.5 * (double(hits[first].t) + double(hits[last].t)),
-                     static_cast<std::int32_t>(hits[first].surface), static_cast<std::int8_t>(entering ? 1 : -1)});
+                     static_cast<std::int32_t>(hits[first].geometry), static_cast<std::int8_t>(entering ? 1 : -1)});
     }
     first = last + 1;
   }

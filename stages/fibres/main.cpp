@@ -57,7 +57,9 @@ int runFibres(const FibresOptions& options) {
   }
   const VoxeliseInputs inputs = loadVoxeliseInputs(description);
   const RayScene scene(inputs.meshPointers());
-  const VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
+  VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
+  const SurfaceWindings windings = buildSurfaceWindings(inputs);
+  setup.windings = &windings;
   std::vector<int> levels;
   for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
   run.recordSeconds("prepare", prepareClock.seconds());

@@ -41,8 +41,10 @@ int runLayers(const StageOptions& options) {
 
   const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description); });
   const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });
-  const VoxeliseSetup setup =
+  VoxeliseSetup setup =
       run.time("prepare", [&] { return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk); });
+  const SurfaceWindings windings = run.time("prepare", [&] { return buildSurfaceWindings(inputs); });
+  setup.windings = &windings;
   std::vector<int> levels;
   for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
   const SurfaceMesh outer = run.time(

@@ -18,13 +18,14 @@ COMMON = {
     "model": {"util"},
     "mesh": {"util"},
     "scene": {"util", "mesh"},
+    "winding": {"util", "mesh"},
     "nurbs": {"util"},
     "voxel": {"util", "grid"},
-    "sampling": {"util", "grid", "voxel", "model", "mesh", "scene"},
+    "sampling": {"util", "grid", "voxel", "model", "mesh", "scene", "winding"},
     "vdb": {"util", "grid", "voxel"},
     "tables": {"util", "grid", "hdf5", "voxel", "model", "mesh"},
     "stage": {"util", "grid", "hdf5"},
-    "inputs": {"util", "grid", "model", "mesh", "scene", "voxel", "sampling"},
+    "inputs": {"util", "grid", "model", "mesh", "scene", "voxel", "sampling", "winding"},
 }
 SOLVER = {"util", "grid", "hdf5"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"hexflesh/([^"]+)"', re.M)

@@ -148,17 +148,27 @@ void expectFailureNaming(const std::string& command, const std::filesystem::path
 
 TEST(VoxeliseStage, BadInputFailsNamingTheCulpritAndLeavesNoOutput) {
   const auto folder = scratchFolder();
-  const auto write = [&](const std::string& name, const std::string& surfaces) {
+  const auto write = [&](const std::string& name, const std::string& surfaces, const std::string& inside = "") {
     test::writeText(folder / name, "units: {length: mm, time: ms, mass: g}\nsurfaces:\n" + surfaces +
-                                       "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: dermis}\n"
-                                       "grid: {voxel_size: 0.5}\n");
+                                       "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: dermis" +
+                                       inside + "}\ngrid: {voxel_size: 0.5}\n");
     return (folder / name).string();
   };
-  test::writeObj(test::makeBox({0, 0, 0}, {2, 2, 2}), folder / "box.obj");
-  const std::string open =
-      write("open.yaml", "  skin: " + std::string(HEXFLESH_REAL_DATA) + "/demosthenes-low-res.obj\n");
+  const SurfaceMesh box = test::makeBox({0, 0, 0}, {2, 2, 2});
+  test::writeObj(box, folder / "box.obj");
+  SurfaceMesh lidless = box;
+  lidless.triangles.resize(lidless.triangles.size() - 2);  // one face missing: 4 boundary edges, 1 hole
+  test::writeObj(lidless, folder / "lidless.obj");
+  const std::string open = write("open.yaml", "  skin: lidless.obj\n", ", inside: parity");
   expectFailureNaming(voxeliseCommand(open, folder / "w1"), folder / "w1",
-                      {"'skin'", "67 boundary edge", "demosthenes"});
+                      {"volume 'skin'", "surface 'skin'", "lidless.obj", "4 boundary edges in 1 holes", "inside: parity"});
+  const std::string unknown = write("unknown.yaml", "  skin: box.obj\n", ", inside: sometimes");
+  expectFailureNaming(voxeliseCommand(unknown, folder / "w6"), folder / "w6",
+                      {"unknown.yaml", "volumes[0].inside", "'sometimes'", "auto, parity, winding"});
+  test::writeText(folder / "empty.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  const std::string empty = write("empty.yaml", "  skin: empty.obj\n", ", inside: winding");
+  expectFailureNaming(voxeliseCommand(empty, folder / "w7"), folder / "w7",
+                      {"volume 'skin'", "surface 'skin'", "empty.obj"});
   const std::string missing = write("missing.yaml", "  skin: nowhere.obj\n");
   expectFailureNaming(voxeliseCommand(missing, folder / "w2"), folder / "w2",
                       {"missing.yaml:3", "surfaces.skin", "nowhere.obj"});
@@ -168,6 +178,42 @@ TEST(VoxeliseStage, BadInputFailsNamingTheCulpritAndLeavesNoOutput) {
   const std::string good = write("good.yaml", "  skin: box.obj\n");
   expectFailureNaming(voxeliseCommand(good, folder / "w4", "--chunk 9/4"), folder / "w4", {"--chunk '9/4'"});
   expectFailureNaming(voxeliseCommand(good, folder / "w5", "--chunk 5/8"), folder / "w5", {"more chunks than tiles"});
+}
+
+TEST(VoxeliseStage, AnOpenSurfaceGoesByWindingNumbersAndTheMeshReportSaysWhy) {
+  const auto folder = scratchFolder();
+  SurfaceMesh sphere = test::makeSphere({0, 0, 0}, 5.0, 4);
+  const SurfaceMesh closed = sphere;
+  sphere.triangles.erase(sphere.triangles.begin() + 17);
+  test::writeObj(sphere, folder / "holed.obj");
+  test::writeObj(closed, folder / "closed.obj");
+  const auto model = [&](const std::string& name, const std::string& file) {
+    test::writeText(folder / name, "units: {length: mm, time: ms, mass: g}\nsurfaces:\n  skin: " + file +
+                                       "\nvolumes:\n  - {name: skin, level: 0, surfaces: [skin], material: dermis}\n"
+                                       "grid: {voxel_size: 0.5}\n");
+    return (folder / name).string();
+  };
+  const auto check = runCommand(voxeliseCommand(model("holed.yaml", "holed.obj"), folder / "w", "--check-meshes"));
+  ASSERT_EQ(check.exitCode, 0) << check.output;
+  EXPECT_NE(check.output.find("3 boundary edges in 1 holes"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("inside by winding (auto: surface 'skin' is not clean)"), std::string::npos) << check.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "w")) << "--check-meshes wrote into the work folder";
+
+  ASSERT_EQ(runCommand(voxeliseCommand(model("holed.yaml", "holed.obj"), folder / "holed")).exitCode, 0);
+  ASSERT_EQ(runCommand(voxeliseCommand(model("closed.yaml", "closed.obj"), folder / "closed")).exitCode, 0);
+  std::ifstream reportFile(folder / "holed" / "voxelise.report.json");
+  const auto report = nlohmann::json::parse(reportFile);
+  const auto& surface = report["meshes"]["surfaces"][0];
+  EXPECT_EQ(surface["boundary_edges"], 3);
+  EXPECT_EQ(surface["holes"], 1);
+  EXPECT_EQ(surface["inside"], "winding");
+  EXPECT_EQ(report["meshes"]["volumes"][0]["inside"], "winding");
+  // A hole of one triangle (about 0.03 mm²) changes the elements of the closed sphere's by a
+  // voxel (0.125 mm³) at most where w dips near it.
+  const VoxelModel holed = readVoxelModel(folder / "holed" / "elements.h5");
+  const VoxelModel whole = readVoxelModel(folder / "closed" / "elements.h5");
+  EXPECT_LE(std::abs(double(holed.elements.voxel.size()) - double(whole.elements.voxel.size())), 1.0);
+  EXPECT_GT(whole.elements.voxel.size(), 3000u);
 }
 
 }  // namespace

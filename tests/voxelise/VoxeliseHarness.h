@@ -10,8 +10,9 @@ struct TestVolume {
   int level;
 };
 
+/// With `byWinding`, every surface's inside is decided by its winding number; else by parity.
 inline VoxelModel voxelise(const std::vector<TestVolume>& volumes, const GridSpec& grid, ChunkSpec chunk = {},
-                           VoxeliseStatistics* stats = nullptr) {
+                           VoxeliseStatistics* stats = nullptr, bool byWinding = false) {
   std::vector<const SurfaceMesh*> meshes;
   std::vector<VolumeBounds> bounds;
   std::vector<int> levels;
@@ -20,7 +21,9 @@ inline VoxelModel voxelise(const std::vector<TestVolume>& volumes, const GridSpe
     bounds.push_back({volumes[v].mesh.name, volumes[v].level, {int(v)}});
     levels.push_back(volumes[v].level);
   }
-  const VoxeliseSetup setup = planVoxelise(meshes, bounds, grid, chunk);
+  VoxeliseSetup setup = planVoxelise(meshes, bounds, grid, chunk);
+  const SurfaceWindings windings(meshes, std::vector<bool>(meshes.size(), byWinding));
+  setup.windings = &windings;
   RayScene scene(meshes);
   return voxeliseVolumes(scene, LevelRules(levels), setup, stats);
 }
