@@ -18,6 +18,7 @@
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/model/ModelDescription.h"
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 namespace hexflesh {
@@ -266,6 +267,43 @@ TEST(ArmadilloExample, AboutThePapersElementCountWithRigidFeet) {
     ++held;
   }
   EXPECT_GT(held, 20);
+}
+
+TEST(BustExample, TheOpenScanGoesByWindingNumbersToAModelThatSimulates) {
+  const fs::path work = scratchFolder();
+  const fs::path model = coarseCopy("bust", work / "model", "10");
+  for (const char* stage : {"voxelise", "boundary", "bind", "assemble"}) {
+    const auto result = runCommand(stageCommand(stage, work, "", model.string()));
+    ASSERT_EQ(result.exitCode, 0) << stage << ": " << result.output;
+  }
+  std::ifstream reportFile(work / "voxelise.report.json");
+  const auto report = nlohmann::json::parse(reportFile);
+  EXPECT_EQ(report["meshes"]["volumes"][0]["inside"], "winding");
+  EXPECT_EQ(report["meshes"]["surfaces"][0]["holes"], 1);
+  // The reference: the volume the scan encloses once its hole is capped, by the divergence theorem
+  // about the centroid of the hole's rim (the cap, nearly flat through it, adds almost nothing).
+  const SurfaceMesh bust = loadSurfaceMesh(work / "model/bust.obj", "bust");
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : bust.triangles)
+    for (int e = 0; e < 3; ++e) ++uses[std::minmax(t[e], t[(e + 1) % 3])];
+  Eigen::Vector3d rim = Eigen::Vector3d::Zero();
+  int rimVertices = 0;
+  for (const auto& [edge, count] : uses)
+    if (count == 1) rim += bust.vertices[std::size_t(edge.first)], ++rimVertices;
+  rim /= rimVertices;
+  double volume = 0;
+  for (const auto& t : bust.triangles)
+    volume += (bust.vertices[t[0]] - rim).dot((bust.vertices[t[1]] - rim).cross(bust.vertices[t[2]] - rim)) / 6.0;
+  const TableFile elements(work / "elements.h5", TableFile::Mode::Read);
+  const double count = double(elements.shape("elements/voxel")[0]);
+  EXPECT_NEAR(count, volume / 1000.0, 0.03 * count);
+  // The base is held and the rest sags under gravity without blowing up.
+  const auto simulate = runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " +
+                                   (work / "model.h5").string() + " --work " + (work / "sim").string() +
+                                   " --scenario " + (work / "model/gravity.json").string() +
+                                   " --steps 40 --frame-every 1e9");
+  ASSERT_EQ(simulate.exitCode, 0) << simulate.output;
+  EXPECT_NE(simulate.output.find("max displacement"), std::string::npos) << simulate.output;
 }
 
 }  // namespace
