@@ -62,6 +62,15 @@ if(HEXFLESH_SANITIZE)
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>)
   add_link_options(-fsanitize=${HEXFLESH_SANITIZE})
 endif()
+# HEXFLESH_FUZZ: the libFuzzer executables of tests/fuzz (clang only; scripts/fuzz.sh sets it up),
+# every library instrumented for the fuzzer's coverage.
+option(HEXFLESH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(HEXFLESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HEXFLESH_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link>)
+endif()
 # x86-64-v2 brings the popcount instruction the tile masks count with; it adds no FMA, so floating
 # point results stay the same on every x86-64 machine.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

@@ -1,9 +1,11 @@
 #include "hexflesh/inputs/BoundaryInputs.h"
 
+#include <fmt/core.h>
 #include <tbb/parallel_for.h>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/scene/MeshDefects.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 
@@ -22,6 +24,8 @@ BoundaryInputs loadBoundaryInputs(const ModelDescription& model) {
   BoundaryInputs inputs;
   inputs.restrictions.resize(spec.restrictions.size());
   inputs.regions.resize(spec.rigidRegions.size());
+  inputs.regionByWinding.assign(spec.rigidRegions.size(), false);
+  std::vector<std::uint8_t> byWinding(spec.rigidRegions.size(), 0);
   const std::size_t restrictions = spec.restrictions.size();
   tbb::parallel_for(std::size_t{0}, restrictions + spec.rigidRegions.size(), [&](std::size_t n) {
     if (n < restrictions) {
@@ -33,8 +37,20 @@ BoundaryInputs loadBoundaryInputs(const ModelDescription& model) {
     if (region.shape != RigidRegionSpec::Shape::InsideSurface) return;
     SurfaceMesh& mesh = inputs.regions[n - restrictions];
     mesh = loadSurfaceMesh(model.surface(region.surface).file, region.surface);
-    requireClosed(mesh);
+    if (region.inside == InsideTest::Winding) {
+      byWinding[n - restrictions] = 1;
+    } else if (region.inside == InsideTest::Parity) {
+      const MeshTopology topology = analyseTopology(mesh);
+      if (!topology.closed())
+        throw Error(fmt::format("{}: rigid region '{}' asks for inside: parity, but its surface '{}' is not closed ({} "
+                                "boundary edges in {} holes, {} non-manifold edges); use inside: winding (or auto)",
+                                mesh.file.string(), region.name, region.surface, topology.boundaryEdges,
+                                topology.holes, topology.nonManifoldEdges));
+    } else {
+      byWinding[n - restrictions] = !findMeshDefects(mesh).clean();
+    }
   });
+  for (std::size_t g = 0; g < byWinding.size(); ++g) inputs.regionByWinding[g] = byWinding[g] != 0;
   return inputs;
 }
 
@@ -52,6 +68,7 @@ std::string hashBoundaryInputs(const ModelDescription& model, const ChunkSpec& c
     hasher.text(g.name).number(std::int64_t(g.shape));
     for (int a = 0; a < 3; ++a) hasher.number(g.boxMin[a]).number(g.boxMax[a]);
     hasher.text(g.surface);
+    if (g.inside != InsideTest::Auto) hasher.text("inside").text(insideTestName(g.inside));
     if (g.shape == RigidRegionSpec::Shape::InsideSurface) hasher.text(hashFile(model.surface(g.surface).file));
   }
   return hasher.hex();

@@ -161,6 +161,14 @@ const char* insideTestName(InsideTest test) {
 
 namespace {
 
+InsideTest readInsideTest(const YamlReader& in, const YAML::Node& node, const std::string& key) {
+  const std::string inside = in.text(node, key);
+  if (inside == "auto") return InsideTest::Auto;
+  if (inside == "parity") return InsideTest::Parity;
+  if (inside == "winding") return InsideTest::Winding;
+  in.fail(node, key, "'" + inside + "' is not one of auto, parity, winding");
+}
+
 VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::string& key,
                       const ModelDescription& model) {
   in.requireMap(node, key, {"name", "level", "surfaces", "material", "muscle", "inside"});
@@ -177,13 +185,7 @@ VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::s
       in.fail(surfaces[s], fmt::format("{}.surfaces[{}]", key, s), "surface '" + name + "' listed twice");
     volume.surfaces.push_back(name);
   }
-  if (node["inside"]) {
-    const std::string inside = in.text(node["inside"], key + ".inside");
-    if (inside == "auto") volume.inside = InsideTest::Auto;
-    else if (inside == "parity") volume.inside = InsideTest::Parity;
-    else if (inside == "winding") volume.inside = InsideTest::Winding;
-    else in.fail(node["inside"], key + ".inside", "'" + inside + "' is not one of auto, parity, winding");
-  }
+  if (node["inside"]) volume.inside = readInsideTest(in, node["inside"], key + ".inside");
   volume.material = in.text(in.required(node, "material", key), key + ".material");
   const bool knownMaterial = std::any_of(model.materials.begin(), model.materials.end(),
                                          [&](const Material& m) { return m.name == volume.material; });
@@ -302,7 +304,7 @@ RestrictionSpec readRestriction(const YamlReader& in, const YAML::Node& node, co
 
 RigidRegionSpec readRigidRegion(const YamlReader& in, const YAML::Node& node, const std::string& key,
                                 const ModelDescription& model) {
-  in.requireMap(node, key, {"name", "box", "outside_box", "surface"});
+  in.requireMap(node, key, {"name", "box", "outside_box", "surface", "inside"});
   RigidRegionSpec spec;
   spec.name = in.text(in.required(node, "name", key), key + ".name");
   const int shapes = int(bool(node["box"])) + int(bool(node["outside_box"])) + int(bool(node["surface"]));
@@ -310,8 +312,10 @@ RigidRegionSpec readRigidRegion(const YamlReader& in, const YAML::Node& node, co
   if (node["surface"]) {
     spec.shape = RigidRegionSpec::Shape::InsideSurface;
     spec.surface = knownSurface(in, node["surface"], key + ".surface", model);
+    if (node["inside"]) spec.inside = readInsideTest(in, node["inside"], key + ".inside");
     return spec;
   }
+  if (node["inside"]) in.fail(node["inside"], key + ".inside", "only a region given by a surface has an inside test");
   const bool inside = bool(node["box"]);
   spec.shape = inside ? RigidRegionSpec::Shape::InsideBox : RigidRegionSpec::Shape::OutsideBox;
   const std::string boxKey = key + (inside ? ".box" : ".outside_box");

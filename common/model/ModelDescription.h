@@ -97,6 +97,7 @@ struct RigidRegionSpec {
   Shape shape = Shape::InsideBox;
   std::array<double, 3> boxMin{}, boxMax{};  ///< mm, for the box shapes
   std::string surface;                       ///< for InsideSurface
+  InsideTest inside = InsideTest::Auto;      ///< for InsideSurface: how a node's inside is decided
 };
 
 /// The `boundary:` section: restricting surfaces and rigid regions (docs/model-format.md).

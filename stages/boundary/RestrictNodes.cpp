@@ -10,6 +10,7 @@
 #include "hexflesh/boundary/NodeNormals.h"
 #include "hexflesh/sampling/IntersectedVoxels.h"
 #include "hexflesh/scene/RayScene.h"
+#include "hexflesh/winding/WindingNumberTree.h"
 
 namespace hexflesh {
 namespace {
@@ -46,21 +47,29 @@ std::vector<std::uint8_t> nodesOfIntersectedElements(const VoxelModel& model, co
   return marked;
 }
 
-/// For each rigid region given by a surface, which nodes lie inside it: nodes on one grid row
-/// (j, k) share the line along +x from the row's node i = 0, and a node is inside if the line
-/// crosses the surface an odd number of times beyond it.
+/// For each rigid region given by a surface, which nodes lie inside it. By parity: nodes on one grid
+/// row (j, k) share the line along +x from the row's node i = 0, and a node is inside if the line
+/// crosses the surface an odd number of times beyond it. By winding numbers: a node is inside where
+/// the surface's winding number there is at least ½, node by node.
 std::vector<std::vector<std::uint8_t>> nodesInsideRegionSurfaces(const VoxelModel& model, const BoundarySpec& spec,
                                                                  const BoundaryInputs& inputs,
                                                                  const std::vector<std::uint8_t>& owned) {
   std::vector<std::vector<std::uint8_t>> inside(spec.rigidRegions.size());
   std::vector<const SurfaceMesh*> meshes;
   std::vector<std::size_t> regionOf;
-  for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g)
-    if (spec.rigidRegions[g].shape == RigidRegionSpec::Shape::InsideSurface) {
-      meshes.push_back(&inputs.regions[g]);
-      regionOf.push_back(g);
-      inside[g].assign(model.nodeIndex.size(), 0);
+  for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g) {
+    if (spec.rigidRegions[g].shape != RigidRegionSpec::Shape::InsideSurface) continue;
+    inside[g].assign(model.nodeIndex.size(), 0);
+    if (inputs.regionByWinding[g]) {
+      const WindingNumberTree winding(inputs.regions[g]);
+      tbb::parallel_for(std::size_t{0}, owned.size(), [&](std::size_t n) {
+        if (owned[n]) inside[g][n] = winding(nodePosition(model.frame, model.nodeIndex[n])) >= 0.5;
+      });
+      continue;
     }
+    meshes.push_back(&inputs.regions[g]);
+    regionOf.push_back(g);
+  }
   if (meshes.empty()) return inside;
   const RayScene scene(meshes);
   std::vector<std::uint32_t> order;

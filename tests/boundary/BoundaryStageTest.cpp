@@ -219,8 +219,12 @@ TEST(BoundaryStage, BadInputFailsNamingTheCulpritAndWritesNothing) {
        {"boundary.surfaces[0].max_angle: must lie in (0, 180) degrees, got 180"}},
       {head + "{surface: skull, kind: sliding, placement: internal, max_angle: 45}\n",
        {"boundary.surfaces[0].max_angle: only external surfaces have an angle threshold"}},
-      {"boundary:\n  rigid_regions:\n    - {name: top, surface: skin_top}\n",
-       {"surface 'skin_top' is not closed", "skin_top.ply"}},
+      {"boundary:\n  rigid_regions:\n    - {name: top, surface: skin_top, inside: parity}\n",
+       {"rigid region 'top'", "surface 'skin_top' is not closed", "skin_top.ply", "inside: winding"}},
+      {"boundary:\n  rigid_regions:\n    - {name: top, surface: skin_top, inside: odd}\n",
+       {"boundary.rigid_regions[0].inside", "'odd' is not one of auto, parity, winding"}},
+      {"boundary:\n  rigid_regions:\n    - {name: top, box: {min: [0, 0, 0], max: [1, 1, 1]}, inside: winding}\n",
+       {"boundary.rigid_regions[0].inside", "only a region given by a surface"}},
       {"", {"model.yaml: no boundary: section"}},
   };
   // Every case has the same volumes and grid, so one voxelise run serves them all.
@@ -239,6 +243,35 @@ TEST(BoundaryStage, BadInputFailsNamingTheCulpritAndWritesNothing) {
   EXPECT_EQ(help.exitCode, 0);
   EXPECT_NE(help.output.find("boundary.h5"), std::string::npos) << help.output;
   EXPECT_NE(help.output.find("--chunk"), std::string::npos) << help.output;
+}
+
+TEST(BoundaryStage, ARigidRegionOfAnOpenSurfaceHoldsTheNodesOfTheClosedOne) {
+  // A tall box over part of the block, once closed and once without its lid (far above the block):
+  // by winding numbers the open one holds the nodes the closed one holds by parity.
+  const auto folder = scratchFolder();
+  const SurfaceMesh box = test::makeBox({10.2, 20.2, -1}, {30.3, 40.3, 100});
+  SurfaceMesh lidless = box;
+  lidless.triangles.erase(lidless.triangles.begin() + 2, lidless.triangles.begin() + 4);  // the face at z = 100
+  test::writeObj(box, (folder / "closed.obj").string());
+  test::writeObj(lidless, (folder / "lidless.obj").string());
+  ASSERT_GT(analyseTopology(lidless).boundaryEdges, 0);
+  const std::string surfaces =
+      "  closed: " + (folder / "closed.obj").string() + "\n  lidless: " + (folder / "lidless.obj").string() + "\n";
+  std::vector<Nodes> held;
+  for (const char* region : {"closed", "lidless"}) {
+    const auto work = folder / region;
+    std::filesystem::create_directories(work);
+    const auto model =
+        writeModel(work, std::string("boundary:\n  rigid_regions:\n    - {name: r, surface: ") + region + "}\n", surfaces);
+    ASSERT_EQ(runCommand(stageCommand("voxelise", work, "", model.string())).exitCode, 0);
+    const auto run = runCommand(stageCommand("boundary", work, "", model.string()));
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    held.push_back(readNodes(work / "boundary.h5"));
+  }
+  EXPECT_EQ(held[0].kind, held[1].kind);
+  EXPECT_EQ(held[0].region, held[1].region);
+  // The region holds what lies in its footprint: 40 x 40 nodes of 0.5 mm, 10 layers through the block.
+  EXPECT_EQ(std::count(held[0].kind.begin(), held[0].kind.end(), std::uint8_t{1}), 40 * 40 * 10);
 }
 
 }  // namespace

@@ -1,0 +1,24 @@
+# Fuzz targets of the parsers (model.yaml, mesh files) and of what every loaded surface is then put
+# through. In every build, each target replays its corpus (seeds and past crashes) as a unit test;
+# with HEXFLESH_FUZZ=ON (clang) they are also built as libFuzzer executables: scripts/fuzz.sh runs them.
+set(HEXFLESH_FUZZ_TARGETS
+  "fuzz_model_description:FuzzModelDescription.cpp:hexflesh_model:model"
+  "fuzz_surface_mesh:FuzzSurfaceMesh.cpp:hexflesh_scene hexflesh_winding:mesh")
+foreach(entry ${HEXFLESH_FUZZ_TARGETS})
+  string(REPLACE ":" ";" fields "${entry}")
+  list(GET fields 0 name)
+  list(GET fields 1 source)
+  list(GET fields 2 libs)
+  list(GET fields 3 corpus)
+  separate_arguments(libs)
+  add_executable(${name}_replay ${source} FuzzReplay.cpp)
+  target_link_libraries(${name}_replay PRIVATE ${libs})
+  add_test(NAME fuzz.${name}.ReplayCorpus COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+  set_tests_properties(fuzz.${name}.ReplayCorpus PROPERTIES LABELS unit TIMEOUT 600)
+  if(HEXFLESH_FUZZ)
+    add_executable(${name} ${source})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${name} PRIVATE ${libs})
+  endif()
+endforeach()
