@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <unordered_map>
 
@@ -75,14 +76,29 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
   for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, mesh, welder);
 }
 
+/// Assimp 5.2's PLY reader loops for ever on a header that never ends: a PLY file must end its
+/// header (end_header) within its first 64 KiB before assimp is given it.
+void requireEndedPlyHeader(const std::filesystem::path& path, const std::string& name) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  head.resize(std::size_t(in.gcount()));
+  if (head.compare(0, 3, "ply") != 0) return;
+  if (head.find("end_header") == std::string::npos)
+    throw Error(fmt::format("{}: cannot read mesh of surface '{}': its PLY header has no end_header line",
+                            path.string(), name));
+}
+
 }  // namespace
 
 SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string& name) {
   SurfaceMesh mesh;
   mesh.name = name;
   mesh.file = path;
-  if (!std::filesystem::is_regular_file(path))
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
     throw Error(fmt::format("{}: mesh file of surface '{}' does not exist", path.string(), name));
+  requireEndedPlyHeader(path, name);
   Assimp::Importer importer;
   // Keep every triangle as written: no welding by assimp (it would compare normals too), no removal
   // of degenerate triangles, no reordering; only polygons are split into triangles.

@@ -24,11 +24,17 @@ class YamlReader {
     throw Error(fmt::format("{}: {}: {}", file_.string(), key, problem));
   }
 
+  /// The name a mapping's key gives; a key that is itself a list or a mapping is an error.
+  std::string keyName(const YAML::Node& keyNode, const std::string& key) const {
+    if (!keyNode.IsScalar()) fail(keyNode, key, "expected a name as key, not a list or a mapping");
+    return keyNode.as<std::string>();
+  }
+
   /// Checks that `node` is a map with no key twice (YAML forbids it; yaml-cpp would keep both).
   void requireUniqueKeys(const YAML::Node& node, const std::string& key) const {
     std::set<std::string> seen;
     for (const auto& entry : node) {
-      const std::string name = entry.first.as<std::string>();
+      const std::string name = keyName(entry.first, key);
       if (!seen.insert(name).second) fail(entry.first, key.empty() ? name : key + "." + name, "given twice");
     }
   }
@@ -38,7 +44,7 @@ class YamlReader {
     if (!node.IsMap()) fail(node, key, "expected a mapping");
     requireUniqueKeys(node, key);
     for (const auto& entry : node) {
-      const std::string name = entry.first.as<std::string>();
+      const std::string name = keyName(entry.first, key);
       if (!allowed.count(name)) {
         std::string known;
         for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
@@ -95,7 +101,10 @@ class YamlReader {
   std::filesystem::path existingFile(const YAML::Node& node, const std::string& key) const {
     std::filesystem::path path = text(node, key);
     if (path.is_relative()) path = file_.parent_path() / path;
-    if (!std::filesystem::is_regular_file(path)) fail(node, key, "file not found: " + path.string());
+    // The error_code form: a path the system cannot even look up (too long, say) is not found either.
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+      fail(node, key, "file not found: " + path.string() + (error ? " (" + error.message() + ")" : ""));
     return path;
   }
 
@@ -118,7 +127,7 @@ void readMaterials(const YamlReader& in, const YAML::Node& node, std::vector<Mat
   if (!node.IsMap()) in.fail(node, "materials", "expected a mapping of material name to properties");
   in.requireUniqueKeys(node, "materials");
   for (const auto& entry : node) {
-    const std::string name = entry.first.as<std::string>();
+    const std::string name = in.keyName(entry.first, "materials");
     const std::string key = "materials." + name;
     in.requireMap(entry.second, key, {"youngs_modulus", "poisson_ratio", "density"});
     auto existing = std::find_if(materials.begin(), materials.end(), [&](const Material& m) { return m.name == name; });
@@ -412,8 +421,14 @@ int ModelDescription::levelCount() const {
   return levels;
 }
 
+namespace {
+ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& root, const std::filesystem::path& file);
+}  // namespace
+
 ModelDescription loadModelDescription(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) throw Error(fmt::format("{}: model file not found", file.string()));
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error))
+    throw Error(fmt::format("{}: model file not found{}", file.string(), error ? " (" + error.message() + ")" : ""));
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
@@ -421,7 +436,18 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
     throw Error(fmt::format("{}:{}:{}: not valid YAML: {}", file.string(), error.mark.line + 1, error.mark.column + 1,
                             error.msg));
   }
-  const YamlReader in(file);
+  try {
+    return readModelDescription(YamlReader(file), root, file);
+  } catch (const YAML::Exception& error) {
+    // What the checks above do not foresee still names the file and the place.
+    throw Error(fmt::format("{}:{}:{}: {}", file.string(), error.mark.line + 1, error.mark.column + 1, error.msg));
+  }
+}
+
+namespace {
+
+ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& root,
+                                      const std::filesystem::path& file) {
   ModelDescription model;
   model.file = file;
   model.materials = defaultTissueMaterials();
@@ -434,7 +460,7 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
     in.fail(surfaces, "surfaces", "expected a mapping of surface name to mesh file");
   in.requireUniqueKeys(surfaces, "surfaces");
   for (const auto& entry : surfaces) {
-    const std::string name = entry.first.as<std::string>();
+    const std::string name = in.keyName(entry.first, "surfaces");
     model.surfaces.push_back({name, in.existingFile(entry.second, "surfaces." + name)});
   }
 
@@ -466,5 +492,7 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
       root["visual_surfaces"] ? readVisualSurfaces(in, root["visual_surfaces"], model) : defaultVisualSurfaces(model);
   return model;
 }
+
+}  // namespace
 
 }  // namespace hexflesh

@@ -75,6 +75,16 @@ TEST(ModelDescription, ReadsTheValidModelWithDefaultsAndOverrides) {
   EXPECT_EQ(model.surface("skin").file, model.file.parent_path() / "skin.obj");
 }
 
+TEST(ModelDescription, InsideTestsDefaultToAutoAndReadAsGiven) {
+  const ModelDescription model = loadModelDescription(modelFolder(
+      replaced(replaced(kValidModel, "material: hypodermis}", "material: hypodermis, inside: winding}"),
+               "    material: muscle", "    material: muscle\n    inside: parity")));
+  EXPECT_EQ(model.volumes[0].inside, InsideTest::Winding);
+  EXPECT_EQ(model.volumes[1].inside, InsideTest::Parity);
+  EXPECT_EQ(loadModelDescription(modelFolder(kValidModel)).volumes[0].inside, InsideTest::Auto);
+  EXPECT_STREQ(insideTestName(InsideTest::Winding), "winding");
+}
+
 TEST(ModelDescription, ErrorsNameFileLineAndKey) {
   struct Case {
     std::string from, to, expected;
@@ -106,6 +116,11 @@ TEST(ModelDescription, ErrorsNameFileLineAndKey) {
        "model.yaml:5:3: surfaces.skin: given twice"},
       {"  fat: {", "  dermis: {youngs_modulus: 0.2}\n  fat: {", "materials.dermis: given twice"},
       {"    level: 1\n", "    level: 1\n    level: 2\n", "volumes[1].level: given twice"},
+      // Found by fuzzing: a list as a key, and a path the system cannot look up, used to abort.
+      {"  - {name: skin,", "  - {[name]: skin,", "volumes[0]: expected a name as key, not a list or a mapping"},
+      {"  muscle: muscle.obj", "  muscle: " + std::string(5000, 'm') + ".obj", "surfaces.muscle: file not found"},
+      {"    material: muscle", "    material: muscle\n    inside: maybe",
+       "volumes[1].inside: 'maybe' is not one of auto, parity, winding"},
   };
   for (const Case& c : cases) {
     const std::string message = loadError(replaced(kValidModel, c.from, c.to));

@@ -48,11 +48,24 @@ TEST(SurfaceMesh, OpenRealMeshIsReportedWithItsBoundaryEdgeCount) {
   const SurfaceMesh bust = loadSurfaceMesh(std::string(HEXFLESH_REAL_DATA) + "/demosthenes-low-res.obj", "bust");
   const MeshTopology topology = analyseTopology(bust);
   EXPECT_EQ(topology.boundaryEdges, 67);
+  EXPECT_EQ(topology.holes, 1);
   EXPECT_EQ(topology.nonManifoldEdges, 0);
   const std::string message = errorOf([&] { requireClosed(bust); });
   EXPECT_NE(message.find("'bust'"), std::string::npos);
   EXPECT_NE(message.find("67 boundary edge"), std::string::npos);
   EXPECT_NE(message.find("demosthenes-low-res.obj"), std::string::npos);
+}
+
+TEST(SurfaceMesh, PlyHeaderWithoutItsEndIsAnErrorNotAHang) {
+  // Found by fuzzing: assimp's PLY reader loops for ever on it.
+  const auto folder = test::scratchFolder();
+  test::writeText(folder / "open-header.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                  "element face 1\nproperty list uchar int vertex_indices\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const std::string message = errorOf([&] { loadSurfaceMesh(folder / "open-header.ply", "skin"); });
+  EXPECT_NE(message.find("open-header.ply"), std::string::npos) << message;
+  EXPECT_NE(message.find("'skin'"), std::string::npos) << message;
+  EXPECT_NE(message.find("end_header"), std::string::npos) << message;
 }
 
 TEST(SurfaceMesh, RealClosedMeshIsClosed) {
