@@ -1,6 +1,5 @@
 #include "hexflesh/mesh/SurfaceMesh.h"
 
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/core.h>
 
@@ -57,6 +56,9 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
                 VertexWelder& welder) {
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    if (node.mMeshes[m] >= scene.mNumMeshes || !scene.mMeshes[node.mMeshes[m]])
+      throw Error(fmt::format("{}: cannot read mesh of surface '{}': a node names mesh {} of {}", mesh.file.string(),
+                              mesh.name, node.mMeshes[m], scene.mNumMeshes));
     const aiMesh& part = *scene.mMeshes[node.mMeshes[m]];
     std::vector<std::int32_t> welded(part.mNumVertices);
     for (unsigned v = 0; v < part.mNumVertices; ++v) {
@@ -69,8 +71,10 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
     }
     for (unsigned f = 0; f < part.mNumFaces; ++f) {
       const aiFace& face = part.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines left over after triangulation
-      mesh.triangles.push_back({welded[face.mIndices[0]], welded[face.mIndices[1]], welded[face.mIndices[2]]});
+      // Points and lines bound nothing; a polygon becomes the fan of triangles from its first corner.
+      for (unsigned c = 2; c < face.mNumIndices; ++c)
+        mesh.triangles.push_back(
+            {welded[face.mIndices[0]], welded[face.mIndices[c - 1]], welded[face.mIndices[c]]});
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, mesh, welder);
@@ -89,6 +93,17 @@ void requireEndedPlyHeader(const std::filesystem::path& path, const std::string&
                             path.string(), name));
 }
 
+void requireFaceIndicesInRange(const aiScene& scene, const std::filesystem::path& path, const std::string& name) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& part = *scene.mMeshes[m];
+    for (unsigned f = 0; f < part.mNumFaces; ++f)
+      for (unsigned c = 0; c < part.mFaces[f].mNumIndices; ++c)
+        if (part.mFaces[f].mIndices[c] >= part.mNumVertices)
+          throw Error(fmt::format("{}: cannot read mesh of surface '{}': face {} names vertex {}, but there are {}",
+                                  path.string(), name, f, part.mFaces[f].mIndices[c], part.mNumVertices));
+  }
+}
+
 }  // namespace
 
 SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string& name) {
@@ -101,12 +116,13 @@ SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string
   requireEndedPlyHeader(path, name);
   Assimp::Importer importer;
   // Keep every triangle as written: no welding by assimp (it would compare normals too), no removal
-  // of degenerate triangles, no reordering; only polygons are split into triangles.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType);
+  // of degenerate triangles, no reordering, and no post-processing at all: assimp's steps abort the
+  // process on malformed faces (found by fuzzing), so polygons are split here (appendNode).
+  const aiScene* scene = importer.ReadFile(path.string(), 0);
   if (!scene || !scene->mRootNode)
     throw Error(
         fmt::format("{}: cannot read mesh of surface '{}': {}", path.string(), name, importer.GetErrorString()));
+  requireFaceIndicesInRange(*scene, path, name);
   std::size_t corners = 0, faces = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     corners += scene->mMeshes[m]->mNumVertices;
