@@ -34,6 +34,23 @@ double signedVolume(const SurfaceMesh& mesh) {
   return volume / 6.0;
 }
 
+/// Whether the segment a–b passes through the inside of triangle (p, q, r), recomputed in double
+/// (Embree's hit is in float, and also reports touching at an end or along an edge): a proper
+/// crossing, clear of the segment's ends and of the triangle's edges by a relative 1e-9.
+bool segmentCrossesTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
+  constexpr double kClear = 1e-9;
+  const Eigen::Vector3d direction = b - a, e1 = q - p, e2 = r - p;
+  const Eigen::Vector3d h = direction.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) <= kClear * direction.norm() * e1.norm() * e2.norm()) return false;  // parallel or coplanar
+  const Eigen::Vector3d s = a - p;
+  const double u = s.dot(h) / det;
+  const Eigen::Vector3d k = s.cross(e1);
+  const double v = direction.dot(k) / det, t = e2.dot(k) / det;
+  return t > kClear && t < 1 - kClear && u > kClear && v > kClear && u + v < 1 - kClear;
+}
+
 std::int64_t countSelfIntersectingPairs(const SurfaceMesh& mesh) {
   // Each undirected edge once, with the triangles that use it.
   std::unordered_map<std::uint64_t, std::vector<std::int32_t>> edgeTriangles;
@@ -87,6 +104,9 @@ std::int64_t countSelfIntersectingPairs(const SurfaceMesh& mesh) {
     for (const embree::RawHit& hit : hits) {
       const auto& other = mesh.triangles[hit.triangle];
       if (std::count(other.begin(), other.end(), from) || std::count(other.begin(), other.end(), to)) continue;
+      if (!segmentCrossesTriangle(mesh.vertices[from], mesh.vertices[to], mesh.vertices[other[0]],
+                                  mesh.vertices[other[1]], mesh.vertices[other[2]]))
+        continue;
       for (const std::int32_t own : edges[e].second) {
         const auto& mine = mesh.triangles[std::size_t(own)];
         const bool sharesVertex = std::any_of(mine.begin(), mine.end(), [&](std::int32_t v) {

@@ -22,7 +22,8 @@ struct MeshDefects {
 };
 
 /// Finds the defects of one surface. Self-intersections: every edge is cast as a ray (Embree, robust
-/// mode) and every triangle it passes through that shares no vertex with it makes a pair with each
+/// mode) and every triangle it properly passes through (checked again in double, clear of the
+/// edge's ends and of the triangle's edges) that shares no vertex with it makes a pair with each
 /// triangle of the edge (two triangles that cross have an edge of one through the other; coplanar
 /// overlaps are not found, duplicates are counted apart). Parallel over edges; counts do not depend
 /// on the threads.

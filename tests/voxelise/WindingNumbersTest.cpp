@@ -7,6 +7,7 @@
 #include <random>
 
 #include "TestMeshes.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 #include "hexflesh/sampling/WindingSamples.h"
 #include "hexflesh/scene/MeshDefects.h"
 #include "hexflesh/winding/SurfaceWindings.h"
@@ -148,12 +149,35 @@ TEST(WindingNumbers, FlippedAndDuplicatedTrianglesKeepTheSpheresVolume) {
               0.01 * closed);
 }
 
+/// A torus about the z axis: `around` × `tube` quads, each split in two, outward-facing.
+SurfaceMesh makeTorus(const Eigen::Vector3d& centre, double major, double minor, int around, int tube) {
+  SurfaceMesh mesh;
+  mesh.name = "torus";
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < tube; ++j) {
+      const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / tube;
+      mesh.vertices.push_back(centre + Eigen::Vector3d((major + minor * std::cos(v)) * std::cos(u),
+                                                       (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)));
+    }
+  const auto at = [&](int i, int j) { return std::int32_t((i % around) * tube + j % tube); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < tube; ++j) {
+      mesh.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return mesh;
+}
+
 TEST(WindingNumbers, OnCleanClosedMeshesWindingGivesTheElementsOfParity) {
   const SurfaceMesh skin = makeBox({0, 0, 0}, {60, 60, 4.5}, "skin");
   SurfaceMesh muscle = makeSphere({30, 30, 2.2}, 1.8, 3, "muscle");
   const SurfaceMesh sphere = makeSphere({0.3, -0.2, 0.1}, 7.0, 4);
+  const SurfaceMesh torus = makeTorus({0.1, 0.2, -0.3}, 6.0, 2.0, 48, 24);
+  ASSERT_GT(test::enclosedVolume(torus), 0);
+  for (const SurfaceMesh* mesh : std::vector<const SurfaceMesh*>{&skin, &muscle, &sphere, &torus})
+    EXPECT_TRUE(findMeshDefects(*mesh).clean());
   for (const auto& [volumes, grid] : std::vector<std::pair<std::vector<test::TestVolume>, GridSpec>>{
-           {{{skin, 0}, {muscle, 1}}, cubes(0.5, 4)}, {{{sphere, 0}}, cubes(0.7, 5)}}) {
+           {{{skin, 0}, {muscle, 1}}, cubes(0.5, 4)}, {{{sphere, 0}}, cubes(0.7, 5)}, {{{torus, 0}}, cubes(0.4, 4)}}) {
     const VoxelModel parity = voxelise(volumes, grid);
     const VoxelModel winding = voxelise(volumes, grid, {}, nullptr, true);
     EXPECT_EQ(winding.voxels.index, parity.voxels.index);
@@ -222,6 +246,23 @@ TEST(MeshDefects, CountsKnownHolesFlipsAndCrossings) {
   const MeshDefects boxes = findMeshDefects(joined(makeBox({0, 0, 0}, {4, 4, 4}), makeBox({2, 1, 1}, {6, 3, 3})));
   EXPECT_GT(boxes.selfIntersectingPairs, 0);
   EXPECT_EQ(findMeshDefects(makeBox({0, 0, 0}, {4, 4, 4})).selfIntersectingPairs, 0);
+}
+
+TEST(WindingNumbers, TheShippedSkinBlockIsCleanSoAutoTakesParityAndWindingAgrees) {
+  const ModelDescription model =
+      loadModelDescription(std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml");
+  const VoxeliseInputs inputs = loadVoxeliseInputs(model);
+  for (std::size_t v = 0; v < inputs.volumes.size(); ++v) EXPECT_EQ(inputs.volumeInside[v], InsideTest::Parity);
+  for (const bool winding : inputs.meshByWinding) EXPECT_FALSE(winding);
+  std::vector<test::TestVolume> volumes;
+  for (std::size_t v = 0; v < inputs.volumes.size(); ++v)
+    volumes.push_back({inputs.meshes[std::size_t(inputs.volumes[v].surfaces[0])], inputs.volumes[v].level});
+  const VoxelModel parity = voxelise(volumes, model.grid);
+  const VoxelModel winding = voxelise(volumes, model.grid, {}, nullptr, true);
+  EXPECT_EQ(winding.voxels.index, parity.voxels.index);
+  EXPECT_EQ(winding.voxels.insideSamples, parity.voxels.insideSamples);
+  EXPECT_EQ(winding.voxels.volumeWeights, parity.voxels.volumeWeights);
+  EXPECT_EQ(parity.elements.voxel.size(), 129600u);
 }
 
 }  // namespace
