@@ -60,7 +60,7 @@ std::vector<std::vector<std::uint8_t>> nodesInsideRegionSurfaces(const VoxelMode
   for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g) {
     if (spec.rigidRegions[g].shape != RigidRegionSpec::Shape::InsideSurface) continue;
     inside[g].assign(model.nodeIndex.size(), 0);
-    if (inputs.regionByWinding[g]) {
+    if (g < inputs.regionByWinding.size() && inputs.regionByWinding[g]) {
       const WindingNumberTree winding(inputs.regions[g]);
       tbb::parallel_for(std::size_t{0}, owned.size(), [&](std::size_t n) {
         if (owned[n]) inside[g][n] = winding(nodePosition(model.frame, model.nodeIndex[n])) >= 0.5;

@@ -252,8 +252,10 @@ TEST(WindingNumbers, TheShippedSkinBlockIsCleanSoAutoTakesParityAndWindingAgrees
   const ModelDescription model =
       loadModelDescription(std::string(HEXFLESH_SOURCE_DIR) + "/data/small/skin_block/model.yaml");
   const VoxeliseInputs inputs = loadVoxeliseInputs(model);
-  for (std::size_t v = 0; v < inputs.volumes.size(); ++v) EXPECT_EQ(inputs.volumeInside[v], InsideTest::Parity);
-  for (const bool winding : inputs.meshByWinding) EXPECT_FALSE(winding);
+  for (std::size_t v = 0; v < inputs.volumes.size(); ++v)
+    EXPECT_EQ(inputs.volumeInside[v], InsideTest::Parity) << inputs.volumes[v].name << ": " << inputs.insideReason[v];
+  for (std::size_t s = 0; s < inputs.meshes.size(); ++s)
+    EXPECT_FALSE(inputs.meshByWinding[s]) << inputs.meshes[s].name << ": " << inputs.defects[s].describe();
   std::vector<test::TestVolume> volumes;
   for (std::size_t v = 0; v < inputs.volumes.size(); ++v)
     volumes.push_back({inputs.meshes[std::size_t(inputs.volumes[v].surfaces[0])], inputs.volumes[v].level});
