@@ -45,7 +45,18 @@ std::int32_t WindingNumberTree::build(std::int32_t first, std::int32_t count) {
   nodes_[index].first = first;
   nodes_[index].count = count;
   computeExpansion(nodes_[index]);
-  if (count <= kWindingLeafSize) return index;
+  if (count <= kWindingLeafSize) {
+    nodes_[index].leafCorners = std::int32_t(leafCorners_.size());
+    leafCorners_.resize(leafCorners_.size() + 9 * kWindingLeafSize, 0.0);
+    double* lanes = &leafCorners_[std::size_t(nodes_[index].leafCorners)];
+    for (std::int32_t k = 0; k < count; ++k) {
+      const auto& v = mesh_.triangles[order_[first + k]];
+      for (int corner = 0; corner < 3; ++corner)
+        for (int axis = 0; axis < 3; ++axis)
+          lanes[(3 * corner + axis) * kWindingLeafSize + k] = mesh_.vertices[v[corner]][axis];
+    }
+    return index;
+  }
   Eigen::Vector3d low = centroids_[order_[first]], high = low;
   for (std::int32_t i = first; i < first + count; ++i) {
     low = low.cwiseMin(centroids_[order_[i]]);
@@ -114,6 +125,11 @@ void WindingNumberTree::computeExpansion(Node& node) const {
         for (int j = 0; j < 3; ++j) node.secondMoment[a][k][j] += moment(a, k) * weightedNormal[j];
   }
   node.radiusSquared = beta_ * beta_ * radius * radius;
+  node.firstTrace = node.firstMoment.trace();
+  node.secondTrace.setZero();
+  for (int m = 0; m < 3; ++m)
+    for (int i = 0; i < 3; ++i)
+      node.secondTrace[m] += node.secondMoment[i][m][i] + node.secondMoment[i][i][m] + node.secondMoment[m][i][i];
 }
 
 double WindingNumberTree::operator()(const Eigen::Vector3d& p) const {
@@ -131,23 +147,35 @@ double WindingNumberTree::operator()(const Eigen::Vector3d& p) const {
       const double inverse = 1.0 / std::sqrt(distanceSquared);
       const double inverse2 = inverse * inverse, inverse3 = inverse2 * inverse;
       const double inverse5 = inverse3 * inverse2, inverse7 = inverse5 * inverse2;
-      double sum = r.dot(node.normalSum) * inverse3;
+      // First order: Σ_ij F_ij (δ_ij / |R|³ − 3 R_i R_j / |R|⁵). Second: Σ_ikj S_ikj ∂_i∂_k K_j, whose
+      // δ terms contract to secondTrace · R (computeExpansion).
+      const double rFr = r.dot(node.firstMoment * r);
+      double cubic = 0;
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          sum += node.firstMoment(i, j) * ((i == j ? inverse3 : 0.0) - 3.0 * r[i] * r[j] * inverse5);
-      double second = 0;
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k)
-          for (int j = 0; j < 3; ++j) {
-            const double delta = (i == j ? r[k] : 0.0) + (i == k ? r[j] : 0.0) + (j == k ? r[i] : 0.0);
-            second += node.secondMoment[i][k][j] * (-3.0 * delta * inverse5 + 15.0 * r[i] * r[j] * r[k] * inverse7);
-          }
+        for (int k = 0; k < 3; ++k) {
+          const double rk = r[i] * r[k];
+          cubic += rk * (node.secondMoment[i][k][0] * r[0] + node.secondMoment[i][k][1] * r[1] +
+                         node.secondMoment[i][k][2] * r[2]);
+        }
+      const double sum = (r.dot(node.normalSum) + node.firstTrace) * inverse3 - 3.0 * rFr * inverse5;
+      const double second = -3.0 * node.secondTrace.dot(r) * inverse5 + 15.0 * cubic * inverse7;
       w += (sum + 0.5 * second) / kFourPi;
     } else if (node.left < 0) {
-      for (std::int32_t i = node.first; i < node.first + node.count; ++i) {
-        const auto& v = mesh_.triangles[order_[i]];
-        w += triangleWindingNumber(mesh_.vertices[v[0]] - p, mesh_.vertices[v[1]] - p, mesh_.vertices[v[2]] - p);
+      // triangleWindingNumber's arithmetic, lane by lane over the leaf, then its atan2s in order.
+      const double* c = &leafCorners_[std::size_t(node.leafCorners)];
+      constexpr int n = kWindingLeafSize;
+      double numerator[n], denominator[n];
+      for (int k = 0; k < n; ++k) {
+        const double ax = c[0 * n + k] - p.x(), ay = c[1 * n + k] - p.y(), az = c[2 * n + k] - p.z();
+        const double bx = c[3 * n + k] - p.x(), by = c[4 * n + k] - p.y(), bz = c[5 * n + k] - p.z();
+        const double cx = c[6 * n + k] - p.x(), cy = c[7 * n + k] - p.y(), cz = c[8 * n + k] - p.z();
+        const double la = std::sqrt(ax * ax + ay * ay + az * az), lb = std::sqrt(bx * bx + by * by + bz * bz),
+                     lc = std::sqrt(cx * cx + cy * cy + cz * cz);
+        numerator[k] = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+        denominator[k] = la * lb * lc + (ax * bx + ay * by + az * bz) * lc + (bx * cx + by * cy + bz * cz) * la +
+                         (cx * ax + cy * ay + cz * az) * lb;
       }
+      for (int k = 0; k < node.count; ++k) w += 2.0 * std::atan2(numerator[k], denominator[k]) / kFourPi;
     } else {
       stack[top++] = node.right;
       stack[top++] = node.left;

@@ -25,7 +25,8 @@ double triangleWindingNumber(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 /// kWindingLeafSize per leaf), each node carrying its Taylor expansion to second order about its
 /// area-weighted centroid c: Σ a_t n_t, Σ a_t (x̄_t − c) n_tᵀ and Σ_t n_t ∫_t (x − c)(x − c)ᵀ dA.
 /// A query farther from c than β times the node's radius takes the expansion; nearer, it opens the
-/// node, down to exact solid angles at the leaves.
+/// node, down to exact solid angles at the leaves, computed over a leaf's triangles at once (its
+/// corners laid out lane by lane; the same arithmetic as triangleWindingNumber, so the same bits).
 ///
 /// The tree depends only on the mesh, and a query sums in one fixed order: w(p) is the same bits
 /// for any thread, tile or chunk that asks. Thread-safe.
@@ -44,13 +45,16 @@ class WindingNumberTree {
 
  private:
   struct Node {
-    Eigen::Vector3d centre;      ///< area-weighted centroid of its triangles
-    double radiusSquared = 0;    ///< (β × the largest distance from centre to a vertex)²
-    Eigen::Vector3d normalSum;   ///< Σ a_t n_t
-    Eigen::Matrix3d firstMoment;   ///< Σ a_t (x̄_t − c) n_tᵀ
-    double secondMoment[3][3][3];  ///< [i][k][j]: Σ_t n_tj ∫_t (x − c)_i (x − c)_k dA
-    std::int32_t first = 0, count = 0;  ///< its triangles: order_[first … first + count − 1]
+    Eigen::Vector3d centre;              ///< area-weighted centroid of its triangles
+    double radiusSquared = 0;            ///< (β × the largest distance from centre to a vertex)²
+    Eigen::Vector3d normalSum;           ///< Σ a_t n_t
+    Eigen::Matrix3d firstMoment;         ///< Σ a_t (x̄_t − c) n_tᵀ
+    double secondMoment[3][3][3];        ///< [i][k][j]: Σ_t n_tj ∫_t (x − c)_i (x − c)_k dA
+    double firstTrace = 0;               ///< trace of firstMoment
+    Eigen::Vector3d secondTrace;         ///< m: Σ_i S_imi + S_iim + S_mii, the δ terms' contraction
+    std::int32_t first = 0, count = 0;   ///< its triangles: order_[first … first + count − 1]
     std::int32_t left = -1, right = -1;  ///< children, −1 at a leaf
+    std::int32_t leafCorners = -1;       ///< at a leaf: its block of leafCorners_
   };
   std::int32_t build(std::int32_t first, std::int32_t count);
   void computeExpansion(Node& node) const;
@@ -59,7 +63,10 @@ class WindingNumberTree {
   double beta_;
   std::vector<std::int32_t> order_;  ///< triangle indices, each node's contiguous
   std::vector<Eigen::Vector3d> centroids_;
-  std::vector<Node> nodes_;          ///< nodes_[0] is the root
+  std::vector<Node> nodes_;  ///< nodes_[0] is the root
+  /// Per leaf, its triangles' corners as nine rows of kWindingLeafSize lanes (a.x, a.y, a.z, b.x, …,
+  /// c.z; unused lanes 0), so that the near field's arithmetic runs over the lanes in vector registers.
+  std::vector<double> leafCorners_;
 };
 
 /// Most triangles in a leaf of WindingNumberTree.
