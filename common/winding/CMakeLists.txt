@@ -4,3 +4,5 @@ hexflesh_add_library(hexflesh_winding FOLDER winding
   SOURCES SurfaceWindings.cpp WindingNumberTree.cpp WindingRim.cpp
   PUBLIC hexflesh_mesh Eigen3::Eigen
   PRIVATE TBB::tbb)
+# Without errno, sqrt is an instruction and the leaves' near field vectorises (results unchanged).
+target_compile_options(hexflesh_winding PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
