@@ -8,6 +8,14 @@
 #include <fstream>
 #include <string>
 
+/// Skips the running test, naming what is missing, where the third-party meshes
+/// (../shared/data/real beside the checkout) are not there; `relative` is a path inside that folder.
+#define HEXFLESH_SKIP_WITHOUT_REAL_DATA(relative)                                                        \
+  if (const std::filesystem::path needed = std::filesystem::path(HEXFLESH_REAL_DATA) / (relative);     \
+      !std::filesystem::exists(needed))                                                                \
+  GTEST_SKIP() << needed.string() << " is missing (the real meshes, ../shared/data/real beside the "   \
+                                     "checkout): test skipped"
+
 namespace hexflesh::test {
 
 /// A fresh, empty folder for the running test, named after it.

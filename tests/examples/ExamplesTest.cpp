@@ -69,6 +69,7 @@ double meshVolume(const fs::path& path) {
 }
 
 TEST(ForeheadPrepare, TissueIsClosedOutwardWithinTheThicknessAndPreparationIsDeterministic) {
+  HEXFLESH_SKIP_WITHOUT_REAL_DATA("bodyparts3d_head/FMA52734.stl");
   const fs::path folder = scratchFolder();
   const double thickness = 6.0, voxel = 0.5;  // a coarser distance grid than the shipped 0.25 mm, for time
   const std::string command = kPrepare + " forehead --source " + (kRealData / "bodyparts3d_head").string() +

@@ -45,6 +45,7 @@ TEST(SurfaceMesh, ObjStlAsciiStlBinaryAndPlyGiveTheSameMeshAndTheSameVoxels) {
 
 TEST(SurfaceMesh, OpenRealMeshIsReportedWithItsBoundaryEdgeCount) {
   // The Demosthenes bust is open at its base: 67 boundary edges (shared/data/real/README.md).
+  HEXFLESH_SKIP_WITHOUT_REAL_DATA("demosthenes-low-res.obj");
   const SurfaceMesh bust = loadSurfaceMesh(std::string(HEXFLESH_REAL_DATA) + "/demosthenes-low-res.obj", "bust");
   const MeshTopology topology = analyseTopology(bust);
   EXPECT_EQ(topology.boundaryEdges, 67);
@@ -69,6 +70,7 @@ TEST(SurfaceMesh, PlyHeaderWithoutItsEndIsAnErrorNotAHang) {
 }
 
 TEST(SurfaceMesh, RealClosedMeshIsClosed) {
+  HEXFLESH_SKIP_WITHOUT_REAL_DATA("armadillo.obj");
   const SurfaceMesh armadillo = loadSurfaceMesh(std::string(HEXFLESH_REAL_DATA) + "/armadillo.obj", "armadillo");
   EXPECT_EQ(armadillo.vertices.size(), 14587u);
   EXPECT_EQ(armadillo.triangles.size(), 29170u);

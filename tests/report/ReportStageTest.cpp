@@ -44,7 +44,9 @@ std::string readText(const fs::path& path) {
 bool haveXvfb() { return runCommand("command -v xvfb-run").exitCode == 0; }
 
 /// The report's command line, under xvfb-run (the machine may have no display).
-std::string reportCommand(const std::string& arguments) { return "xvfb-run -a " + kReport + " " + arguments; }
+std::string reportCommand(const std::string& arguments) {
+  return std::string(HEXFLESH_SOURCE_DIR) + "/pipelines/with-display.sh " + kReport + " " + arguments;
+}
 
 struct Image {
   int width = 0, height = 0;
