@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hexflesh/nurbs/NurbsSurface.h"
+#include "hexflesh/nurbs/NurbsVolume.h"
 
 namespace hexflesh {
 
@@ -26,5 +27,21 @@ void writeNurbsSurface(const NurbsSurface& surface, const std::filesystem::path&
 
 /// As writeNurbsSurface(surface, path), to a stream, without the validation.
 void writeNurbsSurface(const NurbsSurface& surface, std::ostream& output);
+
+/// Reads a muscle's NURBS file of either form (docs/nurbs-format.md): a tube surface
+/// (`hexflesh-nurbs-surface`), made into its volume by makeNurbsVolumeFromSurface, or a volume
+/// (`hexflesh-nurbs-volume`, as hexflesh-fit-muscle writes for sheets, rings and fans). Errors as
+/// readNurbsSurface's; a volume's defects (checkNurbsVolume) name its `degrees` line.
+NurbsVolume readNurbsMuscleVolume(const std::filesystem::path& path);
+
+/// As readNurbsMuscleVolume(path), from a stream; `sourceName` stands for the file name in messages.
+NurbsVolume readNurbsMuscleVolume(std::istream& input, const std::string& sourceName);
+
+/// Writes a volume in the volume form, every number with 17 significant digits (control points as
+/// x y z and weight, not homogeneous); validates first and writes through a temporary file.
+void writeNurbsVolume(const NurbsVolume& volume, const std::filesystem::path& path);
+
+/// As writeNurbsVolume(volume, path), to a stream, without the validation.
+void writeNurbsVolume(const NurbsVolume& volume, std::ostream& output);
 
 }  // namespace hexflesh

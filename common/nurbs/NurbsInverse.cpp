@@ -173,7 +173,47 @@ int reseedAroundTheCentralCurve(const NurbsVolume& volume, const Eigen::Vector3d
   return kRingSamples + 1;
 }
 
+// The boxes of NurbsInverseLattice::spanBoxes: the control points in Cartesian coordinates, per span
+// (a closed direction's spans pick their control points modulo the count, as the evaluation does).
+void buildSpanBoxes(const NurbsVolume& volume, NurbsInverseLattice& lattice) {
+  std::array<std::vector<int>, 3> spans;
+  for (int d = 0; d < 3; ++d)
+    for (int k = volume.degrees[d]; k < volume.counts[d]; ++k)
+      if (volume.knots[d][k + 1] > volume.knots[d][k]) spans[d].push_back(k);
+  for (int c : spans[2])
+    for (int b : spans[1])
+      for (int a : spans[0]) {
+        Eigen::AlignedBox3d box;
+        for (int k = c - volume.degrees[2]; k <= c; ++k)
+          for (int j = b - volume.degrees[1]; j <= b; ++j)
+            for (int i = a - volume.degrees[0]; i <= a; ++i) {
+              const Eigen::Vector4d& h = volume.homogeneousControlPoints[volume.index(i, j, k)];
+              box.extend(Eigen::Vector3d(h.head<3>() / h[3]));
+            }
+        lattice.spanBoxes.push_back(box);
+        lattice.bounds.extend(box);
+      }
+}
+
+// What a point outside every span box gets: its nearest lattice point's parameter, point and Jacobian.
+NurbsInverse nearestLatticeInverse(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x) {
+  NurbsInverse result;
+  result.parameter = lattice.parameters[nearestLatticePoints(lattice, x, 1).front()];
+  lattice.evaluator.evaluate(result.parameter, result.point, result.jacobian);
+  result.evaluations = 1;
+  result.residual = (x - result.point).norm();
+  result.status = NurbsInverseStatus::Outside;
+  return result;
+}
+
 }  // namespace
+
+bool mayLieInNurbsVolume(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x) {
+  if (!lattice.bounds.contains(x)) return false;
+  for (const auto& box : lattice.spanBoxes)
+    if (box.contains(x)) return true;
+  return false;
+}
 
 void NurbsInverseOptions::check() const {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance))
@@ -217,6 +257,7 @@ NurbsInverseLattice buildNurbsInverseLattice(const NurbsVolume& volume, std::arr
     lattice.parameters.push_back(parameters[i]);
     lattice.points.push_back(points[i]);
   }
+  buildSpanBoxes(volume, lattice);
   return lattice;
 }
 
@@ -329,6 +370,7 @@ NurbsInverse newtonInvertNurbsVolume(const NurbsVolumeEvaluator& evaluator, cons
 
 NurbsInverse invertNurbsVolume(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x,
                                const NurbsInverseOptions& options) {
+  if (!mayLieInNurbsVolume(lattice, x)) return nearestLatticeInverse(lattice, x);
   NurbsInverse best;
   best.residual = std::numeric_limits<double>::infinity();
   int iterations = 0, evaluations = 0;
@@ -351,6 +393,7 @@ NurbsInverse invertNurbsVolume(const NurbsInverseLattice& lattice, const Eigen::
 
 NurbsInverse invertNurbsVolumeFrom(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x,
                                    const NurbsInverse& neighbour, const NurbsInverseOptions& options) {
+  if (!mayLieInNurbsVolume(lattice, x)) return nearestLatticeInverse(lattice, x);
   const NurbsVolume& volume = lattice.evaluator.volume();
   Eigen::Vector3d start = neighbour.parameter;
   if (neighbour.jacobian.allFinite() && neighbour.jacobian.squaredNorm() > 0.0) {

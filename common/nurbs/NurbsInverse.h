@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
@@ -49,7 +50,16 @@ struct NurbsInverseLattice {
   std::vector<Eigen::Vector3d> parameters;  ///< lattice parameters, in k-d tree order
   std::vector<Eigen::Vector3d> points;      ///< V(parameters), same order
   std::vector<std::uint8_t> splitAxis;      ///< per tree node (indexed by its middle element)
+  /// Per knot span of the domain (one per non-empty span in each direction), the bounding box of the
+  /// control points that span depends on: by the convex hull property (positive weights) the volume
+  /// over the span lies inside it, so a point outside every box is outside the volume.
+  std::vector<Eigen::AlignedBox3d> spanBoxes;
+  Eigen::AlignedBox3d bounds;  ///< of all span boxes
 };
+
+/// Whether x lies in some span's box of control points (NurbsInverseLattice::spanBoxes); false proves
+/// that x is outside the volume.
+bool mayLieInNurbsVolume(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x);
 
 /// Samples V on a lattice of parameters: every direction at the centres of `samples` equal parameter
 /// intervals (the closed direction at their starts, as it wraps). samples[d] = 0 picks 4 per knot span
@@ -78,7 +88,8 @@ NurbsInverse newtonInvertNurbsVolume(const NurbsVolumeEvaluator& evaluator, cons
                                      const Eigen::Vector3d& start, const NurbsInverseOptions& options);
 
 /// V^-1(x) from a cold start: Newton from the nearest lattice point, then from the next nearest up to
-/// options.coldStarts. Returns the first converged run; if none converges, Outside if some run ended
+/// options.coldStarts. A point outside every span box (mayLieInNurbsVolume) is Outside at once, with
+/// the parameter, point and Jacobian of its nearest lattice point and no Newton step. Returns the first converged run; if none converges, Outside if some run ended
 /// Outside (the one with the smallest residual), else NotConverged. iterations and evaluations add up
 /// all runs.
 /// @param[in] lattice  from buildNurbsInverseLattice(volume)
@@ -89,7 +100,8 @@ NurbsInverse invertNurbsVolume(const NurbsInverseLattice& lattice, const Eigen::
 /// V^-1(x) warm-started from the inversion of a nearby point (for example the previous sample on the
 /// same line): the start is the neighbour's parameter plus one Newton step with the neighbour's
 /// Jacobian, u0 = u_n + J_n^-1 (x - V(u_n)), which costs no evaluation. If that run does not converge,
-/// falls back to invertNurbsVolume (its work is added to iterations and evaluations).
+/// falls back to invertNurbsVolume (its work is added to iterations and evaluations). A point outside
+/// every span box is answered as by invertNurbsVolume, without Newton.
 /// @param[in] lattice    from buildNurbsInverseLattice(volume)
 /// @param[in] x          spatial point, mm
 /// @param[in] neighbour  a result of an earlier inversion in the same volume (any status)

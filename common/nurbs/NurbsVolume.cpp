@@ -2,6 +2,9 @@
 
 #include <fmt/core.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "hexflesh/nurbs/NurbsBasis.h"
@@ -115,6 +118,45 @@ ContractFunction pickContraction(const std::array<int, 3>& degrees) {
   }
 }
 
+// The closed direction's slices (all control points with one index of it) must repeat as a closed
+// surface's rows do (docs/nurbs-format.md, "Closed direction"): the last equal to the first with clamped
+// knots, or the last p equal to the first p with periodic knots.
+void checkClosure(const NurbsVolume& volume, const std::string& context) {
+  const int d = volume.closedDirection, p = volume.degrees[d], n = volume.counts[d];
+  const auto& knots = volume.knots[d];
+  bool clamped = true;
+  for (int k = 1; k <= p; ++k) clamped = clamped && knots[std::size_t(k)] == knots[0] && knots[std::size_t(n + k)] == knots[std::size_t(n)];
+  const int repeats = clamped ? 1 : p;
+  if (!clamped) {
+    const double period = knots[std::size_t(n)] - knots[std::size_t(p)];
+    for (int k = 0; k <= 2 * p && k + n - p < int(knots.size()); ++k)
+      if (std::abs(knots[std::size_t(k + n - p)] - knots[std::size_t(k)] - period) > 1e-9 * std::max(1.0, std::abs(period)))
+        throw Error(fmt::format("{}: closed direction {}: the knot vector is neither clamped at both ends nor periodic",
+                                context, d));
+  }
+  if (n < repeats + 1) throw Error(fmt::format("{}: closed direction {} has too few control points", context, d));
+  Eigen::AlignedBox3d box;
+  for (const auto& h : volume.homogeneousControlPoints) box.extend(Eigen::Vector3d(h.head<3>() / h[3]));
+  const double tolerance = 1e-9 * std::max(box.diagonal().norm(), 1e-300);
+  const int others[2] = {(d + 1) % 3, (d + 2) % 3};
+  for (int r = 0; r < repeats; ++r)
+    for (int a = 0; a < volume.counts[others[0]]; ++a)
+      for (int b = 0; b < volume.counts[others[1]]; ++b) {
+        std::array<int, 3> first{}, last{};
+        first[d] = r;
+        last[d] = n - repeats + r;
+        first[others[0]] = last[others[0]] = a;
+        first[others[1]] = last[others[1]] = b;
+        const Eigen::Vector4d &h0 = volume.homogeneousControlPoints[std::size_t(volume.index(first[0], first[1], first[2]))],
+                              &h1 = volume.homogeneousControlPoints[std::size_t(volume.index(last[0], last[1], last[2]))];
+        if ((h0.head<3>() / h0[3] - h1.head<3>() / h1[3]).norm() > tolerance ||
+            std::abs(h0[3] - h1[3]) > 1e-9 * h0[3])
+          throw Error(fmt::format("{}: the net is not closed along direction {}: control point {} differs from {}",
+                                  context, d, volume.index(last[0], last[1], last[2]),
+                                  volume.index(first[0], first[1], first[2])));
+      }
+}
+
 }  // namespace
 
 void evaluateNurbsVolume(const NurbsVolume& volume, const Eigen::Vector3d& u, Eigen::Vector3d& point,
@@ -189,10 +231,10 @@ void checkNurbsVolume(const NurbsVolume& volume, const std::string& context) {
     if (!(h[3] > 0.0) || !h.allFinite())
       throw Error(fmt::format("{}: control point {} has weight {} (must be positive and finite)", context, i, h[3]));
   }
+  if (volume.closedDirection >= 0 && volume.closedDirection < 3) checkClosure(volume, context);
   const bool rolesValid = volume.alongDirection >= 0 && volume.alongDirection < 3 && volume.closedDirection >= -1 &&
                           volume.closedDirection < 3 && volume.collapsedDirection >= -1 &&
-                          volume.collapsedDirection < 3 && volume.closedDirection != volume.alongDirection &&
-                          volume.collapsedDirection != volume.alongDirection &&
+                          volume.collapsedDirection < 3 && volume.collapsedDirection != volume.alongDirection &&
                           (volume.closedDirection < 0 || volume.closedDirection != volume.collapsedDirection);
   if (!rolesValid)
     throw Error(fmt::format("{}: direction roles closed {}, along {}, collapsed {} are inconsistent", context,

@@ -19,7 +19,7 @@ struct NurbsVolume {
   /// n0*n1*n2 homogeneous control points (w x, w y, w z, w), index i + n0*(j + n1*k)
   std::vector<Eigen::Vector4d> homogeneousControlPoints;
   int closedDirection = 0;  ///< direction that wraps around (its end equals its start), -1 for none
-  int alongDirection = 1;   ///< direction along the muscle: the fibre direction is dV/du_along
+  int alongDirection = 1;   ///< direction along the fibres: dV/du_along (the closed one for a ring)
   /// Direction whose upper end is collapsed onto the central curve (not a boundary of the volume: an
   /// inversion that reaches it continues on the opposite side of the curve), -1 for none.
   int collapsedDirection = 2;

@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "hexflesh/mesh/MeshComponents.h"
 #include "hexflesh/scene/EmbreeHits.h"
 
 namespace hexflesh {
@@ -25,13 +26,6 @@ std::int64_t countDuplicateTriangles(const SurfaceMesh& mesh) {
   for (auto& t : sorted) std::sort(t.begin(), t.end());
   std::sort(sorted.begin(), sorted.end());
   return std::int64_t(sorted.size()) - std::int64_t(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
-}
-
-double signedVolume(const SurfaceMesh& mesh) {
-  double volume = 0;
-  for (const auto& t : mesh.triangles)
-    volume += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
-  return volume / 6.0;
 }
 
 /// Whether the segment a–b passes through the inside of triangle (p, q, r), recomputed in double
@@ -142,7 +136,7 @@ MeshDefects findMeshDefects(const SurfaceMesh& mesh) {
   defects.topology = analyseTopology(mesh);
   defects.duplicateTriangles = countDuplicateTriangles(mesh);
   defects.selfIntersectingPairs = countSelfIntersectingPairs(mesh);
-  defects.enclosedVolume = signedVolume(mesh);
+  defects.enclosedVolume = enclosedVolume(mesh);
   return defects;
 }
 

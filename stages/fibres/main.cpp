@@ -51,7 +51,7 @@ int runFibres(const FibresOptions& options) {
     muscle.name = volume.name;
     muscle.volume = int(v);
     muscle.maxActiveStress = volume.muscle->maxActiveStress;
-    muscle.nurbs = makeNurbsVolumeFromSurface(readNurbsSurface(volume.muscle->nurbs));
+    muscle.nurbs = readNurbsMuscleVolume(volume.muscle->nurbs);
     muscle.lattice = buildNurbsInverseLattice(muscle.nurbs);
     muscles.push_back(std::move(muscle));
   }

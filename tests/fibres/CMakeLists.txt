@@ -1,1 +1,2 @@
 hexflesh_add_test(test_fibres LABEL unit SOURCES ComputeFibresTest.cpp LIBS hexflesh_fibres hexflesh_fit_muscle)
+hexflesh_add_test(test_harmonic_fibre_field LABEL unit SOURCES HarmonicFibreFieldTest.cpp LIBS hexflesh_fibres)

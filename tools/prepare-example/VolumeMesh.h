@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "hexflesh/mesh/MeshComponents.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh::prepare {
@@ -51,16 +52,6 @@ SurfaceMesh levelSetMesh(const DenseField& field, const std::vector<bool>& keep,
 
 /// The smallest axis-aligned box holding every vertex of a mesh that has some.
 Eigen::AlignedBox3d vertexBounds(const SurfaceMesh& mesh);
-
-/// Volume enclosed by a closed mesh (divergence theorem), mm³; negative if its normals point inward.
-double enclosedVolume(const SurfaceMesh& mesh);
-
-/// The triangles of each connected component (triangles sharing a vertex), largest first (ties: by
-/// lowest triangle index).
-std::vector<std::vector<std::int32_t>> triangleComponents(const SurfaceMesh& mesh);
-
-/// The sub-mesh of the given triangles, its vertices renumbered in order of first use.
-SurfaceMesh subMesh(const SurfaceMesh& mesh, const std::vector<std::int32_t>& triangles, const std::string& name);
 
 /// Rounds vertices to float, welds equal ones, drops triangles left with a repeated vertex, and puts
 /// vertices (lexicographic z, y, x) and triangles (rotated to start at their lowest vertex, then
