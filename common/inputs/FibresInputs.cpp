@@ -4,6 +4,7 @@
 
 #include "hexflesh/Version.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/mesh/AttachmentRegion.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 
@@ -15,12 +16,22 @@ std::string hashFibresInputs(const ModelDescription& model, const ChunkSpec& chu
   for (std::size_t v = 0; v < model.volumes.size(); ++v) {
     const VolumeSpec& volume = model.volumes[v];
     if (!volume.muscle) continue;
-    if (volume.muscle->nurbs.empty())
+    const MuscleSpec& muscle = *volume.muscle;
+    hasher.text(volume.name).number(muscle.maxActiveStress);
+    if (muscle.fibres == MuscleSpec::FibreField::Harmonic) {
+      // The field's inputs: the regions as spelt, any surface they name, and the muscle's own surfaces
+      // (already in the voxelise key).
+      hasher.text("harmonic").text(muscle.origin).text(muscle.insertion);
+      for (const std::string* region : {&muscle.origin, &muscle.insertion})
+        if (const auto file = attachmentRegionFile(*region)) hasher.text(hashFile(*file));
+      continue;
+    }
+    if (muscle.nurbs.empty())
       throw Error(
-          fmt::format("{}: volumes[{}].muscle.nurbs: muscle '{}' has no NURBS surface; make one with "
-                      "hexflesh-fit-muscle",
+          fmt::format("{}: volumes[{}].muscle.nurbs: muscle '{}' has no NURBS file; make one with "
+                      "hexflesh-fit-muscle, or give it `fibres: harmonic` with an origin and an insertion",
                       model.file.string(), v, volume.name));
-    hasher.text(volume.name).number(volume.muscle->maxActiveStress).text(hashFile(volume.muscle->nurbs));
+    hasher.text(hashFile(muscle.nurbs));
   }
   return hasher.hex();
 }

@@ -107,18 +107,24 @@ AttachmentRegion parseAttachmentRegion(const std::string& text, const std::strin
     }
     if (region.vertices.empty()) throw Error(fmt::format("{}: no vertex ids", context));
   } else if (kind == "mesh") {
-    auto parts = splitCommas(rest);
-    if (parts.empty() || parts[0].empty()) throw Error(fmt::format("{}: no mesh path", context));
-    if (parts.size() > 2) throw Error(fmt::format("{}: expected mesh:PATH[,REACH_MM]", context));
-    if (parts.size() == 2) {
-      region.reach = parseNumber(parts[1], context);
+    const std::filesystem::path file = *attachmentRegionFile(text);
+    const auto comma = rest.find(',');
+    if (file.empty()) throw Error(fmt::format("{}: no mesh path", context));
+    if (comma != std::string::npos) {
+      region.reach = parseNumber(rest.substr(comma + 1), context);
       if (!(region.reach > 0)) throw Error(fmt::format("{}: the reach {} mm must be positive", context, region.reach));
     }
-    region.surface = loadSurfaceMesh(parts[0], parts[0]);
+    region.surface = loadSurfaceMesh(file, file.string());
   } else {
     throw Error(fmt::format("{}: expected {}", context, kForms));
   }
   return region;
+}
+
+std::optional<std::filesystem::path> attachmentRegionFile(const std::string& text) {
+  if (text.rfind("mesh:", 0) != 0) return std::nullopt;
+  const auto comma = text.find(',', 5);
+  return std::filesystem::path(text.substr(5, comma == std::string::npos ? std::string::npos : comma - 5));
 }
 
 std::vector<std::int32_t> attachmentVertices(const SurfaceMesh& muscle, const AttachmentRegion& region) {

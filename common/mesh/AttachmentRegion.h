@@ -2,6 +2,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ struct AttachmentRegion {
 /// @param[in] where  what to name in errors (the option or the field)
 /// Throws Error naming `where` and the expected forms for anything else.
 AttachmentRegion parseAttachmentRegion(const std::string& text, const std::string& where);
+
+/// The file a `mesh:PATH[,REACH]` region reads, or nothing for the other forms.
+std::optional<std::filesystem::path> attachmentRegionFile(const std::string& text);
 
 /// The muscle mesh's vertices in the region, ascending.
 /// Throws Error naming the muscle and the region when a vertex id is out of range or when no vertex of

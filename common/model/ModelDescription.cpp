@@ -98,6 +98,8 @@ class YamlReader {
     return {number(node[0], key + "[0]"), number(node[1], key + "[1]"), number(node[2], key + "[2]")};
   }
 
+  std::filesystem::path modelFolder() const { return file_.parent_path(); }
+
   std::filesystem::path existingFile(const YAML::Node& node, const std::string& key) const {
     std::filesystem::path path = text(node, key);
     if (path.is_relative()) path = file_.parent_path() / path;
@@ -201,11 +203,37 @@ VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::s
   if (!knownMaterial) in.fail(node["material"], key + ".material", "no material named '" + volume.material + "'");
   if (node["muscle"]) {
     const YAML::Node muscle = node["muscle"];
-    in.requireMap(muscle, key + ".muscle", {"max_active_stress", "nurbs"});
+    in.requireMap(muscle, key + ".muscle", {"max_active_stress", "nurbs", "fibres", "origin", "insertion"});
     MuscleSpec spec;
     spec.maxActiveStress =
         in.positive(in.required(muscle, "max_active_stress", key + ".muscle"), key + ".muscle.max_active_stress");
+    if (muscle["fibres"]) {
+      const std::string fibres = in.text(muscle["fibres"], key + ".muscle.fibres");
+      if (fibres != "nurbs" && fibres != "harmonic")
+        in.fail(muscle["fibres"], key + ".muscle.fibres", "must be nurbs or harmonic, not '" + fibres + "'");
+      spec.fibres = fibres == "harmonic" ? MuscleSpec::FibreField::Harmonic : MuscleSpec::FibreField::Nurbs;
+    }
     if (muscle["nurbs"]) spec.nurbs = in.existingFile(muscle["nurbs"], key + ".muscle.nurbs");
+    const bool harmonic = spec.fibres == MuscleSpec::FibreField::Harmonic;
+    for (const char* end : {"origin", "insertion"}) {
+      const std::string field = key + ".muscle." + end;
+      if (!muscle[end]) {
+        if (harmonic) in.fail(muscle, field, "a harmonic fibre field needs an origin and an insertion region");
+        continue;
+      }
+      if (!harmonic) in.fail(muscle[end], field, "only a muscle with `fibres: harmonic` takes attachment regions");
+      std::string region = in.text(muscle[end], field);
+      // A mesh region's path is model.yaml's own, relative to its folder.
+      if (region.rfind("mesh:", 0) == 0) {
+        const auto comma = region.find(',');
+        std::filesystem::path path = region.substr(5, comma == std::string::npos ? std::string::npos : comma - 5);
+        if (path.is_relative()) path = in.modelFolder() / path;
+        region = "mesh:" + path.string() + (comma == std::string::npos ? std::string() : region.substr(comma));
+      }
+      (std::string(end) == "origin" ? spec.origin : spec.insertion) = region;
+    }
+    if (harmonic && muscle["nurbs"])
+      in.fail(muscle["nurbs"], key + ".muscle.nurbs", "a muscle with `fibres: harmonic` takes no NURBS file");
     volume.muscle = spec;
   }
   return volume;

@@ -17,8 +17,17 @@ struct SurfaceSpec {
 
 /// Contraction properties of a volume that is a muscle.
 struct MuscleSpec {
+  /// Where the fibre directions come from (model.yaml `fibres:`).
+  enum class FibreField {
+    Nurbs,     ///< the muscle's NURBS volume (`nurbs:`, docs/nurbs-format.md)
+    Harmonic,  ///< the gradient of a harmonic field between `origin` (0) and `insertion` (1)
+  };
   double maxActiveStress = 0;   ///< MPa, the stress along the fibres at full activation
-  std::filesystem::path nurbs;  ///< NURBS surface of the muscle (docs/nurbs-format.md); may be empty
+  FibreField fibres = FibreField::Nurbs;
+  std::filesystem::path nurbs;  ///< NURBS file of the muscle (docs/nurbs-format.md); may be empty
+  /// Attachment regions of a harmonic field, spelt as hexflesh-fit-muscle's --origin and --insertion
+  /// (box:…, vertices:…, mesh:PATH[,REACH] with PATH made absolute from model.yaml's folder).
+  std::string origin, insertion;
 };
 
 /// A volume: the region enclosed by a closed collection of surfaces, on a level of the hierarchy

@@ -149,7 +149,11 @@ class Parser {
       net.pointLines.push_back(line.number);
     }
     if (net.points.size() < total)
-      fail(lines_.back().number, fmt::format("{} control points, but the counts need {}", net.points.size(), total));
+      fail(lines_.back().number,
+           fmt::format("{} control points, but counts {} need {}", net.points.size(),
+                       dimensions == 2 ? fmt::format("{} x {}", net.counts[0], net.counts[1])
+                                       : fmt::format("{} x {} x {}", net.counts[0], net.counts[1], net.counts[2]),
+                       total));
     if (index < lines_.size()) fail(lines_[index].number, fmt::format("content after the {} control points", total));
     return net;
   }

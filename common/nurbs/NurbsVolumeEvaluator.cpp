@@ -40,6 +40,43 @@ void contractTube(int p, int q, int n0, const Eigen::Vector4d* surface, const Ei
   jacobian.col(2) = (h2.head<3>() - h2[3] * point) * inverseWeight;
 }
 
+// The shell contraction: V_h = (1 − w) A_h(u0, u1) + w B_h(u0, u1), the back and front faces' nets
+// interleaved (back, front) per control point so that one pass over the rows sums both.
+template <int P, int Q>
+void contractShell(int p, int q, int n0, const Eigen::Vector4d* faces, int first0, const double* values0,
+                   const double* derivatives0, int first1, const double* values1, const double* derivatives1, double w,
+                   double depthScale, Eigen::Vector3d& point, Eigen::Matrix3d& jacobian) {
+  const int degree0 = P >= 0 ? P : p, degree1 = Q >= 0 ? Q : q;
+  Eigen::Vector4d a = Eigen::Vector4d::Zero(), a0 = a, a1 = a, f = a, f0 = a, f1 = a;
+  for (int b = 0; b <= degree1; ++b) {
+    const Eigen::Vector4d* row = faces + 2 * (first0 + n0 * (first1 + b));
+    Eigen::Vector4d backValue = values0[0] * row[0], backDerivative = derivatives0[0] * row[0];
+    Eigen::Vector4d frontValue = values0[0] * row[1], frontDerivative = derivatives0[0] * row[1];
+    for (int k = 1; k <= degree0; ++k) {
+      backValue += values0[k] * row[2 * k];
+      backDerivative += derivatives0[k] * row[2 * k];
+      frontValue += values0[k] * row[2 * k + 1];
+      frontDerivative += derivatives0[k] * row[2 * k + 1];
+    }
+    a += values1[b] * backValue;
+    a0 += values1[b] * backDerivative;
+    a1 += derivatives1[b] * backValue;
+    f += values1[b] * frontValue;
+    f0 += values1[b] * frontDerivative;
+    f1 += derivatives1[b] * frontValue;
+  }
+  const double backShare = 1.0 - w;
+  const Eigen::Vector4d h = backShare * a + w * f;
+  const Eigen::Vector4d h0 = backShare * a0 + w * f0;
+  const Eigen::Vector4d h1 = backShare * a1 + w * f1;
+  const Eigen::Vector4d h2 = (f - a) * depthScale;
+  const double inverseWeight = 1.0 / h[3];
+  point = h.head<3>() * inverseWeight;
+  jacobian.col(0) = (h0.head<3>() - h0[3] * point) * inverseWeight;
+  jacobian.col(1) = (h1.head<3>() - h1[3] * point) * inverseWeight;
+  jacobian.col(2) = (h2.head<3>() - h2[3] * point) * inverseWeight;
+}
+
 }  // namespace
 
 NurbsVolumeEvaluator::NurbsVolumeEvaluator(const NurbsVolume& volume) : volume_(volume) {
@@ -82,6 +119,15 @@ NurbsVolumeEvaluator::NurbsVolumeEvaluator(const NurbsVolume& volume) : volume_(
             volume.homogeneousControlPoints[volume.index(0, j, 1)])
           tube_ = false;
   }
+  // The shell form (sheets, rings, fans): linear depth between two full faces.
+  shell_ = !tube_ && volume.collapsedDirection < 0 && volume.degrees[2] == 1 && volume.counts[2] == 2;
+  if (shell_) {
+    const int layer = volume.counts[0] * volume.counts[1];
+    for (int c = 0; c < layer; ++c) {
+      facePoints_.push_back(volume.homogeneousControlPoints[std::size_t(c)]);
+      facePoints_.push_back(volume.homogeneousControlPoints[std::size_t(layer + c)]);
+    }
+  }
   if (tube_) {
     const int n0 = volume.counts[0], n1 = volume.counts[1];
     surfacePoints_.assign(volume.homogeneousControlPoints.begin(), volume.homogeneousControlPoints.begin() + n0 * n1);
@@ -117,7 +163,7 @@ void NurbsVolumeEvaluator::basis(int d, double u, Basis& out) const {
 }
 
 void NurbsVolumeEvaluator::evaluate(const Eigen::Vector3d& u, Eigen::Vector3d& point, Eigen::Matrix3d& jacobian) const {
-  if (!tube_) {
+  if (!tube_ && !shell_) {
     evaluateNurbsVolume(volume_, u, point, &jacobian);
     return;
   }
@@ -129,6 +175,17 @@ void NurbsVolumeEvaluator::evaluate(const Eigen::Vector3d& u, Eigen::Vector3d& p
   const double clamped = u[2] < depth.start ? depth.start : (u[2] > depth.end ? depth.end : u[2]);
   const double w = (clamped - depth.start) * depthScale;
   const int p = directions_[0].degree, q = directions_[1].degree, n0 = directions_[0].controlCount;
+  if (shell_) {
+    auto run = [&](auto contract) {
+      contract(p, q, n0, facePoints_.data(), b0.first, b0.values, b0.derivatives, b1.first, b1.values, b1.derivatives,
+               w, depthScale, point, jacobian);
+    };
+    if (p == 3 && q == 3)
+      run(contractShell<3, 3>);
+    else
+      run(contractShell<-1, -1>);
+    return;
+  }
   auto run = [&](auto contract) {
     contract(p, q, n0, surfacePoints_.data(), centrePoints_.data(), b0.first, b0.values, b0.derivatives, b1.first,
              b1.values, b1.derivatives, w, depthScale, point, jacobian);

@@ -11,8 +11,10 @@ namespace hexflesh {
 /// apply split): every knot span's basis functions as polynomials (Taylor coefficients at the span
 /// start, from A2.3, so evaluating them needs no division), and, for the tube volumes of
 /// makeNurbsVolumeFromSurface, the structure V_h = (1-w) S_h(u0,u1) + w C_h(u1) in homogeneous
-/// coordinates (the central layer's rows are constant, so they reduce to a curve). A volume of any
-/// other form is evaluated by the general tensor product. Agrees with evaluateNurbsVolume to rounding.
+/// coordinates (the central layer's rows are constant, so they reduce to a curve), and for the shells
+/// hexflesh-fit-muscle writes (sheets, rings, fans) V_h = (1-w) A_h(u0,u1) + w B_h(u0,u1) between two
+/// faces. A volume of any other form is evaluated by the general tensor product. Agrees with
+/// evaluateNurbsVolume to rounding.
 class NurbsVolumeEvaluator {
  public:
   NurbsVolumeEvaluator() = default;
@@ -28,6 +30,8 @@ class NurbsVolumeEvaluator {
   const NurbsVolume& volume() const { return volume_; }
   /// True if the tube fast path is used.
   bool isTube() const { return tube_; }
+  /// True if the shell fast path is used.
+  bool isShell() const { return shell_; }
 
  private:
   struct Direction {
@@ -46,9 +50,10 @@ class NurbsVolumeEvaluator {
 
   NurbsVolume volume_;
   Direction directions_[3];
-  bool tube_ = false;
+  bool tube_ = false, shell_ = false;
   std::vector<Eigen::Vector4d> surfacePoints_;  ///< tube: homogeneous surface points, i + n0*j
   std::vector<Eigen::Vector4d> centrePoints_;   ///< tube: homogeneous central curve points, j
+  std::vector<Eigen::Vector4d> facePoints_;     ///< shell: back and front homogeneous points, 2 (i + n0*j) + face
 };
 
 }  // namespace hexflesh

@@ -97,6 +97,7 @@ class ColumnFibreSums {
   /// adds their directions to the pair's means: converged ones to one mean, those outside to the other.
   void invertRun(const SampleRun& run, Eigen::Vector3d& x, ElementFibre& fibre, int m) {
     const MuscleVolume& muscle = s_.muscles[std::size_t(m)];
+    if (muscle.harmonic) return sampleField(run, x, fibre, m);
     const int n = frame_.samplesPerAxis;
     FibreStatistics& counters = out_.stats[std::size_t(m)];
     for (int s = run.first; s < run.first + run.count; ++s) {
@@ -110,6 +111,8 @@ class ColumnFibreSums {
       counters.coldStarts += !warm;
       ++counters.inversions;
       counters.newtonIterations += inverse.iterations;
+      counters.maxNewtonIterations = std::max(counters.maxNewtonIterations, inverse.iterations);
+      counters.rejected += inverse.status == NurbsInverseStatus::Outside && inverse.iterations == 0;
       ++fibre.samples;
       Eigen::Vector3d direction;
       const bool hasDirection = nurbsFibreDirection(muscle.nurbs, inverse, direction);
@@ -130,6 +133,30 @@ class ColumnFibreSums {
       }
       before.inverse = inverse;
       before.sample = along;
+    }
+  }
+
+  /// As invertRun, from the muscle's harmonic field: a sample where the field has a direction counts as
+  /// converged, one outside the field's cells as outside.
+  void sampleField(const SampleRun& run, Eigen::Vector3d& x, ElementFibre& fibre, int m) {
+    const HarmonicFibreField& field = *s_.muscles[std::size_t(m)].harmonic;
+    FibreStatistics& counters = out_.stats[std::size_t(m)];
+    for (int s = run.first; s < run.first + run.count; ++s) {
+      x[s_.axes.a] = frame_.sampleCoordinate(s_.axes.a, run.voxel, s);
+      ++counters.inversions;
+      ++fibre.samples;
+      Eigen::Vector3d direction;
+      if (!field.direction(x, direction)) {
+        ++counters.outside;
+        continue;
+      }
+      if (!fibre.started) {
+        fibre.convergedMean = UnitDirectionMean(direction);
+        fibre.started = true;
+      }
+      ++counters.converged;
+      ++fibre.converged;
+      fibre.convergedMean.add(direction);
     }
   }
 
@@ -171,6 +198,8 @@ std::vector<MuscleFibres> gatherFibres(const std::vector<ColumnFibres>& columns,
       t.notConverged += c.notConverged;
       t.newtonIterations += c.newtonIterations;
       t.coldStarts += c.coldStarts;
+      t.rejected += c.rejected;
+      t.maxNewtonIterations = std::max(t.maxNewtonIterations, c.maxNewtonIterations);
     }
   }
   std::sort(all.begin(), all.end(), [](const ElementFibre* a, const ElementFibre* b) {

@@ -4,13 +4,16 @@
 //
 // Reads the voxelise stage's elements.h5 from the work folder (or <work>/chunk-K-of-N/ with --chunk)
 // and writes fibres.h5 and fibres.report.json beside it; does nothing if they are up to date.
+#include <algorithm>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/fibres/ComputeFibres.h"
 #include "hexflesh/inputs/FibresInputs.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
+#include "hexflesh/mesh/AttachmentRegion.h"
 #include "hexflesh/nurbs/NurbsFile.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
@@ -27,6 +30,37 @@ namespace {
 struct FibresOptions : StageOptions {
   double tolerance = kDefaultFibresTolerance;  ///< mm, Newton's tolerance on |x − V(u)|
 };
+
+/// The harmonic field of a muscle with `fibres: harmonic`, on cells of the grid's smallest voxel edge,
+/// over the union of its volume's surfaces (what bounds it), between its two attachment regions.
+std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescription& description,
+                                                            const VoxeliseInputs& inputs, const MuscleVolume& muscle,
+                                                            StageRun& run) {
+  const MuscleSpec& spec = *description.volumes[std::size_t(muscle.volume)].muscle;
+  SurfaceMesh mesh;
+  mesh.name = muscle.name;
+  for (const int surface : inputs.volumes[std::size_t(muscle.volume)].surfaces) {
+    const SurfaceMesh& part = inputs.meshes[std::size_t(surface)];
+    const auto offset = std::int32_t(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), part.vertices.begin(), part.vertices.end());
+    for (auto t : part.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    mesh.file = part.file;
+  }
+  const std::string where = fmt::format("{}: muscle '{}'", description.file.string(), muscle.name);
+  const auto origin = attachmentVertices(mesh, parseAttachmentRegion(spec.origin, where + ": origin"));
+  const auto insertion = attachmentVertices(mesh, parseAttachmentRegion(spec.insertion, where + ": insertion"));
+  HarmonicFieldOptions options;
+  const auto& voxel = description.grid.voxelSize;
+  options.spacing = std::min({voxel[0], voxel[1], voxel[2]});
+  const Stopwatch clock;
+  auto field = std::make_shared<const HarmonicFibreField>(mesh, origin, insertion, options);
+  const HarmonicFieldStatistics& s = field->statistics();
+  logInfo("muscle '{}': harmonic field on {} cells of {} mm ({} at the origin, {} at the insertion) in {} "
+          "conjugate-gradient iterations, {:.2f} s",
+          muscle.name, s.cells, options.spacing, s.originCells, s.insertionCells, s.iterations, clock.seconds());
+  run.recordSeconds("harmonic_" + muscle.name, clock.seconds());
+  return field;
+}
 
 int runFibres(const FibresOptions& options) {
   NurbsInverseOptions inverseOptions;
@@ -51,14 +85,19 @@ int runFibres(const FibresOptions& options) {
     muscle.name = volume.name;
     muscle.volume = int(v);
     muscle.maxActiveStress = volume.muscle->maxActiveStress;
-    muscle.nurbs = readNurbsMuscleVolume(volume.muscle->nurbs);
-    muscle.lattice = buildNurbsInverseLattice(muscle.nurbs);
+    if (volume.muscle->fibres == MuscleSpec::FibreField::Nurbs) {
+      muscle.nurbs = readNurbsMuscleVolume(volume.muscle->nurbs);
+      muscle.lattice = buildNurbsInverseLattice(muscle.nurbs);
+    }
     muscles.push_back(std::move(muscle));
   }
-  const VoxeliseInputs inputs = loadVoxeliseInputs(description);
+  const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description); });
+  for (auto& muscle : muscles)
+    if (description.volumes[std::size_t(muscle.volume)].muscle->fibres == MuscleSpec::FibreField::Harmonic)
+      muscle.harmonic = buildHarmonicField(description, inputs, muscle, run);
   const RayScene scene(inputs.meshPointers());
   VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
-  const SurfaceWindings windings = buildSurfaceWindings(inputs);
+  const SurfaceWindings windings = run.time("windings", [&] { return buildSurfaceWindings(inputs); });
   setup.windings = &windings;
   std::vector<int> levels;
   for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
@@ -88,16 +127,20 @@ int runFibres(const FibresOptions& options) {
          {"not_converged", s.notConverged},
          {"cold_starts", s.coldStarts},
          {"mean_newton_iterations", s.inversions ? double(s.newtonIterations) / s.inversions : 0.0},
+         {"max_newton_iterations", s.maxNewtonIterations},
+         {"rejected_by_span_boxes", s.rejected},
+         {"fibre_field", muscles[m].harmonic ? "harmonic" : "nurbs"},
          {"elements_from_boundary", s.elementsFromBoundary},
          {"elements_without_direction", s.elementsWithoutDirection}});
     if (s.notConverged || s.elementsWithoutDirection)
       logWarning("muscle '{}': {} of {} sample inversions did not converge; {} element(s) got no direction",
                  muscles[m].name, s.notConverged, s.inversions, s.elementsWithoutDirection);
     logInfo(
-        "muscle '{}': {} elements, {} samples inverted ({} converged, {} outside its NURBS volume), "
-        "{:.2f} Newton iterations each",
+        "muscle '{}': {} elements, {} samples inverted ({} converged, {} outside its {} of which {} outside every "
+        "span box), {:.2f} Newton iterations each, at most {}",
         muscles[m].name, fibres[m].element.size(), s.inversions, s.converged, s.outside,
-        s.inversions ? double(s.newtonIterations) / s.inversions : 0.0);
+        muscles[m].harmonic ? "harmonic field" : "NURBS volume", s.rejected,
+        s.inversions ? double(s.newtonIterations) / s.inversions : 0.0, s.maxNewtonIterations);
   }
   report["inversions_per_second"] = fibreSeconds > 0 ? inversions / fibreSeconds : 0.0;
   run.finish(std::move(report));

@@ -431,7 +431,7 @@ Eigen::Vector3d attachmentCentroid(const SurfaceMesh& mesh, const std::vector<st
   return sum / double(vertices.size());
 }
 
-/// The fibre axis given by the attachments, in the plane across `normal`.
+/// The fibre axis the attachments give: from the origin's centroid towards the insertion's.
 Eigen::Vector3d attachmentAxis(const SurfaceMesh& mesh, const MuscleAttachments& attachments,
                                const Eigen::Vector3d& normal, const std::string& where) {
   const Eigen::Vector3d span =
@@ -440,14 +440,21 @@ Eigen::Vector3d attachmentAxis(const SurfaceMesh& mesh, const MuscleAttachments&
   if (!(inPlane.norm() > 0.2 * span.norm()) || !(span.norm() > 0))
     throw Error(where + ": the origin and insertion lie on either side of the muscle's thickness, not at its two "
                         "ends: give regions at the ends the fibres run between");
-  return inPlane.normalized();
+  return span.normalized();
 }
 
 ShellLayout layoutShell(const SurfaceMesh& mesh, MuscleShape shape, const MuscleAttachments& attachments,
                         const FitMuscleShellOptions& options, const std::string& where) {
-  const Eigen::Vector3d centre = areaCentroid(mesh), normal = shellNormal(mesh);
-  Eigen::Vector3d along = attachments.given() ? attachmentAxis(mesh, attachments, normal, where)
-                                              : inPlanePrincipalAxis(mesh, centre, normal);
+  const Eigen::Vector3d centre = areaCentroid(mesh);
+  Eigen::Vector3d normal = shellNormal(mesh);
+  Eigen::Vector3d along = inPlanePrincipalAxis(mesh, centre, normal);
+  if (attachments.given() && shape != MuscleShape::Ring) {
+    // The lines through the sheet run across the attachment axis, not along the mean normal: then each
+    // line of constant `across` lies in a plane that holds the axis, so that on a sheet that wraps round
+    // (the frontalis round the forehead) the fibres keep to the axis rather than tilting with the wrap.
+    along = attachmentAxis(mesh, attachments, normal, where);
+    normal = (normal - normal.dot(along) * along).normalized();
+  }
   const int spans0 = options.controlPointsAcross - options.degree, spans1 = options.controlPointsAlong - options.degree;
   ShellLayout layout{makePlane(centre, normal, along), {}, Eigen::Vector2d::Zero()};
   std::vector<Eigen::Vector2d> points;

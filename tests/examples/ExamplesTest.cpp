@@ -31,8 +31,9 @@ using test::stageCommand;
 
 const fs::path kRealData = HEXFLESH_REAL_DATA;
 const std::string kPrepare = std::string(HEXFLESH_BINARY_DIR) + "/tools/prepare-example/hexflesh-prepare-example";
-const std::vector<std::string> kMuscles = {"frontalis_left", "frontalis_right", "procerus_left",
-                                           "procerus_right", "corrugator_left", "corrugator_right"};
+const std::vector<std::string> kMuscles = {"frontalis_left",         "frontalis_right",        "procerus_left",
+                                           "procerus_right",         "corrugator_left",        "corrugator_right",
+                                           "orbicularis_oculi_left", "orbicularis_oculi_right"};
 
 std::string readBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -80,8 +81,7 @@ TEST(ForeheadPrepare, TissueIsClosedOutwardWithinTheThicknessAndPreparationIsDet
   }
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(folder / "a")) files.push_back(entry.path().filename().string());
-  EXPECT_EQ(files.size(),
-            4u + 2u * kMuscles.size() + 4u + 2u);  // 4 surfaces, muscles, centre lines, 4 strips, 2 models
+  EXPECT_EQ(files.size(), 4u + kMuscles.size() + 2u);  // 4 surfaces, the muscles' meshes, 2 models
   for (const auto& file : files) EXPECT_EQ(readBytes(folder / "a" / file), readBytes(folder / "b" / file)) << file;
 
   const SurfaceMesh bone = loadSurfaceMesh(kRealData / "bodyparts3d_head/FMA52734.stl", "bone");
@@ -162,8 +162,9 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
     EXPECT_GT(withFibres, 0) << muscle;
     meanAbs /= meanAbs.sum();
     // Frontalis and procerus fibres run up the forehead; the corrugator's from the root of the nose
-    // out towards the brow, mostly sideways.
-    if (muscle.rfind("corrugator", 0) == 0)
+    // out towards the brow, mostly sideways, and so do the orbicularis oculi's over the brows, the
+    // upper arcs of their rings, the only parts in the tissue.
+    if (muscle.rfind("corrugator", 0) == 0 || muscle.rfind("orbicularis", 0) == 0)
       EXPECT_GT(meanAbs.x(), 0.5) << muscle << " " << meanAbs.transpose();
     else
       EXPECT_GT(meanAbs.z(), 0.6) << muscle << " " << meanAbs.transpose();

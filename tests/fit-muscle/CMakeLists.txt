@@ -1,2 +1,2 @@
-hexflesh_add_test(test_fit_muscle_shell LABEL unit SOURCES NurbsFitMuscleShellTest.cpp
+hexflesh_add_test(test_fit_muscle_shell LABEL unit SOURCES NurbsFitMuscleShellTest.cpp ShippedMusclesTest.cpp
   LIBS hexflesh_fit_muscle hexflesh_fibres)

@@ -121,6 +121,12 @@ TEST(ModelDescription, ErrorsNameFileLineAndKey) {
       {"  muscle: muscle.obj", "  muscle: " + std::string(5000, 'm') + ".obj", "surfaces.muscle: file not found"},
       {"    material: muscle", "    material: muscle\n    inside: maybe",
        "volumes[1].inside: 'maybe' is not one of auto, parity, winding"},
+      {"{max_active_stress: 0.1}", "{max_active_stress: 0.1, fibres: spline}",
+       "volumes[1].muscle.fibres: must be nurbs or harmonic, not 'spline'"},
+      {"{max_active_stress: 0.1}", "{max_active_stress: 0.1, fibres: harmonic, origin: 'box:0,0,0,1,1,1'}",
+       "volumes[1].muscle.insertion: a harmonic fibre field needs an origin and an insertion region"},
+      {"{max_active_stress: 0.1}", "{max_active_stress: 0.1, origin: 'box:0,0,0,1,1,1'}",
+       "volumes[1].muscle.origin: only a muscle with `fibres: harmonic` takes attachment regions"},
   };
   for (const Case& c : cases) {
     const std::string message = loadError(replaced(kValidModel, c.from, c.to));
@@ -162,6 +168,17 @@ TEST(ModelDescription, VisualSurfacesDefaultToTheLevelZeroSurfaces) {
   const ModelDescription model = loadModelDescription(modelFolder(kValidModel));
   EXPECT_FALSE(model.boundary);
   EXPECT_EQ(model.visualSurfaces, (std::vector<std::string>{"skin"}));
+}
+
+TEST(ModelDescription, HarmonicMusclesKeepTheirRegionsWithMeshPathsFromTheModelFolder) {
+  const ModelDescription model = loadModelDescription(modelFolder(replaced(
+      kValidModel, "{max_active_stress: 0.1}",
+      "{max_active_stress: 0.1, fibres: harmonic, origin: 'box:0,0,0,1,1,1', insertion: 'mesh:muscle.obj,0.25'}")));
+  const MuscleSpec& muscle = *model.volumes[1].muscle;
+  EXPECT_EQ(muscle.fibres, MuscleSpec::FibreField::Harmonic);
+  EXPECT_EQ(muscle.origin, "box:0,0,0,1,1,1");
+  EXPECT_EQ(muscle.insertion, "mesh:" + (model.file.parent_path() / "muscle.obj").string() + ",0.25");
+  EXPECT_TRUE(muscle.nurbs.empty());
 }
 
 TEST(ModelDescription, BoundaryErrorsNameTheKey) {

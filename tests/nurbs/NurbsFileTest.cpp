@@ -106,7 +106,7 @@ TEST(NurbsFile, BadInputsNameFileLineMuscleAndDefect) {
        fmt::format("muscle.nurbs:{}: muscle 'cylinder': z 'three' is not a number", points + 3)},
       {withLine(good, lineOf(good, "name"), "# no name"), "missing 'name' line"},
       {withLine(good, 1, "hexflesh-nurbs-surface 2"), "version 2 is not supported"},
-      {"solid x\n", "not a hexflesh NURBS surface"},
+      {"solid x\n", "not a hexflesh NURBS file"},
       {good + "1 2 3 1\n", "content after the 45 control points"},
       {withLine(good, points + 45, ""), "44 control points, but counts 9 x 5 need 45"},
       {withLine(good, lineOf(good, "counts"), "counts 9 5\nbogus 1"), "unknown keyword 'bogus'"},

@@ -138,13 +138,37 @@ TEST(NurbsInverse, PointsOutsideAreReportedOutside) {
       Eigen::Matrix3d jacobian;
       evaluateNurbsVolume(shape.volume, Eigen::Vector3d(0.3, end, 0.5), point, &jacobian);
       const Eigen::Vector3d outward = (end == 0.0 ? -1.0 : 1.0) * jacobian.col(1).normalized();
-      const NurbsInverse inverse = invertNurbsVolume(shape.lattice, point + 2.0 * outward, options);
+      const Eigen::Vector3d x = point + 2.0 * outward;
+      const NurbsInverse inverse = invertNurbsVolume(shape.lattice, x, options);
       EXPECT_EQ(inverse.status, NurbsInverseStatus::Outside) << shape.volume.name << " end " << end;
-      EXPECT_NEAR(inverse.parameter[1], end, 1e-12);
+      if (mayLieInNurbsVolume(shape.lattice, x)) {
+        EXPECT_NEAR(inverse.parameter[1], end, 1e-12);  // Newton stopped on the end face
+      } else {
+        // Rejected by the span boxes without Newton: the nearest lattice point's parameter.
+        EXPECT_EQ(inverse.iterations, 0);
+        EXPECT_EQ(inverse.parameter, shape.lattice.parameters[std::size_t(nearestLatticePoints(shape.lattice, x, 1)[0])]);
+      }
     }
     // Far away.
     const NurbsInverse far = invertNurbsVolume(shape.lattice, Eigen::Vector3d(500, -300, 200), options);
     EXPECT_NE(far.status, NurbsInverseStatus::Converged);
+  }
+}
+
+TEST(NurbsInverse, SpanBoxesHoldEveryPointOfTheVolume) {
+  // The convex hull property the rejection relies on: V over a span lies in its control points' box.
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const auto& shape : shapes()) {
+    const NurbsVolume& volume = shape.volume;
+    int rejectedOutside = 0;
+    for (int trial = 0; trial < 5000; ++trial) {
+      Eigen::Vector3d u;
+      for (int d = 0; d < 3; ++d) u[d] = volume.domainStart(d) + unit(random) * (volume.domainEnd(d) - volume.domainStart(d));
+      ASSERT_TRUE(mayLieInNurbsVolume(shape.lattice, pointAt(volume, u))) << volume.name << " u = " << u.transpose();
+      rejectedOutside += !mayLieInNurbsVolume(shape.lattice, pointAt(volume, u) + Eigen::Vector3d(1e3, 0, 0));
+    }
+    EXPECT_EQ(rejectedOutside, 5000) << volume.name;
   }
 }
 

@@ -205,9 +205,19 @@ TEST(NurbsVolumeEvaluator, AgreesWithTheGeneralEvaluation) {
        {test::nurbsCylinder(4.5, 30.0), test::bentTube(40, 6, 1.5), test::wavyPeriodicTube(6)})
     volumes.push_back(makeNurbsVolumeFromSurface(surface));
   volumes.push_back(randomVolume({3, 2, 2}, 5));
+  for (const std::array<int, 3> degrees : {std::array<int, 3>{3, 3, 1}, std::array<int, 3>{2, 3, 1}}) {
+    // A shell, as fitted sheets are: linear between two rational faces.
+    NurbsVolume shell = randomVolume(degrees, 9);
+    shell.name = "shell";
+    shell.counts[2] = 2;
+    shell.knots[2] = {0.0, 0.0, 1.0, 1.0};
+    shell.homogeneousControlPoints.resize(std::size_t(shell.counts[0] * shell.counts[1] * 2));
+    volumes.push_back(shell);
+  }
   for (const auto& volume : volumes) {
     const NurbsVolumeEvaluator evaluator(volume);
     EXPECT_EQ(evaluator.isTube(), volume.collapsedDirection == 2) << volume.name;
+    EXPECT_EQ(evaluator.isShell(), volume.name == "shell") << volume.name;
     for (int trial = 0; trial < 2000; ++trial) {
       const Eigen::Vector3d u(unit(random), unit(random), unit(random));
       Eigen::Vector3d point, fastPoint;

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
 
 #include "Scratch.h"
 #include "hexflesh/hdf5/TableFile.h"
@@ -96,7 +98,68 @@ TEST(FibresStage, MissingVoxelisationOrNurbsFailsClearly) {
   test::writeText(folder / "model.yaml", yaml);
   const auto noNurbs = runCommand(stageCommand("fibres", folder / "work", "", (folder / "model.yaml").string()));
   EXPECT_NE(noNurbs.exitCode, 0);
-  EXPECT_NE(noNurbs.output.find("muscle 'muscle' has no NURBS surface"), std::string::npos) << noNurbs.output;
+  EXPECT_NE(noNurbs.output.find("muscle 'muscle' has no NURBS file"), std::string::npos) << noNurbs.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "work" / "fibres.h5"));
+}
+
+/// A copy of the skin block whose muscle takes its fibres from a harmonic field between `origin` and
+/// `insertion` (model.yaml spellings); returns its model.yaml.
+std::filesystem::path harmonicSkinBlock(const std::filesystem::path& folder, const std::string& origin,
+                                        const std::string& insertion) {
+  std::ifstream in(kSkinBlock);
+  std::string yaml((std::istreambuf_iterator<char>(in)), {});
+  const std::string nurbs = ", nurbs: muscle.nurbs";
+  yaml.replace(yaml.find(nurbs), nurbs.size(), ", fibres: harmonic, origin: '" + origin + "', insertion: '" + insertion + "'");
+  test::copyExample("skin_block", folder);
+  test::writeText(folder / "model.yaml", yaml);
+  return folder / "model.yaml";
+}
+
+TEST(FibresStage, HarmonicFieldFibresRunAlongTheCapsuleAndIgnoreChunks) {
+  // The capsule runs along x from 10 to 50 mm: origin at one cap, insertion at the other.
+  const auto folder = scratchFolder();
+  const auto model = harmonicSkinBlock(folder, "box:0,0,0,11,60,60", "box:49,0,0,60,60,60").string();
+  const auto work = folder / "work";
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work, "", model)).exitCode, 0);
+  const auto run = runCommand(stageCommand("fibres", work, "", model));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("harmonic field on"), std::string::npos) << run.output;
+  const Fibres fibres = readFibres(work / "fibres.h5");
+  ASSERT_GT(fibres.weight.size(), 1000u);
+  double sum = 0, largest = 0;
+  for (std::size_t k = 0; k < fibres.weight.size(); ++k) {
+    ASSERT_EQ(fibres.source[k], 0) << "element without a direction from the field";
+    const double angle = std::acos(std::min(1.0, std::abs(fibres.direction[3 * k]))) * 180.0 / M_PI;
+    sum += angle;
+    // Away from the rounded caps the field is linear along the axis.
+    const double x = 0.5 * (fibres.index[3 * k] + 0.5);
+    if (x > 14 && x < 46) largest = std::max(largest, angle);
+  }
+  EXPECT_LT(sum / double(fibres.weight.size()), 1.0);
+  EXPECT_LT(largest, 0.5);
+  // The field depends on the muscle and the grid's voxel size alone: a chunk's elements get the bits
+  // of the whole run.
+  std::map<std::array<std::int32_t, 3>, std::array<double, 3>> whole;
+  for (std::size_t k = 0; k < fibres.weight.size(); ++k)
+    whole[{fibres.index[3 * k], fibres.index[3 * k + 1], fibres.index[3 * k + 2]}] = {
+        fibres.direction[3 * k], fibres.direction[3 * k + 1], fibres.direction[3 * k + 2]};
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work, "--chunk 1/2", model)).exitCode, 0);
+  ASSERT_EQ(runCommand(stageCommand("fibres", work, "--chunk 1/2 --threads 1", model)).exitCode, 0);
+  const Fibres chunk = readFibres(work / "chunk-1-of-2" / "fibres.h5");
+  ASSERT_GT(chunk.weight.size(), 100u);
+  for (std::size_t k = 0; k < chunk.weight.size(); ++k)
+    EXPECT_EQ(whole.at({chunk.index[3 * k], chunk.index[3 * k + 1], chunk.index[3 * k + 2]}),
+              (std::array<double, 3>{chunk.direction[3 * k], chunk.direction[3 * k + 1], chunk.direction[3 * k + 2]}));
+}
+
+TEST(FibresStage, HarmonicRegionsThatMissTheMuscleFailNamingIt) {
+  const auto folder = scratchFolder();
+  const auto model = harmonicSkinBlock(folder, "box:100,100,100,110,110,110", "box:49,0,0,60,60,60").string();
+  ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model)).exitCode, 0);
+  const auto run = runCommand(stageCommand("fibres", folder / "work", "", model));
+  EXPECT_NE(run.exitCode, 0);
+  EXPECT_NE(run.output.find("muscle 'muscle'"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("does not touch the muscle"), std::string::npos) << run.output;
   EXPECT_FALSE(std::filesystem::exists(folder / "work" / "fibres.h5"));
 }
 

@@ -17,29 +17,27 @@
 namespace hexflesh::prepare {
 namespace {
 
-/// A muscle of the example: its BodyParts3D mesh, and how its fibres run (the centre line's direction).
+/// A muscle of the example, its BodyParts3D mesh and where its fibres come from: its NURBS volume,
+/// which prepare.sh fits with hexflesh-fit-muscle (the shape and attachment regions are prepare.sh's),
+/// or a harmonic field between two regions.
 struct MuscleSource {
   const char* name;
   const char* fma;
-  /// Vertical: straight up; Upward: the principal axis seen from the front (in the x-z plane), pointing
-  /// up; Lateral: the principal axis, pointing away from the midline.
-  enum class Fibres { Vertical, Upward, Lateral } fibres;
-  /// What the NURBS tube is fitted to. The frontalis and the procerus are curved sheets: a plane across
-  /// one cuts a bent band whose centroid lies outside it, which no tube follows, and the BodyParts3D
-  /// sheets have holes. So their tubes follow a narrow strip along the fibres, which bends little across:
-  /// for the frontalis the layer 0.5-3.5 mm in front of the bone (where it lies) over the muscle's height,
-  /// for the procerus, which runs down onto the nasal bones, the muscle itself, its holes closed.
-  enum class Fit { Muscle, BoneSheet, MuscleStrip } fit;
-  double strip;  ///< half the strip's width, mm
+  const char* fibres;  ///< the model.yaml entries after max_active_stress; {0} is the muscle's name
 };
 
+/// The frontalis wraps round the forehead onto the dome of the skull: a NURBS sheet's fibres keep to
+/// planes through its fibre axis and tilt by 17 degrees from the bone's vertical there (README.md); the
+/// harmonic field between its brows and its top follows the sheet.
+constexpr const char* kFrontalisFibres =
+    "fibres: harmonic, origin: 'box:-100,-300,1598,100,0,1700', insertion: 'box:-100,-300,1400,100,0,1548'";
+constexpr const char* kNurbsFibres = "nurbs: {0}.nurbs";
+
 const MuscleSource kMuscles[] = {
-    {"frontalis_left", "FMA46760", MuscleSource::Fibres::Vertical, MuscleSource::Fit::BoneSheet, 6.0},
-    {"frontalis_right", "FMA46759", MuscleSource::Fibres::Vertical, MuscleSource::Fit::BoneSheet, 6.0},
-    {"procerus_left", "FMA55611", MuscleSource::Fibres::Upward, MuscleSource::Fit::MuscleStrip, 3.0},
-    {"procerus_right", "FMA55610", MuscleSource::Fibres::Upward, MuscleSource::Fit::MuscleStrip, 3.0},
-    {"corrugator_left", "FMA46797", MuscleSource::Fibres::Lateral, MuscleSource::Fit::Muscle, 0.0},
-    {"corrugator_right", "FMA46796", MuscleSource::Fibres::Lateral, MuscleSource::Fit::Muscle, 0.0},
+    {"frontalis_left", "FMA46760", kFrontalisFibres},        {"frontalis_right", "FMA46759", kFrontalisFibres},
+    {"procerus_left", "FMA55611", kNurbsFibres},             {"procerus_right", "FMA55610", kNurbsFibres},
+    {"corrugator_left", "FMA46797", kNurbsFibres},           {"corrugator_right", "FMA46796", kNurbsFibres},
+    {"orbicularis_oculi_left", "FMA46786", kNurbsFibres},    {"orbicularis_oculi_right", "FMA46785", kNurbsFibres},
 };
 
 /// A tissue point is in front of the forehead when the bone's outward normal nearest to it has n_y < −kFacing.
@@ -73,127 +71,6 @@ SurfaceMesh cleanMuscle(const std::filesystem::path& file, const std::string& na
   return main;
 }
 
-Eigen::Vector3d vertexCentroid(const SurfaceMesh& mesh) {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& v : mesh.vertices) centroid += v;
-  return centroid / double(mesh.vertices.size());
-}
-
-/// A centre line along `axis` through the muscle: at stations 2.5 mm apart, the mean of the vertices of the
-/// slab around the station.
-std::vector<Eigen::Vector3d> centreLine(const SurfaceMesh& mesh, const Eigen::Vector3d& axis) {
-  const Eigen::Vector3d centroid = vertexCentroid(mesh);
-  double low = 1e300, high = -1e300;
-  for (const auto& v : mesh.vertices) {
-    low = std::min(low, (v - centroid).dot(axis));
-    high = std::max(high, (v - centroid).dot(axis));
-  }
-  const double spacing = 2.5, half = 1.25;
-  const int stations = std::max(2, int(std::floor((high - low - 2.0) / spacing)) + 1);
-  const double first = 0.5 * (low + high) - 0.5 * (stations - 1) * spacing;
-  std::vector<Eigen::Vector3d> line;
-  for (int k = 0; k < stations; ++k) {
-    const double s = first + k * spacing;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
-    for (const auto& v : mesh.vertices) {
-      const Eigen::Vector3d d = v - centroid;
-      if (std::abs(d.dot(axis) - s) > half) continue;
-      sum += v;
-      ++count;
-    }
-    if (count >= 8) line.push_back(sum / count);
-  }
-  if (line.size() < 2) throw Error(fmt::format("muscle '{}': too few vertices for a centre line", mesh.name));
-  return line;
-}
-
-/// The principal axis of the vertices (largest spread), pointing away from the midline.
-Eigen::Vector3d principalAxis(const SurfaceMesh& mesh, double midline) {
-  const Eigen::Vector3d centroid = vertexCentroid(mesh);
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const auto& v : mesh.vertices) covariance += (v - centroid) * (v - centroid).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  Eigen::Vector3d axis = solver.eigenvectors().col(2);
-  if (axis.x() * (centroid.x() - midline) < 0.0) axis = -axis;
-  return axis;
-}
-
-/// The direction the muscle's fibres run in.
-Eigen::Vector3d fibreAxis(const SurfaceMesh& mesh, MuscleSource::Fibres fibres, double midline) {
-  if (fibres == MuscleSource::Fibres::Vertical) return Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d axis = principalAxis(mesh, midline);
-  if (fibres == MuscleSource::Fibres::Upward) {
-    axis.y() = 0.0;
-    axis.normalize();
-    if (axis.z() < 0.0) axis = -axis;
-  }
-  return axis;
-}
-
-/// The strip of a sheet muscle that its tube is fitted to: the muscle closed (dilated, then eroded, by
-/// `closing` mm, which fills the small holes of the BodyParts3D sheets) and cut to the slab within
-/// `halfWidth` of the plane along `axis` and the depth direction (−y) through the vertex centroid.
-/// Its largest piece.
-SurfaceMesh muscleStrip(const SurfaceMesh& muscle, const Eigen::Vector3d& axis, double halfWidth, double voxel,
-                        double closing, double adaptivity) {
-  const Eigen::Vector3d across = axis.cross(Eigen::Vector3d::UnitY()).normalized();
-  const Eigen::Vector3d centre = vertexCentroid(muscle);
-  const Eigen::AlignedBox3d bounds = vertexBounds(muscle);
-  const auto muscleGrid = meshDistanceGrid(muscle, voxel, closing + 4.0 * voxel, 4.0 * voxel);
-  DenseField dilated = DenseField::covering(bounds.min(), bounds.max(), voxel, int(std::ceil(closing / voxel)) + 4);
-  const auto& muscleTree = muscleGrid->tree();
-  dilated.fill(
-      [&](const openvdb::Coord& c, const Eigen::Vector3d&) { return float(muscleTree.getValue(c) - closing); });
-  const SurfaceMesh dilatedMesh = levelSetMesh(dilated, {}, 0.0, muscle.name + " dilated");
-  const auto dilatedGrid = meshDistanceGrid(dilatedMesh, voxel, 4.0 * voxel, closing + 4.0 * voxel);
-  const auto& dilatedTree = dilatedGrid->tree();
-  DenseField strip(dilated.lo, dilated.hi, voxel);
-  strip.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
-    return float(std::max(dilatedTree.getValue(c) + closing, std::abs((p - centre).dot(across)) - halfWidth));
-  });
-  const SurfaceMesh all = levelSetMesh(strip, {}, adaptivity, muscle.name + " strip");
-  SurfaceMesh largest = subMesh(all, triangleComponents(all).front(), muscle.name);
-  canonicalise(largest);
-  return largest;
-}
-
-/// The strip of the layer from `inner` to `outer` in front of the bone (distance grid `bone`) that spans
-/// the vertical muscle's height within `halfWidth` of its mean x.
-SurfaceMesh boneSheetStrip(const SurfaceMesh& muscle, const openvdb::FloatGrid& bone, double halfWidth, double inner,
-                           double outer, double adaptivity) {
-  const double centre = vertexCentroid(muscle).x();
-  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
-  for (const auto& v : muscle.vertices) {
-    if (std::abs(v.x() - centre) > halfWidth) continue;
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
-  low.x() = centre - halfWidth;
-  high.x() = centre + halfWidth;
-  const double voxel = bone.voxelSize().x();
-  DenseField sheet =
-      DenseField::covering(low - Eigen::Vector3d(0, outer, 0), high + Eigen::Vector3d(0, outer, 0), voxel, 4);
-  const auto& boneTree = bone.tree();
-  sheet.fill([&](const openvdb::Coord& c, const Eigen::Vector3d& p) {
-    const double d = boneTree.getValue(c);
-    return float(
-        std::max({inner - d, d - outer, std::abs(p.x() - centre) - halfWidth, low.z() - p.z(), p.z() - high.z()}));
-  });
-  const SurfaceMesh all = levelSetMesh(sheet, {}, adaptivity, muscle.name + " sheet");
-  SurfaceMesh largest = subMesh(all, triangleComponents(all).front(), muscle.name);
-  canonicalise(largest);
-  return largest;
-}
-
-void writeCentreLine(const std::vector<Eigen::Vector3d>& line, const std::string& name, const std::string& how,
-                     const std::filesystem::path& path) {
-  std::ofstream out(path);
-  out << "# centre line of " << name << " for hexflesh-fit-muscle --centre-line (mm): " << how << "\n";
-  for (const auto& p : line) out << fmt::format("{:.3f} {:.3f} {:.3f}\n", p.x(), p.y(), p.z());
-  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
-}
-
 std::string vector3(const Eigen::Vector3d& v) { return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", v.x(), v.y(), v.z()); }
 
 /// model.yaml (layered) or model-single-layer.yaml: the same but for the layers section and the skin
@@ -203,8 +80,9 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
   std::string text = fmt::format(
       "# The forehead of issue 9 from BodyParts3D meshes (README.md), written by\n"
       "# hexflesh-prepare-example forehead (prepare.sh). Soft tissue {0} mm thick in front of the frontal bone,\n"
-      "# the frontalis, procerus and corrugator supercilii on each side, and the galea aponeurotica anchoring\n"
-      "# the top of the frontalis; the tissue slides over the bone and is held at the top and side cut faces.\n"
+      "# the frontalis, procerus, corrugator supercilii and orbicularis oculi on each side (their NURBS fitted\n"
+      "# by prepare.sh), and the galea aponeurotica anchoring the top of the frontalis; the tissue slides over\n"
+      "# the bone and is held at the top and side cut faces.\n"
       "{1}"
       "units: {{length: mm, time: ms, mass: g}}\n\n"
       "surfaces:\n"
@@ -219,8 +97,8 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
   for (const auto& m : kMuscles)
     text += fmt::format(
         "  - name: {0}\n    level: 1\n    surfaces: [{0}]\n    material: muscle\n"
-        "    muscle: {{max_active_stress: 0.3, nurbs: {0}.nurbs}}\n",
-        m.name);
+        "    muscle: {{max_active_stress: 0.3, {1}}}\n",
+        m.name, fmt::format(fmt::runtime(m.fibres), m.name));
   text += "  - {name: galea, level: 1, surfaces: [galea], material: tendon}\n\n";
   text += fmt::format("grid:\n  voxel_size: {}\n  samples_per_axis: {}\n  min_inside_fraction: 0.5\n\n", o.modelVoxel,
                       o.samples);
@@ -378,25 +256,8 @@ int prepareForehead(const ForeheadOptions& o) {
   writeMesh(skin, "skin_outer.ply");
   writeMesh(galeaMesh, "galea.ply");
   writeMesh(boneNear, "frontal_bone.ply");
-  for (const auto& source : kMuscles) {
-    const SurfaceMesh muscle = cleanMuscle(o.source / (std::string(source.fma) + ".stl"), source.name);
-    writeMesh(muscle, std::string(source.name) + ".ply");
-    const Eigen::Vector3d axis = fibreAxis(muscle, source.fibres, o.midline);
-    std::string how =
-        fmt::format("slab means of the {} along ({:.3f}, {:.3f}, {:.3f})",
-                    source.fit == MuscleSource::Fit::Muscle ? "muscle" : "fitting strip", axis.x(), axis.y(), axis.z());
-    std::vector<Eigen::Vector3d> line;
-    if (source.fit != MuscleSource::Fit::Muscle) {
-      const SurfaceMesh strip = source.fit == MuscleSource::Fit::BoneSheet
-                                    ? boneSheetStrip(muscle, *boneGrid, source.strip, 0.5, 3.5, o.adaptivity)
-                                    : muscleStrip(muscle, axis, source.strip, h, 1.0, o.adaptivity);
-      writeMesh(strip, std::string(source.name) + ".fit.ply");
-      line = centreLine(strip, axis);
-    } else {
-      line = centreLine(muscle, axis);
-    }
-    writeCentreLine(line, source.name, how, output.add(o.output / (std::string(source.name) + ".centre.txt")));
-  }
+  for (const auto& source : kMuscles)
+    writeMesh(cleanMuscle(o.source / (std::string(source.fma) + ".stl"), source.name), std::string(source.name) + ".ply");
 
   // The rigid box: the tissue's bounds (the grid's origin lies on their lowest corner) shrunk by the inset,
   // except in front and below (the skin and the brows are free), so that the first layer of nodes of each

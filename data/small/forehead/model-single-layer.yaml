@@ -1,7 +1,8 @@
 # The forehead of issue 9 from BodyParts3D meshes (README.md), written by
 # hexflesh-prepare-example forehead (prepare.sh). Soft tissue 6 mm thick in front of the frontal bone,
-# the frontalis, procerus and corrugator supercilii on each side, and the galea aponeurotica anchoring
-# the top of the frontalis; the tissue slides over the bone and is held at the top and side cut faces.
+# the frontalis, procerus, corrugator supercilii and orbicularis oculi on each side (their NURBS fitted
+# by prepare.sh), and the galea aponeurotica anchoring the top of the frontalis; the tissue slides over
+# the bone and is held at the top and side cut faces.
 # Single-layer variant: no layers, the whole skin volume one material (dermis).
 units: {length: mm, time: ms, mass: g}
 
@@ -16,6 +17,8 @@ surfaces:
   procerus_right: procerus_right.ply
   corrugator_left: corrugator_left.ply
   corrugator_right: corrugator_right.ply
+  orbicularis_oculi_left: orbicularis_oculi_left.ply
+  orbicularis_oculi_right: orbicularis_oculi_right.ply
 
 volumes:
   - {name: skin, level: 0, surfaces: [tissue], material: dermis}
@@ -23,12 +26,12 @@ volumes:
     level: 1
     surfaces: [frontalis_left]
     material: muscle
-    muscle: {max_active_stress: 0.3, nurbs: frontalis_left.nurbs}
+    muscle: {max_active_stress: 0.3, fibres: harmonic, origin: 'box:-100,-300,1598,100,0,1700', insertion: 'box:-100,-300,1400,100,0,1548'}
   - name: frontalis_right
     level: 1
     surfaces: [frontalis_right]
     material: muscle
-    muscle: {max_active_stress: 0.3, nurbs: frontalis_right.nurbs}
+    muscle: {max_active_stress: 0.3, fibres: harmonic, origin: 'box:-100,-300,1598,100,0,1700', insertion: 'box:-100,-300,1400,100,0,1548'}
   - name: procerus_left
     level: 1
     surfaces: [procerus_left]
@@ -49,6 +52,16 @@ volumes:
     surfaces: [corrugator_right]
     material: muscle
     muscle: {max_active_stress: 0.3, nurbs: corrugator_right.nurbs}
+  - name: orbicularis_oculi_left
+    level: 1
+    surfaces: [orbicularis_oculi_left]
+    material: muscle
+    muscle: {max_active_stress: 0.3, nurbs: orbicularis_oculi_left.nurbs}
+  - name: orbicularis_oculi_right
+    level: 1
+    surfaces: [orbicularis_oculi_right]
+    material: muscle
+    muscle: {max_active_stress: 0.3, nurbs: orbicularis_oculi_right.nurbs}
   - {name: galea, level: 1, surfaces: [galea], material: tendon}
 
 grid:
