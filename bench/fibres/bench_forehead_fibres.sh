@@ -36,8 +36,8 @@ for version in before after; do
           --work "$run" --threads "$threads" > "$run/$stage.log" 2>&1
         read -r seconds kilobytes < "$run/$stage.time"
         total=$(echo "$total + $seconds" | bc -l)
-        [ "$kilobytes" -gt "$peak" ] && peak=$kilobytes
-        [ "$stage" = fibres ] && fibres=$seconds
+        if [ "$kilobytes" -gt "$peak" ]; then peak=$kilobytes; fi
+        if [ "$stage" = fibres ]; then fibres=$seconds; fi
       done
       stats=$(python3 - "$run/fibres.report.json" <<'EOF'
 import json, sys

@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 
+#include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/winding/WindingNumberTree.h"
 
@@ -80,14 +81,87 @@ struct InsideCells {
   }
 };
 
+/// Per cell, whether some triangle's bounding box, grown by a cell, reaches it: the cells the surface
+/// may pass through or between the centres of.
+std::vector<std::uint8_t> cellsNearTheSurface(const SurfaceMesh& mesh, const CellGrid& grid) {
+  std::vector<std::uint8_t> near(std::size_t(grid.count()), 0);
+  for (const auto& t : mesh.triangles) {
+    Eigen::Vector3d low = mesh.vertices[std::size_t(t[0])], high = low;
+    for (int c = 1; c < 3; ++c) {
+      low = low.cwiseMin(mesh.vertices[std::size_t(t[c])]);
+      high = high.cwiseMax(mesh.vertices[std::size_t(t[c])]);
+    }
+    const Cell first = grid.cellOf(low - Eigen::Vector3d::Constant(grid.spacing)),
+               last = grid.cellOf(high + Eigen::Vector3d::Constant(grid.spacing));
+    Cell from, to;
+    for (std::size_t d = 0; d < 3; ++d) {
+      from[d] = std::clamp<std::int64_t>(first[d], 0, grid.size[d] - 1);
+      to[d] = std::clamp<std::int64_t>(last[d], 0, grid.size[d] - 1);
+    }
+    for (std::int64_t k = from[2]; k <= to[2]; ++k)
+      for (std::int64_t j = from[1]; j <= to[1]; ++j)
+        for (std::int64_t i = from[0]; i <= to[0]; ++i) near[std::size_t(grid.index({i, j, k}))] = 1;
+  }
+  return near;
+}
+
+/// The regions of face-connected cells away from the surface, each one winding-number query's worth:
+/// two such neighbours cannot have the surface between their centres (a triangle crossing the segment
+/// would reach both), so off a closed surface a region shares one integer winding number. Per cell:
+/// its region, or −1 for a cell near the surface; `firsts` gets each region's first cell in grid order.
+std::vector<std::int32_t> regionsAwayFromTheSurface(const CellGrid& grid, const std::vector<std::uint8_t>& near,
+                                                    std::vector<std::int64_t>& firsts) {
+  std::vector<std::int32_t> region(near.size(), -1);
+  std::vector<std::int64_t> stack;
+  for (std::int64_t start = 0; start < grid.count(); ++start) {
+    if (near[std::size_t(start)] || region[std::size_t(start)] >= 0) continue;
+    const std::int32_t label = std::int32_t(firsts.size());
+    firsts.push_back(start);
+    region[std::size_t(start)] = label;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const std::int64_t at = stack.back();
+      stack.pop_back();
+      const Cell c{at % grid.size[0], (at / grid.size[0]) % grid.size[1], at / (grid.size[0] * grid.size[1])};
+      for (std::size_t axis = 0; axis < 3; ++axis)
+        for (const int step : {-1, 1}) {
+          Cell n = c;
+          n[axis] += step;
+          if (!grid.contains(n)) continue;
+          const std::int64_t index = grid.index(n);
+          if (near[std::size_t(index)] || region[std::size_t(index)] >= 0) continue;
+          region[std::size_t(index)] = label;
+          stack.push_back(index);
+        }
+    }
+  }
+  return region;
+}
+
 InsideCells classifyCells(const SurfaceMesh& mesh, const CellGrid& grid) {
   InsideCells inside{grid, std::vector<std::int32_t>(std::size_t(grid.count()), -1), {}};
   const WindingNumberTree winding(mesh);
-  // Each slab writes only its own cells, so the thread count changes nothing.
-  tbb::parallel_for(std::int64_t{0}, grid.size[2], [&](std::int64_t k) {
-    for (std::int64_t j = 0; j < grid.size[1]; ++j)
-      for (std::int64_t i = 0; i < grid.size[0]; ++i)
-        if (winding(grid.centre({i, j, k})) >= 0.5) inside.number[std::size_t(grid.index({i, j, k}))] = 0;
+  // Off a closed surface one query decides each region away from it; the same answer as per cell, and
+  // far fewer queries over a thin sheet's bounding box. An open surface's winding number varies off it:
+  // every cell is asked then.
+  std::vector<std::uint8_t> near(std::size_t(grid.count()), 1);
+  std::vector<std::int64_t> firsts;
+  std::vector<std::int32_t> region(near.size(), -1);
+  if (analyseTopology(mesh).closed()) {
+    near = cellsNearTheSurface(mesh, grid);
+    region = regionsAwayFromTheSurface(grid, near, firsts);
+  }
+  std::vector<std::uint8_t> regionInside(firsts.size(), 0);
+  const auto centreOf = [&](std::int64_t index) {
+    return grid.centre({index % grid.size[0], (index / grid.size[0]) % grid.size[1], index / (grid.size[0] * grid.size[1])});
+  };
+  // Each query writes only its own entry, so the thread count changes nothing.
+  tbb::parallel_for(std::size_t{0}, firsts.size(),
+                    [&](std::size_t r) { regionInside[r] = winding(centreOf(firsts[r])) >= 0.5; });
+  tbb::parallel_for(std::int64_t{0}, grid.count(), [&](std::int64_t index) {
+    const bool isInside = near[std::size_t(index)] ? winding(centreOf(index)) >= 0.5
+                                                   : bool(regionInside[std::size_t(region[std::size_t(index)])]);
+    if (isInside) inside.number[std::size_t(index)] = 0;
   });
   for (std::int64_t k = 0; k < grid.size[2]; ++k)
     for (std::int64_t j = 0; j < grid.size[1]; ++j)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/fibres/ComputeFibres.h"
@@ -34,8 +35,7 @@ struct FibresOptions : StageOptions {
 /// The harmonic field of a muscle with `fibres: harmonic`, on cells of the grid's smallest voxel edge,
 /// over the union of its volume's surfaces (what bounds it), between its two attachment regions.
 std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescription& description,
-                                                            const VoxeliseInputs& inputs, const MuscleVolume& muscle,
-                                                            StageRun& run) {
+                                                            const VoxeliseInputs& inputs, const MuscleVolume& muscle) {
   const MuscleSpec& spec = *description.volumes[std::size_t(muscle.volume)].muscle;
   SurfaceMesh mesh;
   mesh.name = muscle.name;
@@ -52,14 +52,7 @@ std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescript
   HarmonicFieldOptions options;
   const auto& voxel = description.grid.voxelSize;
   options.spacing = std::min({voxel[0], voxel[1], voxel[2]});
-  const Stopwatch clock;
-  auto field = std::make_shared<const HarmonicFibreField>(mesh, origin, insertion, options);
-  const HarmonicFieldStatistics& s = field->statistics();
-  logInfo("muscle '{}': harmonic field on {} cells of {} mm ({} at the origin, {} at the insertion) in {} "
-          "conjugate-gradient iterations, {:.2f} s",
-          muscle.name, s.cells, options.spacing, s.originCells, s.insertionCells, s.iterations, clock.seconds());
-  run.recordSeconds("harmonic_" + muscle.name, clock.seconds());
-  return field;
+  return std::make_shared<const HarmonicFibreField>(mesh, origin, insertion, options);
 }
 
 int runFibres(const FibresOptions& options) {
@@ -92,9 +85,22 @@ int runFibres(const FibresOptions& options) {
     muscles.push_back(std::move(muscle));
   }
   const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description); });
-  for (auto& muscle : muscles)
-    if (description.volumes[std::size_t(muscle.volume)].muscle->fibres == MuscleSpec::FibreField::Harmonic)
-      muscle.harmonic = buildHarmonicField(description, inputs, muscle, run);
+  // The fields are independent: built side by side (each one's bits do not depend on it).
+  std::vector<double> fieldSeconds(muscles.size(), 0.0);
+  tbb::parallel_for(std::size_t{0}, muscles.size(), [&](std::size_t m) {
+    if (description.volumes[std::size_t(muscles[m].volume)].muscle->fibres != MuscleSpec::FibreField::Harmonic) return;
+    const Stopwatch clock;
+    muscles[m].harmonic = buildHarmonicField(description, inputs, muscles[m]);
+    fieldSeconds[m] = clock.seconds();
+  });
+  for (std::size_t m = 0; m < muscles.size(); ++m) {
+    if (!muscles[m].harmonic) continue;
+    const HarmonicFieldStatistics& s = muscles[m].harmonic->statistics();
+    logInfo("muscle '{}': harmonic field on {} cells ({} at the origin, {} at the insertion, {} cut off from either) "
+            "in {} conjugate-gradient iterations, {:.2f} s",
+            muscles[m].name, s.cells, s.originCells, s.insertionCells, s.unreachedCells, s.iterations, fieldSeconds[m]);
+    run.recordSeconds("harmonic_" + muscles[m].name, fieldSeconds[m]);
+  }
   const RayScene scene(inputs.meshPointers());
   VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
   const SurfaceWindings windings = run.time("windings", [&] { return buildSurfaceWindings(inputs); });
