@@ -78,6 +78,8 @@ class HarmonicFibreField {
   double value(const Eigen::Vector3d& x) const;
 
   const HarmonicFieldStatistics& statistics() const { return statistics_; }
+  /// mm, the cells' edge.
+  double spacing() const { return spacing_; }
 
  private:
   struct Sample {

@@ -15,6 +15,7 @@
 #include "hexflesh/inputs/FibresInputs.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
 #include "hexflesh/mesh/AttachmentRegion.h"
+#include "hexflesh/mesh/MeshComponents.h"
 #include "hexflesh/nurbs/NurbsFile.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
@@ -49,9 +50,19 @@ std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescript
   const std::string where = fmt::format("{}: muscle '{}'", description.file.string(), muscle.name);
   const auto origin = attachmentVertices(mesh, parseAttachmentRegion(spec.origin, where + ": origin"));
   const auto insertion = attachmentVertices(mesh, parseAttachmentRegion(spec.insertion, where + ": insertion"));
+  // Cells of the grid's smallest voxel edge, or finer where the muscle is thinner than three of them
+  // (its thickness as a sheet's, 2 × volume / area): a thin sheet at a coarse grid would otherwise have
+  // parts without a cell centre inside, and their elements no direction.
+  double area = 0;
+  for (const auto& t : mesh.triangles)
+    area += 0.5 * (mesh.vertices[std::size_t(t[1])] - mesh.vertices[std::size_t(t[0])])
+                      .cross(mesh.vertices[std::size_t(t[2])] - mesh.vertices[std::size_t(t[0])])
+                      .norm();
+  const double thickness = area > 0 ? 2.0 * std::abs(enclosedVolume(mesh)) / area : 0.0;
   HarmonicFieldOptions options;
   const auto& voxel = description.grid.voxelSize;
   options.spacing = std::min({voxel[0], voxel[1], voxel[2]});
+  if (thickness > 0) options.spacing = std::min(options.spacing, thickness / 3.0);
   return std::make_shared<const HarmonicFibreField>(mesh, origin, insertion, options);
 }
 
@@ -96,9 +107,9 @@ int runFibres(const FibresOptions& options) {
   for (std::size_t m = 0; m < muscles.size(); ++m) {
     if (!muscles[m].harmonic) continue;
     const HarmonicFieldStatistics& s = muscles[m].harmonic->statistics();
-    logInfo("muscle '{}': harmonic field on {} cells ({} at the origin, {} at the insertion, {} cut off from either) "
+    logInfo("muscle '{}': harmonic field on {} cells of {:.3f} mm ({} at the origin, {} at the insertion, {} cut off) "
             "in {} conjugate-gradient iterations, {:.2f} s",
-            muscles[m].name, s.cells, s.originCells, s.insertionCells, s.unreachedCells, s.iterations, fieldSeconds[m]);
+            muscles[m].name, s.cells, muscles[m].harmonic->spacing(), s.originCells, s.insertionCells, s.unreachedCells, s.iterations, fieldSeconds[m]);
     run.recordSeconds("harmonic_" + muscles[m].name, fieldSeconds[m]);
   }
   const RayScene scene(inputs.meshPointers());
