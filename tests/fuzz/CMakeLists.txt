@@ -2,7 +2,7 @@
 # through. In every build, each target replays its corpus (seeds and past crashes) as a unit test;
 # with HEXFLESH_FUZZ=ON (clang) they are also built as libFuzzer executables: scripts/fuzz.sh runs them.
 set(HEXFLESH_FUZZ_TARGETS
-  "fuzz_model_description:FuzzModelDescription.cpp:hexflesh_model:model"
+  "fuzz_model_description:FuzzModelDescription.cpp:hexflesh_model hexflesh_mesh:model"
   "fuzz_surface_mesh:FuzzSurfaceMesh.cpp:hexflesh_scene hexflesh_winding:mesh"
   "fuzz_nurbs_file:FuzzNurbsFile.cpp:hexflesh_nurbs:nurbs")
 foreach(entry ${HEXFLESH_FUZZ_TARGETS})

@@ -1,5 +1,6 @@
-// Fuzz target: model.yaml as loadModelDescription reads it. Any input must give a ModelDescription
-// or a hexflesh::Error; anything else (a crash, another exception, a sanitizer report) is a bug.
+// Fuzz target: model.yaml as loadModelDescription reads it, and the attachment regions of its harmonic
+// muscles as the fibres stage parses them. Any input must give a ModelDescription or a hexflesh::Error;
+// anything else (a crash, another exception, a sanitizer report) is a bug.
 #include <unistd.h>
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "hexflesh/mesh/AttachmentRegion.h"
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/util/Error.h"
 
@@ -32,6 +34,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const hexflesh::ModelDescription model = hexflesh::loadModelDescription(file);
     (void)model.levelCount();
+    for (const auto& volume : model.volumes)
+      if (volume.muscle && volume.muscle->fibres == hexflesh::MuscleSpec::FibreField::Harmonic)
+        for (const std::string* region : {&volume.muscle->origin, &volume.muscle->insertion}) try {
+            (void)hexflesh::parseAttachmentRegion(*region, "fuzz");
+          } catch (const hexflesh::Error&) {
+          }
   } catch (const hexflesh::Error&) {
   }
   return 0;
