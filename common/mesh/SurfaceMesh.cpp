@@ -4,10 +4,12 @@
 #include <fmt/core.h>
 
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <unordered_map>
 
 #include "hexflesh/util/Error.h"
@@ -80,17 +82,27 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
   for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, mesh, welder);
 }
 
-/// Assimp 5.2's PLY reader loops for ever on a header that never ends: a PLY file must end its
-/// header (end_header) within its first 64 KiB before assimp is given it.
+/// Assimp 5.2's PLY reader loops for ever on a header that never ends, and on one where end_header
+/// appears inside another line ("property end_header", found by fuzzing): a PLY file must end its
+/// header with an end_header line of its own within its first 64 KiB, the word on no line before it,
+/// before assimp is given it.
 void requireEndedPlyHeader(const std::filesystem::path& path, const std::string& name) {
   std::ifstream in(path, std::ios::binary);
   std::string head(64 * 1024, '\0');
   in.read(head.data(), std::streamsize(head.size()));
   head.resize(std::size_t(in.gcount()));
   if (head.compare(0, 3, "ply") != 0) return;
-  if (head.find("end_header") == std::string::npos)
-    throw Error(fmt::format("{}: cannot read mesh of surface '{}': its PLY header has no end_header line",
-                            path.string(), name));
+  std::istringstream lines(head);
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (line == "end_header") return;
+    if (line.find("end_header") != std::string::npos)
+      throw Error(fmt::format("{}: cannot read mesh of surface '{}': PLY header line {} '{}' is not an end_header line",
+                              path.string(), name, number, line.substr(0, 80)));
+  }
+  throw Error(fmt::format("{}: cannot read mesh of surface '{}': its PLY header has no end_header line",
+                          path.string(), name));
 }
 
 void requireFaceIndicesInRange(const aiScene& scene, const std::filesystem::path& path, const std::string& name) {

@@ -228,6 +228,24 @@ NurbsSurface surfaceFromNet(const Parser& parser, const NurbsNet& net) {
   return surface;
 }
 
+/// Writes a muscle's file through a temporary renamed into place, so that a failure leaves no partial
+/// file; the name must be one word (the format's `name` line).
+template <class Write>
+void writeThroughTemporary(const std::filesystem::path& path, const std::string& name, const char* form, Write write) {
+  if (name.empty() || name.find_first_of(" \t\n#") != std::string::npos)
+    throw Error(fmt::format("{}: muscle name '{}' must be one word without '#'", path.string(), name));
+  AtomicOutput outputs;
+  const auto temporary = outputs.add(path);
+  {
+    std::ofstream output(temporary);
+    if (!output) throw Error(fmt::format("{}: cannot write NURBS {} file", path.string(), form));
+    write(output);
+    output.flush();
+    if (!output) throw Error(fmt::format("{}: writing the NURBS {} failed", path.string(), form));
+  }
+  outputs.commit();
+}
+
 }  // namespace
 
 NurbsSurface readNurbsSurface(std::istream& input, const std::string& sourceName) {
@@ -298,18 +316,7 @@ void writeNurbsSurface(const NurbsSurface& surface, std::ostream& output) {
 
 void writeNurbsSurface(const NurbsSurface& surface, const std::filesystem::path& path) {
   checkNurbsSurface(surface, fmt::format("{}: muscle '{}'", path.string(), surface.name));
-  if (surface.name.empty() || surface.name.find_first_of(" \t\n#") != std::string::npos)
-    throw Error(fmt::format("{}: muscle name '{}' must be one word without '#'", path.string(), surface.name));
-  AtomicOutput outputs;
-  const auto temporary = outputs.add(path);
-  {
-    std::ofstream output(temporary);
-    if (!output) throw Error(fmt::format("{}: cannot write NURBS surface file", path.string()));
-    writeNurbsSurface(surface, output);
-    output.flush();
-    if (!output) throw Error(fmt::format("{}: writing the NURBS surface failed", path.string()));
-  }
-  outputs.commit();
+  writeThroughTemporary(path, surface.name, "surface", [&](std::ostream& output) { writeNurbsSurface(surface, output); });
 }
 
 }  // namespace hexflesh
@@ -340,18 +347,7 @@ void writeNurbsVolume(const NurbsVolume& volume, std::ostream& output) {
 
 void writeNurbsVolume(const NurbsVolume& volume, const std::filesystem::path& path) {
   checkNurbsVolume(volume, fmt::format("{}: muscle '{}'", path.string(), volume.name));
-  if (volume.name.empty() || volume.name.find_first_of(" \t\n#") != std::string::npos)
-    throw Error(fmt::format("{}: muscle name '{}' must be one word without '#'", path.string(), volume.name));
-  AtomicOutput outputs;
-  const auto temporary = outputs.add(path);
-  {
-    std::ofstream output(temporary);
-    if (!output) throw Error(fmt::format("{}: cannot write NURBS volume file", path.string()));
-    writeNurbsVolume(volume, output);
-    output.flush();
-    if (!output) throw Error(fmt::format("{}: writing the NURBS volume failed", path.string()));
-  }
-  outputs.commit();
+  writeThroughTemporary(path, volume.name, "volume", [&](std::ostream& output) { writeNurbsVolume(volume, output); });
 }
 
 }  // namespace hexflesh

@@ -7,6 +7,16 @@
 namespace hexflesh {
 namespace {
 
+// Point and Jacobian from the homogeneous point h and its derivatives (the rational quotient rule).
+void projectHomogeneous(const Eigen::Vector4d& h, const Eigen::Vector4d& h0, const Eigen::Vector4d& h1,
+                        const Eigen::Vector4d& h2, Eigen::Vector3d& point, Eigen::Matrix3d& jacobian) {
+  const double inverseWeight = 1.0 / h[3];
+  point = h.head<3>() * inverseWeight;
+  jacobian.col(0) = (h0.head<3>() - h0[3] * point) * inverseWeight;
+  jacobian.col(1) = (h1.head<3>() - h1[3] * point) * inverseWeight;
+  jacobian.col(2) = (h2.head<3>() - h2[3] * point) * inverseWeight;
+}
+
 // The tube contraction, degrees as template parameters where known (-1: at run time).
 template <int P, int Q>
 void contractTube(int p, int q, int n0, const Eigen::Vector4d* surface, const Eigen::Vector4d* centre, int first0,
@@ -33,11 +43,7 @@ void contractTube(int p, int q, int n0, const Eigen::Vector4d* surface, const Ei
   const Eigen::Vector4d h0 = surfaceShare * a0;
   const Eigen::Vector4d h1 = surfaceShare * a1 + w * c1;
   const Eigen::Vector4d h2 = (c - a) * depthScale;
-  const double inverseWeight = 1.0 / h[3];
-  point = h.head<3>() * inverseWeight;
-  jacobian.col(0) = (h0.head<3>() - h0[3] * point) * inverseWeight;
-  jacobian.col(1) = (h1.head<3>() - h1[3] * point) * inverseWeight;
-  jacobian.col(2) = (h2.head<3>() - h2[3] * point) * inverseWeight;
+  projectHomogeneous(h, h0, h1, h2, point, jacobian);
 }
 
 // The shell contraction: V_h = (1 − w) A_h(u0, u1) + w B_h(u0, u1), the back and front faces' nets
@@ -70,11 +76,7 @@ void contractShell(int p, int q, int n0, const Eigen::Vector4d* faces, int first
   const Eigen::Vector4d h0 = backShare * a0 + w * f0;
   const Eigen::Vector4d h1 = backShare * a1 + w * f1;
   const Eigen::Vector4d h2 = (f - a) * depthScale;
-  const double inverseWeight = 1.0 / h[3];
-  point = h.head<3>() * inverseWeight;
-  jacobian.col(0) = (h0.head<3>() - h0[3] * point) * inverseWeight;
-  jacobian.col(1) = (h1.head<3>() - h1[3] * point) * inverseWeight;
-  jacobian.col(2) = (h2.head<3>() - h2[3] * point) * inverseWeight;
+  projectHomogeneous(h, h0, h1, h2, point, jacobian);
 }
 
 }  // namespace
