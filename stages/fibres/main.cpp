@@ -66,6 +66,28 @@ std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescript
   return std::make_shared<const HarmonicFibreField>(mesh, origin, insertion, options);
 }
 
+/// The harmonic fields of the muscles with `fibres: harmonic`. They are independent: built side by
+/// side (each one's bits do not depend on it), then logged in the muscles' order.
+void buildHarmonicFields(const ModelDescription& description, const VoxeliseInputs& inputs,
+                         std::vector<MuscleVolume>& muscles, StageRun& run) {
+  std::vector<double> fieldSeconds(muscles.size(), 0.0);
+  tbb::parallel_for(std::size_t{0}, muscles.size(), [&](std::size_t m) {
+    if (description.volumes[std::size_t(muscles[m].volume)].muscle->fibres != MuscleSpec::FibreField::Harmonic) return;
+    const Stopwatch clock;
+    muscles[m].harmonic = buildHarmonicField(description, inputs, muscles[m]);
+    fieldSeconds[m] = clock.seconds();
+  });
+  for (std::size_t m = 0; m < muscles.size(); ++m) {
+    if (!muscles[m].harmonic) continue;
+    const HarmonicFieldStatistics& s = muscles[m].harmonic->statistics();
+    logInfo("muscle '{}': harmonic field on {} cells of {:.3f} mm ({} at the origin, {} at the insertion, {} cut off) "
+            "in {} conjugate-gradient iterations, {:.2f} s",
+            muscles[m].name, s.cells, muscles[m].harmonic->spacing(), s.originCells, s.insertionCells,
+            s.unreachedCells, s.iterations, fieldSeconds[m]);
+    run.recordSeconds("harmonic_" + muscles[m].name, fieldSeconds[m]);
+  }
+}
+
 int runFibres(const FibresOptions& options) {
   NurbsInverseOptions inverseOptions;
   inverseOptions.tolerance = options.tolerance;
@@ -96,22 +118,7 @@ int runFibres(const FibresOptions& options) {
     muscles.push_back(std::move(muscle));
   }
   const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description); });
-  // The fields are independent: built side by side (each one's bits do not depend on it).
-  std::vector<double> fieldSeconds(muscles.size(), 0.0);
-  tbb::parallel_for(std::size_t{0}, muscles.size(), [&](std::size_t m) {
-    if (description.volumes[std::size_t(muscles[m].volume)].muscle->fibres != MuscleSpec::FibreField::Harmonic) return;
-    const Stopwatch clock;
-    muscles[m].harmonic = buildHarmonicField(description, inputs, muscles[m]);
-    fieldSeconds[m] = clock.seconds();
-  });
-  for (std::size_t m = 0; m < muscles.size(); ++m) {
-    if (!muscles[m].harmonic) continue;
-    const HarmonicFieldStatistics& s = muscles[m].harmonic->statistics();
-    logInfo("muscle '{}': harmonic field on {} cells of {:.3f} mm ({} at the origin, {} at the insertion, {} cut off) "
-            "in {} conjugate-gradient iterations, {:.2f} s",
-            muscles[m].name, s.cells, muscles[m].harmonic->spacing(), s.originCells, s.insertionCells, s.unreachedCells, s.iterations, fieldSeconds[m]);
-    run.recordSeconds("harmonic_" + muscles[m].name, fieldSeconds[m]);
-  }
+  buildHarmonicFields(description, inputs, muscles, run);
   const RayScene scene(inputs.meshPointers());
   VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
   const SurfaceWindings windings = run.time("windings", [&] { return buildSurfaceWindings(inputs); });

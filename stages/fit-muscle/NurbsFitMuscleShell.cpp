@@ -111,12 +111,12 @@ class ShellCrossings {
   }
   const std::vector<Eigen::Vector2d>& projected() const { return projected_; }
 
-  /// The lowest and highest crossing of the line through q, or false for fewer than two.
-  bool faces(const Eigen::Vector2d& q, double& back, double& front) const {
+  /// The lowest and highest crossing of the line through q, or false (back and front untouched) for
+  /// fewer than two distinct ones.
+  bool faces(const Eigen::Vector2d& q, double& backFace, double& frontFace) const {
     if ((q.array() < low_.array()).any() || (q.array() > high_.array()).any()) return false;
     const auto [i, j] = cellOf(q);
-    back = std::numeric_limits<double>::infinity();
-    front = -back;
+    double back = std::numeric_limits<double>::infinity(), front = -back;
     int crossings = 0;
     for (const std::int32_t f : bins_[std::size_t(i) + std::size_t(cells_) * std::size_t(j)]) {
       const auto& t = mesh_.triangles[std::size_t(f)];
@@ -132,7 +132,10 @@ class ShellCrossings {
       front = std::max(front, h);
       ++crossings;
     }
-    return crossings >= 2 && front > back;
+    if (crossings < 2 || !(front > back)) return false;
+    backFace = back;
+    frontFace = front;
+    return true;
   }
 
  private:
@@ -507,6 +510,46 @@ ShellLayout layoutShell(const SurfaceMesh& mesh, MuscleShape shape, const Muscle
   return layout;
 }
 
+/// Measures the fitted faces against the crossings (the lines that crossed the muscle) and moves each
+/// face out along n by 1.1 times the largest distance a crossing lay beyond it, plus 0.01 mm: between
+/// the lines the mesh may reach a little further than at them.
+FitMuscleShellReport padFacesToHoldTheCrossings(const ShellChart& chart, const Eigen::Vector3d& n,
+                                                const std::vector<Eigen::Vector3d>& backPoints,
+                                                const std::vector<Eigen::Vector3d>& frontPoints,
+                                                const std::vector<double>& backData,
+                                                const std::vector<double>& frontData, NurbsVolume& volume) {
+  FitMuscleShellReport found;
+  double sumSquares = 0, backExcess = 0, frontExcess = 0;
+  int measured = 0;
+  for (int j = 0; j < chart.along; ++j)
+    for (int i = 0; i < chart.across; ++i) {
+      const std::size_t k = std::size_t(i + chart.across * j);
+      if (std::isnan(backData[k]) || std::isnan(frontData[k])) continue;
+      for (int side = 0; side < 2; ++side) {
+        Eigen::Vector3d fitted;
+        evaluateNurbsVolume(volume, Eigen::Vector3d(chart.u[std::size_t(i)], chart.v[std::size_t(j)], side), fitted);
+        const Eigen::Vector3d data = side ? frontPoints[k] : backPoints[k];
+        const double deviation = (fitted - data).norm();
+        found.maxFitDeviation = std::max(found.maxFitDeviation, deviation);
+        sumSquares += deviation * deviation;
+        ++measured;
+        if (side)
+          frontExcess = std::max(frontExcess, (data - fitted).dot(n));
+        else
+          backExcess = std::max(backExcess, (fitted - data).dot(n));
+      }
+    }
+  found.rmsFitDeviation = measured ? std::sqrt(sumSquares / measured) : 0.0;
+  const double backPad = 1.1 * backExcess + 0.01, frontPad = 1.1 * frontExcess + 0.01;
+  const std::size_t layer = volume.homogeneousControlPoints.size() / 2;
+  for (std::size_t c = 0; c < layer; ++c) {
+    volume.homogeneousControlPoints[c].head<3>() -= backPad * n;
+    volume.homogeneousControlPoints[layer + c].head<3>() += frontPad * n;
+  }
+  found.padding = std::max(backPad, frontPad);
+  return found;
+}
+
 NurbsVolume emptyShellVolume(const std::string& name, MuscleShape shape, const FitMuscleShellOptions& options) {
   NurbsVolume volume;
   volume.name = name;
@@ -624,9 +667,7 @@ NurbsVolume fitNurbsMuscleShell(const SurfaceMesh& mesh, MuscleShape shape, cons
   std::vector<double> back(lines, kNaN), front(lines, kNaN);
   int through = 0;
   for (std::size_t k = 0; k < lines; ++k) through += crossings.faces(chart.positions[k], back[k], front[k]);
-  const std::vector<double> backData = back, frontData = front;
-  for (std::size_t k = 0; k < lines; ++k)
-    if (std::isnan(frontData[k]) || std::isnan(backData[k]) || !(frontData[k] > backData[k])) back[k] = front[k] = kNaN;
+  const std::vector<double> backData = back, frontData = front;  // NaN where the line misses the muscle
   for (std::vector<double>* face : {&back, &front}) {
     fillAlongColumns(chart, *face);
     fillHarmonically(chart, *face, where);
@@ -648,44 +689,15 @@ NurbsVolume fitNurbsMuscleShell(const SurfaceMesh& mesh, MuscleShape shape, cons
   }
   checkNurbsVolume(volume, where + ": fitted volume");
 
-  // Deviation from the crossings, and how far each face must move out to hold them all.
-  FitMuscleShellReport found;
-  double sumSquares = 0, backExcess = 0, frontExcess = 0;
-  int measured = 0;
-  const Eigen::Vector3d& n = layout.plane.normal;
-  for (int j = 0; j < chart.along; ++j)
-    for (int i = 0; i < chart.across; ++i) {
-      const std::size_t k = std::size_t(i + chart.across * j);
-      if (std::isnan(backData[k]) || std::isnan(frontData[k])) continue;
-      for (int side = 0; side < 2; ++side) {
-        Eigen::Vector3d fitted;
-        evaluateNurbsVolume(volume, Eigen::Vector3d(chart.u[std::size_t(i)], chart.v[std::size_t(j)], side), fitted);
-        const Eigen::Vector3d data = side ? frontPoints[k] : backPoints[k];
-        const double deviation = (fitted - data).norm();
-        found.maxFitDeviation = std::max(found.maxFitDeviation, deviation);
-        sumSquares += deviation * deviation;
-        ++measured;
-        if (side)
-          frontExcess = std::max(frontExcess, (data - fitted).dot(n));
-        else
-          backExcess = std::max(backExcess, (fitted - data).dot(n));
-      }
-    }
-  found.rmsFitDeviation = measured ? std::sqrt(sumSquares / measured) : 0.0;
-  // Between the lines the mesh may reach a little further than at them: a tenth more, and 0.01 mm.
-  const double backPad = 1.1 * backExcess + 0.01, frontPad = 1.1 * frontExcess + 0.01;
-  for (std::size_t c = 0; c < layer; ++c) {
-    volume.homogeneousControlPoints[c].head<3>() -= backPad * n;
-    volume.homogeneousControlPoints[layer + c].head<3>() += frontPad * n;
-  }
+  FitMuscleShellReport found = padFacesToHoldTheCrossings(chart, layout.plane.normal, backPoints, frontPoints,
+                                                         backData, frontData, volume);
   found.shape = shape;
   found.centre = layout.plane.centre;
-  found.normal = n;
+  found.normal = layout.plane.normal;
   found.along = layout.plane.along;
   found.apex = layout.plane.point(layout.apex, 0.0);
   found.lines = int(lines);
   found.linesThrough = through;
-  found.padding = std::max(backPad, frontPad);
   if (report) *report = found;
   return volume;
 }
