@@ -12,6 +12,21 @@ double enclosedVolume(const SurfaceMesh& mesh) {
   return volume / 6.0;
 }
 
+double surfaceArea(const SurfaceMesh& mesh) {
+  double area = 0.0;
+  for (const auto& t : mesh.triangles)
+    area += 0.5 * (mesh.vertices[std::size_t(t[1])] - mesh.vertices[std::size_t(t[0])])
+                      .cross(mesh.vertices[std::size_t(t[2])] - mesh.vertices[std::size_t(t[0])])
+                      .norm();
+  return area;
+}
+
+Eigen::Vector3d vertexCentroid(const SurfaceMesh& mesh, const std::vector<std::int32_t>& vertices) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const std::int32_t v : vertices) sum += mesh.vertices[std::size_t(v)];
+  return sum / double(vertices.size());
+}
+
 std::vector<std::vector<std::int32_t>> triangleComponents(const SurfaceMesh& mesh) {
   std::vector<std::int32_t> parent(mesh.vertices.size());
   std::iota(parent.begin(), parent.end(), 0);

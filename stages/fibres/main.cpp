@@ -53,11 +53,7 @@ std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescript
   // Cells of the grid's smallest voxel edge, or finer where the muscle is thinner than three of them
   // (its thickness as a sheet's, 2 × volume / area): a thin sheet at a coarse grid would otherwise have
   // parts without a cell centre inside, and their elements no direction.
-  double area = 0;
-  for (const auto& t : mesh.triangles)
-    area += 0.5 * (mesh.vertices[std::size_t(t[1])] - mesh.vertices[std::size_t(t[0])])
-                      .cross(mesh.vertices[std::size_t(t[2])] - mesh.vertices[std::size_t(t[0])])
-                      .norm();
+  const double area = surfaceArea(mesh);
   const double thickness = area > 0 ? 2.0 * std::abs(enclosedVolume(mesh)) / area : 0.0;
   HarmonicFieldOptions options;
   const auto& voxel = description.grid.voxelSize;

@@ -428,17 +428,11 @@ struct ShellLayout {
   Eigen::Vector2d apex = Eigen::Vector2d::Zero();
 };
 
-Eigen::Vector3d attachmentCentroid(const SurfaceMesh& mesh, const std::vector<std::int32_t>& vertices) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const std::int32_t v : vertices) sum += mesh.vertices[std::size_t(v)];
-  return sum / double(vertices.size());
-}
-
 /// The fibre axis the attachments give: from the origin's centroid towards the insertion's.
 Eigen::Vector3d attachmentAxis(const SurfaceMesh& mesh, const MuscleAttachments& attachments,
                                const Eigen::Vector3d& normal, const std::string& where) {
   const Eigen::Vector3d span =
-      attachmentCentroid(mesh, attachments.insertion) - attachmentCentroid(mesh, attachments.origin);
+      vertexCentroid(mesh, attachments.insertion) - vertexCentroid(mesh, attachments.origin);
   const Eigen::Vector3d inPlane = span - span.dot(normal) * normal;
   if (!(inPlane.norm() > 0.2 * span.norm()) || !(span.norm() > 0))
     throw Error(where + ": the origin and insertion lie on either side of the muscle's thickness, not at its two "

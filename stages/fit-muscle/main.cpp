@@ -79,12 +79,6 @@ MuscleAttachments findAttachments(const FitMuscleCommand& command, const Surface
   return attachments;
 }
 
-Eigen::Vector3d centroidOf(const SurfaceMesh& mesh, const std::vector<std::int32_t>& vertices) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const std::int32_t v : vertices) sum += mesh.vertices[std::size_t(v)];
-  return sum / double(vertices.size());
-}
-
 /// The tube of today's files: the given centre line, else the line from origin to insertion, else the
 /// principal axis.
 NurbsVolume fitTube(const FitMuscleCommand& command, const SurfaceMesh& mesh, const MuscleAttachments& attachments,
@@ -93,7 +87,7 @@ NurbsVolume fitTube(const FitMuscleCommand& command, const SurfaceMesh& mesh, co
   if (!command.centreLine.empty())
     centreLine = readCentreLine(command.centreLine);
   else if (attachments.given())
-    centreLine = {centroidOf(mesh, attachments.origin), centroidOf(mesh, attachments.insertion)};
+    centreLine = {vertexCentroid(mesh, attachments.origin), vertexCentroid(mesh, attachments.insertion)};
   FitMuscleTubeReport report;
   surface = fitNurbsMuscleTube(mesh, command.fit, centreLine, &report);
   double minRadius = 1e300, maxRadius = 0.0, centreLength = 0.0;
