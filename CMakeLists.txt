@@ -39,6 +39,7 @@ find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TinyGLTF REQUIRED)  # Debian libtinygltf-dev: the simulation's .glb files
 if(NOT HEXFLESH_SOLVER_ONLY)
   find_package(OpenVDB REQUIRED)
   find_package(embree 3 REQUIRED)

@@ -44,6 +44,7 @@ SolverArrays bindSolverArrays(const SolverData& data, const Model& model, const 
   a.nodeSlots = model.nodeSlots.data();
   a.nodeInverseMass = model.nodeInverseMass.data();
   a.nodeConstraint = model.nodeConstraint.data();
+  a.elasticAnchorRate = model.elasticAnchorRate.data();
   a.slidingReference = model.slidingReference.data();
   a.slidingAnchor = model.slidingAnchor.data();
   for (std::size_t s = 0; s < data.surfaceFrames.size(); ++s) {

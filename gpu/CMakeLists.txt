@@ -1,13 +1,14 @@
 # hexflesh_solver: the TLED solver. The element and node kernels are HEXFLESH_HOST_DEVICE functions in
 # headers (hexflesh/solver/StepKernels.h), called by the TBB backend (CpuBackend.cpp) and, when nvcc is
 # found, by the CUDA backend (CudaBackend.cu). It links only hexflesh_util, _grid and _hdf5, TBB, the CUDA runtime and
-# header-only libraries, so hexflesh-simulate can be carried to a GPU machine without OpenVDB or Embree.
+# header-only libraries (and Debian's tinygltf, for the .glb files), so hexflesh-simulate can be carried
+# to a GPU machine without OpenVDB or Embree.
 
 hexflesh_add_library(hexflesh_solver FOLDER solver
-  SOURCES Backend.cpp CpuBackend.cpp Scenario.cpp Simulation.cpp SimulationOutput.cpp Solver.cpp SolverData.cpp
-          SolverModel.cpp SyntheticModels.cpp
+  SOURCES AnimatedSurfaceGlb.cpp Backend.cpp CpuBackend.cpp Scenario.cpp Simulation.cpp SimulationOutput.cpp
+          Solver.cpp SolverData.cpp SolverModel.cpp SyntheticModels.cpp
   PUBLIC hexflesh_util hexflesh_grid hexflesh_hdf5 TBB::tbb
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 
 if(HEXFLESH_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)

@@ -84,6 +84,7 @@ struct DeviceModel {
         nodeSlots(data.nodeSlots),
         nodeInverseMass(data.nodeInverseMass),
         nodeConstraint(data.nodeConstraint),
+        elasticAnchorRate(data.elasticAnchorRate),
         slidingReference(data.slidingReference),
         slidingAnchor(data.slidingAnchor) {}
   DeviceBuffer<std::int32_t> elementNodes;
@@ -93,6 +94,7 @@ struct DeviceModel {
   DeviceBuffer<std::int32_t> fibreMuscle, nodeSlotOffsets, nodeSlots;
   DeviceBuffer<float> nodeInverseMass;
   DeviceBuffer<std::int32_t> nodeConstraint;
+  DeviceBuffer<float> elasticAnchorRate;
   DeviceBuffer<Vec4> slidingReference;
   DeviceBuffer<SlidingAnchor> slidingAnchor;
 };

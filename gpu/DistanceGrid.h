@@ -36,7 +36,9 @@ HEXFLESH_HOST_DEVICE inline float sampleDistanceNear(const DistanceGridView& gri
   float t[3], complement[3];  // fractions from the cell's lower and upper samples, each from the offset
   HEXFLESH_UNROLL
   for (int axis = 0; axis < 3; ++axis) {
-    const int shift = static_cast<int>(floorf(offset[axis] / grid.spacing[axis]));
+    // Clamped before the conversion, which a non-finite offset (a run blowing up, before its check
+    // stops it) would make undefined; in range it changes nothing.
+    const int shift = static_cast<int>(fminf(fmaxf(floorf(offset[axis] / grid.spacing[axis]), -1e9f), 1e9f));
     int index = anchor[axis] + shift;
     const int last = grid.counts[axis] - 2;
     index = index < 0 ? 0 : (index > last ? last : index);

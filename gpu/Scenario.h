@@ -1,6 +1,7 @@
 #pragma once
 // The loading of one simulation run: a JSON scenario file (format: docs/solver.md, "Scenario").
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -31,13 +32,33 @@ struct Scenario {
   std::map<std::string, PiecewiseLinearCurve> activations;  ///< per muscle name: activation 0..1
   std::map<std::string, PiecewiseLinearCurve> prescribed;   ///< per rigid group name: displacement, mm
   std::map<std::string, PiecewiseLinearCurve> loads;        ///< per load group name: force per node, N
+  /// The scenario file it was read from (or what else named it), for error messages; empty for one
+  /// built in code, which errors call "scenario".
+  std::string source;
 
-  /// Throws Error naming the field if a value is out of range.
+  /// "<source>: <field>", the prefix of every error about `field` (a key such as "timeStep" or a curve
+  /// such as "activations.frontalis").
+  std::string where(const std::string& field) const;
+  /// Throws Error naming the source and the field if a value is out of range or not finite.
   void check() const;
+  /// Steps a run with time step `timeStep` (ms, > 0) takes: `steps` when > 0, else `duration` /
+  /// `timeStep` rounded up (an excess below 1e-9 steps counts as rounding; at least 1), else 1. Throws
+  /// Error naming the source and "duration" when that is more than maxSteps (2^53, the most a double
+  /// counts exactly).
+  std::int64_t stepCount(double timeStep) const;
+  /// Steps between output frames: `frameInterval` / `timeStep` rounded to the nearest (at least 1, at
+  /// most maxSteps), or `steps` (only the first and the last frame) when `frameInterval` is 0.
+  std::int64_t frameEverySteps(double timeStep, std::int64_t steps) const;
+  static constexpr std::int64_t maxSteps = std::int64_t(1) << 53;
 };
 
-/// Parses scenario JSON text; `source` names it in error messages.
+/// Parses scenario JSON text (docs/solver.md, "Scenario") and checks it; `source` (the file's path)
+/// starts every error message, followed by the key or curve at fault.
 Scenario parseScenario(const std::string& text, const std::string& source);
+/// Reads and parses a scenario file. Throws Error naming the path if it cannot be opened, is a
+/// directory, or is larger than maxScenarioFileBytes (a scenario is a few lines of JSON; this stops a
+/// device such as /dev/zero from filling memory).
 Scenario readScenario(const std::filesystem::path& path);
+constexpr std::size_t maxScenarioFileBytes = std::size_t(16) << 20;
 
 }  // namespace hexflesh::solver

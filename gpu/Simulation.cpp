@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hexflesh/solver/SimulationOutput.h"
@@ -10,6 +11,7 @@
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 #include "hexflesh/util/Log.h"
+#include "hexflesh/util/StageManifest.h"
 
 namespace hexflesh::solver {
 
@@ -47,20 +49,26 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
   logInfo("critical step {:.6g} ms (element {}, dilatational wave speed {:.4g} mm/ms); time step {:.6g} ms ({})",
           choice.critical.criticalStep, choice.critical.stiffestElement, choice.critical.waveSpeed, dt,
           scenario.timeStep == 0 ? fmt::format("safety factor {}", scenario.safetyFactor) : "requested");
+  if (choice.critical.largestAnchorRate > 0) {
+    const auto anchored = std::count_if(model.elasticAnchorStiffness.begin(), model.elasticAnchorStiffness.end(),
+                                        [](double k) { return k > 0; });
+    logInfo("elastic anchors: {} nodes, largest k/m {:.4g} /ms² (the step allows for it)", anchored,
+            choice.critical.largestAnchorRate);
+  }
   if (!choice.densityFactor.empty())
     logWarning("mass scaling: {:.3g}% mass added so that {:.6g} ms is stable (scaled critical step {:.6g} ms)",
                100.0 * choice.addedMassFraction, dt, choice.scaledCritical.criticalStep);
   logInfo("backend {}", solver.backendDescription());
 
-  const std::int64_t steps = scenario.steps > 0 ? scenario.steps
-                             : scenario.duration > 0
-                                 ? static_cast<std::int64_t>(std::ceil(scenario.duration / dt - 1e-9))
-                                 : 1;
-  const std::int64_t frameEvery =
-      scenario.frameInterval > 0 ? std::max<std::int64_t>(1, std::llround(scenario.frameInterval / dt)) : steps;
+  const std::int64_t steps = scenario.stepCount(dt);
+  const std::int64_t frameEvery = scenario.frameEverySteps(dt, steps);
   logInfo("{} steps ({:.6g} ms), a frame every {} steps, damping {} /ms, hourglass coefficient {}", steps, steps * dt,
           frameEvery, scenario.damping, scenario.hourglassCoefficient);
 
+  // The outputs are recorded with their checksums as every stage's are (docs/reliability.md), so that
+  // hexflesh-report refuses a damaged sim.h5. The old record goes before anything is written: a run that
+  // fails before its commit leaves none.
+  std::filesystem::remove(stageManifestPath(options.work, "simulate"));
   AtomicOutput output;
   std::map<std::string, std::string> text{{"model", options.model.string()},
                                           {"modelInputHash", model.inputHash},
@@ -80,7 +88,17 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
                                         {"gravityZ", scenario.gravity[2]},
                                         {"steps", double(steps)},
                                         {"frameEverySteps", double(frameEvery)}};
-  SimulationOutput writer(options.work, model, output, text, numbers);
+  SimulationOutput writer(options.work, model, output, text, numbers, options.exports);
+  // The record's key: what the run simulated.
+  const std::string runKey =
+      text.at("modelFileHash") + " " + (options.scenario.empty() ? "" : text.at("scenarioFileHash"));
+  const auto commitOutputs = [&] {
+    writer.finish();
+    output.commit();
+    std::vector<std::string> files;
+    for (const auto& path : output.finalPaths()) files.push_back(path.lexically_relative(options.work).string());
+    writeStageManifest(options.work, "simulate", runKey, files);
+  };
 
   SimulationSummary summary;
   summary.backend = solver.backendDescription();
@@ -93,8 +111,7 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
     std::vector<Vec4> u;
     solver.backend().getState(&u, nullptr);
     const auto [element, spread] = solver.worstElement(u);
-    writer.finish();
-    output.commit();
+    commitOutputs();
     const auto& ijk = model.elementIjk[element];
     throw Error(fmt::format(
         "the simulation blew up by step {} (t = {:.6g} ms): node {} has a non-finite displacement or one above {:.4g} "
@@ -127,8 +144,7 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
   summary.steps = steps;
   summary.frames = writer.frameCount();
   summary.simulatedTime = steps * dt;
-  writer.finish();
-  output.commit();
+  commitOutputs();
   logInfo(
       "simulated {:.6g} ms in {} steps of {:.6g} ms: {:.2f} s wall, {:.0f} steps/s ({:.4g} ms/step, outputs included) "
       "on {}; {} frames in {}; max displacement {:.4g} mm",

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hexflesh/solver/Backend.h"
+#include "hexflesh/solver/SimulationOutput.h"
 
 namespace hexflesh::solver {
 
@@ -20,6 +21,7 @@ struct SimulateOptions {
   std::optional<double> frameInterval;      ///< ms, overrides the scenario's frameInterval
   std::optional<double> timeStep;           ///< ms, overrides the scenario's timeStep
   bool massScaling = false;                 ///< turns mass scaling on (in addition to the scenario's)
+  SurfaceExports exports;                   ///< glTF files beside the OBJ and PC2 ones
   std::int64_t blowupCheckInterval = 100;   ///< steps between checks for NaN / blow-up
   /// Throws Error naming the bad option.
   void check() const;

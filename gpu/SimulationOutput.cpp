@@ -2,9 +2,11 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 
+#include "hexflesh/solver/AnimatedSurfaceGlb.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
@@ -28,6 +30,18 @@ void writePointCacheHeader(std::FILE* file, std::int32_t points, std::int32_t sa
   writeBytes(file, &startFrame, sizeof(startFrame), path);
   writeBytes(file, &sampleRate, sizeof(sampleRate), path);
   writeBytes(file, &samples, sizeof(samples), path);
+}
+
+/// A diverging cool-to-warm map (Moreland's, at three stops, linear RGB) of `value` over [0, top].
+std::array<float, 3> stressColour(float value, float top) {
+  static const std::array<float, 3> stops[] = {
+      {0.230f, 0.299f, 0.754f}, {0.865f, 0.865f, 0.865f}, {0.706f, 0.016f, 0.150f}};
+  const float t = top > 0 ? std::clamp(value / top, 0.0f, 1.0f) * 2.0f : 0.0f;
+  const int lower = std::min(int(t), 1);
+  const float f = t - float(lower);
+  std::array<float, 3> colour;
+  for (int c = 0; c < 3; ++c) colour[c] = stops[lower][c] + f * (stops[lower + 1][c] - stops[lower][c]);
+  return colour;
 }
 
 }  // namespace
@@ -56,8 +70,8 @@ std::vector<std::array<double, 3>> deformBoundSurface(const SolverModel& model, 
 
 SimulationOutput::SimulationOutput(const std::filesystem::path& workDirectory, const SolverModel& model,
                                    AtomicOutput& output, const std::map<std::string, std::string>& textMetadata,
-                                   const std::map<std::string, double>& numberMetadata)
-    : workDirectory_(workDirectory), model_(model), output_(output) {
+                                   const std::map<std::string, double>& numberMetadata, const SurfaceExports& exports)
+    : workDirectory_(workDirectory), model_(model), output_(output), exports_(exports) {
   std::filesystem::create_directories(workDirectory);
   tablePath_ = output_.add(workDirectory / "sim.h5");
   table_ = std::make_unique<TableFile>(tablePath_, TableFile::Mode::Create);
@@ -97,6 +111,9 @@ SimulationOutput::SimulationOutput(const std::filesystem::path& workDirectory, c
     stream.pointCache = std::fopen(cachePath.c_str(), "wb");
     if (!stream.pointCache) throw Error(fmt::format("{}: cannot create", cachePath.string()));
     writePointCacheHeader(stream.pointCache, static_cast<std::int32_t>(surface.element.size()), 0, cachePath);
+    if (exports_.gltf)
+      for (const auto& p : deformBoundSurface(model, surface, std::vector<Vec4>(N, Vec4{})))
+        stream.rest.push_back({float(p[0]), float(p[1]), float(p[2])});
     surfaces_.push_back(std::move(stream));
   }
 }
@@ -123,6 +140,7 @@ void SimulationOutput::writeFrame(const Frame& frame) {
   }
   table.append("frames/displacement", displacement.data(), 1);
   table.append("frames/vonMises", frame.diagnostics.vonMises.data(), 1);
+  if (exports_.gltfStressColours) lastVonMises_ = frame.diagnostics.vonMises;
 
   for (std::size_t s = 0; s < model_.boundSurfaces.size(); ++s) {
     const BoundSurface& surface = model_.boundSurfaces[s];
@@ -139,9 +157,33 @@ void SimulationOutput::writeFrame(const Frame& frame) {
     for (const auto& p : positions)
       for (double value : p) samples.push_back(static_cast<float>(value));
     writeBytes(surfaces_[s].pointCache, samples.data(), samples.size() * sizeof(float), surfaces_[s].folder);
+    if (exports_.gltf) {
+      auto& kept = surfaces_[s].frames.emplace_back(positions.size());
+      std::memcpy(kept.data(), samples.data(), samples.size() * sizeof(float));
+    }
   }
   frameTimes_.push_back(frame.time);
   ++frames_;
+}
+
+void SimulationOutput::writeGlbFiles() {
+  for (std::size_t s = 0; s < surfaces_.size(); ++s) {
+    const BoundSurface& bound = model_.boundSurfaces[s];
+    AnimatedSurface surface;
+    surface.name = bound.name;
+    surface.rest = std::move(surfaces_[s].rest);
+    surface.frames = std::move(surfaces_[s].frames);
+    surface.frameTimes = frameTimes_;
+    surface.secondsPerMs = exports_.gltfSecondsPerMs;
+    surface.triangles = bound.triangles;
+    if (exports_.gltfStressColours) {
+      // One scale for the surface: the largest stress of its elements in the last frame.
+      float top = 0;
+      for (std::int32_t element : bound.element) top = std::max(top, lastVonMises_[element]);
+      for (std::int32_t element : bound.element) surface.colours.push_back(stressColour(lastVonMises_[element], top));
+    }
+    writeAnimatedSurfaceGlb(output_.add(workDirectory_ / "surfaces" / (bound.name + ".glb")), surface);
+  }
 }
 
 void SimulationOutput::finish() {
@@ -157,6 +199,7 @@ void SimulationOutput::finish() {
       throw Error(fmt::format("{}: closing the point cache failed", surfaces_[s].folder.string()));
     surfaces_[s].pointCache = nullptr;
   }
+  if (exports_.gltf && frames_ > 0) writeGlbFiles();
 
   // sim.xdmf: a temporal collection of one grid per frame, all sharing the mesh, each reading its own
   // hyperslab of frames/displacement and frames/vonMises.

@@ -1,7 +1,8 @@
 #pragma once
 // The outputs of a run in its work directory: sim.h5 (frames, chunked and compressed), sim.xdmf (so
 // ParaView plays sim.h5 as an animation), and for every bound visual surface an OBJ per frame and one
-// PC2 point cache (Blender, Maya, Houdini). Layout: docs/solver.md, "Outputs".
+// PC2 point cache (Blender, Maya, Houdini), and on request a glTF binary with the frames as morph
+// targets (web pages, Unreal, game engines). Layout: docs/solver.md, "Outputs".
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -16,23 +17,33 @@
 
 namespace hexflesh::solver {
 
+/// The optional outputs of a run.
+struct SurfaceExports {
+  bool gltf = false;               ///< surfaces/<name>.glb per bound surface (writeAnimatedSurfaceGlb)
+  bool gltfStressColours = false;  ///< with vertex colours of the last frame's von Mises stress
+  double gltfSecondsPerMs = 1e-3;  ///< the animation's seconds per simulated ms (AnimatedSurface)
+};
+
 class SimulationOutput {
  public:
   /// Creates the outputs under temporary names registered with `output`; `metadata` (name → value)
   /// becomes root attributes of sim.h5 (the options that took effect).
   SimulationOutput(const std::filesystem::path& workDirectory, const SolverModel& model, AtomicOutput& output,
                    const std::map<std::string, std::string>& textMetadata,
-                   const std::map<std::string, double>& numberMetadata);
+                   const std::map<std::string, double>& numberMetadata, const SurfaceExports& exports = {});
   ~SimulationOutput();
   SimulationOutput(const SimulationOutput&) = delete;
   SimulationOutput& operator=(const SimulationOutput&) = delete;
 
   void writeFrame(const Frame& frame);
-  /// Closes sim.h5, completes the PC2 headers and writes sim.xdmf for the frames written so far.
+  /// Closes sim.h5, completes the PC2 headers and writes sim.xdmf (and the glTF files) for the frames
+  /// written so far.
   void finish();
   std::int64_t frameCount() const { return frames_; }
 
  private:
+  void writeGlbFiles();
+
   std::filesystem::path workDirectory_;
   const SolverModel& model_;
   AtomicOutput& output_;
@@ -41,9 +52,13 @@ class SimulationOutput {
   struct SurfaceStream {
     std::filesystem::path folder;
     std::FILE* pointCache = nullptr;
-    std::vector<std::array<double, 3>> restPositions;
+    // Kept for the glTF file only.
+    std::vector<std::array<float, 3>> rest;
+    std::vector<std::vector<std::array<float, 3>>> frames;
   };
   std::vector<SurfaceStream> surfaces_;
+  SurfaceExports exports_;
+  std::vector<float> lastVonMises_;  ///< MPa per element, of the last frame written
   std::vector<double> frameTimes_;
   std::int64_t frames_ = 0;
   bool finished_ = false;

@@ -24,8 +24,10 @@ std::string joinNames(const Names& names) {
   return text.empty() ? "none" : text;
 }
 
-/// Matches each scenario curve to a model name; an unknown name is an error listing the known ones.
-std::vector<const PiecewiseLinearCurve*> resolveCurves(const std::map<std::string, PiecewiseLinearCurve>& curves,
+/// Matches each curve of the scenario's `key` (activations, prescribed, loads) to a model name; an unknown
+/// name is an error naming the scenario file and the curve, and listing the names the model has.
+std::vector<const PiecewiseLinearCurve*> resolveCurves(const Scenario& scenario, const char* key,
+                                                       const std::map<std::string, PiecewiseLinearCurve>& curves,
                                                        const std::vector<std::string>& names, const char* what) {
   std::vector<const PiecewiseLinearCurve*> resolved(names.size(), nullptr);
   for (const auto& [name, curve] : curves) {
@@ -36,7 +38,8 @@ std::vector<const PiecewiseLinearCurve*> resolveCurves(const std::map<std::strin
         found = true;
       }
     if (!found)
-      throw Error(fmt::format("scenario: {} '{}' is not in the model (it has: {})", what, name, joinNames(names)));
+      throw Error(fmt::format("{}: {} '{}' is not in the model (it has: {})",
+                              scenario.where(std::string(key) + "." + name), what, name, joinNames(names)));
   }
   return resolved;
 }
@@ -78,9 +81,9 @@ Solver::Solver(const SolverModel& model, const Scenario& scenario, BackendKind b
   scenario_.check();
   std::vector<std::string> muscleNames;
   for (const Muscle& muscle : model.muscles) muscleNames.push_back(muscle.name);
-  activationOf_ = resolveCurves(scenario_.activations, muscleNames, "muscle");
-  prescribedOf_ = resolveCurves(scenario_.prescribed, model.rigidGroupNames, "rigid group");
-  loadOf_ = resolveCurves(scenario_.loads, model.loadGroupNames, "load group");
+  activationOf_ = resolveCurves(scenario_, "activations", scenario_.activations, muscleNames, "muscle");
+  prescribedOf_ = resolveCurves(scenario_, "prescribed", scenario_.prescribed, model.rigidGroupNames, "rigid group");
+  loadOf_ = resolveCurves(scenario_, "loads", scenario_.loads, model.loadGroupNames, "load group");
   choice_ = chooseTimeStep(model, scenario_);
   data_ = buildSolverData(model, choice_.densityFactor);
   backend_ = makeBackend(backend, data_);

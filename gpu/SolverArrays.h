@@ -42,10 +42,12 @@ HEXFLESH_HOST_DEVICE inline Vec4 fromLanes(const Lane4& lanes) {
 #endif
 }
 
-/// Node kinds, stored in the low two bits of SolverArrays::nodeConstraint; the rest holds an index.
+/// Node kinds, stored in the low two bits of SolverArrays::nodeConstraint; bit 2 (kElasticAnchorBit)
+/// marks a free or sliding node that an elastic anchor also holds; the rest holds an index.
 enum NodeKind : std::int32_t { kFreeNode = 0, kRigidNode = 1, kSlidingNode = 2, kLoadedNode = 3 };
-HEXFLESH_HOST_DEVICE inline std::int32_t encodeConstraint(NodeKind kind, std::int32_t index) {
-  return kind | (index << 2);
+inline constexpr std::int32_t kElasticAnchorBit = 4;
+HEXFLESH_HOST_DEVICE inline std::int32_t encodeConstraint(NodeKind kind, std::int32_t index, bool anchored = false) {
+  return kind | (anchored ? kElasticAnchorBit : 0) | (index << 3);
 }
 
 struct SolverArrays {
@@ -65,7 +67,10 @@ struct SolverArrays {
   const std::int32_t* nodeSlotOffsets = nullptr;  ///< N + 1, into nodeSlots
   const std::int32_t* nodeSlots = nullptr;        ///< corner slots c · E + e that touch the node
   const float* nodeInverseMass = nullptr;         ///< 1/g
-  const std::int32_t* nodeConstraint = nullptr;   ///< NodeKind | index << 2
+  const std::int32_t* nodeConstraint = nullptr;   ///< NodeKind | kElasticAnchorBit | index << 3
+  /// N, k/m of the node's elastic anchor, 1/ms²; read only where the node's anchor bit is set (null
+  /// in a model without anchors)
+  const float* elasticAnchorRate = nullptr;
   const Vec4* slidingReference = nullptr;        ///< per sliding record: offset in its anchor cell, target distance (w)
   const SlidingAnchor* slidingAnchor = nullptr;  ///< per sliding record: anchor cell and surface index
   DistanceGridView surfaces[kMaxSlidingSurfaces];

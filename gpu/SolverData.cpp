@@ -62,6 +62,21 @@ double dilatationalWaveSpeed(double mu, double kappa, double density) {
   return std::sqrt((kappa + 4.0 * mu / 3.0) / density);
 }
 
+namespace {
+
+/// Lumped (row-sum) node masses, g.
+std::vector<double> lumpedNodeMasses(const SolverModel& model, const std::vector<double>& densityFactor) {
+  std::vector<double> mass(model.nodeCount(), 0.0);
+  const double volume = model.frame.voxelSize[0] * model.frame.voxelSize[1] * model.frame.voxelSize[2];
+  for (std::size_t e = 0; e < model.elementCount(); ++e) {
+    const double cornerMass = model.density[e] * (densityFactor.empty() ? 1.0 : densityFactor[e]) * volume / kCorners;
+    for (const std::int32_t n : model.elementNodes[e]) mass[std::size_t(n)] += cornerMass;
+  }
+  return mass;
+}
+
+}  // namespace
+
 TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::vector<double>& densityFactor) {
   const double length = characteristicLength(model.frame.voxelSize);
   TimeStepEstimate estimate;
@@ -75,6 +90,13 @@ TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::v
       estimate.waveSpeed = speed;
     }
   }
+  if (model.elasticAnchorStiffness.empty()) return estimate;
+  const std::vector<double> mass = lumpedNodeMasses(model, densityFactor);
+  for (std::size_t n = 0; n < mass.size(); ++n)
+    if (model.nodeKind[n] != NodeKindCode::Rigid)
+      estimate.largestAnchorRate = std::max(estimate.largestAnchorRate, model.elasticAnchorStiffness[n] / mass[n]);
+  const double step = estimate.criticalStep;
+  estimate.criticalStep = step / std::sqrt(1.0 + estimate.largestAnchorRate * step * step / 4.0);
   return estimate;
 }
 
@@ -135,21 +157,21 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
   for (std::int32_t n = 0; n < N; ++n) data.nodeSlotOffsets[n + 1] += data.nodeSlotOffsets[n];
   data.nodeSlots.resize(std::size_t(E) * kCorners);
   std::vector<std::int32_t> fill(data.nodeSlotOffsets.begin(), data.nodeSlotOffsets.end() - 1);
-  data.nodeMass.assign(N, 0.0);
-  const double volume = model.frame.voxelSize[0] * model.frame.voxelSize[1] * model.frame.voxelSize[2];
-  for (std::int32_t e = 0; e < E; ++e) {
-    const double cornerMass = model.density[e] * (densityFactor.empty() ? 1.0 : densityFactor[e]) * volume / kCorners;
+  for (std::int32_t e = 0; e < E; ++e)
     for (int c = 0; c < kCorners; ++c) {
       const std::int32_t n = model.elementNodes[e][c];
       data.nodeSlots[fill[n]++] = c * E + e;
-      data.nodeMass[n] += cornerMass;  // lumped (row-sum) mass
     }
-  }
+  data.nodeMass = lumpedNodeMasses(model, densityFactor);
   data.nodeInverseMass.resize(N);
   for (std::int32_t n = 0; n < N; ++n) data.nodeInverseMass[n] = static_cast<float>(1.0 / data.nodeMass[n]);
 
   data.nodeConstraint.resize(N);
+  const bool anchors = !model.elasticAnchorStiffness.empty();
+  if (anchors) data.elasticAnchorRate.assign(N, 0.0f);
   for (std::int32_t n = 0; n < N; ++n) {
+    const bool anchored = anchors && model.elasticAnchorStiffness[n] > 0 && model.nodeKind[n] != NodeKindCode::Rigid;
+    if (anchored) data.elasticAnchorRate[n] = static_cast<float>(model.elasticAnchorStiffness[n] / data.nodeMass[n]);
     switch (model.nodeKind[n]) {
       case NodeKindCode::Rigid:
         data.nodeConstraint[n] = encodeConstraint(kRigidNode, model.rigidGroup[n] + 1);
@@ -169,7 +191,7 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
               static_cast<float>(position[axis] - (grid.origin[axis] + anchor.cell[axis] * grid.spacing[axis]));
         }
         data.nodeConstraint[n] =
-            encodeConstraint(kSlidingNode, static_cast<std::int32_t>(data.slidingReference.size()));
+            encodeConstraint(kSlidingNode, static_cast<std::int32_t>(data.slidingReference.size()), anchored);
         data.slidingReference.push_back(
             {offset[0], offset[1], offset[2], static_cast<float>(model.slidingDistance[n])});
         data.slidingAnchor.push_back(anchor);
@@ -177,8 +199,8 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
         break;
       }
       case NodeKindCode::Free:
-        data.nodeConstraint[n] = model.loadGroup[n] >= 0 ? encodeConstraint(kLoadedNode, model.loadGroup[n])
-                                                         : encodeConstraint(kFreeNode, 0);
+        data.nodeConstraint[n] = model.loadGroup[n] >= 0 ? encodeConstraint(kLoadedNode, model.loadGroup[n], anchored)
+                                                         : encodeConstraint(kFreeNode, 0, anchored);
         break;
     }
   }

@@ -21,10 +21,14 @@ double characteristicLength(const std::array<double, 3>& voxelSize);
 double dilatationalWaveSpeed(double mu, double kappa, double density);
 
 struct TimeStepEstimate {
-  double criticalStep = 0;            ///< min over elements of L_e / c_e, ms
+  double criticalStep = 0;            ///< min over elements of L_e / c_e, lowered for the anchors' springs, ms
   std::int32_t stiffestElement = -1;  ///< the element that sets it
   double waveSpeed = 0;               ///< its dilatational wave speed, mm/ms
+  double largestAnchorRate = 0;       ///< max over anchored nodes of k/m, 1/ms² (0 without anchors)
 };
+/// The elements' step Δt_e = min L_e / c_e, and with elastic anchors Δt_e / sqrt(1 + r Δt_e²/4), r the
+/// largest k/m of an anchored node: the springs add a positive semi-definite K_s to K, so the largest
+/// ω² of M⁻¹(K + K_s) is at most (2/Δt_e)² + r (Weyl), and Δt = 2/ω stays stable.
 /// `densityFactor` (E values, or empty for none) scales each element's density (mass scaling).
 TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::vector<double>& densityFactor = {});
 
@@ -45,6 +49,7 @@ struct SolverData {
   std::vector<double> nodeMass;  ///< g
   std::vector<float> nodeInverseMass;
   std::vector<std::int32_t> nodeConstraint;
+  std::vector<float> elasticAnchorRate;  ///< N k/m of each node's elastic anchor (0: none), 1/ms²; empty without anchors
   std::vector<Vec4> slidingReference;  ///< offset of the reference position in its anchor cell, target distance
   std::vector<SlidingAnchor> slidingAnchor;
   std::vector<std::int32_t> slidingNodes;       ///< node id of each sliding record

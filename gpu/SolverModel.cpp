@@ -6,12 +6,13 @@
 
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/StageManifest.h"
 
 namespace hexflesh::solver {
 namespace {
 
 constexpr const char* kFormatName = "hexflesh-model";
-constexpr std::int64_t kFormatVersion = 1;
+constexpr std::int64_t kFormatVersion = 2;
 
 template <typename T, std::size_t K>
 std::vector<std::array<T, K>> readRows(const TableFile& file, const std::string& name) {
@@ -75,6 +76,8 @@ void validateModel(SolverModel& model, const std::string& source) {
   requireSize(model.loadGroup.size(), nodes, "nodes/loadGroup");
   requireSize(model.slidingSurface.size(), nodes, "nodes/slidingSurface");
   requireSize(model.slidingDistance.size(), nodes, "nodes/slidingDistance");
+  if (!model.elasticAnchorStiffness.empty())
+    requireSize(model.elasticAnchorStiffness.size(), nodes, "elastic anchors (per node)");
   requireSize(model.elementIjk.size(), elements, "elements/ijk");
   requireSize(model.mu.size(), elements, "elements/mu");
   requireSize(model.kappa.size(), elements, "elements/kappa");
@@ -136,6 +139,11 @@ void validateModel(SolverModel& model, const std::string& source) {
       if (!std::isfinite(model.slidingDistance[n]))
         fail(fmt::format("nodes/slidingDistance of node {} is not finite", n));
     }
+    if (model.elasticAnchorStiffness.empty()) continue;
+    const double stiffness = model.elasticAnchorStiffness[n];
+    if (!(stiffness >= 0 && std::isfinite(stiffness)))
+      fail(fmt::format("elasticAnchors/stiffness of node {} is {}: must be finite and positive", n, stiffness));
+    if (stiffness > 0 && kind == NodeKindCode::Rigid) fail(fmt::format("node {} is rigid and elastically anchored", n));
   }
   for (const SlidingSurfaceGrid& grid : model.slidingSurfaces) {
     for (int axis = 0; axis < 3; ++axis) {
@@ -161,14 +169,17 @@ void validateModel(SolverModel& model, const std::string& source) {
 }
 
 SolverModel readModel(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path))
+    throw Error(fmt::format("{}: no such file; hexflesh-assemble makes the model", path.string()));
+  requireRecordedOutput(path, "assemble", /*requireManifest=*/false);
   const TableFile file(path, TableFile::Mode::Read);
   const std::string source = path.string();
   if (!file.hasAttribute("/", "format") || file.stringAttribute("/", "format") != kFormatName)
     throw Error(fmt::format("{}: not a hexflesh model (root attribute 'format' is not '{}')", source, kFormatName));
   const std::int64_t version = file.intAttribute("/", "formatVersion").at(0);
   if (version != kFormatVersion)
-    throw Error(
-        fmt::format("{}: model format version {}, this solver reads version {}", source, version, kFormatVersion));
+    throw Error(fmt::format("{}: model format version {}, this solver reads version {}; run hexflesh-assemble again",
+                            source, version, kFormatVersion));
   SolverModel model;
   model.frame.origin = threeDoubles(file.doubleAttribute("/", "gridOrigin"), source + ": attribute gridOrigin");
   model.frame.voxelSize = threeDoubles(file.doubleAttribute("/", "voxelSize"), source + ": attribute voxelSize");
@@ -214,6 +225,20 @@ SolverModel readModel(const std::filesystem::path& path) {
   if (file.exists("nodes/slidingSurface")) {
     model.slidingSurface = readColumn<std::int32_t>(file, "nodes/slidingSurface", nodes);
     model.slidingDistance = readColumn<double>(file, "nodes/slidingDistance", nodes);
+  }
+  if (file.exists("elasticAnchors/node")) {
+    const auto node = file.read<std::int32_t>("elasticAnchors/node");
+    const auto stiffness = readColumn<double>(file, "elasticAnchors/stiffness", node.size());
+    model.elasticAnchorStiffness.assign(nodes, 0.0);
+    for (std::size_t r = 0; r < node.size(); ++r) {
+      if (node[r] < 0 || std::size_t(node[r]) >= nodes || model.elasticAnchorStiffness[std::size_t(node[r])] != 0 ||
+          !(stiffness[r] > 0))
+        throw Error(
+            fmt::format("{}: elasticAnchors row {}: node {} with stiffness {} (each node once, in range, "
+                        "stiffness positive)",
+                        source, r, node[r], stiffness[r]));
+      model.elasticAnchorStiffness[std::size_t(node[r])] = stiffness[r];
+    }
   }
   if (file.exists("slidingSurfaces/names")) {
     const auto names = file.readStrings("slidingSurfaces/names");
@@ -274,6 +299,18 @@ void writeModel(TableFile& file, const SolverModel& model) {
   if (!model.slidingSurface.empty()) {
     writeColumn(file, "nodes/slidingSurface", model.slidingSurface);
     writeColumn(file, "nodes/slidingDistance", model.slidingDistance);
+  }
+  if (!model.elasticAnchorStiffness.empty()) {
+    // Sparse: few nodes are anchored.
+    std::vector<std::int32_t> node;
+    std::vector<double> stiffness;
+    for (std::size_t n = 0; n < model.elasticAnchorStiffness.size(); ++n)
+      if (model.elasticAnchorStiffness[n] > 0) {
+        node.push_back(std::int32_t(n));
+        stiffness.push_back(model.elasticAnchorStiffness[n]);
+      }
+    writeColumn(file, "elasticAnchors/node", node);
+    writeColumn(file, "elasticAnchors/stiffness", stiffness);
   }
 
   writeRows(file, "elements/nodes", model.elementNodes);

@@ -68,6 +68,9 @@ struct SolverModel {
   std::vector<std::int32_t> slidingSurface;  ///< N; sliding nodes: surface index, others −1
   std::vector<double> slidingDistance;       ///< N; sliding nodes: signed distance to keep, mm
   std::vector<SlidingSurfaceGrid> slidingSurfaces;
+  /// N, or empty for none: the spring of an elastic anchor that pulls the node back to its rest
+  /// position, N/mm (0 where none holds it); not on rigid nodes
+  std::vector<double> elasticAnchorStiffness;
 
   std::vector<BoundSurface> boundSurfaces;
   std::string inputHash;  ///< hash of the inputs the model was made from (provenance)

@@ -6,7 +6,7 @@
 // in the element's own slots (no two elements write the same memory).
 // Pass 2 (nodes): gather the node's corner slots in a fixed order (the node→element map), so the sum is
 // the same on every run; then the central-difference update with mass-proportional damping, gravity
-// and loads, and the constraints. A node reads and writes only its own state, so the update is in place.
+// and loads, the elastic anchors' springs, and the constraints. A node reads and writes only its own state, so the update is in place.
 #include <cstdint>
 
 #include "hexflesh/solver/SolverArrays.h"
@@ -59,7 +59,7 @@ HEXFLESH_HOST_DEVICE inline void nodePass(const SolverArrays& a, const StepLoads
   const Vec3 increment = xyz(a.increment[n]);
   const std::int32_t constraint = a.nodeConstraint[n];
   const std::int32_t kind = constraint & 3;
-  const std::int32_t index = constraint >> 2;
+  const std::int32_t index = constraint >> 3;
   const float inverseMass = a.nodeInverseMass[n];
 
   Vec3 next, nextIncrement;
@@ -71,6 +71,8 @@ HEXFLESH_HOST_DEVICE inline void nodePass(const SolverArrays& a, const StepLoads
     // d_{n+1} = ((1 − αΔt/2) d_n + Δt² (f_ext − f_int)/m) / (1 + αΔt/2), u_{n+1} = u_n + d_{n+1}.
     Vec3 acceleration = loads.gravity - inverseMass * internal;
     if (kind == kLoadedNode) acceleration = acceleration + inverseMass * loads.loadForce[index];
+    // The anchor's spring pulls the node back to its rest position: f = −k u_n.
+    if (constraint & kElasticAnchorBit) acceleration = acceleration - a.elasticAnchorRate[n] * current;
     const float c = loads.dampingTerm;
     nextIncrement = (1.0f / (1.0f + c)) * ((1.0f - c) * increment + loads.timeStepSquared * acceleration);
     if (kind == kSlidingNode) {

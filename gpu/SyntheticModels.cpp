@@ -34,7 +34,8 @@ SolverModel makeBoxModel(const BoxModelOptions& options) {
   std::sort(nodes.begin(), nodes.end());
   std::sort(voxels.begin(), voxels.end());
   std::vector<std::int32_t> nodeAt(std::size_t(nx + 1) * (ny + 1) * (nz + 1));
-  auto lattice = [&](std::int32_t i, std::int32_t j, std::int32_t k) {
+  // Captures copies, not the structured bindings (which C++17 lambdas cannot capture: clang refuses).
+  auto lattice = [ny = ny, nz = nz](std::int32_t i, std::int32_t j, std::int32_t k) {
     return (std::size_t(i) * (ny + 1) + j) * (nz + 1) + k;
   };
   for (std::size_t n = 0; n < nodes.size(); ++n) {

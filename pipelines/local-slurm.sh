@@ -8,7 +8,15 @@
 # with their start and end times, in DIR/log/jobcomp.txt (Slurm's jobcomp/filetxt plugin).
 
 local_slurm_start() {
-  local dir="$1"
+  # slurm.conf takes the paths in double quotes (spaces, quotes ' and unicode are fine) and ends a line
+  # at #: a folder holding ", #, \ or a line break cannot be written there.
+  case "$1" in
+    *[\"#\\$'\n\r']*)
+      echo "local Slurm: the folder '$1' holds \", #, \\ or a line break, which slurm.conf cannot take" >&2
+      return 1 ;;
+  esac
+  local dir
+  dir="$(realpath -m -- "$1")"
   mkdir -p "$dir/etc" "$dir/state" "$dir/spool" "$dir/log" "$dir/munge"
   local host cpus memory
   host="$(hostname -s)"
@@ -18,16 +26,16 @@ local_slurm_start() {
 ClusterName=hexflesh-local
 SlurmctldHost=$host
 AuthType=auth/munge
-AuthInfo=socket=$dir/munge/munge.socket
+AuthInfo="socket=$dir/munge/munge.socket"
 SlurmUser=root
 SlurmctldPort=16817
 SlurmdPort=16818
-StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
-SlurmctldPidFile=$dir/slurmctld.pid
-SlurmdPidFile=$dir/slurmd.pid
-SlurmctldLogFile=$dir/log/slurmctld.log
-SlurmdLogFile=$dir/log/slurmd.log
+StateSaveLocation="$dir/state"
+SlurmdSpoolDir="$dir/spool"
+SlurmctldPidFile="$dir/slurmctld.pid"
+SlurmdPidFile="$dir/slurmd.pid"
+SlurmctldLogFile="$dir/log/slurmctld.log"
+SlurmdLogFile="$dir/log/slurmd.log"
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SelectType=select/cons_tres
@@ -36,7 +44,7 @@ ReturnToService=2
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/filetxt
-JobCompLoc=$dir/log/jobcomp.txt
+JobCompLoc="$dir/log/jobcomp.txt"
 NodeName=$host CPUs=$cpus RealMemory=$memory State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
@@ -59,7 +67,8 @@ CONF
 }
 
 local_slurm_stop() {
-  local dir="$1"
+  local dir
+  dir="$(realpath -m -- "$1")"
   scancel --full --quiet --user=root 2> /dev/null || true
   local daemon
   for daemon in slurmd slurmctld munged; do

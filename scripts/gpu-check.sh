@@ -5,10 +5,10 @@
 # short table last.
 #
 # What the build needs beyond such a machine (HDF5, fmt, Eigen, GoogleTest, nlohmann-json and CLI11 are
-# usually there): TBB and the xxHash header, as Debian packages unpacked into one folder, default
-# .gpu-deps/root (ignored by git; carry it along with the tree):
+# usually there): TBB, the xxHash header and tinygltf, as Debian packages unpacked into one folder,
+# default .gpu-deps/root (ignored by git; carry it along with the tree):
 #   mkdir -p .gpu-deps/debs && cd .gpu-deps/debs &&
-#   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev &&
+#   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev libtinygltf-dev libtinygltf2d libstb0 &&
 #   for f in *.deb; do dpkg -x "$f" ../root; done
 #
 # Usage: scripts/gpu-check.sh [deps-root] [model folder ...]. Logs go to build-gpu/out, and with $OUT set
@@ -38,9 +38,10 @@ cmake --version | head -1
 
 echo "== build"
 tbb_dir=$(dirname "$(find "$deps" -name TBBConfig.cmake | head -1)")
+tinygltf_dir=$(dirname "$(find "$deps" -name TinyGLTFConfig.cmake | head -1)")
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DHEXFLESH_SOLVER_ONLY=ON -DHEXFLESH_TESTS=ON -DHEXFLESH_CUDA=ON \
-  -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" \
+  -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" -DTinyGLTF_DIR="$tinygltf_dir" \
   -DCMAKE_CXX_FLAGS="-isystem $deps/usr/include" -DCMAKE_CUDA_FLAGS="-isystem $deps/usr/include" \
   > "$out/configure.log" 2>&1 || { tail -40 "$out/configure.log"; exit 1; }
 cmake --build "$build" --target test_solver hexflesh-simulate hexflesh-bench-simulate > "$out/build.log" 2>&1 ||

@@ -9,7 +9,7 @@ packages=(
   libopenvdb-dev libnanovdb-dev libboost-iostreams-dev libblosc-dev zlib1g-dev
   libembree-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  libxxhash-dev libgtest-dev libgmock-dev
+  libxxhash-dev libgtest-dev libgmock-dev libtinygltf-dev
   calculix-ccx
   snakemake slurm-wlm munge
   libvtk9-dev xvfb xauth libgl1-mesa-dri
@@ -29,10 +29,20 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps.sh: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps.sh: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps.sh: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The Khronos glTF-Validator, for the tests of hexflesh-simulate's .glb files, from the npm registry into
+# the checkout's .node/ (ignored by git). Node.js and npm come with the machine; without them the test
+# that needs the validator skips, saying so.
+root="$(cd "$(dirname "$0")/.." && pwd)"
+validator_version=2.0.0-dev.3.10
+if command -v npm > /dev/null &&
+  ! grep -qs "\"version\": \"$validator_version\"" "$root/.node/node_modules/gltf-validator/package.json"; then
+  echo "install-deps.sh: installing gltf-validator $validator_version into $root/.node"
+  npm install --silent --no-audit --no-fund --prefix "$root/.node" "gltf-validator@$validator_version" > /dev/null
+fi

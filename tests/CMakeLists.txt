@@ -34,6 +34,7 @@ target_compile_definitions(hexflesh_test_support INTERFACE
   HEXFLESH_REAL_DATA="${HEXFLESH_REAL_DATA}"
   HEXFLESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_include_directories(hexflesh_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexflesh_test_support INTERFACE hexflesh_util)  # Scratch.h records stage outputs
 
 if(HEXFLESH_SOLVER_ONLY)
   # Only the suites that need none of the geometry libraries.

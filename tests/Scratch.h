@@ -6,15 +6,22 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "hexflesh/util/Error.h"
+#include "hexflesh/util/StageManifest.h"
 
 /// Skips the running test, naming what is missing, where the third-party meshes
 /// (../shared/data/real beside the checkout) are not there; `relative` is a path inside that folder.
-#define HEXFLESH_SKIP_WITHOUT_REAL_DATA(relative)                                                        \
-  if (const std::filesystem::path needed = std::filesystem::path(HEXFLESH_REAL_DATA) / (relative);     \
-      !std::filesystem::exists(needed))                                                                \
-  GTEST_SKIP() << needed.string() << " is missing (the real meshes, ../shared/data/real beside the "   \
-                                     "checkout): test skipped"
+#define HEXFLESH_SKIP_WITHOUT_REAL_DATA(relative)                                                  \
+  if (const std::filesystem::path needed = std::filesystem::path(HEXFLESH_REAL_DATA) / (relative); \
+      !std::filesystem::exists(needed))                                                            \
+  GTEST_SKIP() << needed.string()                                                                  \
+               << " is missing (the real meshes, ../shared/data/real beside the "                  \
+                  "checkout): test skipped"
 
 namespace hexflesh::test {
 
@@ -67,5 +74,27 @@ inline void copyExample(const std::string& example, const std::filesystem::path&
 }
 
 inline void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+/// The message of the Error that `action` throws; a test failure if it throws none.
+inline std::string errorMessageOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const Error& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no error";
+  return {};
+}
+
+/// Records `stage`'s outputs in `folder` again, with their present checksums, as if the stage had
+/// written them: for tests that replace a table by a well-formed one of other content, to check what
+/// the reader finds beyond the checksum.
+inline void recordOutputsAgain(const std::filesystem::path& folder, const std::string& stage) {
+  const std::optional<StageManifest> manifest = readStageManifest(folder, stage);
+  ASSERT_TRUE(manifest) << stage << " has no manifest in " << folder;
+  std::vector<std::string> files;
+  for (const auto& output : manifest->outputs) files.push_back(output.file);
+  writeStageManifest(folder, stage, manifest->key, files);
+}
 
 }  // namespace hexflesh::test

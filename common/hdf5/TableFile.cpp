@@ -3,9 +3,11 @@
 #include <fmt/core.h>
 #include <hdf5.h>
 
+#include <cerrno>
 #include <numeric>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 namespace {
@@ -63,9 +65,16 @@ class Handle {
   herr_t (*closer_)(hid_t);
 };
 
-/// HDF5 prints a stack of its own on every failure; our messages say what failed instead.
+/// HDF5 prints a stack of its own on every failure; our messages say what failed instead. And HDF5's
+/// clean-up at exit is not registered: after a write failed (a full disk), a file whose close failed
+/// stays half-closed in HDF5's tables, and closing it again at exit crashes inside the library. Every
+/// file this program writes is closed, and its close checked, before exit (TableFile::close), so
+/// nothing is left for that clean-up to do.
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silenceHdf5;
 
@@ -101,7 +110,7 @@ TableFile::TableFile(const std::filesystem::path& path, Mode mode) : path_(path)
   } else {
     Handle fileList = untimedCreationList(H5P_FILE_CREATE);
     file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fileList, H5P_DEFAULT);
-    if (file_ < 0) throw Error(fmt::format("{}: cannot create HDF5 file", path.string()));
+    if (file_ < 0) throw Error(describeWriteFailure(path, errno, "HDF5 file"));
   }
 }
 
@@ -117,7 +126,7 @@ void TableFile::close() {
   if (file_ < 0) return;
   const herr_t status = H5Fclose(file_);
   file_ = -1;
-  if (status < 0) throw Error(fmt::format("{}: failed to close (disk full?)", path_.string()));
+  if (status < 0) throw Error(describeWriteFailure(path_, 0, "(closing the file)"));
 }
 
 bool TableFile::exists(const std::string& object) const {
@@ -140,7 +149,7 @@ void TableFile::createGroup(const std::string& group) {
   createGroup(parentOf(group));
   Handle groupList = untimedCreationList(H5P_GROUP_CREATE);
   Handle id(H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, groupList, H5P_DEFAULT), H5Gclose);
-  if (!id.valid()) throw Error(fmt::format("{}: cannot create group '{}'", path_.string(), group));
+  if (!id.valid()) throw Error(describeWriteFailure(path_, 0, fmt::format("group '{}'", group)));
 }
 
 template <typename T>
@@ -165,9 +174,9 @@ void TableFile::write(const std::string& name, const T* data, std::size_t count,
   }
   Handle dataset(H5Dcreate2(file_, name.c_str(), nativeType<T>(), space, H5P_DEFAULT, datasetList, H5P_DEFAULT),
                  H5Dclose);
-  if (!dataset.valid()) throw Error(fmt::format("{}: cannot create dataset '{}'", path_.string(), name));
+  if (!dataset.valid()) throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (creating it)", name)));
   if (count && H5Dwrite(dataset, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    throw Error(fmt::format("{}: cannot write dataset '{}'", path_.string(), name));
+    throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}'", name)));
 }
 
 std::vector<std::uint64_t> TableFile::shape(const std::string& name) const {
@@ -207,7 +216,7 @@ void TableFile::writeStrings(const std::string& name, const std::vector<std::str
   Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
   Handle dataset(H5Dcreate2(file_, name.c_str(), type, space, H5P_DEFAULT, datasetList, H5P_DEFAULT), H5Dclose);
   if (!dataset.valid() || (count && H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0))
-    throw Error(fmt::format("{}: cannot write string list '{}'", path_.string(), name));
+    throw Error(describeWriteFailure(path_, 0, fmt::format("string list '{}'", name)));
 }
 
 std::vector<std::string> TableFile::readStrings(const std::string& name) const {
@@ -242,7 +251,7 @@ void TableFile::createAppendable(const std::string& name, const std::vector<std:
   H5Pset_deflate(datasetList, 4);
   Handle dataset(H5Dcreate2(file_, name.c_str(), nativeType<T>(), space, H5P_DEFAULT, datasetList, H5P_DEFAULT),
                  H5Dclose);
-  if (!dataset.valid()) throw Error(fmt::format("{}: cannot create dataset '{}'", path_.string(), name));
+  if (!dataset.valid()) throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (creating it)", name)));
 }
 
 template <typename T>
@@ -254,12 +263,12 @@ void TableFile::append(const std::string& name, const T* data, std::uint64_t row
   count[0] = rows;
   newDims[0] += rows;
   if (H5Dset_extent(dataset, newDims.data()) < 0)
-    throw Error(fmt::format("{}: cannot extend dataset '{}'", path_.string(), name));
+    throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (extending it)", name)));
   Handle fileSpace(H5Dget_space(dataset), H5Sclose);
   H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle memorySpace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
   if (H5Dwrite(dataset, nativeType<T>(), memorySpace, fileSpace, H5P_DEFAULT, data) < 0)
-    throw Error(fmt::format("{}: cannot append to dataset '{}'", path_.string(), name));
+    throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (appending)", name)));
 }
 
 namespace {
@@ -271,7 +280,7 @@ void writeAttribute(hid_t file, const std::filesystem::path& path, const std::st
       H5Acreate_by_name(file, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
       H5Aclose);
   if (!attribute.valid() || H5Awrite(attribute, type, data) < 0)
-    throw Error(fmt::format("{}: cannot write attribute '{}' of '{}'", path.string(), name, object));
+    throw Error(describeWriteFailure(path, 0, fmt::format("attribute '{}' of '{}'", name, object)));
 }
 
 Handle openAttribute(hid_t file, const std::filesystem::path& path, const std::string& object,

@@ -71,6 +71,12 @@ std::string hashBoundaryInputs(const ModelDescription& model, const ChunkSpec& c
     if (g.inside != InsideTest::Auto) hasher.text("inside").text(insideTestName(g.inside));
     if (g.shape == RigidRegionSpec::Shape::InsideSurface) hasher.text(hashFile(model.surface(g.surface).file));
   }
+  // Only a model with anchors hashes them, so that the keys of models without them stay as they were.
+  for (const auto& anchor : spec.elasticAnchors) {
+    hasher.text("elastic_anchor").text(anchor.region.name).number(std::int64_t(anchor.region.shape));
+    for (int a = 0; a < 3; ++a) hasher.number(anchor.region.boxMin[a]).number(anchor.region.boxMax[a]);
+    hasher.number(anchor.stiffness);
+  }
   return hasher.hex();
 }
 

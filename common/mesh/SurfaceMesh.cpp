@@ -69,14 +69,18 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
       if (!position.allFinite())
         throw Error(
             fmt::format("{}: surface '{}' has a non-finite coordinate (vertex {})", mesh.file.string(), mesh.name, v));
+      if (position.cwiseAbs().maxCoeff() > kFarthestCoordinate)
+        throw Error(fmt::format(
+            "{}: surface '{}' has vertex {} at ({:.6g}, {:.6g}, {:.6g}), more than {:g} mm from the origin: a stray "
+            "vertex, or a mesh in other units than mm",
+            mesh.file.string(), mesh.name, v, position.x(), position.y(), position.z(), kFarthestCoordinate));
       welded[v] = welder.weld(position);
     }
     for (unsigned f = 0; f < part.mNumFaces; ++f) {
       const aiFace& face = part.mFaces[f];
       // Points and lines bound nothing; a polygon becomes the fan of triangles from its first corner.
       for (unsigned c = 2; c < face.mNumIndices; ++c)
-        mesh.triangles.push_back(
-            {welded[face.mIndices[0]], welded[face.mIndices[c - 1]], welded[face.mIndices[c]]});
+        mesh.triangles.push_back({welded[face.mIndices[0]], welded[face.mIndices[c - 1]], welded[face.mIndices[c]]});
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, mesh, welder);
@@ -101,8 +105,8 @@ void requireEndedPlyHeader(const std::filesystem::path& path, const std::string&
       throw Error(fmt::format("{}: cannot read mesh of surface '{}': PLY header line {} '{}' is not an end_header line",
                               path.string(), name, number, line.substr(0, 80)));
   }
-  throw Error(fmt::format("{}: cannot read mesh of surface '{}': its PLY header has no end_header line",
-                          path.string(), name));
+  throw Error(
+      fmt::format("{}: cannot read mesh of surface '{}': its PLY header has no end_header line", path.string(), name));
 }
 
 void requireFaceIndicesInRange(const aiScene& scene, const std::filesystem::path& path, const std::string& name) {
@@ -123,8 +127,17 @@ SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string
   mesh.name = name;
   mesh.file = path;
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status))
     throw Error(fmt::format("{}: mesh file of surface '{}' does not exist", path.string(), name));
+  if (std::filesystem::is_directory(status))
+    throw Error(
+        fmt::format("{}: mesh file of surface '{}' is a folder; give the mesh file in it", path.string(), name));
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(
+        fmt::format("{}: mesh file of surface '{}' is not a regular file (a device, pipe or socket); give a "
+                    "mesh file (.ply, .obj, .stl, .off)",
+                    path.string(), name));
   requireEndedPlyHeader(path, name);
   Assimp::Importer importer;
   // Keep every triangle as written: no welding by assimp (it would compare normals too), no removal

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hexflesh/util/CoordinateRange.h"
+
 namespace hexflesh {
 
 /// A triangle surface with welded vertices (positions in mm).
@@ -22,7 +24,8 @@ struct SurfaceMesh {
 /// vertices with bitwise-equal positions (STL stores every triangle's corners separately).
 /// @param[in] path  mesh file
 /// @param[in] name  surface name used in error messages
-/// Throws Error naming the file if it cannot be read, has no triangles, or has NaN/inf coordinates.
+/// Throws Error naming the file if it is missing, not a regular file, cannot be read, has no
+/// triangles, or has NaN/inf coordinates or one beyond kFarthestCoordinate.
 SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string& name);
 
 /// Edge topology of a surface: a closed surface has every edge shared by exactly two triangles.

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 
@@ -23,7 +24,7 @@ void writeBinaryPly(const SurfaceMesh& mesh, const std::filesystem::path& path) 
     out.write(reinterpret_cast<const char*>(&three), 1);
     out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(std::int32_t));
   }
-  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
+  closeWritten(out, path);
 }
 
 }  // namespace hexflesh

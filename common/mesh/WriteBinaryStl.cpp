@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 
@@ -26,7 +27,7 @@ void writeBinaryStl(const SurfaceMesh& mesh, const std::filesystem::path& path) 
     const std::uint16_t attributes = 0;
     out.write(reinterpret_cast<const char*>(&attributes), sizeof attributes);
   }
-  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
+  closeWritten(out, path);
 }
 
 }  // namespace hexflesh

@@ -105,8 +105,12 @@ class YamlReader {
     if (path.is_relative()) path = file_.parent_path() / path;
     // The error_code form: a path the system cannot even look up (too long, say) is not found either.
     std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error))
+    const std::filesystem::file_status status = std::filesystem::status(path, error);
+    if (!std::filesystem::exists(status))
       fail(node, key, "file not found: " + path.string() + (error ? " (" + error.message() + ")" : ""));
+    if (std::filesystem::is_directory(status)) fail(node, key, path.string() + " is a folder, not a file");
+    if (!std::filesystem::is_regular_file(status))
+      fail(node, key, path.string() + " is not a regular file (a device, pipe or socket)");
     return path;
   }
 
@@ -163,9 +167,12 @@ std::string knownSurface(const YamlReader& in, const YAML::Node& node, const std
 
 const char* insideTestName(InsideTest test) {
   switch (test) {
-    case InsideTest::Auto: return "auto";
-    case InsideTest::Parity: return "parity";
-    case InsideTest::Winding: return "winding";
+    case InsideTest::Auto:
+      return "auto";
+    case InsideTest::Parity:
+      return "parity";
+    case InsideTest::Winding:
+      return "winding";
   }
   return "?";
 }
@@ -245,8 +252,9 @@ GridSpec readGrid(const YamlReader& in, const YAML::Node& node) {
   grid.voxelSize = in.positiveTriple(in.required(node, "voxel_size", "grid"), "grid.voxel_size");
   if (node["samples_per_axis"]) {
     grid.samplesPerAxis = in.integer(node["samples_per_axis"], "grid.samples_per_axis");
-    if (grid.samplesPerAxis < 1 || grid.samplesPerAxis > 64)
-      in.fail(node["samples_per_axis"], "grid.samples_per_axis", "must lie in [1, 64]");
+    if (grid.samplesPerAxis < 1 || grid.samplesPerAxis > kMaxSamplesPerAxis)
+      in.fail(node["samples_per_axis"], "grid.samples_per_axis",
+              fmt::format("must lie in [1, {}]", kMaxSamplesPerAxis));
   }
   if (node["min_inside_fraction"]) {
     grid.minInsideFraction = in.number(node["min_inside_fraction"], "grid.min_inside_fraction");
@@ -339,13 +347,16 @@ RestrictionSpec readRestriction(const YamlReader& in, const YAML::Node& node, co
   return spec;
 }
 
-RigidRegionSpec readRigidRegion(const YamlReader& in, const YAML::Node& node, const std::string& key,
-                                const ModelDescription& model) {
-  in.requireMap(node, key, {"name", "box", "outside_box", "surface", "inside"});
+// A named region of nodes: a box, the outside of a box or (where `surfaceAllowed`) a closed surface.
+RigidRegionSpec readNodeRegion(const YamlReader& in, const YAML::Node& node, const std::string& key,
+                               const ModelDescription& model, bool surfaceAllowed) {
   RigidRegionSpec spec;
   spec.name = in.text(in.required(node, "name", key), key + ".name");
   const int shapes = int(bool(node["box"])) + int(bool(node["outside_box"])) + int(bool(node["surface"]));
-  if (shapes != 1) in.fail(node, key, "give exactly one of box, outside_box, surface");
+  if (!surfaceAllowed && node["surface"])
+    in.fail(node["surface"], key + ".surface", "an elastic anchor takes a box or outside_box, not a surface");
+  if (shapes != 1)
+    in.fail(node, key, surfaceAllowed ? "give exactly one of box, outside_box, surface" : "give box or outside_box");
   if (node["surface"]) {
     spec.shape = RigidRegionSpec::Shape::InsideSurface;
     spec.surface = knownSurface(in, node["surface"], key + ".surface", model);
@@ -367,8 +378,20 @@ RigidRegionSpec readRigidRegion(const YamlReader& in, const YAML::Node& node, co
   return spec;
 }
 
+ElasticAnchorSpec readElasticAnchor(const YamlReader& in, const YAML::Node& node, const std::string& key,
+                                    const ModelDescription& model) {
+  in.requireMap(node, key, {"name", "box", "outside_box", "surface", "stiffness"});  // surface: to say why not
+  ElasticAnchorSpec spec;
+  spec.region = readNodeRegion(in, node, key, model, false);
+  spec.stiffness = in.number(in.required(node, "stiffness", key), key + ".stiffness");
+  if (!(spec.stiffness > 0 && std::isfinite(spec.stiffness)))
+    in.fail(node["stiffness"], key + ".stiffness",
+            fmt::format("must be a positive traction per displacement, MPa/mm, got {}", spec.stiffness));
+  return spec;
+}
+
 BoundarySpec readBoundary(const YamlReader& in, const YAML::Node& node, const ModelDescription& model) {
-  in.requireMap(node, "boundary", {"surfaces", "rigid_regions"});
+  in.requireMap(node, "boundary", {"surfaces", "rigid_regions", "elastic_anchors"});
   BoundarySpec spec;
   if (const YAML::Node surfaces = node["surfaces"]) {
     if (!surfaces.IsSequence()) in.fail(surfaces, "boundary.surfaces", "expected a list of restricting surfaces");
@@ -389,11 +412,24 @@ BoundarySpec readBoundary(const YamlReader& in, const YAML::Node& node, const Mo
     if (regions.size() > 31) in.fail(regions, "boundary.rigid_regions", "at most 31 rigid regions");
     for (std::size_t r = 0; r < regions.size(); ++r) {
       const std::string key = fmt::format("boundary.rigid_regions[{}]", r);
-      RigidRegionSpec region = readRigidRegion(in, regions[r], key, model);
+      in.requireMap(regions[r], key, {"name", "box", "outside_box", "surface", "inside"});
+      RigidRegionSpec region = readNodeRegion(in, regions[r], key, model, true);
       if (std::any_of(spec.rigidRegions.begin(), spec.rigidRegions.end(),
                       [&](const RigidRegionSpec& o) { return o.name == region.name; }))
         in.fail(regions[r]["name"], key + ".name", "duplicate rigid region name '" + region.name + "'");
       spec.rigidRegions.push_back(std::move(region));
+    }
+  }
+  if (const YAML::Node anchors = node["elastic_anchors"]) {
+    if (!anchors.IsSequence()) in.fail(anchors, "boundary.elastic_anchors", "expected a list of elastic anchors");
+    if (anchors.size() > 16) in.fail(anchors, "boundary.elastic_anchors", "at most 16 elastic anchors");
+    for (std::size_t a = 0; a < anchors.size(); ++a) {
+      const std::string key = fmt::format("boundary.elastic_anchors[{}]", a);
+      ElasticAnchorSpec anchor = readElasticAnchor(in, anchors[a], key, model);
+      if (std::any_of(spec.elasticAnchors.begin(), spec.elasticAnchors.end(),
+                      [&](const ElasticAnchorSpec& o) { return o.region.name == anchor.region.name; }))
+        in.fail(anchors[a]["name"], key + ".name", "duplicate elastic anchor name '" + anchor.region.name + "'");
+      spec.elasticAnchors.push_back(std::move(anchor));
     }
   }
   return spec;
@@ -455,8 +491,13 @@ ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& ro
 
 ModelDescription loadModelDescription(const std::filesystem::path& file) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error))
+  if (!std::filesystem::exists(file, error))
     throw Error(fmt::format("{}: model file not found{}", file.string(), error ? " (" + error.message() + ")" : ""));
+  if (!std::filesystem::is_regular_file(file, error))
+    throw Error(
+        fmt::format("{}: not a regular file (a folder, device or pipe); give the model description's file "
+                    "(model.yaml)",
+                    file.string()));
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
@@ -474,11 +515,18 @@ ModelDescription loadModelDescription(const std::filesystem::path& file) {
 
 namespace {
 
-ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& root,
-                                      const std::filesystem::path& file) {
+ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& root, const std::filesystem::path& file) {
   ModelDescription model;
   model.file = file;
   model.materials = defaultTissueMaterials();
+  if (!root || root.IsNull())
+    throw Error(
+        fmt::format("{}: the model description is empty; it is a mapping with at least units:, surfaces: "
+                    "and volumes: (docs/model-format.md)",
+                    file.string()));
+  if (!root.IsMap())
+    in.fail(root, "the document",
+            "expected a mapping with at least units:, surfaces: and volumes: (docs/model-format.md)");
   in.requireMap(root, "",
                 {"units", "surfaces", "materials", "volumes", "grid", "layers", "boundary", "visual_surfaces"});
   readUnits(in, in.required(root, "units", ""));

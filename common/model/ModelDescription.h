@@ -22,7 +22,7 @@ struct MuscleSpec {
     Nurbs,     ///< the muscle's NURBS volume (`nurbs:`, docs/nurbs-format.md)
     Harmonic,  ///< the gradient of a harmonic field between `origin` (0) and `insertion` (1)
   };
-  double maxActiveStress = 0;   ///< MPa, the stress along the fibres at full activation
+  double maxActiveStress = 0;  ///< MPa, the stress along the fibres at full activation
   FibreField fibres = FibreField::Nurbs;
   std::filesystem::path nurbs;  ///< NURBS file of the muscle (docs/nurbs-format.md); may be empty
   /// Attachment regions of a harmonic field, spelt as hexflesh-fit-muscle's --origin and --insertion
@@ -34,7 +34,7 @@ struct MuscleSpec {
 /// (level 0 is the outermost; a level-k+1 volume lies inside level-k volumes).
 /// How a sample's inside of a volume's surfaces is decided (model.yaml `inside:`).
 enum class InsideTest {
-  Auto,     ///< parity where every surface of the volume is clean (closed, manifold, not self-intersecting), else winding
+  Auto,  ///< parity where every surface of the volume is clean (closed, manifold, not self-intersecting), else winding
   Parity,   ///< the parity of the crossings of one ray per sample line (section 4.1): closed surfaces only
   Winding,  ///< the generalised winding number is at least ½: open, overlapping and flipped surfaces too
 };
@@ -48,6 +48,9 @@ struct VolumeSpec {
   std::string material;
   std::optional<MuscleSpec> muscle;
 };
+
+/// The most samples per voxel axis a model may ask for (grid.samples_per_axis).
+inline constexpr int kMaxSamplesPerAxis = 64;
 
 /// The voxel grid and its sampling.
 struct GridSpec {
@@ -109,10 +112,21 @@ struct RigidRegionSpec {
   InsideTest inside = InsideTest::Auto;      ///< for InsideSurface: how a node's inside is decided
 };
 
-/// The `boundary:` section: restricting surfaces and rigid regions (docs/model-format.md).
+/// Where the tissue was cut out of a larger body and goes on beyond the cut: the exposed element faces
+/// whose corners all lie in `region` are held by springs to their rest positions, a traction of
+/// `stiffness` × displacement, lumped to the faces' corners (docs/model-format.md, "Elastic anchors").
+/// Stands in for the tissue that continues beyond the cut to where it is held (the galea over the
+/// skull to the occipitalis) without meshing it.
+struct ElasticAnchorSpec {
+  RigidRegionSpec region;  ///< its name is the anchor's; a box or the outside of one
+  double stiffness = 0;    ///< MPa/mm: traction (MPa) per mm of displacement, > 0
+};
+
+/// The `boundary:` section: restricting surfaces, rigid regions and elastic anchors (docs/model-format.md).
 struct BoundarySpec {
-  std::vector<RestrictionSpec> restrictions;  ///< at most 16 sliding surfaces
-  std::vector<RigidRegionSpec> rigidRegions;  ///< at most 31
+  std::vector<RestrictionSpec> restrictions;      ///< at most 16 sliding surfaces
+  std::vector<RigidRegionSpec> rigidRegions;      ///< at most 31
+  std::vector<ElasticAnchorSpec> elasticAnchors;  ///< at most 16
 };
 
 /// model.yaml, parsed and validated (docs/model-format.md).

@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/CoordinateRange.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh {
@@ -97,8 +100,8 @@ class Parser {
 
   /// The first line: which form (2 for a surface, 3 for a volume), version checked.
   int form() const {
-    if (lines_.empty()) fail(0, fmt::format("empty file, expected '{} {}' or '{} {}'", kSurfaceMagic, kVersion,
-                                            kVolumeMagic, kVersion));
+    if (lines_.empty())
+      fail(0, fmt::format("empty file, expected '{} {}' or '{} {}'", kSurfaceMagic, kVersion, kVolumeMagic, kVersion));
     const Line& first = lines_[0];
     const int dimensions = first.words[0] == kSurfaceMagic ? 2 : first.words[0] == kVolumeMagic ? 3 : 0;
     if (dimensions == 0)
@@ -132,12 +135,14 @@ class Parser {
       parseHeaderLine(line, net);
     }
     net.lines = seen;
-    std::vector<std::string> required = {"name", "degrees", "counts", "closed", "along", "knots u", "knots v", "points"};
+    std::vector<std::string> required = {"name",  "degrees", "counts",  "closed",
+                                         "along", "knots u", "knots v", "points"};
     if (dimensions == 3) required.insert(required.end(), {"collapsed", "knots w"});
     for (const auto& keyword : required)
       if (!seen.count(keyword)) fail(0, fmt::format("missing '{}' line", keyword));
     if (dimensions == 2 && net.closed == net.along)
-      fail(seen["along"], fmt::format("the along direction must differ from the closed direction (line {})", seen["closed"]));
+      fail(seen["along"],
+           fmt::format("the along direction must differ from the closed direction (line {})", seen["closed"]));
     if (dimensions == 3 && net.collapsed >= 0 && (net.collapsed == net.along || net.collapsed == net.closed))
       fail(seen["collapsed"], "the collapsed direction must differ from the along and the closed direction");
     std::size_t total = 1;
@@ -145,7 +150,13 @@ class Parser {
     for (; index < lines_.size() && net.points.size() < total; ++index) {
       const Line& line = lines_[index];
       expectWords(line, 4, "x y z weight");
-      net.points.emplace_back(number(line, 0, "x"), number(line, 1, "y"), number(line, 2, "z"), number(line, 3, "weight"));
+      net.points.emplace_back(number(line, 0, "x"), number(line, 1, "y"), number(line, 2, "z"),
+                              number(line, 3, "weight"));
+      for (int a = 0; a < 3; ++a)
+        if (!(std::abs(net.points.back()[a]) <= kFarthestCoordinate))
+          fail(line.number, fmt::format("control point {} lies more than {:g} mm from the origin (a stray value, or "
+                                        "other units than mm)",
+                                        net.points.size() - 1, kFarthestCoordinate));
       net.pointLines.push_back(line.number);
     }
     if (net.points.size() < total)
@@ -250,8 +261,7 @@ void writeThroughTemporary(const std::filesystem::path& path, const std::string&
 
 NurbsSurface readNurbsSurface(std::istream& input, const std::string& sourceName) {
   Parser parser(input, sourceName);
-  if (parser.form() != 2)
-    parser.fail(0, "this is a NURBS volume (hexflesh-nurbs-volume), where a surface is expected");
+  if (parser.form() != 2) parser.fail(0, "this is a NURBS volume (hexflesh-nurbs-volume), where a surface is expected");
   return surfaceFromNet(parser, parser.parseNet(2));
 }
 
@@ -316,7 +326,8 @@ void writeNurbsSurface(const NurbsSurface& surface, std::ostream& output) {
 
 void writeNurbsSurface(const NurbsSurface& surface, const std::filesystem::path& path) {
   checkNurbsSurface(surface, fmt::format("{}: muscle '{}'", path.string(), surface.name));
-  writeThroughTemporary(path, surface.name, "surface", [&](std::ostream& output) { writeNurbsSurface(surface, output); });
+  writeThroughTemporary(path, surface.name, "surface",
+                        [&](std::ostream& output) { writeNurbsSurface(surface, output); });
 }
 
 }  // namespace hexflesh

@@ -198,7 +198,12 @@ void buildSpanBoxes(const NurbsVolume& volume, NurbsInverseLattice& lattice) {
 // What a point outside every span box gets: its nearest lattice point's parameter, point and Jacobian.
 NurbsInverse nearestLatticeInverse(const NurbsInverseLattice& lattice, const Eigen::Vector3d& x) {
   NurbsInverse result;
-  result.parameter = lattice.parameters[nearestLatticePoints(lattice, x, 1).front()];
+  const std::vector<int> nearest = nearestLatticePoints(lattice, x, 1);
+  if (nearest.empty())
+    throw Error(
+        "NURBS inversion: no lattice point at a finite distance from the sample (a control point or the "
+        "sample far beyond the coordinate range)");
+  result.parameter = lattice.parameters[std::size_t(nearest.front())];
   lattice.evaluator.evaluate(result.parameter, result.point, result.jacobian);
   result.evaluations = 1;
   result.residual = (x - result.point).norm();

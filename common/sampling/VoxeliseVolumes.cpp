@@ -77,10 +77,36 @@ ColumnResult traceColumn(const RayScene& scene, const LevelRules& rules, const V
   return result;
 }
 
+/// Rays start below the whole scene and measure their hits in float: a mesh of any level that reaches
+/// so far from the grid that a float distance over the scene's extent is coarser than a sixteenth of a
+/// sample's spacing (2^20 spacings; a stray vertex at 1e30) would classify samples by rounding, or
+/// make Embree refuse the ray. Refused, naming the mesh that reaches farthest.
+void requireResolvableScene(const std::vector<const SurfaceMesh*>& meshes, const Eigen::Vector3d& sceneLow,
+                            const Eigen::Vector3d& sceneHigh, const GridFrame& frame) {
+  constexpr double kMostSampleSpacings = double(1 << 20);
+  for (int a = 0; a < 3; ++a) {
+    const double spacing = frame.voxelSize[a] / frame.samplesPerAxis;
+    if ((sceneHigh[a] - sceneLow[a]) / spacing <= kMostSampleSpacings) continue;
+    const double gridLow = frame.origin[a], gridHigh = frame.planeCoordinate(a, frame.voxels[a]);
+    const SurfaceMesh* farthest = nullptr;
+    double reach = -1;
+    for (const SurfaceMesh* mesh : meshes)
+      for (const auto& p : mesh->vertices) {
+        const double beyond = std::max(gridLow - p[a], p[a] - gridHigh);
+        if (beyond > reach) reach = beyond, farthest = mesh;
+      }
+    throw Error(fmt::format(
+        "{} ('{}'): reaches {:.6g} mm beyond the grid along axis {}; the meshes then span {:.6g} mm, more than "
+        "2^20 sample spacings of {:.6g} mm, which the rays cannot resolve: a vertex far off (check the mesh's "
+        "units and stray vertices), or use larger voxels",
+        farthest->file.string(), farthest->name, reach, a, sceneHigh[a] - sceneLow[a], spacing));
+  }
+}
+
 }  // namespace
 
 VoxeliseSetup planVoxelise(const std::vector<const SurfaceMesh*>& meshes, const std::vector<VolumeBounds>& volumes,
-                           const GridSpec& grid, const ChunkSpec& chunk) {
+                           const GridSpec& grid, const ChunkSpec& chunk, const RunLimits& limits) {
   if (volumes.size() > 64) throw Error(fmt::format("{} volumes given; at most 64 are supported", volumes.size()));
   VoxeliseSetup setup;
   setup.minInsideFraction = grid.minInsideFraction;
@@ -105,6 +131,7 @@ VoxeliseSetup planVoxelise(const std::vector<const SurfaceMesh*>& meshes, const 
   }
   if (!(low.array() <= high.array()).all()) throw Error("no level-0 volume to voxelise");
   setup.frame = placeGrid(low, high, grid);
+  requireResolvableScene(meshes, sceneLow, sceneHigh, setup.frame);
   // Float-representable, so the distance of a sample from the start means the same in double as in
   // Embree's float rays.
   const double margin = 1.0 + 0.01 * (sceneHigh - sceneLow).maxCoeff();
@@ -112,6 +139,7 @@ VoxeliseSetup planVoxelise(const std::vector<const SurfaceMesh*>& meshes, const 
   const std::vector<TileBox> chunks = splitIntoChunks(setup.frame, chunk.count);
   setup.owned = chunks[static_cast<std::size_t>(chunk.index)];
   setup.box = chunk.whole() ? setup.owned : setup.owned.grown(kChunkHaloTiles, setup.frame);
+  requireWithinLimits(setup.frame, setup.box, limits);
   return setup;
 }
 

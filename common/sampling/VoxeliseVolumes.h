@@ -1,6 +1,7 @@
 #pragma once
 #include <vector>
 
+#include "hexflesh/grid/RunLimits.h"
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/scene/RayScene.h"
 #include "hexflesh/voxel/LevelRules.h"
@@ -38,11 +39,13 @@ inline constexpr std::int32_t kChunkHaloTiles = 1;
 
 /// Everything voxeliseVolumes needs that follows from the meshes, the volumes and the grid spec: the
 /// grid over the level-0 volumes (placeGrid), the volumes each surface bounds, the chunk's tiles and
-/// halo, and the rays' start below every surface.
+/// halo, and the rays' start below every surface. Throws Error when the chunk's tiles exceed `limits`
+/// (requireWithinLimits), or when the meshes, of any level, reach so far beyond the grid that a ray's
+/// float distances could not tell its samples apart.
 /// @param[in] meshes   every surface, in scene order
 /// @param[in] volumes  #volumes ≤ 64, each naming its bounding surfaces by index into `meshes`
 VoxeliseSetup planVoxelise(const std::vector<const SurfaceMesh*>& meshes, const std::vector<VolumeBounds>& volumes,
-                           const GridSpec& grid, const ChunkSpec& chunk);
+                           const GridSpec& grid, const ChunkSpec& chunk, const RunLimits& limits = {});
 
 /// Counters of one voxelisation.
 struct VoxeliseStatistics {
@@ -55,9 +58,9 @@ struct VoxeliseStatistics {
 ///
 /// Rays run along the grid axis with the most voxels, one per line of samples (n per voxel along each
 /// of the two other axes), and each sample's enclosing volumes follow from the parity of crossings
-/// before it, or, for the surfaces in setup.windings, from their winding numbers (WindingSamples.h); LevelRules give its owners and weights (equation 1), summed per voxel in a fixed order
-/// (equation 2). Work is split per column of tiles along the ray axis (TBB, any thread count, same
-/// bits). Then elements and nodes are numbered in tile order.
+/// before it, or, for the surfaces in setup.windings, from their winding numbers (WindingSamples.h); LevelRules give
+/// its owners and weights (equation 1), summed per voxel in a fixed order (equation 2). Work is split per column of
+/// tiles along the ray axis (TBB, any thread count, same bits). Then elements and nodes are numbered in tile order.
 /// @param[in]  scene   the surfaces, indexed as in setup.surfaceVolumes
 /// @param[in]  rules   level rules over setup.volumeNames
 /// @param[out] stats   counters and phase times, if not null

@@ -1,34 +1,30 @@
 #include "hexflesh/stage/StageCache.h"
 
-#include <fmt/core.h>
-
-#include <fstream>
-#include <nlohmann/json.hpp>
-
-#include "hexflesh/util/AtomicOutput.h"
-#include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
+#include "hexflesh/util/StageManifest.h"
 
 namespace hexflesh {
 
 StageCache::StageCache(std::filesystem::path folder, std::string stage, std::string key)
     : folder_(std::move(folder)), stage_(std::move(stage)), key_(std::move(key)) {}
 
-std::filesystem::path StageCache::manifestPath() const { return folder_ / (stage_ + ".manifest.json"); }
+std::filesystem::path StageCache::manifestPath() const { return stageManifestPath(folder_, stage_); }
 
-bool StageCache::upToDate() const {
-  std::ifstream in(manifestPath());
-  if (!in) return false;
-  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (manifest.is_discarded() || !manifest.is_object() || manifest.value("key", "") != key_) return false;
-  if (!manifest.contains("outputs") || !manifest["outputs"].is_array()) return false;
-  for (const auto& output : manifest["outputs"])
-    if (!output.is_string() || !std::filesystem::exists(folder_ / output.get<std::string>())) return false;
-  return true;
+bool StageCache::upToDate(std::string* why) const {
+  const std::optional<StageManifest> manifest = readStageManifest(folder_, stage_);
+  if (!manifest || manifest->key != key_) return false;
+  const std::optional<std::string> mismatch = outputMismatch(folder_, *manifest);
+  if (mismatch && why) *why = *mismatch;
+  return !mismatch;
 }
 
 bool StageCache::skipRun(bool force) const {
-  if (force || !upToDate()) return false;
+  if (force) return false;
+  std::string why;
+  if (!upToDate(&why)) {
+    if (!why.empty()) logInfo("{} in {}: running again", why, folder_.string());
+    return false;
+  }
   logInfo("up to date in {} (inputs unchanged); nothing to do, --force redoes it", folder_.string());
   return true;
 }
@@ -39,14 +35,7 @@ void StageCache::invalidate() const {
 }
 
 void StageCache::record(const std::vector<std::string>& outputs) const {
-  const nlohmann::json manifest = {{"stage", stage_}, {"key", key_}, {"outputs", outputs}};
-  AtomicOutput output;
-  {
-    std::ofstream out(output.add(manifestPath()));
-    out << manifest.dump(2) << '\n';
-    if (!out) throw Error(fmt::format("{}: cannot write", manifestPath().string()));
-  }
-  output.commit();
+  writeStageManifest(folder_, stage_, key_, outputs);
 }
 
 }  // namespace hexflesh

@@ -1,18 +1,11 @@
 #include "hexflesh/stage/StageReport.h"
 
-#include <fmt/core.h>
-
-#include <fstream>
-
-#include "hexflesh/util/Error.h"
-#include "hexflesh/util/Log.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 
 void writeStageReport(AtomicOutput& output, const std::filesystem::path& path, const nlohmann::json& report) {
-  std::ofstream out(output.add(path));
-  out << report.dump(2) << '\n';
-  if (!out) throw Error(fmt::format("{}: cannot write the report", path.string()));
+  writeTextFile(output.add(path), report.dump(2) + "\n");
 }
 
 }  // namespace hexflesh

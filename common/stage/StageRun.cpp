@@ -5,6 +5,7 @@
 
 #include "hexflesh/stage/StageReport.h"
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 
@@ -17,8 +18,19 @@ StageRun::StageRun(std::string stage, const StageOptions& options)
       threadLimit_(options.limitThreads()),
       force_(options.force) {}
 
+StageRun::~StageRun() {
+  if (finished_ || !lock_) return;
+  const std::filesystem::path created = lock_->createdFolder();
+  output_.discard();  // before the lock goes: the next run must not find them
+  lock_.reset();
+  removeEmptyFolders(folder_, created);
+}
+
 bool StageRun::skip(std::string key) {
   if (cache_) throw Error(fmt::format("{}: the run's key was given twice", stage_));
+  lock_ = std::make_unique<StageLock>(folder_, stage_);
+  if (const int removed = removeStaleTemporaries(folder_))
+    logInfo("removed {} temporary file(s) that killed runs left in {}", removed, folder_.string());
   cache_.emplace(folder_, stage_, std::move(key));
   return cache_->skipRun(force_);
 }
@@ -62,6 +74,7 @@ void StageRun::finish(nlohmann::json fields, const std::function<void(const nloh
   output_.commit();
   outputs_.push_back(name);
   cache().record(outputs_);
+  finished_ = true;
 }
 
 }  // namespace hexflesh

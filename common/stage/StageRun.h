@@ -16,6 +16,7 @@
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Log.h"
+#include "hexflesh/util/StageLock.h"
 
 namespace hexflesh {
 
@@ -38,9 +39,16 @@ class StageRun {
  public:
   /// Starts a run of `stage` (its name: "layers") in options.folder(): its clock and thread limit.
   StageRun(std::string stage, const StageOptions& options);
+  /// A run that did not finish lets go of its lock and takes away the folders it made, if empty.
+  ~StageRun();
+  StageRun(const StageRun&) = delete;
+  StageRun& operator=(const StageRun&) = delete;
 
   /// Takes the run's cache key and says whether the run stops here: its outputs are current and
-  /// --force was not given (it says so). Call once, before anything else of the run but chunk().
+  /// --force was not given (it says so). Call once, before anything else of the run but chunk(). It
+  /// first takes the folder's lock for this stage (StageLock: waiting while another run of the stage
+  /// writes there, failing at once where the folder cannot be written) and removes what killed runs
+  /// left (removeStaleTemporaries).
   bool skip(std::string key);
 
   const std::filesystem::path& folder() const { return folder_; }
@@ -95,11 +103,13 @@ class StageRun {
   std::filesystem::path folder_;
   std::unique_ptr<tbb::global_control> threadLimit_;
   bool force_;
+  std::unique_ptr<StageLock> lock_;
   std::optional<StageCache> cache_;
   Stopwatch total_;
   std::unique_ptr<Stopwatch> write_;
   AtomicOutput output_;
   std::vector<std::string> outputs_;
+  bool finished_ = false;
   nlohmann::json seconds_ = nlohmann::json::object();
 };
 

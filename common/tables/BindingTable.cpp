@@ -5,6 +5,7 @@
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/StageManifest.h"
 
 namespace hexflesh {
 namespace {
@@ -84,6 +85,7 @@ Binding readCurrentBinding(const std::filesystem::path& folder, const std::strin
   const std::filesystem::path file = folder / "binding.h5";
   if (!std::filesystem::exists(file))
     throw Error(fmt::format("{}: missing; run hexflesh-bind with the same --model and --work first", file.string()));
+  requireRecordedOutput(file, "bind");
   Provenance provenance;
   Binding binding = readBinding(file, &provenance);
   if (provenance.inputHash != bindKey)

@@ -29,6 +29,10 @@ void writeBoundaryNodes(const std::filesystem::path& path, const VoxelModel& mod
   for (const auto& g : spec.rigidRegions) regions.push_back(g.name);
   file.createGroup("rigid_regions");
   file.writeStrings("rigid_regions/names", regions);
+  std::vector<std::string> anchors;
+  for (const auto& a : spec.elasticAnchors) anchors.push_back(a.region.name);
+  file.createGroup("elastic_anchors");
+  file.writeStrings("elastic_anchors/names", anchors);
 
   const std::uint64_t count = model.nodeIndex.size();
   file.write("nodes/index", reinterpret_cast<const std::int32_t*>(model.nodeIndex.data()), 3 * count, {count, 3});
@@ -37,6 +41,8 @@ void writeBoundaryNodes(const std::filesystem::path& path, const VoxelModel& mod
   file.write("nodes/restriction", nodes.restriction, {count});
   file.write("nodes/rigid_region", nodes.rigidRegion, {count});
   file.write("nodes/signed_distance", nodes.signedDistance, {count});
+  file.write("nodes/anchor", nodes.anchor, {count});
+  file.write("nodes/anchor_stiffness", nodes.anchorStiffness, {count});
   file.close();
 }
 
@@ -52,6 +58,7 @@ BoundaryTable readBoundaryTable(const TableFile& file) {
     table.restrictionKind.push_back(kind == 1 ? RestrictionKind::Rigid : RestrictionKind::Sliding);
   }
   table.rigidRegionNames = file.readStrings("rigid_regions/names");
+  table.anchorNames = file.readStrings("elastic_anchors/names");
   table.nodeIndex = readIndexRows(file, "nodes/index");
   const std::size_t count = table.nodeIndex.size();
   BoundaryNodes& nodes = table.nodes;
@@ -60,6 +67,8 @@ BoundaryTable readBoundaryTable(const TableFile& file) {
   nodes.restriction = readColumn<std::int32_t>(file, "nodes/restriction", count);
   nodes.rigidRegion = readColumn<std::int32_t>(file, "nodes/rigid_region", count);
   nodes.signedDistance = readColumn<double>(file, "nodes/signed_distance", count);
+  nodes.anchor = readColumn<std::int32_t>(file, "nodes/anchor", count);
+  nodes.anchorStiffness = readColumn<double>(file, "nodes/anchor_stiffness", count);
   const auto fail = [&](std::size_t n, const std::string& what) {
     throw Error(fmt::format("{}: node {}: {}", file.path().string(), n, what));
   };
@@ -82,6 +91,13 @@ BoundaryTable readBoundaryTable(const TableFile& file) {
       fail(n, "nodes/signed_distance is not finite");
     if (kind == NodeKind::Rigid && region < 0 && !onSurfaceOf(restriction, RestrictionKind::Rigid))
       fail(n, "rigid, but neither a rigid region nor a rigid surface holds it");
+    const std::int32_t anchor = nodes.anchor[n];
+    const double stiffness = nodes.anchorStiffness[n];
+    if (anchor < -1 || anchor >= std::int32_t(table.anchorNames.size()))
+      fail(n, fmt::format("nodes/anchor is {}", anchor));
+    if (anchor >= 0 ? !(stiffness > 0 && std::isfinite(stiffness)) : stiffness != 0)
+      fail(n, fmt::format("nodes/anchor_stiffness is {} for nodes/anchor {}", stiffness, anchor));
+    if (anchor >= 0 && kind == NodeKind::Rigid) fail(n, "rigid, but an elastic anchor holds it too");
     nodes.kind.push_back(kind);
   }
   return table;

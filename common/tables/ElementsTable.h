@@ -19,7 +19,16 @@ void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model,
 /// elements' nodes and the node table.
 enum class VoxelTables { All, WithoutNodes };
 
-/// Reads elements.h5 back. Throws Error naming the file and the table when it is missing or malformed.
+/// Throws Error naming `path` and the dataset unless `model` is a voxel model as voxelise writes it:
+/// its boxes inside the grid's tiles, every voxel inside its box and in tile order, every index
+/// (voxels/element, elements/voxel, elements/nodes) inside the table it points into and pointing back,
+/// every element's nodes at its voxel's corners, weights in [0, 1]. Cheap (linear in the tables), so
+/// that a table damaged after its checksum was taken, or made by another program, is refused before
+/// a stage indexes with it.
+void validateVoxelModel(const VoxelModel& model, const std::filesystem::path& path, VoxelTables tables);
+
+/// Reads elements.h5 back and validates it (validateVoxelModel). Throws Error naming the file and the table when it is
+/// missing or malformed.
 VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provenance = nullptr,
                           VoxelTables tables = VoxelTables::All);
 

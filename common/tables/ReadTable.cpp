@@ -2,6 +2,7 @@
 
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/Provenance.h"
+#include "hexflesh/util/StageManifest.h"
 
 namespace hexflesh {
 
@@ -27,6 +28,7 @@ TableFile openCurrentTable(const std::filesystem::path& folder, const TableForma
   if (!std::filesystem::exists(path))
     throw Error(fmt::format("{}: missing; run hexflesh-{} with the same --model and --work first", path.string(),
                             format.stage));
+  requireRecordedOutput(path, format.stage);
   TableFile file(path, TableFile::Mode::Read);
   requireTableFormat(file, format);
   const Provenance provenance = readProvenance(file);

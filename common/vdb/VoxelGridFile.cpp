@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/vdb/WriteGridFile.h"
 
 namespace hexflesh {
 namespace {
@@ -74,14 +75,7 @@ void writeVoxelGrids(const std::filesystem::path& path, const VoxelModel& model,
     return v >= 0;
   }));
   for (auto& grid : grids) grid->insertMeta("input_hash", openvdb::StringMetadata(inputHash));
-  try {
-    openvdb::io::File file(path.string());
-    file.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK | openvdb::io::COMPRESS_BLOSC);
-    file.write(grids);
-    file.close();
-  } catch (const openvdb::Exception& error) {
-    throw Error(fmt::format("{}: cannot write grids: {}", path.string(), error.what()));
-  }
+  writeGridFile(path, grids, openvdb::io::COMPRESS_ACTIVE_MASK | openvdb::io::COMPRESS_BLOSC);
 }
 
 }  // namespace hexflesh

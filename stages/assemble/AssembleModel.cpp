@@ -165,6 +165,7 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
       slidingPoints[std::size_t(surface)].push_back(model.nodePosition[n]);
     }
   }
+  if (!table.anchorNames.empty()) s.elasticAnchorStiffness = table.nodes.anchorStiffness;
   const auto& size = s.frame.voxelSize;
   const double edge = std::min({size[0], size[1], size[2]});
   for (std::size_t i = 0; i < slidingPoints.size(); ++i)

@@ -6,13 +6,16 @@
 #include <tbb/parallel_for.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <numeric>
 #include <tuple>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 namespace {
@@ -48,7 +51,7 @@ void appendIds(fmt::memory_buffer& out, const std::vector<std::int32_t>& ids) {
 class Output {
  public:
   explicit Output(const std::filesystem::path& path) : path_(path), file_(std::fopen(path.c_str(), "wb")) {
-    if (!file_) throw Error(fmt::format("{}: cannot write", path.string()));
+    if (!file_) throw Error(describeWriteFailure(path, errno));
   }
   ~Output() {
     if (file_) std::fclose(file_);
@@ -58,18 +61,20 @@ class Output {
   void close() {
     const int status = std::fclose(file_);
     file_ = nullptr;
-    if (status != 0 || failed_) throw Error(fmt::format("{}: cannot write", path_.string()));
+    if (status != 0 && !failed_) failed_ = true, error_ = errno;
+    if (failed_) throw Error(describeWriteFailure(path_, error_));
   }
   std::int64_t bytes() const { return bytes_; }
 
  private:
   void put(const char* data, std::size_t size) {
-    if (std::fwrite(data, 1, size, file_) != size) failed_ = true;
+    if (!failed_ && std::fwrite(data, 1, size, file_) != size) failed_ = true, error_ = errno;
     bytes_ += std::int64_t(size);
   }
   std::filesystem::path path_;
   std::FILE* file_;
   bool failed_ = false;
+  int error_ = 0;
   std::int64_t bytes_ = 0;
 };
 
@@ -168,6 +173,28 @@ InpStatistics writeModelInp(const std::filesystem::path& path, const AssembledMo
     for (const auto& set : rigidSets) fmt::format_to(std::back_inserter(boundary), "{}, 1, 3\n", set);
   }
   out.put(boundary);
+
+  // Elastic anchors: grounded springs (SPRING1) on each anchored node's three directions, one
+  // element set per distinct stiffness, numbered after the hexahedra.
+  std::map<double, std::vector<std::int32_t>> anchored;
+  for (std::size_t i = 0; i < s.elasticAnchorStiffness.size(); ++i)
+    if (s.elasticAnchorStiffness[i] > 0) anchored[s.elasticAnchorStiffness[i]].push_back(std::int32_t(i));
+  fmt::memory_buffer springs;
+  std::size_t nextElement = e + 1, set = 0;
+  for (const auto& [stiffness, ids] : anchored) {
+    ++set;
+    for (int dof = 1; dof <= 3; ++dof) {
+      fmt::format_to(std::back_inserter(springs), "*ELEMENT, TYPE=SPRING1, ELSET=ANCHOR_{}_{}\n", set, dof);
+      for (const std::int32_t id : ids) fmt::format_to(std::back_inserter(springs), "{}, {}\n", nextElement++, id + 1);
+      fmt::format_to(std::back_inserter(springs), "*SPRING, ELSET=ANCHOR_{}_{}\n{}\n{}\n", set, dof, dof, stiffness);
+    }
+  }
+  if (!anchored.empty())
+    out.put(fmt::format("** Elastic anchors: {} nodes on grounded springs (N/mm), in {} stiffness sets.\n",
+                        std::accumulate(anchored.begin(), anchored.end(), std::size_t{0},
+                                        [](std::size_t sum, const auto& entry) { return sum + entry.second.size(); }),
+                        anchored.size()));
+  out.put(springs);
 
   const double g = std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] + gravity[2] * gravity[2]);
   std::string step = "*STEP, NLGEOM\n*STATIC\n1., 1.\n";

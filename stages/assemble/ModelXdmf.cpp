@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 namespace {
@@ -110,9 +111,7 @@ void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name
   xml += attribute(h5, "restriction", "Scalar", "Node", {"/display/nodes/restriction", rows(n), "Int", 4});
   xml += "    </Grid>\n  </Domain>\n</Xdmf>\n";
 
-  std::ofstream out(path);
-  out << xml;
-  if (!out) throw Error(fmt::format("{}: cannot write", path.string()));
+  writeTextFile(path, xml);
 }
 
 }  // namespace hexflesh

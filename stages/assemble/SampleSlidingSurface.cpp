@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/StageManifest.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
 
 namespace hexflesh {
@@ -23,6 +24,7 @@ solver::SlidingSurfaceGrid sampleSlidingSurface(const std::filesystem::path& pat
   if (!std::filesystem::exists(path))
     throw Error(
         fmt::format("{}: missing; run hexflesh-boundary with the same --model and --work first", path.string()));
+  requireRecordedOutput(path, "boundary");
   initialiseOpenVdb();
   openvdb::FloatGrid::Ptr grid;
   try {

@@ -25,6 +25,7 @@
 #include "hexflesh/util/Hash.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
+#include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
 namespace {
@@ -130,14 +131,8 @@ int runAssemble(const AssembleStageOptions& options) {
   run.finish(std::move(fields), [&](const nlohmann::json& report) {
     const nlohmann::json summary = summariseStages(folder, stages, figures, report);
     table = summaryMarkdown(summary);
-    {
-      std::ofstream out(run.output("summary.json"));
-      out << summary.dump(2) << '\n';
-      if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.json").string()));
-    }
-    std::ofstream out(run.output("summary.md"));
-    out << table;
-    if (!out) throw Error(fmt::format("{}: cannot write", (folder / "summary.md").string()));
+    writeTextFile(run.output("summary.json"), summary.dump(2) + "\n");
+    writeTextFile(run.output("summary.md"), table);
   });
   logInfo(
       "{} nodes ({} rigid, {} sliding), {} elements, {} fibres, {} bound vertices in {:.3f} s; peak memory {:.0f} MB; "

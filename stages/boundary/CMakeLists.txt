@@ -1,7 +1,8 @@
-# hexflesh_boundary: rigid and sliding nodes from restricting surfaces and rigid regions, and the
+# hexflesh_boundary: rigid, sliding and anchored nodes from restricting surfaces, rigid regions and elastic
+# anchors, and the
 # sliding surfaces' distance grids (paper section 4.4).
 hexflesh_add_library(hexflesh_boundary FOLDER boundary
-  SOURCES NodeNormals.cpp RestrictNodes.cpp SlidingDistanceGrid.cpp SurfaceProximity.cpp
+  SOURCES AnchorNodes.cpp NodeNormals.cpp RestrictNodes.cpp SlidingDistanceGrid.cpp SurfaceProximity.cpp
   PUBLIC hexflesh_inputs hexflesh_tables hexflesh_scene
   PRIVATE hexflesh_sampling hexflesh_vdb embree OpenVDB::openvdb)
 add_executable(hexflesh-boundary main.cpp)

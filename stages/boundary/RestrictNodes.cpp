@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hexflesh/boundary/AnchorNodes.h"
 #include "hexflesh/boundary/NodeNormals.h"
 #include "hexflesh/sampling/IntersectedVoxels.h"
 #include "hexflesh/scene/RayScene.h"
@@ -108,13 +109,8 @@ bool insideRegion(const RigidRegionSpec& region, const Eigen::Vector3d& p,
                   const std::vector<std::uint8_t>& insideSurface, std::size_t node) {
   switch (region.shape) {
     case RigidRegionSpec::Shape::InsideBox:
-      for (int a = 0; a < 3; ++a)
-        if (p[a] < region.boxMin[a] || p[a] > region.boxMax[a]) return false;
-      return true;
     case RigidRegionSpec::Shape::OutsideBox:
-      for (int a = 0; a < 3; ++a)
-        if (p[a] < region.boxMin[a] || p[a] > region.boxMax[a]) return true;
-      return false;
+      return boxRegionHolds(region, p);
     case RigidRegionSpec::Shape::InsideSurface:
       return insideSurface[node] != 0;
   }
@@ -285,6 +281,7 @@ BoundaryNodes restrictNodes(const VoxelModel& model, const BoundarySpec& spec, c
       }
     }
   });
+  counts.anchors = anchorNodes(model, spec, out);
 
   if (!stats) return out;
   for (const ThreadCounts& local : locals) addThreadCounts(local, counts);

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hexflesh/boundary/AnchorNodes.h"
 #include "hexflesh/boundary/SurfaceProximity.h"
 #include "hexflesh/inputs/BoundaryInputs.h"
 #include "hexflesh/model/ModelDescription.h"
@@ -34,6 +35,7 @@ struct RegionCounts {
 struct BoundaryStatistics {
   std::vector<RestrictionCounts> restrictions;  ///< #R
   std::vector<RegionCounts> regions;            ///< #G
+  std::vector<AnchorCounts> anchors;            ///< #A
   std::int64_t ownedNodes = 0, outermostNodes = 0, freeNodes = 0, rigidNodes = 0, slidingNodes = 0;
 };
 
@@ -51,7 +53,8 @@ struct BoundaryStatistics {
 /// RayScene from the grid's x origin, so that chunks see the same crossings).
 /// A node takes, in order: the first rigid region, the first rigid surface, the first sliding
 /// surface that claims it (docs/formats.md). A sliding node records its signed distance to its
-/// surface (SurfaceProximity::closestPoint). Nodes not owned stay free.
+/// surface (SurfaceProximity::closestPoint). Nodes not owned stay free. Then the elastic anchors
+/// hold the outermost free and sliding nodes of their regions (anchorNodes).
 ///
 /// Every per-node result is a pure function of the inputs and the node's global index (the eight
 /// voxels around an owned node lie inside a chunk's box), so any thread count and any chunking give

@@ -9,6 +9,7 @@
 
 #include "hexflesh/util/Error.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
+#include "hexflesh/vdb/WriteGridFile.h"
 
 namespace hexflesh {
 
@@ -85,14 +86,7 @@ void writeSlidingDistanceGrid(const std::filesystem::path& path, const openvdb::
   openvdb::FloatGrid::Ptr copy = grid.deepCopy();
   copy->insertMeta("input_hash", openvdb::StringMetadata(inputHash));
   copy->insertMeta("band_width_mm", openvdb::DoubleMetadata(bandWidth));
-  try {
-    openvdb::io::File file(path.string());
-    openvdb::GridPtrVec grids{copy};
-    file.write(grids);
-    file.close();
-  } catch (const openvdb::Exception& error) {
-    throw Error(fmt::format("{}: cannot write the distance grid: {}", path.string(), error.what()));
-  }
+  writeGridFile(path, openvdb::GridPtrVec{copy});
 }
 
 }  // namespace hexflesh

@@ -1,5 +1,5 @@
-// hexflesh-boundary: rigid and sliding nodes from restricting surfaces and rigid regions (paper §4.4,
-// Figure 8).
+// hexflesh-boundary: rigid, sliding and elastically anchored nodes from restricting surfaces, rigid
+// regions and elastic anchors (paper §4.4, Figure 8).
 //
 //   hexflesh-boundary --model data/small/skin_block/model.yaml --work work/skin_block
 //
@@ -142,11 +142,31 @@ int runBoundary(const StageOptions& options) {
                        {"warnings", warnings}});
   }
 
+  nlohmann::json anchors = nlohmann::json::array();
+  for (std::size_t a = 0; a < spec.elasticAnchors.size(); ++a) {
+    const ElasticAnchorSpec& anchor = spec.elasticAnchors[a];
+    const AnchorCounts& c = stats.anchors[a];
+    std::vector<std::string> warnings;
+    if (c.nodes == 0)
+      warnings.push_back(fmt::format("elastic anchor '{}' holds no node: no exposed element face has all its corners "
+                                     "in its region",
+                                     anchor.region.name));
+    for (const auto& warning : warnings) logWarning("{}", warning);
+    anchors.push_back({{"name", anchor.region.name},
+                       {"shape", shapeName(anchor.region.shape)},
+                       {"stiffness_mpa_per_mm", anchor.stiffness},
+                       {"nodes", c.nodes},
+                       {"area_mm2", c.area},
+                       {"total_stiffness_n_per_mm", c.stiffness},
+                       {"warnings", warnings}});
+  }
+
   writeBoundaryNodes(run.output("boundary.h5"), model, spec, nodes, run.provenance());
   for (const auto& [index, grid] : grids)
     writeSlidingDistanceGrid(run.output(spec.restrictions[index].surface + ".sdf.vdb"), *grid, run.key(), band);
   run.finish({{"surfaces", surfaces},
               {"rigid_regions", regions},
+              {"elastic_anchors", anchors},
               {"distance_band_mm", band},
               {"counts",
                {{"nodes", model.nodeIndex.size()},
@@ -161,6 +181,9 @@ int runBoundary(const StageOptions& options) {
             stats.restrictions[r].restricted);
   for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g)
     logInfo("rigid region '{}': {} nodes", spec.rigidRegions[g].name, stats.regions[g].held);
+  for (std::size_t a = 0; a < spec.elasticAnchors.size(); ++a)
+    logInfo("elastic anchor '{}': {} nodes, {:.4g} mm² of faces, {:.4g} N/mm in all", spec.elasticAnchors[a].region.name,
+            stats.anchors[a].nodes, stats.anchors[a].area, stats.anchors[a].stiffness);
   logInfo("{} owned nodes: {} free, {} rigid, {} sliding, in {:.3f} s; peak memory {:.0f} MB; wrote {}",
           stats.ownedNodes, stats.freeNodes, stats.rigidNodes, stats.slidingNodes, run.seconds(),
           peakResidentBytes() / 1e6, run.folder().string());
@@ -173,8 +196,8 @@ int runBoundary(const StageOptions& options) {
 int main(int argc, char** argv) {
   hexflesh::StageOptions options;
   CLI::App app{
-      "Rigid and sliding nodes from the restricting surfaces and rigid regions of model.yaml's boundary:\n"
-      "section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes boundary.h5, one\n"
+      "Rigid, sliding and anchored nodes from the restricting surfaces, rigid regions and elastic anchors\n"
+      "of model.yaml's boundary: section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes boundary.h5, one\n"
       "<surface>.sdf.vdb per sliding surface and boundary.report.json."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);

@@ -4,11 +4,11 @@
 //
 // Reads the voxelise stage's elements.h5 from the work folder (or <work>/chunk-K-of-N/ with --chunk)
 // and writes fibres.h5 and fibres.report.json beside it; does nothing if they are up to date.
+#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <tbb/parallel_for.h>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/fibres/ComputeFibres.h"
@@ -36,7 +36,7 @@ struct FibresOptions : StageOptions {
 /// The harmonic field of a muscle with `fibres: harmonic`, on cells of the grid's smallest voxel edge,
 /// over the union of its volume's surfaces (what bounds it), between its two attachment regions.
 std::shared_ptr<const HarmonicFibreField> buildHarmonicField(const ModelDescription& description,
-                                                            const VoxeliseInputs& inputs, const MuscleVolume& muscle) {
+                                                             const VoxeliseInputs& inputs, const MuscleVolume& muscle) {
   const MuscleSpec& spec = *description.volumes[std::size_t(muscle.volume)].muscle;
   SurfaceMesh mesh;
   mesh.name = muscle.name;
@@ -76,10 +76,11 @@ void buildHarmonicFields(const ModelDescription& description, const VoxeliseInpu
   for (std::size_t m = 0; m < muscles.size(); ++m) {
     if (!muscles[m].harmonic) continue;
     const HarmonicFieldStatistics& s = muscles[m].harmonic->statistics();
-    logInfo("muscle '{}': harmonic field on {} cells of {:.3f} mm ({} at the origin, {} at the insertion, {} cut off) "
-            "in {} conjugate-gradient iterations, {:.2f} s",
-            muscles[m].name, s.cells, muscles[m].harmonic->spacing(), s.originCells, s.insertionCells,
-            s.unreachedCells, s.iterations, fieldSeconds[m]);
+    logInfo(
+        "muscle '{}': harmonic field on {} cells of {:.3f} mm ({} at the origin, {} at the insertion, {} cut off) "
+        "in {} conjugate-gradient iterations, {:.2f} s",
+        muscles[m].name, s.cells, muscles[m].harmonic->spacing(), s.originCells, s.insertionCells, s.unreachedCells,
+        s.iterations, fieldSeconds[m]);
     run.recordSeconds("harmonic_" + muscles[m].name, fieldSeconds[m]);
   }
 }
@@ -116,7 +117,7 @@ int runFibres(const FibresOptions& options) {
   const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description); });
   buildHarmonicFields(description, inputs, muscles, run);
   const RayScene scene(inputs.meshPointers());
-  VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk);
+  VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk, options.limits);
   const SurfaceWindings windings = run.time("windings", [&] { return buildSurfaceWindings(inputs); });
   setup.windings = &windings;
   std::vector<int> levels;

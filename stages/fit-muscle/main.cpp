@@ -12,9 +12,8 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
+#include "hexflesh/fit-muscle/CentreLineFile.h"
 #include "hexflesh/fit-muscle/CheckMuscleFit.h"
 #include "hexflesh/fit-muscle/NurbsFitMuscleShell.h"
 #include "hexflesh/fit-muscle/NurbsFitMuscleTube.h"
@@ -41,27 +40,6 @@ struct FitMuscleCommand {
   FitMuscleTubeOptions fit;
   FitMuscleShellOptions shell;
 };
-
-std::vector<Eigen::Vector3d> readCentreLine(const std::filesystem::path& path) {
-  std::ifstream input(path);
-  if (!input) throw Error(fmt::format("{}: cannot open the centre line file", path.string()));
-  std::vector<Eigen::Vector3d> points;
-  std::string line;
-  for (int number = 1; std::getline(input, line); ++number) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream words(line);
-    Eigen::Vector3d point;
-    if (!(words >> point.x())) continue;  // blank line
-    std::string rest;
-    if (!(words >> point.y() >> point.z()) || (words >> rest) || !point.allFinite())
-      throw Error(fmt::format("{}:{}: expected three numbers 'x y z' (mm)", path.string(), number));
-    points.push_back(point);
-  }
-  if (points.size() < 2)
-    throw Error(fmt::format("{}: a centre line needs at least 2 points, found {}", path.string(), points.size()));
-  return points;
-}
 
 MuscleAttachments findAttachments(const FitMuscleCommand& command, const SurfaceMesh& mesh) {
   MuscleAttachments attachments;

@@ -14,6 +14,7 @@
 
 #include "hexflesh/util/Error.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
+#include "hexflesh/vdb/WriteGridFile.h"
 
 namespace hexflesh {
 namespace {
@@ -496,13 +497,7 @@ void SkinDistance::write(const std::filesystem::path& path, const std::string& i
   copy->insertMeta("input_hash", openvdb::StringMetadata(inputHash));
   copy->insertMeta("band_width_mm", openvdb::DoubleMetadata(bandWidth_));
   grids.push_back(copy);
-  try {
-    openvdb::io::File file(path.string());
-    file.write(grids);
-    file.close();
-  } catch (const openvdb::Exception& error) {
-    throw Error(fmt::format("{}: cannot write the distance grid: {}", path.string(), error.what()));
-  }
+  writeGridFile(path, grids);
 }
 
 }  // namespace hexflesh

@@ -41,8 +41,9 @@ int runLayers(const StageOptions& options) {
 
   const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description); });
   const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });
-  VoxeliseSetup setup =
-      run.time("prepare", [&] { return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk); });
+  VoxeliseSetup setup = run.time("prepare", [&] {
+    return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk, options.limits);
+  });
   const SurfaceWindings windings = run.time("prepare", [&] { return buildSurfaceWindings(inputs); });
   setup.windings = &windings;
   std::vector<int> levels;

@@ -22,7 +22,9 @@
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
+#include "hexflesh/util/StageLock.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
+#include "hexflesh/vdb/WriteGridFile.h"
 
 namespace hexflesh {
 namespace {
@@ -75,12 +77,16 @@ std::vector<ChunkInput> chunkInputs(const ModelDescription& model, ChunkedStage 
     if (!std::filesystem::is_directory(chunk.folder))
       throw Error(fmt::format("{}: the chunk folder is missing; run hexflesh-{} --chunk {}/{} first", chunk.label, name,
                               k, request.chunks));
-    if (!StageCache(chunk.folder, name, chunk.key).upToDate())
+    std::string changed;  // which output no longer holds the bytes its run recorded
+    if (!StageCache(chunk.folder, name, chunk.key).upToDate(&changed))
       throw Error(
-          fmt::format("{}: no complete run of these inputs (the manifest {}.manifest.json is missing, lists "
-                      "a missing output, or was made from another model description, chunk count or "
-                      "program version); run hexflesh-{} --chunk {}/{} again",
-                      chunk.label, name, name, k, request.chunks));
+          changed.empty()
+              ? fmt::format("{}: no complete run of these inputs (the manifest {}.manifest.json is missing, or was "
+                            "made from another model description, chunk count or program version); run "
+                            "hexflesh-{} --chunk {}/{} again",
+                            chunk.label, name, name, k, request.chunks)
+              : fmt::format("{}: {}; run hexflesh-{} --chunk {}/{} again", chunk.label, changed, name, k,
+                            request.chunks));
     chunks.push_back(std::move(chunk));
   }
   return chunks;
@@ -157,16 +163,6 @@ openvdb::GridPtrVec mergeFloatGrids(const std::vector<ChunkInput>& chunks, const
     }
   }
   return openvdb::GridPtrVec(merged.begin(), merged.end());
-}
-
-void writeFloatGrids(const std::filesystem::path& path, const openvdb::GridPtrVec& grids) {
-  try {
-    openvdb::io::File file(path.string());
-    file.write(grids);
-    file.close();
-  } catch (const openvdb::Exception& error) {
-    throw Error(fmt::format("{}: cannot write the merged grids: {}", path.string(), error.what()));
-  }
 }
 
 /// The merged elements.h5 the later stages' merges map their rows through.
@@ -276,7 +272,7 @@ void mergeLayers(const ModelDescription& description, const MergeRequest& reques
   coverage.requireComplete("layers", "element(s)", indices);
   const Provenance provenance{"layers", kVersion, key, ""};
   writeLayerMaterials(output.add(request.work / "materials.h5"), model, setup, materials, provenance);
-  writeFloatGrids(output.add(request.work / "skin.sdf.vdb"), mergeFloatGrids(chunks, "skin.sdf.vdb", key));
+  writeGridFile(output.add(request.work / "skin.sdf.vdb"), mergeFloatGrids(chunks, "skin.sdf.vdb", key));
   logInfo("layers: {} elements from {} chunks", count, chunks.size());
 }
 
@@ -341,8 +337,7 @@ void mergeFibres(const ModelDescription& description, const MergeRequest& reques
 }
 
 void mergeBoundary(const ModelDescription& description, const MergeRequest& request,
-                   const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output,
-                   std::vector<std::string>& outputs) {
+                   const std::vector<ChunkInput>& chunks, const std::string& key, AtomicOutput& output) {
   const VoxelModel model = mergedVoxelModel(description, request);
   const auto rows = rowsByIndex(model.nodeIndex);
   const std::size_t count = model.nodeIndex.size();
@@ -352,6 +347,8 @@ void mergeBoundary(const ModelDescription& description, const MergeRequest& requ
   nodes.restriction.resize(count);
   nodes.rigidRegion.resize(count);
   nodes.signedDistance.resize(count);
+  nodes.anchor.resize(count);
+  nodes.anchorStiffness.resize(count);
   RowCoverage coverage(count);
   for (const ChunkInput& chunk : chunks) {
     const BoundaryTable table = readChunkTable(chunk, "boundary.h5", readBoundaryTable);
@@ -366,8 +363,11 @@ void mergeBoundary(const ModelDescription& description, const MergeRequest& requ
         nodes.restriction[row] = from.restriction[r];
         nodes.rigidRegion[row] = from.rigidRegion[r];
         nodes.signedDistance[row] = from.signedDistance[r];
+        nodes.anchor[row] = from.anchor[r];
+        nodes.anchorStiffness[row] = from.anchorStiffness[r];
       } else if (nodes.kind[row] != from.kind[r] || nodes.restriction[row] != from.restriction[r] ||
-                 nodes.rigidRegion[row] != from.rigidRegion[r] || nodes.signedDistance[row] != from.signedDistance[r]) {
+                 nodes.rigidRegion[row] != from.rigidRegion[r] || nodes.signedDistance[row] != from.signedDistance[r] ||
+                 nodes.anchor[row] != from.anchor[r] || nodes.anchorStiffness[row] != from.anchorStiffness[r]) {
         // Both chunks own an element around this node; the row is a function of the node's index
         // and the inputs, so a difference means the chunks were not computed alike.
         throw Error(fmt::format("{}: node ({}, {}, {}) differs from chunk {}'s row for it", chunk.label, index[r][0],
@@ -378,14 +378,26 @@ void mergeBoundary(const ModelDescription& description, const MergeRequest& requ
   coverage.requireComplete("boundary", "node(s)", model.nodeIndex);
   const Provenance provenance{"boundary", kVersion, key, ""};
   writeBoundaryNodes(output.add(request.work / "boundary.h5"), model, *description.boundary, nodes, provenance);
-  for (const std::string& name : slidingGridFiles(*description.boundary)) {
-    writeFloatGrids(output.add(request.work / name), mergeFloatGrids(chunks, name, key));
-    outputs.push_back(name);
-  }
+  for (const std::string& name : slidingGridFiles(*description.boundary))
+    writeGridFile(output.add(request.work / name), mergeFloatGrids(chunks, name, key));
   logInfo("boundary: {} nodes from {} chunks", count, chunks.size());
 }
 
 }  // namespace
+
+std::vector<std::string> stageOutputFiles(const ModelDescription& model, const std::string& stage) {
+  if (stage == "voxelise") return {"elements.h5", "voxels.vdb"};
+  if (stage == "layers") return {"materials.h5", "skin.sdf.vdb"};
+  if (stage == "fibres") return {"fibres.h5"};
+  if (stage == "boundary") {
+    std::vector<std::string> files = {"boundary.h5"};
+    for (const std::string& grid : slidingGridFiles(*model.boundary)) files.push_back(grid);
+    return files;
+  }
+  if (stage == "bind") return {"binding.h5"};
+  if (stage == "assemble") return {"model.h5", "model.xdmf", "model.inp"};
+  throw Error(fmt::format("no stage {}", stage));
+}
 
 std::vector<std::string> slidingGridFiles(const BoundarySpec& spec) {
   std::vector<std::string> files;
@@ -449,6 +461,10 @@ void mergeChunks(const ModelDescription& model, ChunkedStage stage, const MergeR
   if (request.chunks < 1)
     throw Error(fmt::format("stage {}: --chunks must be at least 1, not {}", name, request.chunks));
   const std::string key = chunkedStageKey(model, stage, ChunkSpec{}, request.fibresTolerance);
+  // The merged outputs are the stage's own in the work folder: an unchunked run of the stage and the
+  // merge take the same lock there.
+  const StageLock lock(request.work, name);
+  removeStaleTemporaries(request.work);
   const StageCache cache(request.work, name, key);
   if (!request.force && cache.upToDate()) {
     logInfo("{}: merged outputs in {} are up to date (inputs unchanged); nothing to do", name, request.work.string());
@@ -457,27 +473,22 @@ void mergeChunks(const ModelDescription& model, ChunkedStage stage, const MergeR
   const std::vector<ChunkInput> chunks = chunkInputs(model, stage, request);
   cache.invalidate();
   AtomicOutput output;
-  std::vector<std::string> outputs;
   switch (stage) {
     case ChunkedStage::Voxelise:
       mergeVoxelise(chunks, key, output, request.work);
-      outputs = {"elements.h5", "voxels.vdb"};
       break;
     case ChunkedStage::Layers:
       mergeLayers(model, request, chunks, key, output);
-      outputs = {"materials.h5", "skin.sdf.vdb"};
       break;
     case ChunkedStage::Fibres:
       mergeFibres(model, request, chunks, key, output);
-      outputs = {"fibres.h5"};
       break;
     case ChunkedStage::Boundary:
-      outputs = {"boundary.h5"};
-      mergeBoundary(model, request, chunks, key, output, outputs);
+      mergeBoundary(model, request, chunks, key, output);
       break;
   }
   output.commit();
-  cache.record(outputs);
+  cache.record(stageOutputFiles(model, name));
 }
 
 }  // namespace hexflesh

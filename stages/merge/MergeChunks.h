@@ -20,6 +20,9 @@ std::string stageName(ChunkedStage stage);
 /// The distance grid files the boundary stage writes beside boundary.h5: <surface>.sdf.vdb for each
 /// sliding surface of `spec`, in model.yaml order.
 std::vector<std::string> slidingGridFiles(const BoundarySpec& spec);
+/// The files a run of `stage` (a chunked stage, bind or assemble) leaves in its folder, manifest aside:
+/// what a merge records, and pipelines/Snakefile's OUTPUTS. Throws Error for another stage.
+std::vector<std::string> stageOutputFiles(const ModelDescription& model, const std::string& stage);
 /// The inverse of stageName; throws Error listing the stages for another name.
 ChunkedStage parseChunkedStage(const std::string& name);
 

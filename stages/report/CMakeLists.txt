@@ -1,6 +1,6 @@
 # hexflesh-report: pictures (VTK, off-screen) and an HTML page of a pipeline work folder (docs/report.md).
 # Debian's VTK 9.1 renders through X only (no EGL or OSMesa build), so the executable needs a display:
-# the pipeline runs it under `xvfb-run -a`. Without VTK the rest of the project still builds.
+# the pipeline runs it under a private Xvfb (pipelines/with-display.sh). Without VTK the rest of the project still builds.
 # VTK's config looks for TBB through TBBConfig.cmake, whose export set refuses to load when some of its
 # targets exist already: the root's find_package(TBB) (OpenVDB's FindTBB module) defined TBB::tbb,
 # tbbmalloc and tbbmalloc_proxy but not tbbbind_2_5, which nothing here links. An empty stand-in

@@ -15,6 +15,7 @@
 #include "hexflesh/tables/MaterialsTable.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
+#include "hexflesh/util/StageManifest.h"
 
 namespace hexflesh::report {
 namespace {
@@ -71,6 +72,7 @@ std::optional<SimulationFrames> readSimulation(const fs::path& work, const fs::p
                                                const solver::SolverModel& model) {
   const fs::path path = work / "sim" / "sim.h5";
   if (!fs::exists(path)) return std::nullopt;
+  requireRecordedOutput(path, "simulate");
   const TableFile sim(path, TableFile::Mode::Read);
   if (!sim.hasAttribute("/", "format") || sim.stringAttribute("/", "format") != "hexflesh-sim")
     throw Error(

@@ -486,7 +486,7 @@ void requireDisplay() {
   if (!display)
     throw Error(fmt::format(
         "no X display ({}): Debian's VTK 9.1 renders off-screen only through an X server; on a machine without a "
-        "display run it as `xvfb-run -a hexflesh-report ...` (Debian package xvfb)",
+        "display run it as `pipelines/with-display.sh hexflesh-report ...` (a private Xvfb, Debian package xvfb)",
         name && *name ? fmt::format("DISPLAY={} does not answer", name) : std::string("DISPLAY is not set")));
   XCloseDisplay(display);
 }

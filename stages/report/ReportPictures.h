@@ -19,7 +19,7 @@ struct PictureSize {
 std::vector<Vec3> categoryColours(const ElementCategories& categories);
 
 /// Throws Error unless an X display can be opened (DISPLAY set and a server answering), saying to run
-/// under `xvfb-run -a` (Debian package xvfb) on a machine without one.
+/// under `pipelines/with-display.sh` (a private Xvfb, Debian package xvfb) on a machine without one.
 void requireDisplay();
 
 /// The cut: every element the plane crosses as its cross-section, coloured by `categories`, with a

@@ -1,8 +1,8 @@
 // hexflesh-report: pictures and an HTML page of a pipeline work folder (docs/report.md).
 //
-// Sample runs (Debian's VTK renders through X; without a display, under xvfb-run):
-//   xvfb-run -a hexflesh-report --work work/skin_block
-//   xvfb-run -a hexflesh-report --work work/skin_block --cut-axis y --cut-at 30 --view 1,-1,1 --width 1600 --height
+// Sample runs (Debian's VTK renders through X; without a display, under a private Xvfb):
+//   pipelines/with-display.sh hexflesh-report --work work/skin_block
+//   pipelines/with-display.sh hexflesh-report --work work/skin_block --cut-axis y --cut-at 30 --view 1,-1,1 --width 1600 --height
 //   1200
 #include <CLI/CLI.hpp>
 
@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
         "Renders pictures of a hexflesh work folder off-screen and writes report.html beside them: a cut by material\n"
         "and by layer, fibre directions, restricted nodes, and the skin at rest and at the last frame coloured by\n"
         "von Mises stress, with the paper's Table 2 figures. Needs an X display (Debian's VTK 9.1 has no headless\n"
-        "build): run it as `xvfb-run -a hexflesh-report ...` on a machine without one. Units: mm, ms, MPa.\n"
+        "build): run it as `pipelines/with-display.sh hexflesh-report ...`\n"
+        "on a machine without one. Units: mm, ms, MPa.\n"
         "Details: docs/report.md.",
         "hexflesh-report"};
     app.add_option("--work", options.work, "the pipeline's work folder (model.h5, summary.json, sim/ ...)")->required();

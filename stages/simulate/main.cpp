@@ -6,7 +6,10 @@
 #include <CLI/CLI.hpp>
 
 #include "hexflesh/solver/Simulation.h"
+#include "hexflesh/util/AtomicOutput.h"
+#include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
+#include "hexflesh/util/StageLock.h"
 
 int main(int argc, char** argv) {
   return hexflesh::runMain("hexflesh-simulate", [&]() -> int {
@@ -36,6 +39,17 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_flag("--mass-scaling", options.massScaling,
                  "allow a time step above the critical one by scaling element densities (reported)");
+    app.add_flag("--gltf", options.exports.gltf,
+                 "also write surfaces/<name>.glb: the surface with one morph target per frame and an animation "
+                 "(glTF 2.0, for web pages, Unreal, game engines; docs/solver.md)");
+    app.add_flag("--gltf-stress-colours", options.exports.gltfStressColours,
+                 "with --gltf, colour the vertices by the last frame's von Mises stress of their element")
+        ->needs("--gltf");
+    app.add_option("--gltf-seconds-per-ms", options.exports.gltfSecondsPerMs,
+                   "with --gltf, seconds of animation per simulated ms (default 0.001: real time; 1 stretches "
+                   "a 12 ms contraction to 12 s)")
+        ->needs("--gltf")
+        ->check(CLI::PositiveNumber);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& error) {
@@ -46,6 +60,11 @@ int main(int argc, char** argv) {
     if (duration >= 0) options.duration = duration;
     if (frameEvery >= 0) options.frameInterval = frameEvery;
     if (timeStep >= 0) options.timeStep = timeStep;
+    // As every stage (docs/reliability.md): one run per work folder, the first thing it writes, and
+    // what killed runs left taken away.
+    const hexflesh::StageLock lock(options.work, "simulate");
+    if (const int removed = hexflesh::removeStaleTemporaries(options.work))
+      hexflesh::logInfo("removed {} temporary file(s) that killed runs left in {}", removed, options.work.string());
     runSimulation(options);
     return 0;
   });

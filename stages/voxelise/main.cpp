@@ -52,7 +52,8 @@ nlohmann::json meshReport(const ModelDescription& model, const VoxeliseInputs& i
 
 void logMeshReport(const VoxeliseInputs& inputs) {
   for (std::size_t s = 0; s < inputs.meshes.size(); ++s)
-    logInfo("surface '{}' ({}): {}", inputs.meshes[s].name, inputs.meshes[s].file.string(), inputs.defects[s].describe());
+    logInfo("surface '{}' ({}): {}", inputs.meshes[s].name, inputs.meshes[s].file.string(),
+            inputs.defects[s].describe());
   for (std::size_t v = 0; v < inputs.volumes.size(); ++v)
     logInfo("volume '{}': inside by {} ({})", inputs.volumes[v].name, insideTestName(inputs.volumeInside[v]),
             inputs.insideReason[v]);
@@ -86,11 +87,11 @@ int runVoxelise(const StageOptions& options) {
   const nlohmann::json meshes = meshReport(model, *inputs);
   auto scene = run.time("build_scene", [&] {
     auto built = std::make_unique<RayScene>(inputs->meshPointers());
-    setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk);
+    setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk, options.limits);
     return built;
   });
-  auto windings = run.time("build_windings",
-                           [&] { return std::make_unique<SurfaceWindings>(buildSurfaceWindings(*inputs)); });
+  auto windings =
+      run.time("build_windings", [&] { return std::make_unique<SurfaceWindings>(buildSurfaceWindings(*inputs)); });
   setup.windings = windings.get();
   logInfo("grid {} x {} x {} voxels of {} x {} x {} mm, {}^3 samples each; {} surfaces, {} triangles{}",
           setup.frame.voxels[0], setup.frame.voxels[1], setup.frame.voxels[2], setup.frame.voxelSize[0],

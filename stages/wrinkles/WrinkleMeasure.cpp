@@ -147,11 +147,14 @@ void requireSameTopology(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
     if (rest.triangles[t] != deformed.triangles[t]) throw mismatch(fmt::format("triangle {} differs", t));
 }
 
+void addTerrace(TerraceRelief& terraces, double relief);
+
 /// One sample of a profile that hit the rest surface.
 struct ProfileSample {
   double at;                  ///< coordinate along the profile's direction
   Eigen::Vector3d rest;       ///< rest position
   double normalDisplacement;  ///< (deformed − rest) · rest normal
+  double upDisplacement;      ///< (deformed − rest) · up (read on vertical profiles only)
   bool inRegion;              ///< whether a furrow here counts (the samples beyond only steady the low-pass)
 };
 
@@ -194,7 +197,8 @@ class ProfileSampler {
     // The outermost hit of a consistently oriented surface faces the ray's origin, so turning the normal
     // to face `outward` makes either orientation of the mesh read a bulge as positive.
     if (normal.dot(frame_.outward) < 0) normal = -normal;
-    return ProfileSample{at, restPoint, (deformedPoint - restPoint).dot(normal), inRegion};
+    const Eigen::Vector3d displacement = deformedPoint - restPoint;
+    return ProfileSample{at, restPoint, displacement.dot(normal), displacement.dot(frame_.up), inRegion};
   }
 
   /// Samples the line at `position` across, from `low` to `high` along the direction (vertical: along up),
@@ -207,7 +211,7 @@ class ProfileSampler {
     const int beyond = int(std::ceil(kLowPassReach * options_.lowPassSigma() / options_.spacing));
     std::vector<ProfileSample> stretch;
     const auto analyse = [&] {
-      if (stretch.size() >= 3) analyseStretch(stretch, profile, spacing);
+      if (stretch.size() >= 3) analyseStretch(vertical, stretch, profile, spacing);
       stretch.clear();
     };
     for (int j = -beyond; j < count + beyond; ++j) {
@@ -226,7 +230,7 @@ class ProfileSampler {
   }
 
  private:
-  void analyseStretch(const std::vector<ProfileSample>& stretch, WrinkleProfile& profile,
+  void analyseStretch(bool vertical, const std::vector<ProfileSample>& stretch, WrinkleProfile& profile,
                       ProfileSpacing& spacing) const {
     std::vector<double> arc(stretch.size(), 0.0), displacement(stretch.size());
     int inRegion = 0;
@@ -249,6 +253,14 @@ class ProfileSampler {
       // Band-pass: low-pass(short) − low-pass(window) = high-pass(window) − high-pass(short).
       const std::vector<double> shortRelief = highPassProfile(arc, displacement, options_.shortPassSigma());
       for (std::size_t j = 0; j < residual.size(); ++j) residual[j] -= shortRelief[j];
+      std::vector<double> height(stretch.size());
+      for (std::size_t j = 0; j < stretch.size(); ++j) height[j] = stretch[j].rest.dot(frame_.outward);
+      const std::vector<double> restRelief = highPassProfile(arc, height, options_.shortPassSigma());
+      for (std::size_t j = 0; j < stretch.size(); ++j)
+        if (stretch[j].inRegion) {
+          addTerrace(profile.restTerraces, restRelief[j]);
+          addTerrace(profile.motionTerraces, shortRelief[j]);
+        }
     }
     std::optional<double> previousArc;
     for (const ProfileDip& dip : findProfileDips(residual, options_.minDepth)) {
@@ -262,6 +274,42 @@ class ProfileSampler {
       }
       previousArc = at;
     }
+    if (vertical) addVerticalMotion(stretch, arc, profile);
+  }
+
+  /// Adds a stretch of a vertical profile (one with samples in the region) to its VerticalMotion. The
+  /// stretches come bottom to top and the samples of each too, so the first crossing found is the lowest.
+  void addVerticalMotion(const std::vector<ProfileSample>& stretch, const std::vector<double>& arc,
+                         WrinkleProfile& profile) const {
+    std::vector<double> up(stretch.size());
+    for (std::size_t j = 0; j < stretch.size(); ++j) up[j] = stretch[j].upDisplacement;
+    // The gross part is the window's low-pass (the signal less the window's high-pass), which leaves out
+    // what the furrow finder keeps: a furrow's own up-and-down relief then cannot make the motion change
+    // sign, and a linear trend stays exactly as it is.
+    const std::vector<double> relief = highPassProfile(arc, up, options_.lowPassSigma());
+    bool first = !profile.verticalMotion;
+    VerticalMotion& motion = first ? profile.verticalMotion.emplace() : *profile.verticalMotion;
+    std::optional<double> below;  // the gross motion at the previous sample, if that lies in the region too
+    for (std::size_t j = 0; j < stretch.size(); ++j) {
+      if (!stretch[j].inRegion) {
+        below.reset();
+        continue;
+      }
+      const double gross = up[j] - relief[j];
+      if (first) {
+        motion.bottom = motion.max = motion.min = gross;
+        first = false;
+      }
+      motion.top = gross;
+      motion.max = std::max(motion.max, gross);
+      motion.min = std::min(motion.min, gross);
+      if (below && *below > 0 && gross <= 0) {
+        ++motion.crossings;
+        if (!motion.convergence)
+          motion.convergence = stretch[j - 1].at + (stretch[j].at - stretch[j - 1].at) * *below / (*below - gross);
+      }
+      below = gross;
+    }
   }
 
   const SurfaceMesh& rest_;
@@ -272,12 +320,20 @@ class ProfileSampler {
   std::vector<Eigen::Vector3d> normals_;
 };
 
+void addTerrace(TerraceRelief& terraces, double relief) {
+  terraces.max = std::max(terraces.max, std::abs(relief));
+  terraces.sumOfSquares += relief * relief;
+  ++terraces.samples;
+}
+
 void summarise(WrinkleDirection& direction, const ProfileSpacing& spacing) {
   int withFurrow = 0;
   double depthSum = 0;
   for (const WrinkleProfile& profile : direction.profiles) {
     if (profile.stretches == 0) continue;
     ++direction.sampledProfiles;
+    direction.restTerraces.add(profile.restTerraces);
+    direction.motionTerraces.add(profile.motionTerraces);
     if (!profile.furrows.empty()) ++withFurrow;
     for (const Furrow& furrow : profile.furrows) {
       ++direction.furrows;
@@ -291,6 +347,22 @@ void summarise(WrinkleDirection& direction, const ProfileSpacing& spacing) {
   }
   if (direction.furrows > 0) direction.meanDepth = depthSum / direction.furrows;
   if (spacing.count > 0) direction.meanSpacing = spacing.sum / spacing.count;
+}
+
+/// The median convergence of the vertical profiles that have one, and its height in the region.
+void summariseVerticalMotion(WrinkleMeasurement& m) {
+  std::vector<double> convergences;
+  for (const WrinkleProfile& profile : m.vertical.profiles)
+    if (profile.verticalMotion && profile.verticalMotion->convergence)
+      convergences.push_back(*profile.verticalMotion->convergence);
+  VerticalMotionSummary& summary = m.verticalMotion;
+  summary.profiles = int(convergences.size());
+  if (convergences.empty()) return;
+  std::sort(convergences.begin(), convergences.end());
+  const std::size_t half = convergences.size() / 2;
+  summary.medianConvergence =
+      convergences.size() % 2 == 1 ? convergences[half] : (convergences[half - 1] + convergences[half]) / 2;
+  summary.medianFraction = (*summary.medianConvergence - m.upLow) / (m.upHigh - m.upLow);
 }
 
 /// The verdict of docs/wrinkles.md: furrows run horizontally when at least half of the vertical profiles
@@ -316,20 +388,41 @@ void judge(WrinkleMeasurement& m) {
   }
 }
 
-nlohmann::json directionJson(const WrinkleDirection& direction, const char* along, const char* across) {
+nlohmann::json optionalJson(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json();
+}
+
+nlohmann::json terraceJson(const TerraceRelief& terraces, const WrinkleOptions& options) {
+  if (!(options.minWavelength > 0)) return nlohmann::json();
+  return {{"max", terraces.max}, {"rms", terraces.rms()}};
+}
+
+nlohmann::json directionJson(const WrinkleDirection& direction, bool vertical, const WrinkleOptions& options) {
+  const char *along = vertical ? "up" : "across", *across = vertical ? "across" : "up";
   nlohmann::json profiles = nlohmann::json::array();
   for (const WrinkleProfile& p : direction.profiles) {
     nlohmann::json furrows = nlohmann::json::array();
     for (const Furrow& f : p.furrows)
       furrows.push_back(
           {{along, f.at}, {"arc", f.arc}, {"point", {f.point.x(), f.point.y(), f.point.z()}}, {"depth", f.depth}});
-    profiles.push_back({{across, p.position},
-                        {"samples", p.samples},
-                        {"stretches", p.stretches},
-                        {"sampled_length", p.sampledLength},
-                        {"max_normal_displacement", p.maxNormalDisplacement},
-                        {"furrow_count", p.furrows.size()},
-                        {"furrows", furrows}});
+    nlohmann::json profile = {{across, p.position},
+                              {"samples", p.samples},
+                              {"stretches", p.stretches},
+                              {"sampled_length", p.sampledLength},
+                              {"max_normal_displacement", p.maxNormalDisplacement},
+                              {"furrow_count", p.furrows.size()},
+                              {"furrows", furrows}};
+    if (vertical) {
+      const std::optional<VerticalMotion>& v = p.verticalMotion;
+      profile["vertical_motion"] = v ? nlohmann::json{{"convergence", optionalJson(v->convergence)},
+                                                      {"crossings", v->crossings},
+                                                      {"bottom", v->bottom},
+                                                      {"top", v->top},
+                                                      {"max", v->max},
+                                                      {"min", v->min}}
+                                     : nlohmann::json();
+    }
+    profiles.push_back(profile);
   }
   return {{"sampled_profiles", direction.sampledProfiles},
           {"furrows", direction.furrows},
@@ -337,7 +430,10 @@ nlohmann::json directionJson(const WrinkleDirection& direction, const char* alon
           {"share_with_furrow", direction.shareWithFurrow},
           {"mean_depth", direction.meanDepth},
           {"max_depth", direction.maxDepth},
-          {"mean_spacing", direction.meanSpacing ? nlohmann::json(*direction.meanSpacing) : nlohmann::json()},
+          {"mean_spacing", optionalJson(direction.meanSpacing)},
+          {"terraces",
+           {{"rest", terraceJson(direction.restTerraces, options)},
+            {"motion", terraceJson(direction.motionTerraces, options)}}},
           {"profiles", profiles}};
 }
 
@@ -378,6 +474,14 @@ namespace {
 /// The σ of the Gaussian low-pass that keeps half of a wave of this length: exp(−2π²σ²/λ²) = 1/2.
 double sigmaHalving(double wavelength) { return wavelength * std::sqrt(2.0 * std::log(2.0)) / (2.0 * M_PI); }
 }  // namespace
+
+double TerraceRelief::rms() const { return samples > 0 ? std::sqrt(sumOfSquares / samples) : 0.0; }
+
+void TerraceRelief::add(const TerraceRelief& other) {
+  max = std::max(max, other.max);
+  sumOfSquares += other.sumOfSquares;
+  samples += other.samples;
+}
 
 double WrinkleOptions::lowPassSigma() const { return sigmaHalving(window); }
 
@@ -493,6 +597,7 @@ WrinkleMeasurement measureWrinkles(const SurfaceMesh& rest, const SurfaceMesh& d
   }
   summarise(m.vertical, verticalSpacing);
   summarise(m.horizontal, horizontalSpacing);
+  summariseVerticalMotion(m);
   if (m.vertical.sampledProfiles == 0 && m.horizontal.sampledProfiles == 0)
     throw Error(
         fmt::format("{}: no profile hits the rest surface inside the region (across {:.6g} to {:.6g} mm, up "
@@ -522,8 +627,13 @@ nlohmann::json wrinkleMeasurementJson(const WrinkleMeasurement& m, const Wrinkle
             {"up", vectorJson(m.frame.up)},
             {"across", vectorJson(m.frame.across)}}},
           {"extent", {{"across", {m.acrossLow, m.acrossHigh}}, {"up", {m.upLow, m.upHigh}}}},
-          {"vertical", directionJson(m.vertical, "up", "across")},
-          {"horizontal", directionJson(m.horizontal, "across", "up")},
+          {"vertical", directionJson(m.vertical, true, options)},
+          {"horizontal", directionJson(m.horizontal, false, options)},
+          {"vertical_motion",
+           {{"sampled_profiles", m.vertical.sampledProfiles},
+            {"profiles_with_convergence", m.verticalMotion.profiles},
+            {"median_convergence", optionalJson(m.verticalMotion.medianConvergence)},
+            {"median_convergence_fraction", optionalJson(m.verticalMotion.medianFraction)}}},
           {"verdict", m.verdict},
           {"verdict_line", m.verdictLine}};
 }

@@ -80,6 +80,32 @@ struct Furrow {
   double depth;           ///< mm
 };
 
+/// The gross motion along `up` of one vertical profile (docs/wrinkles.md, "Vertical motion"): at each
+/// sample the displacement's part along the frame's up, (deformed − rest) · up, less what the window's
+/// high-pass keeps (values − highPassProfile(arc, values, lowPassSigma())), so that furrow-scale relief
+/// cannot make it change sign. Only samples inside the region count.
+struct VerticalMotion {
+  std::optional<double> convergence;  ///< the lowest up coordinate (frame coordinate, as Furrow::at) where the
+                                      ///< gross up-motion turns from positive below to zero or negative above,
+                                      ///< interpolated linearly between the two samples that bracket it, mm;
+                                      ///< none if it never does
+  int crossings = 0;                  ///< how many such turns the profile has
+  double bottom = 0, top = 0;         ///< the gross up-motion at the lowest and highest sample inside the region, mm
+  double max = 0, min = 0;            ///< its largest and smallest value inside the region, mm
+};
+
+/// The relief shorter than WrinkleOptions::minWavelength, the steps a surface bound to a voxel mesh
+/// shows (docs/wrinkles.md, "Terraces"): what the measure's short low-pass removes, the high-pass of σ =
+/// shortPassSigma(), over the samples inside the region. Sums, so that profiles and directions add up.
+struct TerraceRelief {
+  double max = 0;           ///< largest |relief|, mm
+  double sumOfSquares = 0;  ///< of the relief, mm²
+  int samples = 0;
+  /// Root mean square over the samples, mm (0 if none).
+  double rms() const;
+  void add(const TerraceRelief& other);
+};
+
 /// One profile line and what was found on it.
 struct WrinkleProfile {
   double position = 0;               ///< the line's coordinate across its direction (across for vertical profiles), mm
@@ -88,6 +114,10 @@ struct WrinkleProfile {
   double sampledLength = 0;          ///< rest arc length of the stretches inside the region, mm
   double maxNormalDisplacement = 0;  ///< largest |normal displacement| inside the region, before the high-pass, mm
   std::vector<Furrow> furrows;
+  std::optional<VerticalMotion> verticalMotion;  ///< on vertical profiles with at least one stretch only
+  // With minWavelength > 0 only: the rest surface's own terraces (its height along outward), and those
+  // of the normal displacement (the steps the motion adds).
+  TerraceRelief restTerraces, motionTerraces;
 };
 
 /// The profiles of one direction and their summary.
@@ -95,10 +125,19 @@ struct WrinkleDirection {
   std::vector<WrinkleProfile> profiles;
   int sampledProfiles = 0;  ///< profiles with at least one stretch (the summary is over these)
   int furrows = 0;
-  double meanFurrows = 0;              ///< furrows per sampled profile
-  double shareWithFurrow = 0;          ///< fraction of sampled profiles with at least one furrow
-  double meanDepth = 0, maxDepth = 0;  ///< over all furrows, mm (0 if none)
-  std::optional<double> meanSpacing;   ///< mean arc distance between successive furrows of a stretch, mm
+  double meanFurrows = 0;                      ///< furrows per sampled profile
+  double shareWithFurrow = 0;                  ///< fraction of sampled profiles with at least one furrow
+  double meanDepth = 0, maxDepth = 0;          ///< over all furrows, mm (0 if none)
+  std::optional<double> meanSpacing;           ///< mean arc distance between successive furrows of a stretch, mm
+  TerraceRelief restTerraces, motionTerraces;  ///< over the sampled profiles (with minWavelength > 0)
+};
+
+/// Where the vertical profiles' gross up-motion changes sign, over the sampled vertical profiles: the
+/// "line of convergence" of the forehead, below which the frontalis pulls the skin up and above which down.
+struct VerticalMotionSummary {
+  int profiles = 0;                         ///< sampled vertical profiles with a convergence
+  std::optional<double> medianConvergence;  ///< the median of their convergence coordinates, mm (none if none)
+  std::optional<double> medianFraction;     ///< its height in the region: (median − upLow)/(upHigh − upLow)
 };
 
 /// What the measure found: vertical profiles run along `up` (they cross horizontal furrows), horizontal
@@ -107,6 +146,7 @@ struct WrinkleMeasurement {
   WrinkleFrame frame;
   double acrossLow = 0, acrossHigh = 0, upLow = 0, upHigh = 0;  ///< the region in frame coordinates, mm
   WrinkleDirection vertical, horizontal;
+  VerticalMotionSummary verticalMotion;
   std::string verdict;      ///< "horizontal_furrows", "vertical_furrows", "mixed_furrows" or "no_furrows"
   std::string verdictLine;  ///< one sentence saying so, with the numbers
 };
@@ -114,7 +154,8 @@ struct WrinkleMeasurement {
 /// Measures the furrows a deformation made on a surface (docs/wrinkles.md): casts profiles against
 /// `outward` onto the rest surface (over the region and 5σ beyond it where the surface goes on, so that
 /// the low-pass sees past the region's edge), carries each hit's barycentric coordinates to the deformed
-/// surface, high-passes the displacement along the rest normal and counts the dips inside the region.
+/// surface, high-passes the displacement along the rest normal and counts the dips inside the region; on
+/// vertical profiles it also low-passes the displacement along up and finds where it changes sign.
 /// @param[in] rest      rest surface; consistently oriented (either way)
 /// @param[in] deformed  the same surface deformed: same vertices, in the same order, and the same triangles
 /// @param[in] options   checked first

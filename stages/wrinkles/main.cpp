@@ -5,7 +5,8 @@
 //   hexflesh-wrinkles --rest $s/skin_top_00000.obj --deformed $s/skin_top_00040.obj
 //                     --outward 0,-1,0 --up 0,0,1 --output wrinkles.json
 //
-// Prints one line per profile and a verdict, and writes the whole measurement as JSON.
+// Prints one line per profile, where the skin's gross vertical motion changes sign, and a verdict, and
+// writes the whole measurement as JSON.
 #include <CLI/CLI.hpp>
 
 #include <cctype>
@@ -72,6 +73,21 @@ void printDirection(const char* title, const char* across, const WrinkleDirectio
              direction.meanFurrows, 100 * direction.shareWithFurrow, direction.meanDepth, direction.maxDepth);
 }
 
+/// Where the vertical profiles' gross motion turns from up (below) to down (above), in one line.
+void printVerticalMotion(const WrinkleMeasurement& m) {
+  const VerticalMotionSummary& v = m.verticalMotion;
+  if (v.profiles == 0) {
+    fmt::print(
+        "vertical motion: does not change sign from up (below) to down (above) on any of the {} vertical profiles\n",
+        m.vertical.sampledProfiles);
+    return;
+  }
+  fmt::print(
+      "vertical motion: changes sign from up (below) to down (above) on {} of {} vertical profiles, median at "
+      "{:.1f} mm along up ({:.0f}% of the region's height, {:.1f} to {:.1f} mm)\n",
+      v.profiles, m.vertical.sampledProfiles, *v.medianConvergence, 100 * *v.medianFraction, m.upLow, m.upHigh);
+}
+
 /// A frame of the simulation (OBJ) as written, vertex for vertex; other formats through the mesh loader.
 SurfaceMesh loadFrame(const std::filesystem::path& path, const std::string& name) {
   std::string extension = path.extension().string();
@@ -110,6 +126,7 @@ int runWrinkles(WrinklesCommand& command) {
 
   printDirection("vertical", "across", measurement.vertical);
   printDirection("horizontal", "up", measurement.horizontal);
+  printVerticalMotion(measurement);
   fmt::print("verdict: {}\n", measurement.verdictLine);
   logInfo("wrote {} in {:.2f} s", command.output.string(), total.seconds());
   return 0;

@@ -442,6 +442,8 @@ TEST_F(AssembleSkinBlock, RefusesTablesMadeFromOtherInputs) {
   binding.surfaces.push_back(binding.surfaces.front());
   binding.surfaces.back().mesh.name = "skin_copy";
   writeBinding(other / "binding.h5", binding, provenance);
+  expectRefused(other, {"binding.h5", "its bytes differ", "hexflesh-bind again"});
+  test::recordOutputsAgain(other, "bind");
   expectRefused(other, {"binding.h5", "skin_copy", "visual_surfaces"});
 }
 
@@ -457,19 +459,22 @@ TEST_F(AssembleSkinBlock, RefusesABoundaryTableOfOtherNodes) {
     TableFile out(rewritten, TableFile::Mode::Create);
     for (const char* attribute : {"format", "stage", "program_version", "input_hash", "chunk"})
       out.setAttribute("/", attribute, in.stringAttribute("/", attribute));
-    out.setAttribute("/", "format_version", std::int64_t{1});
+    out.setAttribute("/", "format_version", in.intAttribute("/", "format_version").at(0));
     writeGridFrame(out, "grid", readGridFrame(in, "grid"));
-    for (const char* names : {"restrictions/names", "rigid_regions/names"})
+    for (const char* names : {"restrictions/names", "rigid_regions/names", "elastic_anchors/names"})
       out.writeStrings(names, in.readStrings(names));
     for (const char* column : {"restrictions/kind", "restrictions/placement", "nodes/owned", "nodes/kind"})
       out.write(column, in.read<std::uint8_t>(column), in.shape(column));
-    for (const char* column : {"nodes/restriction", "nodes/rigid_region"})
+    for (const char* column : {"nodes/restriction", "nodes/rigid_region", "nodes/anchor"})
       out.write(column, in.read<std::int32_t>(column), in.shape(column));
-    out.write("nodes/signed_distance", in.read<double>("nodes/signed_distance"), {n});
+    for (const char* column : {"nodes/signed_distance", "nodes/anchor_stiffness"})
+      out.write(column, in.read<double>(column), {n});
     out.write("nodes/index", index, {n, 3});
     out.close();
   }
   std::filesystem::rename(rewritten, work / "boundary.h5");
+  expectRefused(work, {"boundary.h5", "its bytes differ", "hexflesh-boundary again"});
+  test::recordOutputsAgain(work, "boundary");
   expectRefused(work, {"boundary.h5", "nodes/index", "row 0"});
 }
 

@@ -1,7 +1,8 @@
 // Restricted nodes of voxelised blocks and spheres against analytic references: a block on a flat
 // skull, a tilted plane beside a side face at thresholds on either side of its tilt, an internal
 // attachment plane, a surface that misses, precedence, rigid regions, node normals, the sliding
-// distance grid, and the same bits for any thread count and any chunking.
+// distance grid, elastic anchors' springs against the lumped face areas, and the same bits for any
+// thread count and any chunking.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -296,11 +297,69 @@ Boundary sphereBoundary() {
   boundary.restrict(makeSquare({0.3, 0, 0.4}, Vector3d(0.1, 0.5, 1), 30, "galea"), RestrictionKind::Sliding,
                     RestrictionPlacement::Internal);
   boundary.region({"cap", RigidRegionSpec::Shape::InsideBox, {-10, -10, 3}, {10, 10, 10}, ""});
+  boundary.spec.elasticAnchors.push_back({{"side", RigidRegionSpec::Shape::InsideBox, {1.2, -10, -10}, {10, 10, 10}, ""},
+                                          0.02});
   return boundary;
 }
 
 VoxelModel sphereModel(ChunkSpec chunk = {}) {
   return test::voxelise({{test::makeSphere({0.1, 0.2, 0.3}, 4, 4, "tissue"), 0}}, test::cubes(0.5), chunk);
+}
+
+TEST(AnchorNodes, TopFaceSpringsAreTheStiffnessTimesEachNodesQuarterOfItsFaces) {
+  // The top face z = 4 of the block: 20 × 16 faces of 0.25 mm². An interior node of it has four of
+  // them (0.25 mm²), an edge node two, a corner one. The side faces reach down to z = 3.5, outside
+  // the anchor's box, so they hold nothing. The nodes with x ≤ 1 are rigid and take no spring.
+  const VoxelModel model = block();
+  const double stiffness = 0.004;
+  Boundary boundary;
+  boundary.region({"strip", RigidRegionSpec::Shape::InsideBox, {-1, -1, -1}, {1, 9, 5}, ""});
+  boundary.spec.elasticAnchors.push_back({{"scalp", RigidRegionSpec::Shape::InsideBox, {-1, -1, 3.9}, {11, 9, 5}, ""},
+                                          stiffness});
+  BoundaryStatistics stats;
+  const BoundaryNodes nodes = boundary.run(model, &stats);
+  double total = 0;
+  std::int64_t anchored = 0;
+  for (std::size_t n = 0; n < model.nodeIndex.size(); ++n) {
+    const auto& index = model.nodeIndex[n];
+    double faces = 0;
+    if (index[2] == kLast[2] && index[0] > 2) {
+      const int edges = (index[0] == kLast[0]) + (index[1] == 0 || index[1] == kLast[1]);
+      faces = edges == 0 ? 4 : edges == 1 ? 2 : 1;
+    }
+    const double expected = stiffness * faces * 0.25 / 4;
+    ASSERT_EQ(nodes.anchor[n], faces > 0 ? 0 : -1) << index[0] << " " << index[1] << " " << index[2];
+    ASSERT_DOUBLE_EQ(nodes.anchorStiffness[n], expected) << index[0] << " " << index[1] << " " << index[2];
+    total += nodes.anchorStiffness[n];
+    anchored += faces > 0;
+  }
+  ASSERT_EQ(stats.anchors.size(), 1u);
+  EXPECT_EQ(stats.anchors[0].nodes, anchored);
+  EXPECT_EQ(anchored, 18 * 17);  // x = 1.5 … 10 (the rigid strip takes x ≤ 1), all 17 rows of y
+  // The face area the springs hold: the top face beyond x = 1, but for the faces between x = 1 and 1.5,
+  // which hold only their corners at x = 1.5 (their x = 1 corners are rigid): 9 × 8 − 0.5 × 8 / 2.
+  EXPECT_NEAR(stats.anchors[0].area, 9 * 8 - 0.5 * 8 / 2, 1e-12);
+  EXPECT_NEAR(stats.anchors[0].stiffness, stiffness * stats.anchors[0].area, 1e-15);
+  EXPECT_NEAR(total, stats.anchors[0].stiffness, 1e-15);
+}
+
+TEST(AnchorNodes, OutsideABoxHoldsTheFacesBeyondItAndSlidingNodesKeepTheirSurface) {
+  // The bottom nodes slide on the skull 0.3 mm below; an anchor outside the box z ≥ 0.1 holds the
+  // bottom face z = 0: the bottom nodes stay sliding and also get springs.
+  const VoxelModel model = block();
+  Boundary boundary;
+  boundary.restrict(test::makeBox({-5, -5, -3}, {15, 13, -0.3}, "skull"), RestrictionKind::Sliding,
+                    RestrictionPlacement::External);
+  boundary.spec.elasticAnchors.push_back(
+      {{"base", RigidRegionSpec::Shape::OutsideBox, {-1, -1, 0.1}, {11, 9, 5}, ""}, 1.0});
+  BoundaryStatistics stats;
+  const BoundaryNodes nodes = boundary.run(model, &stats);
+  for (std::size_t n = 0; n < model.nodeIndex.size(); ++n) {
+    const bool bottom = model.nodeIndex[n][2] == 0;
+    ASSERT_EQ(nodes.kind[n], bottom ? NodeKind::Sliding : NodeKind::Free);
+    ASSERT_EQ(nodes.anchor[n], bottom ? 0 : -1);
+  }
+  EXPECT_NEAR(stats.anchors[0].area, 10 * 8, 1e-12);
 }
 
 TEST(RestrictNodes, ThreadsAndChunksGiveTheSameNodes) {
@@ -319,6 +378,9 @@ TEST(RestrictNodes, ThreadsAndChunksGiveTheSameNodes) {
   EXPECT_EQ(one.restriction, two.restriction);
   EXPECT_EQ(one.rigidRegion, two.rigidRegion);
   EXPECT_EQ(one.signedDistance, two.signedDistance);
+  EXPECT_EQ(one.anchor, two.anchor);
+  EXPECT_EQ(one.anchorStiffness, two.anchorStiffness);
+  EXPECT_GT(std::count(one.anchor.begin(), one.anchor.end(), 0), 50);
   std::int64_t sliding[2] = {0, 0};
   for (std::size_t n = 0; n < one.kind.size(); ++n)
     if (one.kind[n] == NodeKind::Sliding) ++sliding[one.restriction[n]];
@@ -342,6 +404,8 @@ TEST(RestrictNodes, ThreadsAndChunksGiveTheSameNodes) {
       ASSERT_EQ(nodes.restriction[n], one.restriction[w]);
       ASSERT_EQ(nodes.rigidRegion[n], one.rigidRegion[w]);
       ASSERT_EQ(nodes.signedDistance[n], one.signedDistance[w]);
+      ASSERT_EQ(nodes.anchor[n], one.anchor[w]);
+      ASSERT_EQ(nodes.anchorStiffness[n], one.anchorStiffness[w]);
     }
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), true), std::int64_t(seen.size()));

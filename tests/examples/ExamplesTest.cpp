@@ -2,9 +2,10 @@
 // tissue is a closed, outward-facing mesh lying within the soft-tissue thickness in front of the frontal
 // bone (distances by Embree, independent of the OpenVDB grids that made it), preparation gives the same
 // bytes twice, and at 2 mm voxels the stages give the element count the tissue's volume predicts, fibres
-// in every muscle, sliding nodes on the bone and rigid nodes only at the cut faces; at 1 mm, under the
-// frontalis contraction, the multi-layer skin forms horizontal furrows at the wavelength of its outer
-// layer and the single-layer skin none (the paper's Figures 11-12). The armadillo: about the paper's
+// in every muscle, sliding nodes on the bone, rigid nodes only at the temples' cut faces and anchored ones
+// only at the scalp's; at 1 mm, under the frontalis contraction, the multi-layer skin forms horizontal
+// furrows at the wavelength of its outer layer and the single-layer skin none (the paper's Figures
+// 11-12), and the skin moves up below and down above a line where volunteers have it. The armadillo: about the paper's
 // 15,107 elements at 2.5 mm, rigid feet.
 #include <gtest/gtest.h>
 
@@ -170,24 +171,37 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
       EXPECT_GT(meanAbs.z(), 0.6) << muscle << " " << meanAbs.transpose();
   }
 
+  // Rigid: the temples, the side cut faces below the galea. Anchored: the scalp's faces, the rest of the
+  // cut faces (the top, the back and the sides above the galea).
   const ModelDescription description = loadModelDescription(model);
-  const auto& rigid = description.boundary->rigidRegions.at(0);
+  const auto& temples = description.boundary->rigidRegions;
+  ASSERT_EQ(temples.size(), 2u);
+  const auto& scalp = description.boundary->elasticAnchors.at(0).region;
   const SurfaceMesh bone = loadSurfaceMesh(work / "model/frontal_bone.ply", "bone");
   const SurfaceProximity boneProximity(bone);
   const TableFile boundary(work / "boundary.h5", TableFile::Mode::Read);
   const Grid grid = readGrid(boundary);
   const auto index = boundary.read<std::int32_t>("nodes/index");
   const auto kind = boundary.read<std::uint8_t>("nodes/kind");
-  std::int64_t sliding = 0, held = 0;
+  const auto region = boundary.read<std::int32_t>("nodes/rigid_region");
+  const auto anchor = boundary.read<std::int32_t>("nodes/anchor");
+  const auto spring = boundary.read<double>("nodes/anchor_stiffness");
+  const auto beyond = [](const Eigen::Vector3d& p, const std::array<double, 3>& low, const std::array<double, 3>& high) {
+    double distance = -1e300;
+    for (int a = 0; a < 3; ++a) distance = std::max({distance, low[a] - p[a], p[a] - high[a]});
+    return distance;
+  };
+  std::int64_t sliding = 0, held = 0, anchored = 0;
   for (std::size_t n = 0; n < kind.size(); ++n) {
     const Eigen::Vector3d p =
         grid.origin + Eigen::Vector3d(index[3 * n], index[3 * n + 1], index[3 * n + 2]).cwiseProduct(grid.voxel);
     if (kind[n] == 1) {
-      // Beyond the box but by less than a voxel: a node on a cut face, not one inside the forehead.
-      double beyond = -1e300;
-      for (int a = 0; a < 3; ++a) beyond = std::max({beyond, rigid.boxMin[a] - p[a], p[a] - rigid.boxMax[a]});
-      ASSERT_GT(beyond, 0.0) << p.transpose();
-      ASSERT_LE(beyond, grid.voxel.maxCoeff()) << p.transpose();
+      // In a temple's box, beyond the scalp's sides but by less than a voxel: on a side cut face.
+      const auto& temple = temples.at(std::size_t(region[n]));
+      ASSERT_LE(beyond(p, temple.boxMin, temple.boxMax), 0.0) << p.transpose();
+      const double side = std::max(scalp.boxMin[0] - p.x(), p.x() - scalp.boxMax[0]);
+      ASSERT_GT(side, 0.0) << p.transpose();
+      ASSERT_LE(side, grid.voxel.maxCoeff()) << p.transpose();
       ++held;
     } else if (kind[n] == 2) {
       // External sliding: an outermost node whose box (± a voxel) meets the bone.
@@ -195,14 +209,27 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
       ASSERT_TRUE(boneProximity.closestPoint(p, std::sqrt(3.0) * grid.voxel.maxCoeff(), closest)) << p.transpose();
       ++sliding;
     }
+    if (anchor[n] >= 0) {
+      // Beyond the scalp's box by at most its millimetre's margin and a voxel: on a cut face.
+      const double out = beyond(p, scalp.boxMin, scalp.boxMax);
+      ASSERT_GT(out, 0.0) << p.transpose();
+      ASSERT_LE(out, 1.0 + grid.voxel.maxCoeff()) << p.transpose();
+      ASSERT_GT(spring[n], 0.0);
+      ++anchored;
+    }
   }
   EXPECT_GT(sliding, 0);
   EXPECT_GT(held, 0);
+  EXPECT_GT(anchored, 0);
 }
 
-/// Generates `file` of the forehead at 1 mm, simulates frontalis.json and measures the skin's furrows as
-/// scripts/forehead.sh does; returns the measure's JSON.
-nlohmann::json foreheadFurrowsAtOneMillimetre(const std::string& file) {
+/// hexflesh-wrinkles' measurement of the forehead's skin after frontalis.json at 1 mm: the furrows above
+/// the brows, and the vertical motion from the brows to the frontalis's top.
+struct ForeheadRun {
+  nlohmann::json furrows, motion;
+};
+
+ForeheadRun foreheadAtOneMillimetre(const std::string& file) {
   const fs::path work = scratchFolder();
   const std::string model = coarseCopy("forehead", work / "model", "1", file).string();
   const bool layered = file == "model.yaml";
@@ -216,28 +243,41 @@ nlohmann::json foreheadFurrowsAtOneMillimetre(const std::string& file) {
                                     " --scenario " + (work / "model/frontalis.json").string() + " --backend cpu");
   EXPECT_EQ(simulated.exitCode, 0) << simulated.output;
   const fs::path frames = work / "sim/surfaces/skin_outer";
-  const auto measured = runCommand(test::executable("wrinkles", "hexflesh-wrinkles") + " --rest " +
-                                   (frames / "skin_outer_00000.obj").string() + " --deformed " +
-                                   (frames / "skin_outer_00024.obj").string() +
-                                   " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
-                                   " --region=-40.5,-250,1554,39.3,-100,1606.8 --output " +
-                                   (work / "wrinkles.json").string());
-  EXPECT_EQ(measured.exitCode, 0) << measured.output;
-  std::ifstream in(work / "wrinkles.json");
-  return nlohmann::json::parse(in);
+  const auto measure = [&](const std::string& region, const std::string& output) {
+    const auto measured = runCommand(test::executable("wrinkles", "hexflesh-wrinkles") + " --rest " +
+                                     (frames / "skin_outer_00000.obj").string() + " --deformed " +
+                                     (frames / "skin_outer_00024.obj").string() +
+                                     " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
+                                     " --region=" + region + " --output " + (work / output).string());
+    EXPECT_EQ(measured.exitCode, 0) << measured.output;
+    std::ifstream in(work / output);
+    return nlohmann::json::parse(in);
+  };
+  // The furrows above the brows (docs/wrinkles.md, "The forehead"); the motion from the brows' middle
+  // (the eyebrow landmark FMA71098 spans z 1544.5–1553.5) to the frontalis's top, z = 1607.5.
+  return {measure("-40.5,-250,1554,39.3,-100,1606.8", "wrinkles.json"),
+          measure("-40.5,-250,1549,39.3,-100,1607.5", "motion.json")};
 }
 
-TEST(ForeheadExample, AtOneMillimetreTheLayeredSkinFurrowsHorizontallyAndTheSingleLayerSkinDoesNot) {
-  const nlohmann::json layered = foreheadFurrowsAtOneMillimetre("model.yaml");
-  EXPECT_EQ(layered["verdict"], "horizontal_furrows") << layered["verdict_line"];
+TEST(ForeheadExample, AtOneMillimetreTheLayeredSkinFurrowsAndRisesBelowTheVolunteersLineOfConvergence) {
+  const ForeheadRun layered = foreheadAtOneMillimetre("model.yaml");
+  EXPECT_EQ(layered.furrows["verdict"], "horizontal_furrows") << layered.furrows["verdict_line"];
   // A stiff film on a soft substrate wrinkles at λ = 2πh (E_f / 3E_s)^(1/3): at 1 mm the outer layer of
   // elements blends 0.02 mm of stratum corneum (48 MPa) into dermis (0.0814 MPa), over dermis.
   const double film = 0.02 * 48 + 0.98 * 0.0814, substrate = 0.0814;
   const double wavelength = 2 * M_PI * 1.0 * std::cbrt(film / (3 * substrate));
-  ASSERT_TRUE(layered["vertical"]["mean_spacing"].is_number());
-  EXPECT_NEAR(layered["vertical"]["mean_spacing"].get<double>(), wavelength, 0.25 * wavelength);
-  const nlohmann::json single = foreheadFurrowsAtOneMillimetre("model-single-layer.yaml");
-  EXPECT_EQ(single["verdict"], "no_furrows") << single["verdict_line"];
+  ASSERT_TRUE(layered.furrows["vertical"]["mean_spacing"].is_number());
+  EXPECT_NEAR(layered.furrows["vertical"]["mean_spacing"].get<double>(), wavelength, 0.25 * wavelength);
+  // Volunteers' forehead skin moves up below a horizontal line and down above it under frontalis
+  // contraction, in all 27 of Cotofana et al. (Plast Reconstr Surg 2020;145:1155), the line at
+  // 60.9 ± 10.2% (men) of the height from the brow: the galea's elastic anchor lets the upper forehead
+  // come down, and the line must lie within two standard deviations of theirs.
+  const nlohmann::json& motion = layered.motion["vertical_motion"];
+  EXPECT_GE(motion["profiles_with_convergence"].get<int>(), 7) << motion;
+  ASSERT_TRUE(motion["median_convergence_fraction"].is_number()) << motion;
+  EXPECT_NEAR(motion["median_convergence_fraction"].get<double>(), 0.609, 2 * 0.102) << motion;
+  const ForeheadRun single = foreheadAtOneMillimetre("model-single-layer.yaml");
+  EXPECT_EQ(single.furrows["verdict"], "no_furrows") << single.furrows["verdict_line"];
 }
 
 TEST(ArmadilloExample, AboutThePapersElementCountWithRigidFeet) {

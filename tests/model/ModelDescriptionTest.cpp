@@ -142,6 +142,9 @@ const char* kBoundarySection = R"(boundary:
     - {name: edges, outside_box: {min: [0.5, 0.5, -1], max: [3.5, 3.5, 5]}}
     - {name: jaw, box: {min: [0, 0, 0], max: [1, 1, 1]}}
     - {name: core, surface: muscle}
+  elastic_anchors:
+    - {name: scalp, box: {min: [0, 0, 3.5], max: [4, 4, 5]}, stiffness: 0.0047}
+    - {name: neck, outside_box: {min: [-1, -1, 0.5], max: [5, 5, 9]}, stiffness: 2}
 visual_surfaces: [skin, muscle]
 )";
 
@@ -161,6 +164,13 @@ TEST(ModelDescription, ReadsBoundaryAndVisualSurfaces) {
   EXPECT_EQ(model.boundary->rigidRegions[1].shape, RigidRegionSpec::Shape::InsideBox);
   EXPECT_EQ(model.boundary->rigidRegions[2].shape, RigidRegionSpec::Shape::InsideSurface);
   EXPECT_EQ(model.boundary->rigidRegions[2].surface, "muscle");
+  ASSERT_EQ(model.boundary->elasticAnchors.size(), 2u);
+  EXPECT_EQ(model.boundary->elasticAnchors[0].region.name, "scalp");
+  EXPECT_EQ(model.boundary->elasticAnchors[0].region.shape, RigidRegionSpec::Shape::InsideBox);
+  EXPECT_EQ(model.boundary->elasticAnchors[0].region.boxMin, (std::array<double, 3>{0, 0, 3.5}));
+  EXPECT_DOUBLE_EQ(model.boundary->elasticAnchors[0].stiffness, 0.0047);
+  EXPECT_EQ(model.boundary->elasticAnchors[1].region.shape, RigidRegionSpec::Shape::OutsideBox);
+  EXPECT_DOUBLE_EQ(model.boundary->elasticAnchors[1].stiffness, 2);
   EXPECT_EQ(model.visualSurfaces, (std::vector<std::string>{"skin", "muscle"}));
 }
 
@@ -199,6 +209,15 @@ TEST(ModelDescription, BoundaryErrorsNameTheKey) {
       {"max: [1, 1, 1]", "max: [1, 0, 1]", "boundary.rigid_regions[1].box: min[1] = 0 must be below max[1] = 0"},
       {"{name: core, surface: muscle}", "{name: core}",
        "boundary.rigid_regions[2]: give exactly one of box, outside_box, surface"},
+      {"stiffness: 2}", "stiffness: 0}", "boundary.elastic_anchors[1].stiffness: must be a positive traction"},
+      {"stiffness: 2}", "stiffness: -1}", "boundary.elastic_anchors[1].stiffness: must be a positive traction"},
+      {"stiffness: 2}", "}", "boundary.elastic_anchors[1].stiffness: missing"},
+      {"name: neck", "name: scalp", "boundary.elastic_anchors[1].name: duplicate elastic anchor name 'scalp'"},
+      {"{name: scalp, box: {min: [0, 0, 3.5], max: [4, 4, 5]}", "{name: scalp, surface: muscle",
+       "boundary.elastic_anchors[0].surface: an elastic anchor takes a box or outside_box, not a surface"},
+      {"{name: scalp, box: {min: [0, 0, 3.5], max: [4, 4, 5]},", "{name: scalp,",
+       "boundary.elastic_anchors[0]: give box or outside_box"},
+      {"stiffness: 0.0047}", "stiffness: 0.0047, inside: winding}", "boundary.elastic_anchors[0].inside: unknown key"},
       {"visual_surfaces: [skin, muscle]", "visual_surfaces: [face]", "visual_surfaces[0]: no surface named 'face'"},
       {"visual_surfaces: [skin, muscle]", "visual_surfaces: []", "visual_surfaces: expected a non-empty list"},
   };

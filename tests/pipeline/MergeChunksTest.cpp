@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "Scratch.h"
@@ -188,6 +189,48 @@ TEST_F(MergeChunks, ChunkOfOtherInputsIsNamedAndNothingIsWritten) {
   EXPECT_NE(layers.output.find("other model description"), std::string::npos) << layers.output;
   EXPECT_FALSE(fs::exists(work / "materials.h5"));
   EXPECT_FALSE(fs::exists(work / "layers.manifest.json"));
+}
+
+/// The regular files directly in `folder`, with their bytes.
+std::map<std::string, std::string> filesIn(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.is_regular_file()) files[entry.path().filename().string()] = fileBytes(entry.path());
+  return files;
+}
+
+// Every output of a chunk, cut short or with a byte flipped (the grids too, which OpenVDB would read
+// without a complaint): the merge names the chunk and the file and writes nothing.
+TEST_F(MergeChunks, ADamagedChunkOutputIsNamedAndNothingIsWritten) {
+  const fs::path scratch = scratchFolder();
+  const fs::path chunked = scratch / "chunked";
+  runChunks(modelFile(), chunked, 2);
+  const fs::path voxelised = scratch / "voxelised";  // voxelise merged: the other stages' merges can run
+  fs::copy(chunked, voxelised, fs::copy_options::recursive);
+  runOrFail(mergeCommand(modelFile(), voxelised, 2, "--stage voxelise"));
+  const std::vector<std::pair<std::string, std::string>> outputs = {
+      {"voxelise", "elements.h5"}, {"voxelise", "voxels.vdb"},  {"layers", "materials.h5"},
+      {"layers", "skin.sdf.vdb"},  {"fibres", "fibres.h5"},     {"boundary", "boundary.h5"},
+      {"boundary", "skull.sdf.vdb"}};
+  for (const auto& [stage, file] : outputs)
+    for (const std::string damage : {"cut", "flipped"}) {
+      SCOPED_TRACE(stage + ": " + file + " " + damage);
+      const fs::path work = scratch / (stage + "-" + damage + "-" + file);
+      fs::copy(stage == "voxelise" ? chunked : voxelised, work, fs::copy_options::recursive);
+      const fs::path path = work / "chunk-1-of-2" / file;
+      std::string bytes = fileBytes(path);
+      if (damage == "cut")
+        bytes.resize(bytes.size() / 2);
+      else
+        bytes[bytes.size() * 2 / 3] = static_cast<char>(~bytes[bytes.size() * 2 / 3]);
+      writeText(path, bytes);
+      const auto before = filesIn(work);
+      const CommandResult merge = runCommand(mergeCommand(modelFile(), work, 2, "--stage " + stage));
+      EXPECT_EQ(merge.exitCode, 1) << merge.output;
+      EXPECT_NE(merge.output.find("chunk 1/2 of stage " + stage), std::string::npos) << merge.output;
+      EXPECT_NE(merge.output.find(file + " was changed since the run"), std::string::npos) << merge.output;
+      EXPECT_TRUE(filesIn(work) == before) << "the failed merge changed " << work;
+    }
 }
 
 TEST_F(MergeChunks, MoreChunksThanTilesIsRefused) {

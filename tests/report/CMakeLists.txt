@@ -9,3 +9,7 @@ hexflesh_add_test(test_report_stage LABEL stage
   LIBS hexflesh_report VTK::IOImage VTK::CommonDataModel
   NEEDS hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary hexflesh-bind hexflesh-assemble
         hexflesh-simulate hexflesh-report)
+add_executable(ReconnectToDisplay ReconnectToDisplay.cpp)
+target_link_libraries(ReconnectToDisplay PRIVATE X11::X11)
+add_dependencies(test_report_stage ReconnectToDisplay)
+target_compile_definitions(test_report_stage PRIVATE HEXFLESH_RECONNECT_TO_DISPLAY="$<TARGET_FILE:ReconnectToDisplay>")

@@ -41,9 +41,9 @@ std::string readText(const fs::path& path) {
   return text.str();
 }
 
-bool haveXvfb() { return runCommand("command -v xvfb-run").exitCode == 0; }
+bool haveXvfb() { return runCommand("command -v Xvfb").exitCode == 0; }
 
-/// The report's command line, under xvfb-run (the machine may have no display).
+/// The report's command line, under a private Xvfb (the machine may have no display).
 std::string reportCommand(const std::string& arguments) {
   return std::string(HEXFLESH_SOURCE_DIR) + "/pipelines/with-display.sh " + kReport + " " + arguments;
 }
@@ -108,11 +108,22 @@ class ReportSkinBlock : public ::testing::Test {
   }
   static void TearDownTestSuite() { fs::remove_all(folder_); }
   void SetUp() override {
-    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian xvfb): report tests skipped";
+    if (!haveXvfb()) GTEST_SKIP() << "Xvfb is not installed (Debian xvfb): report tests skipped";
   }
   static fs::path folder_, work_;
 };
 fs::path ReportSkinBlock::folder_, ReportSkinBlock::work_;
+
+// VTK opens a connection for each render window, and the report opens one first to check the display.
+// A server that resets when its last client leaves drops connections made during the reset: a process
+// that reconnects 300 times must never be refused.
+TEST(PrivateDisplay, TakesEveryConnectionOfAProcessThatReconnects) {
+  if (!haveXvfb()) GTEST_SKIP() << "Xvfb is not installed (Debian xvfb): display test skipped";
+  const auto run = runCommand(std::string(HEXFLESH_SOURCE_DIR) + "/pipelines/with-display.sh " +
+                              HEXFLESH_RECONNECT_TO_DISPLAY + " 300");
+  EXPECT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("0 of 300 connections failed"), std::string::npos) << run.output;
+}
 
 TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
   const fs::path out = test::scratchFolder();
@@ -229,7 +240,7 @@ TEST_F(ReportSkinBlock, MissingOrIncompleteWorkFoldersAndNoDisplayFailClearly) {
   const auto noDisplay = runCommand("env -u DISPLAY " + kReport + " --work " + work_.string() + " --output " +
                                     (out / "nodisplay").string());
   EXPECT_NE(noDisplay.exitCode, 0);
-  EXPECT_NE(noDisplay.output.find("xvfb-run -a"), std::string::npos) << noDisplay.output;
+  EXPECT_NE(noDisplay.output.find("pipelines/with-display.sh hexflesh-report"), std::string::npos) << noDisplay.output;
   EXPECT_FALSE(fs::exists(out / "nodisplay" / "report.html"));
   const auto help = runCommand(kReport + " --help");
   EXPECT_EQ(help.exitCode, 0);

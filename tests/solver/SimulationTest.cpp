@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "Scratch.h"
 #include "SolverTestSupport.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/solver/Simulation.h"
@@ -22,16 +23,6 @@ std::filesystem::path freshFolder(const std::string& name) {
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
   return folder;
-}
-
-std::string expectError(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no error";
-  return {};
 }
 
 SolverModel richModel() {
@@ -88,26 +79,26 @@ TEST(ModelFile, ErrorsNameTheFileAndTheField) {
   const auto folder = freshFolder("errors");
   SolverModel model = makeBoxModel({});
   model.elementNodes[3][5] = 9999;
-  const std::string badNode = expectError([&] { validateModel(model, "m.h5"); });
+  const std::string badNode = test::errorMessageOf([&] { validateModel(model, "m.h5"); });
   EXPECT_NE(badNode.find("m.h5"), std::string::npos) << badNode;
   EXPECT_NE(badNode.find("elements/nodes row 3"), std::string::npos) << badNode;
 
   model = makeBoxModel({});
   model.kappa[2] = -1;
-  EXPECT_NE(expectError([&] { validateModel(model, "m.h5"); }).find("element 2"), std::string::npos);
+  EXPECT_NE(test::errorMessageOf([&] { validateModel(model, "m.h5"); }).find("element 2"), std::string::npos);
 
   model = makeBoxModel({});
   testing::prepareNodeArrays(model);
   model.nodeKind[0] = NodeKindCode::Sliding;  // but no surface
-  EXPECT_NE(expectError([&] { validateModel(model, "m.h5"); }).find("sliding node 0"), std::string::npos);
+  EXPECT_NE(test::errorMessageOf([&] { validateModel(model, "m.h5"); }).find("sliding node 0"), std::string::npos);
 
   {
     TableFile file(folder / "other.h5", TableFile::Mode::Create);
     file.write<double>("x", {1.0}, {1});
   }
-  const std::string notModel = expectError([&] { readModel(folder / "other.h5"); });
+  const std::string notModel = test::errorMessageOf([&] { readModel(folder / "other.h5"); });
   EXPECT_NE(notModel.find("not a hexflesh model"), std::string::npos) << notModel;
-  EXPECT_NE(expectError([&] { readModel(folder / "missing.h5"); }).find("no such file"), std::string::npos);
+  EXPECT_NE(test::errorMessageOf([&] { readModel(folder / "missing.h5"); }).find("no such file"), std::string::npos);
 }
 
 TEST(ScenarioFile, CurvesInterpolateAndMistakesAreNamed) {
@@ -125,20 +116,117 @@ TEST(ScenarioFile, CurvesInterpolateAndMistakesAreNamed) {
   EXPECT_DOUBLE_EQ(jaw[2], 2.0);
   EXPECT_DOUBLE_EQ(scenario.gravity[2], -0.01);
 
-  EXPECT_NE(expectError([] { parseScenario(R"({"dampng": 1})", "s.json"); }).find("unknown key 'dampng'"),
+  EXPECT_NE(test::errorMessageOf([] { parseScenario(R"({"dampng": 1})", "s.json"); }).find("unknown key 'dampng'"),
             std::string::npos);
-  EXPECT_NE(
-      expectError([] { parseScenario(R"({"activations": {"m": [[1, 0], [0, 1]]}})", "s.json"); }).find("activations.m"),
-      std::string::npos);
-  EXPECT_NE(expectError([] { parseScenario(R"({"activations": {"m": [[0, 2]]}})", "s.json"); }).find("outside [0, 1]"),
+  EXPECT_NE(test::errorMessageOf([] {
+              parseScenario(R"({"activations": {"m": [[1, 0], [0, 1]]}})", "s.json");
+            }).find("activations.m"),
             std::string::npos);
-  EXPECT_NE(expectError([] { parseScenario("{not json", "s.json"); }).find("not valid JSON"), std::string::npos);
+  EXPECT_NE(test::errorMessageOf([] {
+              parseScenario(R"({"activations": {"m": [[0, 2]]}})", "s.json");
+            }).find("outside [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(test::errorMessageOf([] { parseScenario("{not json", "s.json"); }).find("not valid JSON"),
+            std::string::npos);
 
   const SolverModel model = makeSkinBlockModel({4, 4, 3}, 0.5);
   Scenario unknownMuscle;
   unknownMuscle.activations["frontalis"] = activation;
-  const std::string message = expectError([&] { Solver(model, unknownMuscle, BackendKind::Cpu); });
+  const std::string message = test::errorMessageOf([&] { Solver(model, unknownMuscle, BackendKind::Cpu); });
   EXPECT_NE(message.find("muscle 'frontalis' is not in the model (it has: muscle)"), std::string::npos) << message;
+}
+
+// Issue 18, item 9: every error about a scenario, from its parse, its checks or the names its curves give
+// the model, starts with the scenario file's path and names the key or curve at fault.
+TEST(ScenarioFile, EveryErrorNamesTheFileAndTheField) {
+  const auto folder = freshFolder("scenario-errors");
+  const auto path = folder / "run.json";
+  const std::string file = path.string();
+  const SolverModel model = richModel();  // muscle "muscle", rigid group "jaw", load group "tip"
+  // The error of a scenario file holding `text`, read and then given to a Solver of `model`.
+  auto errorOf = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    return test::errorMessageOf([&] { Solver(model, readScenario(path), BackendKind::Cpu); });
+  };
+  auto expectNamed = [&](const std::string& text, const std::string& field, const std::string& what) {
+    const std::string message = errorOf(text);
+    EXPECT_EQ(message.rfind(file + ": " + field, 0), 0u) << text << " gave: " << message;
+    EXPECT_NE(message.find(what), std::string::npos) << text << " gave: " << message;
+  };
+  // Names that are not in the model, with the names it has.
+  expectNamed(R"({"activations": {"frontalis": [[0, 0], [1, 1]]}})", "activations.frontalis",
+              "muscle 'frontalis' is not in the model (it has: muscle)");
+  expectNamed(R"({"prescribed": {"mandible": [[0, 0, 0, 0]]}})", "prescribed.mandible",
+              "rigid group 'mandible' is not in the model (it has: jaw)");
+  expectNamed(R"({"loads": {"chin": [[0, 0, 0, 1]]}})", "loads.chin",
+              "load group 'chin' is not in the model (it has: tip)");
+  // Values out of range or of the wrong kind.
+  expectNamed(R"({"timeStep": -1})", "timeStep", "-1 must be >= 0 ms");
+  expectNamed(R"({"safetyFactor": 2})", "safetyFactor", "2 must be in (0, 1]");
+  expectNamed(R"({"duration": "long"})", "duration", "must be a number (saw \"long\")");
+  expectNamed(R"({"steps": 2.5})", "steps", "must be an integer");
+  expectNamed(R"({"steps": 18446744073709551615})", "steps", "must be an integer in [0, 9007199254740992]");
+  expectNamed(R"({"massScaling": 1})", "massScaling", "must be true or false");
+  expectNamed(R"({"gravity": [0, 0]})", "gravity", "must be [gx, gy, gz]");
+  expectNamed(R"({"activations": {"muscle": [[0, 0.5], [1, 1.5]]}})", "activations.muscle",
+              "the activation of muscle 'muscle' at 1 ms is 1.5, outside [0, 1]");
+  expectNamed(R"({"activations": {"muscle": [[1, 0], [1, 1]]}})", "activations.muscle", "knot times must increase");
+  expectNamed(R"({"loads": {"tip": [[0, 0, 0]]}})", "loads.tip", "each knot must be [time, x, y, z]");
+  expectNamed(R"({"prescribed": {"jaw": [[0, 0, 0, "up"]]}})", "prescribed.jaw",
+              "knots must hold numbers (saw \"up\")");
+  // The file as a whole.
+  EXPECT_EQ(errorOf("[1, 2]"), file + ": the scenario must be a JSON object");
+  EXPECT_EQ(errorOf(R"({"dampng": 1})"), file + ": unknown key 'dampng'");
+  EXPECT_EQ(errorOf("{").rfind(file + ": not valid JSON", 0), 0u);
+  // A number beyond the double range is valid JSON that nlohmann::json refuses by another exception
+  // (out_of_range), which escaped uncaught: found by fuzzing (tests/fuzz/corpus/scenario).
+  const std::string overflow = errorOf(R"({"damping": 1e400})");
+  EXPECT_EQ(overflow.rfind(file + ": not valid JSON", 0), 0u) << overflow;
+  EXPECT_NE(overflow.find("number overflow parsing '1e400'"), std::string::npos) << overflow;
+  EXPECT_EQ(test::errorMessageOf([&] { readScenario(folder / "missing.json"); }),
+            (folder / "missing.json").string() + ": cannot open the scenario file");
+  EXPECT_EQ(test::errorMessageOf([&] { readScenario(folder); }),
+            folder.string() + ": is a directory, not a scenario file");
+  {
+    std::ofstream big(folder / "big.json");
+    big << "{\"comment\": \"" << std::string(maxScenarioFileBytes, 'x') << "\"}";
+  }
+  EXPECT_NE(test::errorMessageOf([&] { readScenario(folder / "big.json"); }).find("big.json: more than 16 MiB"),
+            std::string::npos);
+  // A scenario read from a file keeps its path for the checks made later (hexflesh-simulate checks again
+  // after the command line's overrides, and counts the steps once the time step is known).
+  std::ofstream(path) << R"({"duration": 1e300})";
+  const Scenario farOff = readScenario(path);
+  EXPECT_EQ(farOff.source, file);
+  const std::string tooLong = test::errorMessageOf([&] { (void)farOff.stepCount(1e-3); });
+  EXPECT_EQ(tooLong.rfind(file + ": duration: 1e+300 ms at a time step of 0.001 ms would be 1e+303 steps", 0), 0u)
+      << tooLong;
+  Scenario overridden = farOff;
+  overridden.damping = -1;
+  EXPECT_EQ(test::errorMessageOf([&] { overridden.check(); }), file + ": damping: -1 must be >= 0 per ms");
+  // One built in code says "scenario".
+  Scenario inCode;
+  inCode.hourglassCoefficient = -2;
+  EXPECT_EQ(test::errorMessageOf([&] { inCode.check(); }), "scenario: hourglassCoefficient: -2 must be >= 0");
+}
+
+TEST(ScenarioFile, StepsAndFrameIntervalOfARun) {
+  Scenario scenario;
+  EXPECT_EQ(scenario.stepCount(0.1), 1);  // neither duration nor steps: one step
+  scenario.duration = 1.0;
+  EXPECT_EQ(scenario.stepCount(0.1), 10);
+  EXPECT_EQ(scenario.stepCount(0.3), 4);
+  scenario.duration = 1e-15;  // below a billionth of a step: one step (it used to give 0 and a frame every 0)
+  EXPECT_EQ(scenario.stepCount(0.1), 1);
+  scenario.steps = 7;  // steps win over duration
+  EXPECT_EQ(scenario.stepCount(0.1), 7);
+  EXPECT_EQ(scenario.frameEverySteps(0.1, 7), 7);  // no frame interval: the first and last frames only
+  scenario.frameInterval = 0.32;
+  EXPECT_EQ(scenario.frameEverySteps(0.1, 7), 3);  // 3.2 rounded to the nearest
+  scenario.frameInterval = 0.01;
+  EXPECT_EQ(scenario.frameEverySteps(0.1, 7), 1);
+  scenario.frameInterval = 1e300;  // longer than any run: not a frame every step (llround's overflow did that)
+  EXPECT_EQ(scenario.frameEverySteps(0.1, 7), Scenario::maxSteps);
 }
 
 TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
@@ -199,6 +287,7 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
   EXPECT_EQ(points, static_cast<std::int32_t>(skin.element.size()));
   EXPECT_EQ(samples, static_cast<std::int32_t>(frames));
   EXPECT_EQ(std::filesystem::file_size(folder / "sim" / "surfaces" / "skin.pc2"), 32 + frames * points * 12);
+  EXPECT_FALSE(std::filesystem::exists(folder / "sim" / "surfaces" / "skin.glb")) << "a glTF file without --gltf";
 
   // Frame 0 is the undeformed model: its OBJ vertices are the bound positions of eq. 6.
   std::ifstream obj(folder / "sim" / "surfaces" / "skin" / "skin_00000.obj");
@@ -234,7 +323,7 @@ TEST(Simulate, StopsOnABlowUpNamingTheStepAndTheWorstElementAndKeepsTheFrames) {
   options.work = folder / "sim";
   options.scenario = folder / "scenario.json";
   options.backend = BackendKind::Cpu;
-  const std::string message = expectError([&] { runSimulation(options); });
+  const std::string message = test::errorMessageOf([&] { runSimulation(options); });
   EXPECT_NE(message.find("blew up by step"), std::string::npos) << message;
   EXPECT_NE(message.find("worst element"), std::string::npos) << message;
   const TableFile sim(folder / "sim" / "sim.h5", TableFile::Mode::Read);

@@ -1,6 +1,7 @@
 // The solver on small hand-built models, on every backend present, against analytic references:
 // uniaxial stretch and simple shear, the patch test, the dilatational wave speed, energy conservation,
-// an active muscle block's reaction force, sliding and rigid nodes, and the critical time step.
+// an active muscle block's reaction force, sliding and rigid nodes, elastic anchors (a spring–mass
+// oscillation and the weight they carry), and the critical time step.
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -386,8 +387,133 @@ TEST_P(SolverOnBackend, TheCriticalStepIsTheStabilityLimitOfOneElementAndTheDefa
   EXPECT_LT(largestAfter(block, u, 0.9, 3000), 1e-3);
 }
 
+/// The top and bottom faces of a 4 × 4 × 4 block of 1 mm voxels on springs of `stiffness` MPa/mm: each
+/// of their nodes holds a quarter of each of its faces (1 mm² inside, ½ on an edge, ¼ at a corner), so
+/// the springs sum to stiffness × 32 mm², placed symmetrically about the block's centre.
+SolverModel blockOnAnchoredTopAndBottom(double stiffness) {
+  BoxModelOptions options;
+  options.voxels = {4, 4, 4};
+  options.mu = 0.1;
+  options.kappa = 1.0;
+  SolverModel model = makeBoxModel(options);
+  prepareNodeArrays(model);
+  model.elasticAnchorStiffness.assign(model.nodeCount(), 0.0);
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    const auto& ijk = model.nodeIjk[n];
+    if (ijk[2] != 0 && ijk[2] != 4) continue;
+    const int edges = (ijk[0] == 0 || ijk[0] == 4) + (ijk[1] == 0 || ijk[1] == 4);
+    model.elasticAnchorStiffness[n] = stiffness * (edges == 0 ? 1.0 : edges == 1 ? 0.5 : 0.25);
+  }
+  validateModel(model, "hanging block");
+  return model;
+}
+
+TEST_P(SolverOnBackend, ABlockOnSoftAnchorSpringsOscillatesAtTheSpringMassFrequency) {
+  // Springs far softer than the block (ω² = K/M = 0.05/ms², against its lowest elastic mode's
+  // (πc/2L)² ≈ 170/ms²), symmetric about its centre, move it as a rigid body without rocking:
+  // u(t) = (v₀/ω) sin ωt, ω = sqrt(K/M).
+  const double stiffness = 1e-4;
+  const SolverModel model = blockOnAnchoredTopAndBottom(stiffness);
+  const double K = stiffness * 32, M = 1e-3 * 64, omega = std::sqrt(K / M);
+  const std::array<double, 3> v0{0.01, -0.004, 0.007};  // mm/ms
+  Scenario scenario;
+  scenario.damping = 0;
+  Solver solver(model, scenario, GetParam());
+  solver.setState(std::vector<std::array<double, 3>>(model.nodeCount(), {0, 0, 0}),
+                  std::vector<std::array<double, 3>>(model.nodeCount(), v0));
+  const double dt = solver.timeStep();
+  for (const double fraction : {0.25, 0.6, 1.1}) {  // of the period 2π/ω ≈ 28 ms
+    const double t = fraction * 2 * M_PI / omega;
+    solver.advance(static_cast<std::int64_t>(std::llround(t / dt)) - solver.stepIndex());
+    const Frame frame = solver.stepWithFrame();
+    // u₀ = 0 and u₋₁ = −Δt v₀: the central-difference solution is A sin(Ω t_n), A ≈ v₀/ω, Ω ≈ ω to O(ω²Δt²).
+    const double phase = omega * frame.time;
+    for (int axis = 0; axis < 3; ++axis) {
+      double mean = 0;
+      for (const Vec4& u : frame.displacement) mean += (axis == 0 ? u.x : axis == 1 ? u.y : u.z);
+      mean /= double(frame.displacement.size());
+      const double expected = v0[axis] / omega * std::sin(phase), amplitude = std::abs(v0[axis]) / omega;
+      EXPECT_NEAR(mean, expected, 0.005 * amplitude) << "axis " << axis << " at " << frame.time << " ms";
+    }
+  }
+}
+
+TEST_P(SolverOnBackend, UnderGravityTheAnchorSpringsCarryTheWholeWeight) {
+  // At rest the springs' force Σ k_n u_n balances the weight M g exactly, however the block sags.
+  const double stiffness = 0.02;
+  const SolverModel model = blockOnAnchoredTopAndBottom(stiffness);
+  Scenario scenario;
+  scenario.damping = 4.0;
+  scenario.gravity = {0, 0, -9.81e-3};
+  Solver solver(model, scenario, GetParam());
+  solver.advance(static_cast<std::int64_t>(8.0 / solver.timeStep()));
+  const Frame frame = solver.stepWithFrame();
+  double spring = 0;
+  for (std::size_t n = 0; n < model.nodeCount(); ++n)
+    spring += model.elasticAnchorStiffness[n] * double(frame.displacement[n].z);
+  const double weight = 1e-3 * 64 * 9.81e-3;  // g · mm/ms² = N
+  EXPECT_NEAR(-spring, weight, 2e-3 * weight);
+  EXPECT_LT(frame.kineticEnergy, 1e-6 * 0.5 * weight * weight / (stiffness * 32));
+}
+
+TEST_P(SolverOnBackend, TheCriticalStepAllowsForStiffAnchorSprings) {
+  // One element with a spring of rate r = k/m on every node: M⁻¹(K + rM) has the eigenvalues of
+  // M⁻¹K plus r, so its dilatation mode's ω² = (2/Δt_e)² + r exactly, and the estimate is tight.
+  BoxModelOptions options;
+  options.voxels = {1, 1, 1};
+  options.voxelSize = {0.5, 0.5, 0.5};
+  SolverModel model = makeBoxModel(options);
+  prepareNodeArrays(model);
+  const double mass = 1e-3 * 0.125 / 8;
+  const double elementStep = estimateCriticalTimeStep(model).criticalStep;
+  const double rate = 3.0 * (2 / elementStep) * (2 / elementStep);  // springs three times the element
+  model.elasticAnchorStiffness.assign(model.nodeCount(), rate * mass);
+  const TimeStepEstimate estimate = estimateCriticalTimeStep(model);
+  EXPECT_NEAR(estimate.largestAnchorRate, rate, 1e-9 * rate);
+  EXPECT_NEAR(estimate.criticalStep, elementStep / 2, 1e-12 * elementStep);  // 1 / sqrt(1 + 3)
+  auto largestAfter = [&](double factor) {
+    Scenario scenario;
+    Solver solver(model, scenario, GetParam());
+    std::vector<std::array<double, 3>> u(model.nodeCount());
+    for (std::size_t n = 0; n < model.nodeCount(); ++n)
+      for (int axis = 0; axis < 3; ++axis) u[n][axis] = 1e-4 * (model.nodeIjk[n][axis] ? 1.0 : -1.0);
+    solver.setState(u);
+    StepLoads loads = solver.loadsForStep(0, false);
+    const double step = factor * solver.timeStepChoice().critical.criticalStep;
+    loads.timeStepSquared = static_cast<float>(step * step);
+    for (int s = 0; s < 2000; ++s) solver.backend().step(loads);
+    std::vector<Vec4> state;
+    solver.backend().getState(&state, nullptr);
+    double largest = 0;
+    for (const Vec4& v : state)
+      largest = std::max(largest, std::isfinite(v.x) ? double(std::abs(v.x)) : 1e30);
+    return largest;
+  };
+  EXPECT_LT(largestAfter(0.97), 2e-4);
+  EXPECT_GT(largestAfter(1.03), 1.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, SolverOnBackend, ::testing::ValuesIn(testing::testedBackends()),
                          testing::backendName);
+
+TEST(ElasticAnchors, AreWrittenSparseAndReadBackAndRefusedOnRigidNodes) {
+  SolverModel model = blockOnAnchoredTopAndBottom(0.3);
+  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / "anchored-model.h5";
+  writeModel(path, model);
+  const SolverModel back = readModel(path);
+  EXPECT_EQ(back.elasticAnchorStiffness, model.elasticAnchorStiffness);
+  std::filesystem::remove(path);
+  const std::int32_t top = findNode(model, 2, 2, 4);
+  model.nodeKind[std::size_t(top)] = NodeKindCode::Rigid;  // an anchored node
+  try {
+    validateModel(model, "anchored model");
+    FAIL() << "a rigid anchored node was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find(fmt::format("node {} is rigid and elastically anchored", top)),
+              std::string::npos)
+        << error.what();
+  }
+}
 
 TEST(TimeStep, AStepAboveTheCriticalOneIsRefusedUnlessMassScalingIsAsked) {
   BoxModelOptions options;

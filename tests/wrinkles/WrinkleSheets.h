@@ -1,6 +1,6 @@
 #pragma once
 // Surfaces for the wrinkle tests: a sheet over a square of (s, t) parameters, placed by a function and
-// deformed by a displacement along its normal.
+// deformed by a displacement along its normal, and on the flat sheet moved along up.
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -50,6 +50,13 @@ inline SurfaceMesh makeSheet(double size, double step, const SheetPlacement& pla
       mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
+  return mesh;
+}
+
+/// A sheet on `flatSheet` (facing −Y, up +Z) with every vertex moved along +Z by up(x, z) of its position.
+/// Relief along the normal moves only y, so it leaves x and z at rest and does not mix with the motion.
+inline SurfaceMesh movedUp(SurfaceMesh mesh, const std::function<double(double x, double z)>& up) {
+  for (auto& p : mesh.vertices) p.z() += up(p.x(), p.z());
   return mesh;
 }
 

@@ -1,5 +1,5 @@
-// hexflesh-wrinkles end to end: OBJ files written here in, the JSON and the table out, and the bad inputs
-// it must refuse without leaving an output behind.
+// hexflesh-wrinkles end to end: OBJ files written here in, the JSON, the table and the vertical-motion line
+// out, and the bad inputs it must refuse without leaving an output behind.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,9 +25,11 @@ struct Files {
 Files writeSheets(const std::filesystem::path& folder) {
   Files files{folder / "rest.obj", folder / "deformed.obj", folder / "small.obj", folder / "out" / "wrinkles.json"};
   test::writeObj(test::makeSheet(60, 0.5, test::flatSheet), files.rest.string());
-  test::writeObj(
-      test::makeSheet(60, 0.5, test::flatSheet, [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
-      files.deformed.string());
+  // Horizontal furrows, and the skin moved up below z = 31.1 and down above it.
+  test::writeObj(test::movedUp(test::makeSheet(60, 0.5, test::flatSheet,
+                                               [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
+                               [](double, double z) { return 0.05 * (31.1 - z); }),
+                 files.deformed.string());
   test::writeObj(test::makeSheet(30, 0.5, test::flatSheet), files.small.string());
   return files;
 }
@@ -57,6 +59,26 @@ TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
   EXPECT_EQ(report["horizontal"]["furrows"], 0);
   EXPECT_DOUBLE_EQ(report["horizontal"]["share_with_furrow"].get<double>(), 0.0);
   EXPECT_TRUE(report["horizontal"]["mean_spacing"].is_null());
+  // The vertical motion: per vertical profile, and summed up in one line and one object.
+  for (const auto& profile : report["vertical"]["profiles"]) {
+    const auto& motion = profile["vertical_motion"];
+    EXPECT_NEAR(motion["convergence"].get<double>(), 31.1, 1e-9);
+    EXPECT_EQ(motion["crossings"], 1);
+    EXPECT_NEAR(motion["bottom"].get<double>(), 0.05 * (31.1 - 5), 1e-9);
+    EXPECT_NEAR(motion["top"].get<double>(), 0.05 * (31.1 - 55), 1e-9);
+    EXPECT_DOUBLE_EQ(motion["max"].get<double>(), motion["bottom"].get<double>());
+    EXPECT_DOUBLE_EQ(motion["min"].get<double>(), motion["top"].get<double>());
+  }
+  for (const auto& profile : report["horizontal"]["profiles"]) EXPECT_FALSE(profile.contains("vertical_motion"));
+  const auto& motion = report["vertical_motion"];
+  EXPECT_EQ(motion["sampled_profiles"], 5);
+  EXPECT_EQ(motion["profiles_with_convergence"], 5);
+  EXPECT_NEAR(motion["median_convergence"].get<double>(), 31.1, 1e-9);
+  EXPECT_NEAR(motion["median_convergence_fraction"].get<double>(), (31.1 - 5) / 50, 1e-10);
+  EXPECT_NE(result.output.find("vertical motion: changes sign from up (below) to down (above) on 5 of 5 vertical "
+                               "profiles, median at 31.1 mm along up (52% of the region's height, 5.0 to 55.0 mm)"),
+            std::string::npos)
+      << result.output;
 
   // The same inputs give the same file.
   const auto again = files.output.parent_path() / "again.json";
@@ -67,6 +89,23 @@ TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
   std::ifstream first(files.output), second(again);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(first), {}),
             std::string(std::istreambuf_iterator<char>(second), {}));
+}
+
+TEST(WrinklesStage, SaysWhenTheVerticalMotionDoesNotChangeSign) {
+  const Files files = writeSheets(scratchFolder());
+  const auto result = runCommand(kWrinkles + " --rest " + files.rest.string() + " --deformed " + files.rest.string() +
+                                 " --profiles 3 --output " + files.output.string());
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("vertical motion: does not change sign from up (below) to down (above) on any of "
+                               "the 3 vertical profiles"),
+            std::string::npos)
+      << result.output;
+  std::ifstream in(files.output);
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["vertical_motion"]["profiles_with_convergence"], 0);
+  EXPECT_TRUE(report["vertical_motion"]["median_convergence"].is_null());
+  EXPECT_TRUE(report["vertical_motion"]["median_convergence_fraction"].is_null());
+  EXPECT_TRUE(report["vertical"]["profiles"][0]["vertical_motion"]["convergence"].is_null());
 }
 
 TEST(WrinklesStage, RefusesBadInputsNamingTheFileOrOption) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "ScalpAnchor.h"
 #include "VolumeMesh.h"
 #include "hexflesh/mesh/WriteBinaryPly.h"
 #include "hexflesh/util/AtomicOutput.h"
@@ -74,15 +75,16 @@ SurfaceMesh cleanMuscle(const std::filesystem::path& file, const std::string& na
 std::string vector3(const Eigen::Vector3d& v) { return fmt::format("[{:.2f}, {:.2f}, {:.2f}]", v.x(), v.y(), v.z()); }
 
 /// model.yaml (layered) or model-single-layer.yaml: the same but for the layers section and the skin
-/// volume's material.
+/// volume's material. The side cut faces below the galea are rigid (nodes outside [rigidLow, rigidHigh]
+/// in x), the rest of them and the top and back ones held by the scalp's elastic anchor.
 std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& rigidLow,
-                             const Eigen::Vector3d& rigidHigh, bool layered) {
+                             const Eigen::Vector3d& rigidHigh, const ScalpAnchor& scalp, bool layered) {
   std::string text = fmt::format(
       "# The forehead of issue 9 from BodyParts3D meshes (README.md), written by\n"
       "# hexflesh-prepare-example forehead (prepare.sh). Soft tissue {0} mm thick in front of the frontal bone,\n"
       "# the frontalis, procerus, corrugator supercilii and orbicularis oculi on each side (their NURBS fitted\n"
-      "# by prepare.sh), and the galea aponeurotica anchoring the top of the frontalis; the tissue slides over\n"
-      "# the bone and is held at the top and side cut faces.\n"
+      "# by prepare.sh), and the galea aponeurotica that the top of the frontalis inserts into; the tissue slides\n"
+      "# over the bone, is held at the side cut faces and elastically, by the scalp, at the top one.\n"
       "{1}"
       "units: {{length: mm, time: ms, mass: g}}\n\n"
       "surfaces:\n"
@@ -110,15 +112,36 @@ std::string modelDescription(const ForeheadOptions& o, const Eigen::Vector3d& ri
         "layers:\n  volume: skin\n  outer_surface: skin_outer\n"
         "  epidermis: {material: stratum_corneum, thickness: 0.02}\n"
         "  layers:\n    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n\n";
+  // The temples: nodes beyond the tissue's x bounds below the galea. The scalp: the rest of the side faces
+  // and the nodes within a millimetre (the coarsest grid the example runs at) of the top (z) and back (y)
+  // crop planes, which cut the tissue where it goes on over the vault: node planes lie up to a voxel
+  // inside the crop, so a tighter bound misses them.
+  const Eigen::Vector3d rightLow(rigidLow.x() - 100.0, rigidLow.y(), rigidLow.z());
+  const Eigen::Vector3d rightHigh(rigidLow.x(), o.back + 100.0, o.galeaBottom);
+  const Eigen::Vector3d leftLow(rigidHigh.x(), rigidLow.y(), rigidLow.z());
+  const Eigen::Vector3d leftHigh(rigidHigh.x() + 100.0, o.back + 100.0, o.galeaBottom);
+  const Eigen::Vector3d scalpLow(rigidLow.x(), rigidLow.y(), rigidLow.z());
+  const Eigen::Vector3d scalpHigh(rigidHigh.x(), o.back - 1.0, o.top - 1.0);
   text += fmt::format(
-      "# The tissue slides over the frontal bone (section 4.4); the nodes on the top and side faces where the\n"
-      "# forehead was cut out of the head are rigid, standing in for the scalp and temples around it. The brows\n"
-      "# (the bottom face) are free: the frontalis inserts into their skin, and the lax eyelid skin below\n"
-      "# does not hold them, so they rise when it contracts.\n"
+      "# The tissue slides over the frontal bone (section 4.4). Below the galea the nodes of the side faces, where\n"
+      "# the forehead was cut out of the head, are rigid, standing in for the temples. Above it, and on the top\n"
+      "# and back faces, the scalp goes on: the galea aponeurotica runs over the vault to the occipitalis, which\n"
+      "# holds it. An elastic anchor stands in for that path (README.md, \"The\n"
+      "# frontalis's anchor\"; hexflesh-prepare-example derives it from the BodyParts3D meshes): the galea, tendon\n"
+      "# (E {:.3g} MPa) {:.1f} mm thick over {:.1f} mm of the vault in the midline, in series with the relaxed\n"
+      "# occipitalis bellies (muscle, E {:.3g} MPa) {:.2f} mm thick, {:.1f} mm long and {:.1f} mm wide together,\n"
+      "# which take the force of the cut's {:.1f} mm; spread over the cut face's {:.1f} mm: {:.4g} MPa/mm.\n"
+      "# The brows (the bottom face) are free: the frontalis inserts into their skin, and the lax eyelid skin\n"
+      "# below does not hold them, so they rise when it contracts.\n"
       "boundary:\n  surfaces:\n    - {{surface: bone, kind: sliding, placement: external, max_angle: 90}}\n"
-      "  rigid_regions:\n    - {{name: cut_faces, outside_box: {{min: {}, max: {}}}}}\n\n"
+      "  rigid_regions:\n    - {{name: right_temple, box: {{min: {}, max: {}}}}}\n"
+      "    - {{name: left_temple, box: {{min: {}, max: {}}}}}\n"
+      "  elastic_anchors:\n    - {{name: scalp, outside_box: {{min: {}, max: {}}}, stiffness: {:.4g}}}\n\n"
       "visual_surfaces: [skin_outer]\n",
-      vector3(rigidLow), vector3(rigidHigh));
+      scalp.tendonModulus, scalp.galeaThickness, scalp.galeaLength, scalp.muscleModulus, scalp.occipitalisThickness,
+      scalp.occipitalisLength, scalp.occipitalisWidth, scalp.cutWidth, scalp.tissueThickness, scalp.stiffness,
+      vector3(rightLow), vector3(rightHigh), vector3(leftLow), vector3(leftHigh), vector3(scalpLow), vector3(scalpHigh),
+      scalp.stiffness);
   return text;
 }
 
@@ -261,7 +284,7 @@ int prepareForehead(const ForeheadOptions& o) {
 
   // The rigid box: the tissue's bounds (the grid's origin lies on their lowest corner) shrunk by the inset,
   // except in front and below (the skin and the brows are free), so that the first layer of nodes of each
-  // top and side cut face lies outside it. Adaptive meshing moves the cut faces' vertices by a fraction
+  // side cut face lies outside it (modelDescription takes its x bounds). Adaptive meshing moves the cut faces' vertices by a fraction
   // of a voxel, so the crop box itself would miss some.
   const Eigen::AlignedBox3d tissueBounds = vertexBounds(tissueMesh);
   const Eigen::Vector3d inset = Eigen::Vector3d::Constant(o.rigidInset);
@@ -269,9 +292,11 @@ int prepareForehead(const ForeheadOptions& o) {
   rigidLow.y() = low.y() - 10.0;
   rigidLow.z() = low.z() - 10.0;
   const Eigen::Vector3d rigidHigh = tissueBounds.max() - inset;
+  const ScalpAnchor scalp = deriveScalpAnchor(o.source, o.midline, o.top, 2.0 * o.halfWidth, o.thickness,
+                                              o.galeaOuter - o.galeaInner);
   for (const bool layered : {true, false}) {
     std::ofstream(output.add(o.output / (layered ? "model.yaml" : "model-single-layer.yaml")))
-        << modelDescription(o, rigidLow, rigidHigh, layered);
+        << modelDescription(o, rigidLow, rigidHigh, scalp, layered);
   }
   output.commit();
   logInfo("wrote {} in {:.1f} s", o.output.string(), clock.seconds());

@@ -1,8 +1,8 @@
 # The forehead of issue 9 from BodyParts3D meshes (README.md), written by
 # hexflesh-prepare-example forehead (prepare.sh). Soft tissue 6 mm thick in front of the frontal bone,
 # the frontalis, procerus, corrugator supercilii and orbicularis oculi on each side (their NURBS fitted
-# by prepare.sh), and the galea aponeurotica anchoring the top of the frontalis; the tissue slides over
-# the bone and is held at the top and side cut faces.
+# by prepare.sh), and the galea aponeurotica that the top of the frontalis inserts into; the tissue slides
+# over the bone, is held at the side cut faces and elastically, by the scalp, at the top one.
 units: {length: mm, time: ms, mass: g}
 
 surfaces:
@@ -78,14 +78,23 @@ layers:
   layers:
     - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}
 
-# The tissue slides over the frontal bone (section 4.4); the nodes on the top and side faces where the
-# forehead was cut out of the head are rigid, standing in for the scalp and temples around it. The brows
-# (the bottom face) are free: the frontalis inserts into their skin, and the lax eyelid skin below
-# does not hold them, so they rise when it contracts.
+# The tissue slides over the frontal bone (section 4.4). Below the galea the nodes of the side faces, where
+# the forehead was cut out of the head, are rigid, standing in for the temples. Above it, and on the top
+# and back faces, the scalp goes on: the galea aponeurotica runs over the vault to the occipitalis, which
+# holds it. An elastic anchor stands in for that path (README.md, "The
+# frontalis's anchor"; hexflesh-prepare-example derives it from the BodyParts3D meshes): the galea, tendon
+# (E 24 MPa) 2.0 mm thick over 218.3 mm of the vault in the midline, in series with the relaxed
+# occipitalis bellies (muscle, E 0.5 MPa) 1.43 mm thick, 42.9 mm long and 90.2 mm wide together,
+# which take the force of the cut's 90.0 mm; spread over the cut face's 6.0 mm: 0.002585 MPa/mm.
+# The brows (the bottom face) are free: the frontalis inserts into their skin, and the lax eyelid skin
+# below does not hold them, so they rise when it contracts.
 boundary:
   surfaces:
     - {surface: bone, kind: sliding, placement: external, max_angle: 90}
   rigid_regions:
-    - {name: cut_faces, outside_box: {min: [-45.44, -202.27, 1532.00], max: [44.18, -140.29, 1611.71]}}
+    - {name: right_temple, box: {min: [-145.44, -202.27, 1532.00], max: [-45.44, -40.00, 1595.00]}}
+    - {name: left_temple, box: {min: [44.18, -202.27, 1532.00], max: [144.18, -40.00, 1595.00]}}
+  elastic_anchors:
+    - {name: scalp, outside_box: {min: [-45.44, -202.27, 1532.00], max: [44.18, -141.00, 1611.00]}, stiffness: 0.002585}
 
 visual_surfaces: [skin_outer]
