@@ -13,6 +13,7 @@ packages=(
   calculix-ccx
   snakemake slurm-wlm munge
   libvtk9-dev xvfb xauth libgl1-mesa-dri
+  chromium
 )
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -36,13 +37,24 @@ else
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# The Khronos glTF-Validator, for the tests of hexflesh-simulate's .glb files, from the npm registry into
-# the checkout's .node/ (ignored by git). Node.js and npm come with the machine; without them the test
-# that needs the validator skips, saying so.
+# From the npm registry into the checkout's .node/ (ignored by git), at fixed versions: three.js and esbuild,
+# which the build bundles into the report viewer (stages/report/CMakeLists.txt); Playwright's core, which
+# drives Debian's chromium in the viewer's browser test; the Khronos glTF-Validator, for the tests of
+# hexflesh-simulate's .glb files. Node.js and npm come with the machine.
 root="$(cd "$(dirname "$0")/.." && pwd)"
-validator_version=2.0.0-dev.3.10
-if command -v npm > /dev/null &&
-  ! grep -qs "\"version\": \"$validator_version\"" "$root/.node/node_modules/gltf-validator/package.json"; then
-  echo "install-deps.sh: installing gltf-validator $validator_version into $root/.node"
-  npm install --silent --no-audit --no-fund --prefix "$root/.node" "gltf-validator@$validator_version" > /dev/null
+node_packages=(three@0.187.0 esbuild@0.28.2 playwright-core@1.66.0 gltf-validator@2.0.0-dev.3.10)
+if ! command -v npm > /dev/null; then
+  echo "install-deps.sh: npm is missing: the report viewer cannot be built (install Node.js and npm)" >&2
+  exit 1
+fi
+wanted=()
+for package in "${node_packages[@]}"; do
+  name="${package%@*}" version="${package##*@}"
+  if ! grep -qs "\"version\": \"$version\"" "$root/.node/node_modules/$name/package.json"; then
+    wanted+=("$package")
+  fi
+done
+if [ ${#wanted[@]} -gt 0 ]; then
+  echo "install-deps.sh: installing ${wanted[*]} into $root/.node"
+  npm install --silent --no-audit --no-fund --save-exact --prefix "$root/.node" "${wanted[@]}" > /dev/null
 fi

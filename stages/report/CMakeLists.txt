@@ -18,9 +18,32 @@ if(NOT VTK_FOUND OR NOT X11_FOUND)
   return()
 endif()
 
-# The work folder's contents and the page are plain C++; only ReportPictures.cpp sees VTK.
+# The viewer (viewer.html) runs on three.js from the npm registry, which scripts/install-deps.sh puts into
+# .node/. A page opened from file:// may not load ES modules, so three.js and its OrbitControls are bundled
+# here by esbuild into one classic script; that, the page, its style and its script are carried inside the
+# executable (cmake/EmbedTextFiles.cmake).
+set(node_modules ${PROJECT_SOURCE_DIR}/.node/node_modules)
+if(NOT EXISTS ${node_modules}/three/package.json OR NOT EXISTS ${node_modules}/.bin/esbuild)
+  message(FATAL_ERROR "hexflesh-report's viewer needs three.js and esbuild in ${node_modules}: run scripts/install-deps.sh")
+endif()
+set(three_bundle ${CMAKE_CURRENT_BINARY_DIR}/three-bundle.js)
+add_custom_command(OUTPUT ${three_bundle}
+  COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${node_modules} ${node_modules}/.bin/esbuild
+    ${CMAKE_CURRENT_SOURCE_DIR}/viewer/three-entry.js --bundle --format=iife --global-name=THREE --minify
+    --legal-comments=inline --log-level=warning --outfile=${three_bundle}
+  DEPENDS viewer/three-entry.js ${node_modules}/three/package.json
+  COMMENT "Bundling three.js for the report viewer" VERBATIM)
+set(viewer_files viewer.html=${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.html,viewer/viewer.css=${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.css,viewer/viewer.js=${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js,viewer/three.js=${three_bundle})
+set(viewer_assets ${CMAKE_CURRENT_BINARY_DIR}/ViewerAssets.cpp)
+add_custom_command(OUTPUT ${viewer_assets}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${viewer_assets} -DHEADER=hexflesh/report/ViewerAssets.h
+    -DFUNCTION=hexflesh::report::viewerAssets -DFILES=${viewer_files} -P ${PROJECT_SOURCE_DIR}/cmake/EmbedTextFiles.cmake
+  DEPENDS viewer/viewer.html viewer/viewer.css viewer/viewer.js ${three_bundle} ${PROJECT_SOURCE_DIR}/cmake/EmbedTextFiles.cmake
+  COMMENT "Embedding the report viewer's files" VERBATIM)
+
+# The work folder's contents, the page and the viewer are plain C++; only ReportPictures.cpp sees VTK.
 hexflesh_add_library(hexflesh_report FOLDER report
-  SOURCES ReportInputs.cpp ReportViews.cpp ReportPictures.cpp ReportHtml.cpp WriteReport.cpp
+  SOURCES ReportInputs.cpp ReportViews.cpp ReportPictures.cpp ReportHtml.cpp WriteReport.cpp WriteViewer.cpp ${viewer_assets}
   PUBLIC hexflesh_tables hexflesh_stage hexflesh_solver
   PRIVATE ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS hexflesh_report MODULES ${VTK_LIBRARIES})

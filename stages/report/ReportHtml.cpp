@@ -94,7 +94,7 @@ std::string escapeHtml(const std::string& text) {
 }
 
 std::string reportHtml(const ReportInputs& inputs, const std::vector<Picture>& pictures,
-                       const std::vector<std::string>& notes) {
+                       const std::vector<std::string>& notes, const std::string& viewer) {
   std::string page =
       fmt::format(R"(<!DOCTYPE html>
 <html lang="en">
@@ -122,6 +122,12 @@ p.note {{ background: #f4f1e8; padding: 0.6em 0.9em; }}
 )",
                   escapeHtml(inputs.name), inputs.assembledOn, kVersion, escapeHtml(inputs.work.string()));
   page += tableTwo(inputs);
+  if (!viewer.empty())
+    page += fmt::format(
+        "<p class=\"viewer\"><a href=\"{}\">Open the 3-D viewer</a>: turn the bound surfaces round, play or scrub "
+        "every frame, colour them by displacement or von Mises stress, show the fibres and the restricted nodes. "
+        "It opens from this folder, offline.</p>\n",
+        escapeHtml(viewer));
   page += "<h2>Pictures</h2>\n";
   for (const std::string& note : notes) page += fmt::format("<p class=\"note\">{}</p>\n", escapeHtml(note));
   for (const Picture& picture : pictures)

@@ -83,24 +83,22 @@ std::optional<SimulationFrames> readSimulation(const fs::path& work, const fs::p
                             path.string(), modelPath.string()));
   SimulationFrames frames;
   std::vector<std::uint64_t> shape;
-  const std::vector<float> displacement = sim.read<float>("frames/displacement", &shape);
+  std::vector<float> displacement = sim.read<float>("frames/displacement", &shape);
   const std::size_t n = model.nodeCount(), e = model.elementCount();
   if (shape.size() != 3 || shape[0] == 0 || shape[1] != n || shape[2] != 3)
     throw Error(fmt::format("{}: frames/displacement is not frames × {} × 3", path.string(), n));
   std::vector<std::uint64_t> stressShape;
-  const std::vector<float> vonMises = sim.read<float>("frames/vonMises", &stressShape);
+  std::vector<float> vonMises = sim.read<float>("frames/vonMises", &stressShape);
   if (stressShape.size() != 2 || stressShape[0] != shape[0] || stressShape[1] != e)
     throw Error(fmt::format("{}: frames/vonMises is not {} × {}", path.string(), shape[0], e));
-  const std::vector<double> time = sim.read<double>("frames/time");
+  std::vector<double> time = sim.read<double>("frames/time");
   if (time.size() != shape[0]) throw Error(fmt::format("{}: frames/time has not {} rows", path.string(), shape[0]));
   frames.frames = static_cast<std::int64_t>(shape[0]);
-  const std::size_t last = shape[0] - 1;
   frames.firstTime = time.front();
   frames.lastTime = time.back();
-  frames.firstDisplacement.assign(displacement.begin(), displacement.begin() + 3 * n);
-  frames.lastDisplacement.assign(displacement.begin() + 3 * n * last, displacement.begin() + 3 * n * (last + 1));
-  frames.firstVonMises.assign(vonMises.begin(), vonMises.begin() + e);
-  frames.lastVonMises.assign(vonMises.begin() + e * last, vonMises.begin() + e * (last + 1));
+  frames.times = std::move(time);
+  frames.displacement = std::move(displacement);
+  frames.vonMises = std::move(vonMises);
   frames.timeStep = sim.doubleAttribute("/", "timeStep").at(0);
   frames.criticalTimeStep = sim.doubleAttribute("/", "criticalTimeStep").at(0);
   frames.steps = static_cast<std::int64_t>(sim.doubleAttribute("/", "steps").at(0));
@@ -116,6 +114,23 @@ std::optional<SimulationFrames> readSimulation(const fs::path& work, const fs::p
 }
 
 }  // namespace
+
+std::vector<solver::Vec4> SimulationFrames::displacementOf(std::int64_t f) const {
+  const std::size_t n = displacement.size() / (3 * static_cast<std::size_t>(frames));
+  const float* u = displacement.data() + 3 * n * static_cast<std::size_t>(f);
+  std::vector<solver::Vec4> nodes(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    nodes[i].x = u[3 * i];
+    nodes[i].y = u[3 * i + 1];
+    nodes[i].z = u[3 * i + 2];
+  }
+  return nodes;
+}
+
+std::vector<float> SimulationFrames::vonMisesOf(std::int64_t f) const {
+  const std::size_t e = vonMises.size() / static_cast<std::size_t>(frames);
+  return {vonMises.begin() + e * f, vonMises.begin() + e * (f + 1)};
+}
 
 std::optional<double> msPerStepFromLog(const std::string& log) {
   static const std::regex line(R"(\(([0-9.eE+-]+) ms/step, outputs included\))");

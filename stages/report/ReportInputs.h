@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hexflesh/solver/SolverArrays.h"
 #include "hexflesh/solver/SolverModel.h"
 
 namespace hexflesh::report {
@@ -22,15 +23,20 @@ struct ElementCategories {
   std::vector<std::int32_t> ofElement;  ///< E category indices
 };
 
-/// The two frames of a simulation the report shows.
+/// The frames of a simulation: the pictures show the first and the last, the viewer all of them.
 struct SimulationFrames {
   std::int64_t frames = 0, steps = 0;
-  double firstTime = 0, lastTime = 0;                      ///< ms
-  std::vector<float> firstDisplacement, lastDisplacement;  ///< N × 3, mm
-  std::vector<float> firstVonMises, lastVonMises;          ///< E, MPa
+  std::vector<double> times;         ///< F frame times, ms
+  std::vector<float> displacement;   ///< F × N × 3, mm
+  std::vector<float> vonMises;       ///< F × E, MPa
+  double firstTime = 0, lastTime = 0;  ///< ms
   double timeStep = 0, criticalTimeStep = 0;               ///< ms
   std::string backend;
   std::optional<double> msPerStep;  ///< wall ms per step, from logs/simulate.log
+
+  /// Frame `f`'s node displacements (N, mm) and element stresses (E, MPa).
+  std::vector<solver::Vec4> displacementOf(std::int64_t f) const;
+  std::vector<float> vonMisesOf(std::int64_t f) const;
 };
 
 struct ReportInputs {

@@ -527,13 +527,7 @@ void renderCut(const ReportInputs& inputs, const ElementCategories& categories, 
 
 std::vector<std::vector<Vec3>> skinPositions(const ReportInputs& inputs, bool after) {
   const SimulationFrames& sim = *inputs.simulation;
-  const std::vector<float>& u = after ? sim.lastDisplacement : sim.firstDisplacement;
-  std::vector<solver::Vec4> displacement(inputs.model.nodeCount());
-  for (std::size_t n = 0; n < displacement.size(); ++n) {
-    displacement[n].x = u[3 * n];
-    displacement[n].y = u[3 * n + 1];
-    displacement[n].z = u[3 * n + 2];
-  }
+  const std::vector<solver::Vec4> displacement = sim.displacementOf(after ? sim.frames - 1 : 0);
   std::vector<std::vector<Vec3>> positions;
   for (const auto& surface : inputs.model.boundSurfaces)
     positions.push_back(solver::deformBoundSurface(inputs.model, surface, displacement));
@@ -740,7 +734,7 @@ void renderSkin(const ReportInputs& inputs, bool after, double scaleTop, const V
       triangles->InsertNextCell(3, ids);
     }
     const std::vector<double> stress =
-        surfaceStress(inputs.model, surface, after ? sim.lastVonMises : sim.firstVonMises);
+        surfaceStress(inputs.model, surface, sim.vonMisesOf(after ? sim.frames - 1 : 0));
     vtkNew<vtkDoubleArray> values;
     values->SetName("von Mises");
     for (double value : stress) values->InsertNextValue(value);

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "hexflesh/report/ReportHtml.h"
+#include "hexflesh/report/WriteViewer.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
@@ -29,8 +30,8 @@ void ReportOptions::check() const {
 }
 
 const std::vector<std::string>& reportFileNames() {
-  static const std::vector<std::string> names{"cut.png",         "cut-layers.png", "fibres.png", "boundary.png",
-                                              "skin-before.png", "skin-after.png", "report.html"};
+  static const std::vector<std::string> names{"cut.png",         "cut-layers.png", "fibres.png",  "boundary.png",
+                                              "skin-before.png", "skin-after.png", "viewer.html", "report.html"};
   return names;
 }
 
@@ -100,7 +101,7 @@ std::vector<std::string> writeReport(const ReportOptions& options) {
     const Box frame = boundingBox(all);
     std::vector<double> stresses;
     for (const auto& surface : model.boundSurfaces) {
-      const auto values = surfaceStress(model, surface, inputs.simulation->lastVonMises);
+      const auto values = surfaceStress(model, surface, inputs.simulation->vonMisesOf(inputs.simulation->frames - 1));
       stresses.insert(stresses.end(), values.begin(), values.end());
     }
     const double top = stressScaleTop(stresses);
@@ -118,18 +119,48 @@ std::vector<std::string> writeReport(const ReportOptions& options) {
                                    "elements (paper eq. 6). {}",
                                    inputs.simulation->lastTime, scale)));
   }
+  std::vector<std::string> viewerFiles;
+  if (const std::string why = viewerUnavailableReason(inputs); why.empty()) {
+    viewerFiles = writeViewer({{&inputs, inputs.name}}, view, folder, output);
+    written.push_back("viewer.html");
+  } else {
+    notes.push_back("No 3-D viewer: " + why + ".");
+  }
   {
     const fs::path html = output.add(folder / "report.html");
     std::ofstream out(html, std::ios::binary);
-    out << reportHtml(inputs, pictures, notes);
+    out << reportHtml(inputs, pictures, notes, viewerFiles.empty() ? "" : "viewer.html");
     if (!out.flush()) throw Error(fmt::format("{}: write failed", html.string()));
     written.push_back("report.html");
   }
   output.commit();
   for (const std::string& name : reportFileNames())
     if (std::find(written.begin(), written.end(), name) == written.end()) fs::remove(folder / name);
-  logInfo("wrote {} files into {}", written.size(), folder.string());
+  removeStaleViewerFiles(folder, viewerFiles);
+  logInfo("wrote {} files into {}{}", written.size(), folder.string(),
+          viewerFiles.empty() ? "" : fmt::format(" and the viewer's {} files", viewerFiles.size() - 1));
   return written;
+}
+
+std::vector<std::string> writeComparison(const fs::path& first, const fs::path& second, const fs::path& output,
+                                         const std::optional<Vec3>& view, const Vec3& up) {
+  const ReportInputs a = readReportInputs(first), b = readReportInputs(second);
+  for (const ReportInputs* inputs : {&a, &b})
+    if (const std::string why = viewerUnavailableReason(*inputs); !why.empty())
+      throw Error(fmt::format("--compare {}: nothing to show: {}", inputs->work.string(), why));
+  const fs::path folder = output.empty() ? first / "compare" : output;
+  fs::create_directories(folder);
+  const ViewDirection direction = chooseView(facingDirection(a.model), view, up);
+  const auto label = [](const ReportInputs& inputs) {
+    return fmt::format("{} ({})", inputs.name, inputs.work.filename().string());
+  };
+  AtomicOutput atomic;
+  std::vector<std::string> files = writeViewer({{&a, label(a)}, {&b, label(b)}}, direction, folder, atomic);
+  atomic.commit();
+  removeStaleViewerFiles(folder, files);
+  logInfo("wrote the viewer of {} and {} into {} ({} files)", a.work.string(), b.work.string(),
+          (folder / "viewer.html").string(), files.size());
+  return files;
 }
 
 }  // namespace hexflesh::report

@@ -1,6 +1,7 @@
 #pragma once
-// One run of hexflesh-report: read the work folder, render the pictures, write report.html, all under
-// temporary names renamed together at the end (docs/report.md).
+// One run of hexflesh-report: read the work folder, render the pictures, write report.html and the
+// viewer, all under temporary names renamed together at the end (docs/report.md); or the viewer of two
+// runs side by side.
 #include <array>
 #include <filesystem>
 #include <optional>
@@ -30,5 +31,12 @@ const std::vector<std::string>& reportFileNames();
 
 /// Writes the report; returns the names of the files written (beside each other in the output folder).
 std::vector<std::string> writeReport(const ReportOptions& options);
+
+/// Writes viewer.html of two runs side by side, one camera and one frame slider for both (the layered
+/// and the single-layer forehead, say), into `output` (empty: <first>/compare), seen from `view` if given,
+/// else as the first run's report would be. Needs no display. Returns the files written, relative to the folder.
+std::vector<std::string> writeComparison(const std::filesystem::path& first, const std::filesystem::path& second,
+                                         const std::filesystem::path& output, const std::optional<Vec3>& view,
+                                         const Vec3& up);
 
 }  // namespace hexflesh::report

@@ -2,10 +2,12 @@
 //
 // Sample runs (Debian's VTK renders through X; without a display, under a private Xvfb):
 //   pipelines/with-display.sh hexflesh-report --work work/skin_block
+//   hexflesh-report --compare work/forehead work/forehead-single-layer --output compare
 //   pipelines/with-display.sh hexflesh-report --work work/skin_block --cut-axis y --cut-at 30 --view 1,-1,1 --width 1600 --height
 //   1200
 #include <CLI/CLI.hpp>
 
+#include <iostream>
 #include <sstream>
 
 #include "hexflesh/report/WriteReport.h"
@@ -33,12 +35,21 @@ int main(int argc, char** argv) {
     CLI::App app{
         "Renders pictures of a hexflesh work folder off-screen and writes report.html beside them: a cut by material\n"
         "and by layer, fibre directions, restricted nodes, and the skin at rest and at the last frame coloured by\n"
-        "von Mises stress, with the paper's Table 2 figures. Needs an X display (Debian's VTK 9.1 has no headless\n"
+        "von Mises stress, with the paper's Table 2 figures, and viewer.html, an interactive 3-D view of every frame.\n"
+        "Needs an X display (Debian's VTK 9.1 has no headless\n"
         "build): run it as `pipelines/with-display.sh hexflesh-report ...`\n"
         "on a machine without one. Units: mm, ms, MPa.\n"
         "Details: docs/report.md.",
         "hexflesh-report"};
-    app.add_option("--work", options.work, "the pipeline's work folder (model.h5, summary.json, sim/ ...)")->required();
+    std::vector<std::string> compare;
+    auto* workOption =
+        app.add_option("--work", options.work, "the pipeline's work folder (model.h5, summary.json, sim/ ...)");
+    auto* compareOption =
+        app.add_option("--compare", compare,
+                       "WORK_A WORK_B: only the viewer, of two simulated work folders side by side with one camera and "
+                       "one frame slider, into --output (default WORK_A/compare); needs no display")
+            ->expected(2);
+    workOption->excludes(compareOption);
     app.add_option("--output", options.output, "folder for the PNGs and report.html (default <work>/report)");
     app.add_option("--width", options.size.width, "picture width, pixels")->capture_default_str();
     app.add_option("--height", options.size.height, "picture height, pixels")->capture_default_str();
@@ -54,10 +65,18 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& error) {
       return app.exit(error);
     }
+    if (!workOption->count() && !compareOption->count()) {
+      std::cerr << "hexflesh-report: give --work (a report) or --compare WORK_A WORK_B (a viewer of two runs)\n";
+      return 2;
+    }
     if (axisOption->count()) options.cutAxis = cutAxis[0] - 'x';
     if (atOption->count()) options.cutAt = cutAt;
     if (viewOption->count()) options.view = parseVector("--view", view);
     options.up = parseVector("--up", up);
+    if (compareOption->count()) {
+      hexflesh::report::writeComparison(compare[0], compare[1], options.output, options.view, options.up);
+      return 0;
+    }
     hexflesh::report::writeReport(options);
     return 0;
   });

@@ -10,6 +10,7 @@
 
 #include <fmt/core.h>
 
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -81,7 +82,56 @@ int pixelsNear(const Image& image, const std::array<int, 3>& rgb) {
   return count;
 }
 
-/// The skin block at 1 mm voxels through every stage and 40 steps of its contraction, once for the suite.
+/// The bytes of base64 `text` (RFC 4648, padded), decoded here independently of the writer.
+std::vector<std::uint8_t> fromBase64(const std::string& text) {
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<std::uint8_t> bytes;
+  std::uint32_t bits = 0;
+  int count = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    const auto at = alphabet.find(c);
+    EXPECT_NE(at, std::string::npos) << "not base64: " << c;
+    bits = (bits << 6) | static_cast<std::uint32_t>(at);
+    if ((count += 6) >= 8) bytes.push_back(static_cast<std::uint8_t>(bits >> (count -= 8)));
+  }
+  return bytes;
+}
+
+template <typename T>
+std::vector<T> valuesOf(const std::string& base64) {
+  const std::vector<std::uint8_t> bytes = fromBase64(base64);
+  EXPECT_EQ(bytes.size() % sizeof(T), 0u);
+  std::vector<T> values(bytes.size() / sizeof(T));
+  std::memcpy(values.data(), bytes.data(), values.size() * sizeof(T));
+  return values;
+}
+
+/// The JSON argument of the one call a viewer data script makes, `Name(...);`.
+nlohmann::json callArgument(const fs::path& script, const std::string& call) {
+  const std::string text = readText(script);
+  EXPECT_EQ(text.rfind(call + "(", 0), 0u) << script;
+  const auto open = call.size() + 1, close = text.rfind(");");
+  return nlohmann::json::parse(text.substr(open, close - open));
+}
+
+/// Where Debian's chromium and npm's playwright-core are missing, what is missing (else empty).
+std::string browserMissing() {
+  if (!fs::exists("/usr/bin/chromium")) return "/usr/bin/chromium (Debian chromium)";
+  if (!fs::exists(fs::path(HEXFLESH_SOURCE_DIR) / ".node/node_modules/playwright-core"))
+    return ".node/node_modules/playwright-core (scripts/install-deps.sh)";
+  if (runCommand("command -v node").exitCode != 0) return "node (Node.js)";
+  return "";
+}
+
+/// Runs tests/report/check_viewer.js on the viewer in `folder`; its screenshots go into `shots`.
+test::CommandResult checkViewerInChromium(const fs::path& folder, const fs::path& shots) {
+  return runCommand("NODE_PATH=" + std::string(HEXFLESH_SOURCE_DIR) + "/.node/node_modules node " +
+                    HEXFLESH_SOURCE_DIR + "/tests/report/check_viewer.js " + folder.string() + " " + shots.string());
+}
+
+/// The skin block at 1 mm voxels through every stage and the first ms of its contraction (5 frames), once
+/// for the suite.
 class ReportSkinBlock : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -103,7 +153,8 @@ class ReportSkinBlock : public ::testing::Test {
     const auto simulate = runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " +
                                      (work_ / "model.h5").string() + " --work " + (work_ / "sim").string() +
                                      " --scenario " + (folder_ / "model" / "contraction.json").string() +
-                                     " --backend cpu --steps 40 > " + (work_ / "logs" / "simulate.log").string());
+                                     " --backend cpu --duration 1 --frame-every 0.25 > " +
+                                     (work_ / "logs" / "simulate.log").string());
     ASSERT_EQ(simulate.exitCode, 0) << simulate.output << readText(work_ / "logs" / "simulate.log");
   }
   static void TearDownTestSuite() { fs::remove_all(folder_); }
@@ -135,7 +186,7 @@ TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
   std::set<std::string> files;
   for (const auto& entry : fs::directory_iterator(out)) files.insert(entry.path().filename().string());
   std::set<std::string> expected = pictures;
-  expected.insert("report.html");
+  expected.insert({"report.html", "viewer.html", "viewer"});
   EXPECT_EQ(files, expected);  // nothing else, no temporary files left
   for (const std::string& name : pictures) {
     const Image image = readPng(out / name);
@@ -208,7 +259,11 @@ TEST_F(ReportSkinBlock, WithoutASimulationSkipsTheSkinAndRemovesAnEarlierRunsPic
   EXPECT_TRUE(fs::exists(work / "report" / "cut.png"));
   const std::string html = readText(work / "report" / "report.html");
   EXPECT_NE(html.find("No skin pictures: the work folder has no simulation"), std::string::npos) << html;
+  EXPECT_NE(html.find("No 3-D viewer: the work folder has no simulation"), std::string::npos) << html;
   EXPECT_EQ(html.find("skin-after.png"), std::string::npos);
+  EXPECT_EQ(html.find("viewer.html"), std::string::npos);
+  EXPECT_FALSE(fs::exists(work / "report" / "viewer.html"));
+  EXPECT_FALSE(fs::exists(work / "report" / "viewer"));
 }
 
 TEST_F(ReportSkinBlock, MissingOrIncompleteWorkFoldersAndNoDisplayFailClearly) {
@@ -245,6 +300,145 @@ TEST_F(ReportSkinBlock, MissingOrIncompleteWorkFoldersAndNoDisplayFailClearly) {
   const auto help = runCommand(kReport + " --help");
   EXPECT_EQ(help.exitCode, 0);
   EXPECT_NE(help.output.find("--cut-axis"), std::string::npos);
+}
+
+// Every frame of every bound vertex as the viewer gets it, against positions and stresses computed here
+// from model.h5 and sim.h5: Σ N_c(w) (X_c + u_c) over the vertex's element (paper eq. 6), and the
+// element stresses averaged to the nodes and interpolated alike; within the uint16 quantisation's half step.
+TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantisationError) {
+  const fs::path out = test::scratchFolder();
+  const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + out.string() +
+                                            " --width 320 --height 240"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(readText(out / "report.html").find("<a href=\"viewer.html\">"), std::string::npos);
+  for (const char* file : {"viewer.html", "viewer/three.js", "viewer/viewer.js", "viewer/viewer.css", "viewer/runs.js"})
+    EXPECT_GT(fs::file_size(out / file), 100u) << file;
+  EXPECT_NE(readText(out / "viewer/three.js").find("@license"), std::string::npos);  // three.js's MIT notice
+
+  const solver::SolverModel model = solver::readModel(work_ / "model.h5");
+  const TableFile sim(work_ / "sim" / "sim.h5", TableFile::Mode::Read);
+  std::vector<std::uint64_t> shape;
+  const auto u = sim.read<float>("frames/displacement", &shape);
+  const auto vonMises = sim.read<float>("frames/vonMises");
+  const auto times = sim.read<double>("frames/time");
+  const std::size_t frames = shape[0], n = model.nodeCount(), e = model.elementCount();
+  ASSERT_GE(frames, 3u);
+
+  const nlohmann::json data = callArgument(out / "viewer/a/run.js", "HexfleshViewer.addRun");
+  EXPECT_EQ(data["frameTimes"].get<std::vector<double>>(), times);
+  const auto lo = data["box"]["lo"].get<std::array<double, 3>>(), step = data["box"]["step"].get<std::array<double, 3>>();
+  const auto triangles = valuesOf<std::uint32_t>(data["triangles"]);
+  const auto rest = valuesOf<float>(data["rest"]);
+  const double stressMax = data["stress"]["max"];
+  std::size_t vertices = 0, triangleIndex = 0;
+  for (const auto& surface : model.boundSurfaces) {
+    for (const auto& t : surface.triangles)
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(triangles.at(triangleIndex++), vertices + t[k]);
+    vertices += surface.element.size();
+  }
+  EXPECT_EQ(triangleIndex, triangles.size());
+  ASSERT_EQ(rest.size(), 3 * vertices);
+
+  // Node stresses: the mean of the elements around each node.
+  std::vector<int> elementsAt(n, 0);
+  for (const auto& nodes : model.elementNodes)
+    for (std::int32_t node : nodes) ++elementsAt[node];
+  double worstPosition = 0, worstStress = 0;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const fs::path script = out / fmt::format("viewer/a/frame-{:05d}.js", f);
+    const std::string text = readText(script);
+    // HexfleshViewer.addFrame("a", F, "POSITIONS", "STRESSES");\n (std::regex overflows the stack on megabytes)
+    const std::string head = fmt::format("HexfleshViewer.addFrame(\"a\", {}, \"", f);
+    ASSERT_EQ(text.rfind(head, 0), 0u) << script;
+    const std::size_t split = text.find("\", \"", head.size());
+    ASSERT_NE(split, std::string::npos) << script;
+    ASSERT_EQ(text.substr(text.size() - 4), "\");\n") << script;
+    const auto positions = valuesOf<std::uint16_t>(text.substr(head.size(), split - head.size()));
+    const auto stresses = valuesOf<std::uint16_t>(text.substr(split + 4, text.size() - 4 - split - 4));
+    ASSERT_EQ(positions.size(), 3 * vertices);
+    ASSERT_EQ(stresses.size(), vertices);
+    std::vector<double> nodeStress(n, 0.0);
+    for (std::size_t el = 0; el < e; ++el)
+      for (std::int32_t node : model.elementNodes[el]) nodeStress[node] += vonMises[f * e + el] / elementsAt[node];
+    std::size_t v = 0;
+    for (const auto& surface : model.boundSurfaces)
+      for (std::size_t i = 0; i < surface.element.size(); ++i, ++v) {
+        const auto& w = surface.weights[i];
+        const auto& corners = model.elementNodes[surface.element[i]];
+        // VTK's corner order: (0,0,0) (1,0,0) (1,1,0) (0,1,0), then the same at z = 1.
+        static const int cx[8] = {0, 1, 1, 0, 0, 1, 1, 0}, cy[8] = {0, 0, 1, 1, 0, 0, 1, 1}, cz[8] = {0, 0, 0, 0, 1, 1, 1, 1};
+        std::array<double, 3> p{0, 0, 0}, p0{0, 0, 0};
+        double stress = 0;
+        for (int c = 0; c < 8; ++c) {
+          // w_i is the weight of the corner at the lower end of axis i (paper eq. 6).
+          const double shape = (cx[c] ? 1 - w[0] : w[0]) * (cy[c] ? 1 - w[1] : w[1]) * (cz[c] ? 1 - w[2] : w[2]);
+          const auto X = model.nodePosition(corners[c]);
+          for (int a = 0; a < 3; ++a) {
+            p0[a] += shape * X[a];
+            p[a] += shape * (X[a] + u[(f * n + corners[c]) * 3 + a]);
+          }
+          stress += shape * nodeStress[corners[c]];
+        }
+        for (int a = 0; a < 3; ++a) {
+          const double decoded = lo[a] + positions[3 * v + a] * step[a];
+          worstPosition = std::max(worstPosition, std::abs(decoded - p[a]) / (step[a] / 2));
+          if (f == 0) {
+            EXPECT_NEAR(rest[3 * v + a], p0[a], 1e-5 * (1 + std::abs(p0[a])));
+          }
+        }
+        // Extrapolated vertices (weights outside [0, 1]) show no stress below 0.
+        stress = std::max(stress, 0.0);
+        worstStress = std::max(worstStress, std::abs(stresses[v] * stressMax / 65535 - stress) / (stressMax / 65535 / 2));
+      }
+  }
+  // In half steps of the quantisation.
+  EXPECT_LE(worstPosition, 1.01);
+  EXPECT_LE(worstStress, 1.01);
+  EXPECT_GT(stressMax, 0.0);
+}
+
+// The viewer in Debian's chromium, headless: from file:// and from a local web server that is the only
+// address it may reach, the canvas shows the surface, the contracted region changes colour between the
+// first and the last frame and the held edge does not, the slider changes the picture and the time,
+// the node overlay draws, and the console stays free of errors (tests/report/check_viewer.js).
+TEST_F(ReportSkinBlock, TheViewerPlaysEveryFrameInChromiumFromFileAndFromAWebServer) {
+  if (const std::string missing = browserMissing(); !missing.empty())
+    GTEST_SKIP() << missing << " is missing: the viewer's browser test skipped";
+  const fs::path out = test::scratchFolder();
+  const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + (out / "report").string() +
+                                            " --width 320 --height 240"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const auto browser = checkViewerInChromium(out / "report", out / "screenshots");
+  EXPECT_EQ(browser.exitCode, 0) << browser.output << "\nscreenshots kept in " << (out / "screenshots").string();
+  if (!HasFailure()) fs::remove_all(out / "screenshots");
+}
+
+// Two runs side by side: one camera (dragging over one panel turns both), one slider, and the files of
+// an earlier comparison with more frames are gone. Needs no display.
+TEST_F(ReportSkinBlock, CompareShowsTwoRunsWithOneCameraAndOneSlider) {
+  const fs::path out = test::scratchFolder();
+  fs::create_directories(out / "compare" / "viewer" / "c");
+  test::writeText(out / "compare" / "viewer" / "c" / "frame-00099.js", "stale");
+  const auto run = runCommand("env -u DISPLAY " + kReport + " --compare " + work_.string() + " " + work_.string() +
+                              " --output " + (out / "compare").string());
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_FALSE(fs::exists(out / "compare" / "viewer" / "c"));
+  EXPECT_EQ(readText(out / "compare" / "viewer/runs.js").rfind("HexfleshViewer.open([\"a\",\"b\"]", 0), 0u);
+  const auto a = callArgument(out / "compare/viewer/a/run.js", "HexfleshViewer.addRun");
+  const auto b = callArgument(out / "compare/viewer/b/run.js", "HexfleshViewer.addRun");
+  EXPECT_EQ(a["rest"], b["rest"]);
+  EXPECT_EQ(readText(out / "compare/viewer/a/frame-00002.js").substr(30), readText(out / "compare/viewer/b/frame-00002.js").substr(30));
+  const auto one = runCommand(kReport + " --compare " + work_.string());
+  EXPECT_NE(one.exitCode, 0);
+  const auto both = runCommand(kReport + " --compare " + work_.string() + " " + work_.string() + " --work " + work_.string());
+  EXPECT_NE(both.exitCode, 0);
+  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
+  if (const std::string missing = browserMissing(); !missing.empty())
+    GTEST_SKIP() << missing << " is missing: the comparison's browser test skipped";
+  const auto browser = checkViewerInChromium(out / "compare", out / "screenshots");
+  EXPECT_EQ(browser.exitCode, 0) << browser.output << "\nscreenshots kept in " << (out / "screenshots").string();
+  EXPECT_NE(browser.output.find("\"linkedCamera\":true"), std::string::npos) << browser.output;
+  if (!HasFailure()) fs::remove_all(out / "screenshots");
 }
 
 }  // namespace
