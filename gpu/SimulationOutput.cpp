@@ -44,24 +44,46 @@ std::array<float, 3> stressColour(float value, float top) {
   return colour;
 }
 
+/// Σ_c N_c(w) (X_c + u_c) over element `e`'s corners: the point of equation-6 weights `w` moved with the
+/// element trilinearly (w_i on the first node's side of axis i, 1 − w_i on the other).
+std::array<double, 3> deformedElementPoint(const SolverModel& model, std::int32_t e, const std::array<double, 3>& w,
+                                           const std::vector<Vec4>& displacement) {
+  const auto& nodes = model.elementNodes[e];
+  std::array<double, 3> p{0, 0, 0};
+  for (int c = 0; c < kCorners; ++c) {
+    double N = 1.0;
+    for (int axis = 0; axis < 3; ++axis) N *= cornerOffset(c, axis) ? 1.0 - w[axis] : w[axis];
+    const auto X = model.nodePosition(nodes[c]);
+    const Vec4& u = displacement[nodes[c]];
+    p[0] += N * (X[0] + u.x);
+    p[1] += N * (X[1] + u.y);
+    p[2] += N * (X[2] + u.z);
+  }
+  return p;
+}
+
 }  // namespace
 
 std::vector<std::array<double, 3>> deformBoundSurface(const SolverModel& model, const BoundSurface& surface,
                                                       const std::vector<Vec4>& displacement) {
   std::vector<std::array<double, 3>> positions(surface.element.size());
   for (std::size_t v = 0; v < surface.element.size(); ++v) {
-    const auto& nodes = model.elementNodes[surface.element[v]];
-    const auto& w = surface.weights[v];
+    const bool blended = !surface.blend.empty() && surface.blend.elements[v][0] >= 0;
+    if (!blended) {
+      positions[v] = deformedElementPoint(model, surface.element[v], surface.weights[v], displacement);
+      continue;
+    }
+    // Each blended element moves the rest position as equation 6 would with the vertex bound to it.
+    const std::array<double, 3> rest = boundVertexRestPosition(model, surface, v);
     std::array<double, 3> p{0, 0, 0};
-    for (int c = 0; c < kCorners; ++c) {
-      // Corner c's trilinear weight: w_i on the first node's side of axis i, 1 − w_i on the other.
-      double N = 1.0;
-      for (int axis = 0; axis < 3; ++axis) N *= cornerOffset(c, axis) ? 1.0 - w[axis] : w[axis];
-      const auto X = model.nodePosition(nodes[c]);
-      const Vec4& u = displacement[nodes[c]];
-      p[0] += N * (X[0] + u.x);
-      p[1] += N * (X[1] + u.y);
-      p[2] += N * (X[2] + u.z);
+    for (int s = 0; s < 8; ++s) {
+      const std::int32_t e = surface.blend.elements[v][s];
+      if (e < 0) continue;
+      const std::array<double, 3> first = model.nodePosition(model.elementNodes[e][0]);
+      std::array<double, 3> w;
+      for (int axis = 0; axis < 3; ++axis) w[axis] = 1.0 - (rest[axis] - first[axis]) / model.frame.voxelSize[axis];
+      const std::array<double, 3> q = deformedElementPoint(model, e, w, displacement);
+      for (int axis = 0; axis < 3; ++axis) p[axis] += surface.blend.weights[v][s] * q[axis];
     }
     positions[v] = p;
   }

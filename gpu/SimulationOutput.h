@@ -65,7 +65,7 @@ class SimulationOutput {
 };
 
 /// Deformed position of every vertex of a bound surface (trilinear interpolation and extrapolation in
-/// its element, paper eq. 6).
+/// its element, paper eq. 6; blended, the blend's weighted sum of that over its elements).
 std::vector<std::array<double, 3>> deformBoundSurface(const SolverModel& model, const BoundSurface& surface,
                                                       const std::vector<Vec4>& displacement);
 

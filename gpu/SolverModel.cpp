@@ -165,6 +165,10 @@ void validateModel(SolverModel& model, const std::string& source) {
       for (std::int32_t v : triangle)
         if (v < 0 || static_cast<std::size_t>(v) >= surface.element.size())
           fail(fmt::format("surface '{}' has a triangle with vertex {}", surface.name, v));
+    if (!surface.blend.empty()) {
+      const std::string problem = elementBlendProblem(surface.blend, surface.element.size(), elements);
+      if (!problem.empty()) fail(fmt::format("surface '{}': {}", surface.name, problem));
+    }
   }
 }
 
@@ -264,6 +268,10 @@ SolverModel readModel(const std::filesystem::path& path) {
       surface.element = file.read<std::int32_t>(group + "/element");
       surface.weights = readRows<double, 3>(file, group + "/weights");
       surface.triangles = readRows<std::int32_t, 3>(file, group + "/triangles");
+      if (file.exists(group + "/blend_elements") || file.exists(group + "/blend_weights")) {
+        surface.blend.elements = readRows<std::int32_t, 8>(file, group + "/blend_elements");
+        surface.blend.weights = readRows<double, 8>(file, group + "/blend_weights");
+      }
       model.boundSurfaces.push_back(std::move(surface));
     }
   }
@@ -366,6 +374,10 @@ void writeModel(TableFile& file, const SolverModel& model) {
       writeColumn(file, group + "/element", surface.element);
       writeRows(file, group + "/weights", surface.weights);
       writeRows(file, group + "/triangles", surface.triangles);
+      if (!surface.blend.empty()) {
+        writeRows(file, group + "/blend_elements", surface.blend.elements);
+        writeRows(file, group + "/blend_weights", surface.blend.weights);
+      }
     }
     file.writeStrings("surfaces/names", names);
   }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hexflesh/grid/ElementBlend.h"
 #include "hexflesh/grid/GridFrame.h"
 
 namespace hexflesh {
@@ -42,11 +43,14 @@ struct SlidingSurfaceGrid {
 
 /// A visual surface bound to the elements (paper eq. 6): vertex v follows element element[v] with
 /// weights w: p = x0 + Σ_i (1 − w_i) e_i in the undeformed voxel whose first (lowest) node is x0.
+/// Blended (`blend` not empty), a vertex whose blend row names elements follows those instead
+/// (deformBoundSurface), each through equation 6 at the rest position p.
 struct BoundSurface {
   std::string name;
   std::vector<std::int32_t> element;                   ///< V element ids
   std::vector<std::array<double, 3>> weights;          ///< V x 3 weights w_i (may fall outside [0, 1])
   std::vector<std::array<std::int32_t, 3>> triangles;  ///< T x 3 vertex ids, counter-clockwise from outside
+  ElementBlend blend;                                  ///< empty, or V rows (binding: blended)
 };
 
 struct SolverModel {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +75,12 @@ inline void copyExample(const std::string& example, const std::filesystem::path&
 }
 
 inline void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+/// The whole of a file, byte for byte ("" if it cannot be read).
+inline std::string readText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
 
 /// The message of the Error that `action` throws; a test failure if it throws none.
 inline std::string errorMessageOf(const std::function<void()>& action) {

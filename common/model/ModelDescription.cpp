@@ -187,6 +187,13 @@ InsideTest readInsideTest(const YamlReader& in, const YAML::Node& node, const st
   in.fail(node, key, "'" + inside + "' is not one of auto, parity, winding");
 }
 
+BindingMode readBindingMode(const YamlReader& in, const YAML::Node& node) {
+  const std::string mode = in.text(node, "binding");
+  if (mode == "element") return BindingMode::Element;
+  if (mode == "blended") return BindingMode::Blended;
+  in.fail(node, "binding", "'" + mode + "' is not one of element, blended");
+}
+
 VolumeSpec readVolume(const YamlReader& in, const YAML::Node& node, const std::string& key,
                       const ModelDescription& model) {
   in.requireMap(node, key, {"name", "level", "surfaces", "material", "muscle", "inside"});
@@ -527,8 +534,9 @@ ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& ro
   if (!root.IsMap())
     in.fail(root, "the document",
             "expected a mapping with at least units:, surfaces: and volumes: (docs/model-format.md)");
-  in.requireMap(root, "",
-                {"units", "surfaces", "materials", "volumes", "grid", "layers", "boundary", "visual_surfaces"});
+  in.requireMap(
+      root, "",
+      {"units", "surfaces", "materials", "volumes", "grid", "layers", "boundary", "visual_surfaces", "binding"});
   readUnits(in, in.required(root, "units", ""));
 
   const YAML::Node surfaces = in.required(root, "surfaces", "");
@@ -566,6 +574,7 @@ ModelDescription readModelDescription(const YamlReader& in, const YAML::Node& ro
   if (root["boundary"]) model.boundary = readBoundary(in, root["boundary"], model);
   model.visualSurfaces =
       root["visual_surfaces"] ? readVisualSurfaces(in, root["visual_surfaces"], model) : defaultVisualSurfaces(model);
+  if (root["binding"]) model.binding = readBindingMode(in, root["binding"]);
   return model;
 }
 

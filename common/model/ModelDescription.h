@@ -129,6 +129,12 @@ struct BoundarySpec {
   std::vector<ElasticAnchorSpec> elasticAnchors;  ///< at most 16
 };
 
+/// How the bind stage moves a visual surface's vertex with the hex mesh (`binding:`).
+enum class BindingMode {
+  Element,  ///< with its nearest element alone (paper section 4.5, equation 6)
+  Blended,  ///< with the up to 8 elements round it, weighted trilinearly over their centres
+};
+
 /// model.yaml, parsed and validated (docs/model-format.md).
 struct ModelDescription {
   std::filesystem::path file;
@@ -141,6 +147,7 @@ struct ModelDescription {
   /// Surfaces bound to the hex mesh for display (`visual_surfaces:`); default: the layers' outer
   /// surface if there is one, else the surfaces of the level-0 volumes. Never empty after loading.
   std::vector<std::string> visualSurfaces;
+  BindingMode binding = BindingMode::Element;  ///< `binding:`, element (default) or blended
 
   const SurfaceSpec& surface(const std::string& name) const;
   const Material& material(const std::string& name) const;

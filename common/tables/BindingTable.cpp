@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <limits>
+
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/util/Error.h"
@@ -12,17 +14,17 @@ namespace {
 
 static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "positions are contiguous rows");
 
-/// Reads a #rows × 3 table into rows of T3 (std::array or Eigen::Vector3d); `rows` 0 takes any count.
-template <typename Row, typename T>
+/// Reads a #rows × K table into rows of K (std::array or Eigen::Vector3d); `rows` 0 takes any count.
+template <typename Row, typename T, int K = 3>
 std::vector<Row> readRows(const TableFile& file, const std::string& name, std::size_t rows) {
   std::vector<std::uint64_t> shape;
   const std::vector<T> flat = file.read<T>(name, &shape);
-  if (shape.size() != 2 || shape[1] != 3 || (rows && shape[0] != rows))
+  if (shape.size() != 2 || shape[1] != K || (rows && shape[0] != rows))
     throw Error(
-        fmt::format("{}: '{}' should be {} x 3", file.path().string(), name, rows ? std::to_string(rows) : "V"));
+        fmt::format("{}: '{}' should be {} x {}", file.path().string(), name, rows ? std::to_string(rows) : "V", K));
   std::vector<Row> out(shape[0]);
   for (std::size_t r = 0; r < out.size(); ++r)
-    for (int c = 0; c < 3; ++c) out[r][c] = flat[3 * r + std::size_t(c)];
+    for (int c = 0; c < K; ++c) out[r][c] = flat[std::size_t(K) * r + std::size_t(c)];
   return out;
 }
 
@@ -46,6 +48,10 @@ void writeBinding(const std::filesystem::path& path, const Binding& binding, con
     file.write(group + "/triangles", t ? surface.mesh.triangles.front().data() : nullptr, 3 * t, {t, 3});
     file.write(group + "/element", surface.element, {v});
     file.write(group + "/weights", v ? surface.weights.front().data() : nullptr, 3 * v, {v, 3});
+    if (!surface.blend.empty()) {
+      file.write(group + "/blend_elements", v ? surface.blend.elements.front().data() : nullptr, 8 * v, {v, 8});
+      file.write(group + "/blend_weights", v ? surface.blend.weights.front().data() : nullptr, 8 * v, {v, 8});
+    }
   }
   file.close();
 }
@@ -76,6 +82,15 @@ Binding readBinding(const std::filesystem::path& path, Provenance* provenance) {
           throw Error(fmt::format("{}: '{}/triangles' names vertex {} of {}", path.string(), group, id, v));
     for (const std::int32_t e : surface.element)
       if (e < 0) throw Error(fmt::format("{}: '{}/element' holds the negative element id {}", path.string(), group, e));
+    if (file.exists(group + "/blend_elements") || file.exists(group + "/blend_weights")) {
+      surface.blend.elements =
+          readRows<std::array<std::int32_t, 8>, std::int32_t, 8>(file, group + "/blend_elements", v);
+      surface.blend.weights = readRows<std::array<double, 8>, double, 8>(file, group + "/blend_weights", v);
+      if (v == 0) surface.blend = {};
+      const std::string problem =
+          elementBlendProblem(surface.blend, v, std::size_t(std::numeric_limits<std::int32_t>::max()));
+      if (!problem.empty()) throw Error(fmt::format("{}: '{}': {}", path.string(), group, problem));
+    }
     binding.surfaces.push_back(std::move(surface));
   }
   return binding;

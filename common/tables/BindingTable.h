@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hexflesh/grid/ElementBlend.h"
 #include "hexflesh/grid/GridFrame.h"
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
@@ -26,6 +27,7 @@ struct BoundSurface {
   SurfaceMesh mesh;                            ///< the surface, welded vertices
   std::vector<std::int32_t> element;           ///< #V the element each vertex is bound to
   std::vector<std::array<double, 3>> weights;  ///< #V equation 6, w_i = 1 − (p_i − x_i) / e_i
+  ElementBlend blend;                          ///< `binding: blended` only, else empty
 };
 
 /// The contents of binding.h5: the grid frame the weights refer to and the bound visual surfaces, in
@@ -36,12 +38,14 @@ struct Binding {
 };
 
 /// Writes binding.h5 (docs/formats.md): the surfaces' names, and per surface its welded vertex
-/// positions, triangles, bound elements and equation-6 weights; the grid frame and the provenance.
+/// positions, triangles, bound elements and equation-6 weights (and, blended, the blend elements and
+/// weights); the grid frame and the provenance.
 void writeBinding(const std::filesystem::path& path, const Binding& binding, const Provenance& provenance);
 
 /// Reads binding.h5 back. Each surface's mesh is named as in `/surfaces/names`, with `path` as its
 /// file. Throws Error naming the file and the dataset when it is missing, malformed or inconsistent
-/// (shapes that disagree, a triangle naming a vertex that does not exist, a negative element id).
+/// (shapes that disagree, a triangle naming a vertex that does not exist, a negative element id, a
+/// blend that elementBlendProblem finds wrong).
 Binding readBinding(const std::filesystem::path& path, Provenance* provenance = nullptr);
 
 /// What a later stage reads of the bind stage: `folder`/binding.h5, which must exist and have been made

@@ -203,7 +203,13 @@ void takeBindings(const ModelDescription& description, const std::filesystem::pa
       if (surface.element[v] < 0 || surface.element[v] >= elements)
         throw Error(fmt::format("{}: surface '{}' binds vertex {} to element {}, but the model has {} elements", file,
                                 surface.mesh.name, v, surface.element[v], elements));
-    model.solver.boundSurfaces.push_back({surface.mesh.name, surface.element, surface.weights, surface.mesh.triangles});
+    if (!surface.blend.empty()) {
+      const std::string problem = elementBlendProblem(surface.blend, surface.element.size(), std::size_t(elements));
+      if (!problem.empty())
+        throw Error(fmt::format("{}: surface '{}': {}; run hexflesh-bind again", file, surface.mesh.name, problem));
+    }
+    model.solver.boundSurfaces.push_back(
+        {surface.mesh.name, surface.element, surface.weights, surface.mesh.triangles, surface.blend});
   }
 }
 

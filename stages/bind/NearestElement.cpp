@@ -101,6 +101,18 @@ void NearestElement::visitBox(const Eigen::Vector3d& point, std::array<std::int6
       }
 }
 
+std::int32_t NearestElement::elementAt(const std::array<std::int64_t, 3>& voxel) const {
+  for (int a = 0; a < 3; ++a)
+    if (voxel[a] < lo_[a] || voxel[a] > hi_[a]) return -1;
+  const std::int32_t block =
+      tileBlock_[(std::size_t(voxel[0] / kTileSize) * tiles_[1] + std::size_t(voxel[1] / kTileSize)) * tiles_[2] +
+                 std::size_t(voxel[2] / kTileSize)];
+  if (block < 0) return -1;
+  return blocks_[std::size_t(block) * kTileVoxels +
+                 std::size_t((voxel[0] % kTileSize) * kTileSize + voxel[1] % kTileSize) * kTileSize +
+                 std::size_t(voxel[2] % kTileSize)];
+}
+
 NearestElement::Found NearestElement::find(const Eigen::Vector3d& point) const {
   if (count_ == 0) return {};
   // The first shell is the voxel holding the point, or the nearest voxel of the elements' bounds to it:

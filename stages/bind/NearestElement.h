@@ -38,6 +38,8 @@ class NearestElement {
   };
   /// The element with the closest centre to `point` (mm).
   Found find(const Eigen::Vector3d& point) const;
+  /// The element at grid index `voxel`, or −1 where that voxel is no element (or lies off the grid).
+  std::int32_t elementAt(const std::array<std::int64_t, 3>& voxel) const;
 
   const GridFrame& frame() const { return frame_; }
   std::size_t elementCount() const { return count_; }

@@ -14,6 +14,7 @@
 
 #include "hexflesh/Version.h"
 #include "hexflesh/bind/BindSurface.h"
+#include "hexflesh/bind/BlendSurface.h"
 #include "hexflesh/bind/NearestElement.h"
 #include "hexflesh/inputs/BindInputs.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
@@ -73,7 +74,8 @@ int runBind(const StageOptions& options) {
   nlohmann::json surfaceReport = nlohmann::json::array();
   for (SurfaceMesh& mesh : meshes) {
     binding.surfaces.push_back(bindSurface(*nearest, std::move(mesh)));
-    const BoundSurface& bound = binding.surfaces.back();
+    BoundSurface& bound = binding.surfaces.back();
+    if (description.binding == BindingMode::Blended) bound.blend = blendSurface(*nearest, bound.mesh);
     const BindStatistics stats = bindStatistics(bound);
     surfaceReport.push_back({{"name", bound.mesh.name},
                              {"file", bound.mesh.file.string()},
@@ -81,15 +83,22 @@ int runBind(const StageOptions& options) {
                              {"triangles", bound.mesh.triangles.size()},
                              {"extrapolated_vertices", stats.extrapolated},
                              {"largest_weight_excursion", stats.largestExcursion}});
+    if (!bound.blend.empty()) surfaceReport.back()["blended_vertices"] = blendedVertexCount(bound.blend);
   }
   run.recordSeconds("bind", bindClock.seconds());
 
   writeBinding(run.output("binding.h5"), binding, run.provenance());
-  run.finish({{"elements", nearest->elementCount()}, {"surfaces", surfaceReport}});
-  for (const auto& surface : surfaceReport)
+  const char* mode = description.binding == BindingMode::Blended ? "blended" : "element";
+  run.finish({{"elements", nearest->elementCount()}, {"binding", mode}, {"surfaces", surfaceReport}});
+  for (const auto& surface : surfaceReport) {
     logInfo("surface '{}': {} vertices bound, {} outside the model (largest weight excursion {:.3g})",
             surface["name"].get<std::string>(), surface["vertices"].get<long>(),
             surface["extrapolated_vertices"].get<long>(), surface["largest_weight_excursion"].get<double>());
+    if (surface.contains("blended_vertices"))
+      logInfo("surface '{}': {} vertices blended over the elements round them, {} follow their nearest element alone",
+              surface["name"].get<std::string>(), surface["blended_vertices"].get<long>(),
+              surface["vertices"].get<long>() - surface["blended_vertices"].get<long>());
+  }
   logInfo("{} elements; {:.3f} s; peak memory {:.0f} MB; wrote {}", nearest->elementCount(), run.seconds(),
           peakResidentBytes() / 1e6, (folder / "binding.h5").string());
   return 0;

@@ -162,6 +162,52 @@ TEST(BindStage, SkinBlockTopAndAHaloFollowTheNodesAtRestAndUnderAnAffineMap) {
   EXPECT_DOUBLE_EQ(report["surfaces"][1]["largest_weight_excursion"].get<double>(), 12.0);
 }
 
+TEST(BindStage, BlendedBindingAddsTheBlendAndElementBindingIsTheDefault) {
+  const auto folder = scratchFolder();
+  const auto plain = writeModel(folder, "visual_surfaces: [skin_top, halo]\n");
+  const auto work = folder / "work";
+  ASSERT_EQ(runCommand(stage("voxelise", plain, work)).exitCode, 0);
+  ASSERT_EQ(runCommand(stage("bind", plain, work)).exitCode, 0);
+  std::filesystem::copy_file(work / "binding.h5", folder / "default.h5");
+  const std::string defaultKey = hashBindInputs(loadModelDescription(plain));
+
+  // Naming the default changes neither the key nor a byte of the table's data.
+  test::writeText(folder / "element.yaml", test::readText(plain) + "binding: element\n");
+  EXPECT_EQ(hashBindInputs(loadModelDescription(folder / "element.yaml")), defaultKey);
+  const auto blendedModel = folder / "blended.yaml";
+  test::writeText(blendedModel, test::readText(plain) + "binding: blended\n");
+  ASSERT_NE(hashBindInputs(loadModelDescription(blendedModel)), defaultKey);
+  const auto run = runCommand(stage("bind", blendedModel, work));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  // The top face z = 4.5 lies 0.25 mm above the top row's centres, inside the lattice of centres: every
+  // vertex blends; the halo's corners are 5 mm and more outside it.
+  EXPECT_NE(run.output.find("surface 'skin_top': 14641 vertices blended"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("surface 'halo': 0 vertices blended over the elements round them, 8 follow"),
+            std::string::npos)
+      << run.output;
+
+  const Binding plainBinding = readBinding(folder / "default.h5"), blended = readBinding(work / "binding.h5");
+  EXPECT_TRUE(plainBinding.surfaces[0].blend.empty());
+  const BoundSurface& top = blended.surfaces[0];
+  EXPECT_EQ(top.element, plainBinding.surfaces[0].element);
+  EXPECT_EQ(top.weights, plainBinding.surfaces[0].weights);
+  ASSERT_EQ(top.blend.elements.size(), 14641u);
+  const Nodes nodes = readNodes(work / "elements.h5");
+  for (std::size_t v = 0; v < top.blend.elements.size(); ++v) {
+    double sum = 0;
+    for (int s = 0; s < 8; ++s) {
+      if (top.blend.elements[v][s] < 0) continue;
+      // Top-row elements only (z = 4.5 has the weight 0 for row 9 and there is no row 9).
+      ASSERT_EQ(nodes.elementIndex.at(std::size_t(top.blend.elements[v][s]))[2], 8) << "vertex " << v;
+      sum += top.blend.weights[v][s];
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-12) << "vertex " << v;
+  }
+  for (const auto& row : blended.surfaces[1].blend.elements) EXPECT_EQ(row[0], -1);
+  EXPECT_EQ(readJson(work / "bind.report.json")["binding"], "blended");
+  EXPECT_EQ(readJson(work / "bind.report.json")["surfaces"][0]["blended_vertices"], 14641);
+}
+
 TEST(BindStage, TheDefaultVisualSurfaceIsTheLayersOuterSurface) {
   const auto work = scratchFolder();
   const std::string model = kData + "model.yaml";

@@ -76,13 +76,21 @@ TEST(ModelDescription, ReadsTheValidModelWithDefaultsAndOverrides) {
 }
 
 TEST(ModelDescription, InsideTestsDefaultToAutoAndReadAsGiven) {
-  const ModelDescription model = loadModelDescription(modelFolder(
-      replaced(replaced(kValidModel, "material: hypodermis}", "material: hypodermis, inside: winding}"),
-               "    material: muscle", "    material: muscle\n    inside: parity")));
+  const ModelDescription model = loadModelDescription(
+      modelFolder(replaced(replaced(kValidModel, "material: hypodermis}", "material: hypodermis, inside: winding}"),
+                           "    material: muscle", "    material: muscle\n    inside: parity")));
   EXPECT_EQ(model.volumes[0].inside, InsideTest::Winding);
   EXPECT_EQ(model.volumes[1].inside, InsideTest::Parity);
   EXPECT_EQ(loadModelDescription(modelFolder(kValidModel)).volumes[0].inside, InsideTest::Auto);
   EXPECT_STREQ(insideTestName(InsideTest::Winding), "winding");
+}
+
+TEST(ModelDescription, BindingDefaultsToElementAndReadsAsGiven) {
+  EXPECT_EQ(loadModelDescription(modelFolder(kValidModel)).binding, BindingMode::Element);
+  EXPECT_EQ(loadModelDescription(modelFolder(std::string(kValidModel) + "binding: element\n")).binding,
+            BindingMode::Element);
+  EXPECT_EQ(loadModelDescription(modelFolder(std::string(kValidModel) + "binding: blended\n")).binding,
+            BindingMode::Blended);
 }
 
 TEST(ModelDescription, ErrorsNameFileLineAndKey) {
@@ -127,6 +135,8 @@ TEST(ModelDescription, ErrorsNameFileLineAndKey) {
        "volumes[1].muscle.insertion: a harmonic fibre field needs an origin and an insertion region"},
       {"{max_active_stress: 0.1}", "{max_active_stress: 0.1, origin: 'box:0,0,0,1,1,1'}",
        "volumes[1].muscle.origin: only a muscle with `fibres: harmonic` takes attachment regions"},
+      {"units: {length: mm, time: ms, mass: g}\n", "units: {length: mm, time: ms, mass: g}\nbinding: smooth\n",
+       "model.yaml:2:10: binding: 'smooth' is not one of element, blended"},
   };
   for (const Case& c : cases) {
     const std::string message = loadError(replaced(kValidModel, c.from, c.to));

@@ -48,13 +48,6 @@ std::map<std::string, int> jobCounts(const std::string& output) {
   return jobs;
 }
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 void replaceInFile(const fs::path& path, const std::string& from, const std::string& to) {
   std::string text = readText(path);
   const auto at = text.find(from);

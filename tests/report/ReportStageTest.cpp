@@ -30,17 +30,11 @@ namespace hexflesh {
 namespace {
 
 namespace fs = std::filesystem;
+using test::readText;
 using test::runCommand;
 
 const std::string kReport = test::executable("report", "hexflesh-report");
 constexpr int kWidth = 640, kHeight = 480;
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 bool haveXvfb() { return runCommand("command -v Xvfb").exitCode == 0; }
 
@@ -150,11 +144,10 @@ class ReportSkinBlock : public ::testing::Test {
     }
     // As the pipeline does: the solver's log in logs/simulate.log, which holds the ms per step.
     fs::create_directories(work_ / "logs");
-    const auto simulate = runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " +
-                                     (work_ / "model.h5").string() + " --work " + (work_ / "sim").string() +
-                                     " --scenario " + (folder_ / "model" / "contraction.json").string() +
-                                     " --backend cpu --duration 1 --frame-every 0.25 > " +
-                                     (work_ / "logs" / "simulate.log").string());
+    const auto simulate = runCommand(
+        test::executable("simulate", "hexflesh-simulate") + " --model " + (work_ / "model.h5").string() + " --work " +
+        (work_ / "sim").string() + " --scenario " + (folder_ / "model" / "contraction.json").string() +
+        " --backend cpu --duration 1 --frame-every 0.25 > " + (work_ / "logs" / "simulate.log").string());
     ASSERT_EQ(simulate.exitCode, 0) << simulate.output << readText(work_ / "logs" / "simulate.log");
   }
   static void TearDownTestSuite() { fs::remove_all(folder_); }
@@ -307,8 +300,8 @@ TEST_F(ReportSkinBlock, MissingOrIncompleteWorkFoldersAndNoDisplayFailClearly) {
 // element stresses averaged to the nodes and interpolated alike; within the uint16 quantisation's half step.
 TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantisationError) {
   const fs::path out = test::scratchFolder();
-  const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + out.string() +
-                                            " --width 320 --height 240"));
+  const auto run =
+      runCommand(reportCommand("--work " + work_.string() + " --output " + out.string() + " --width 320 --height 240"));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(readText(out / "report.html").find("<a href=\"viewer.html\">"), std::string::npos);
   for (const char* file : {"viewer.html", "viewer/three.js", "viewer/viewer.js", "viewer/viewer.css", "viewer/runs.js"})
@@ -326,7 +319,8 @@ TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantis
 
   const nlohmann::json data = callArgument(out / "viewer/a/run.js", "HexfleshViewer.addRun");
   EXPECT_EQ(data["frameTimes"].get<std::vector<double>>(), times);
-  const auto lo = data["box"]["lo"].get<std::array<double, 3>>(), step = data["box"]["step"].get<std::array<double, 3>>();
+  const auto lo = data["box"]["lo"].get<std::array<double, 3>>(),
+             step = data["box"]["step"].get<std::array<double, 3>>();
   const auto triangles = valuesOf<std::uint32_t>(data["triangles"]);
   const auto rest = valuesOf<float>(data["rest"]);
   const double stressMax = data["stress"]["max"];
@@ -366,7 +360,8 @@ TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantis
         const auto& w = surface.weights[i];
         const auto& corners = model.elementNodes[surface.element[i]];
         // VTK's corner order: (0,0,0) (1,0,0) (1,1,0) (0,1,0), then the same at z = 1.
-        static const int cx[8] = {0, 1, 1, 0, 0, 1, 1, 0}, cy[8] = {0, 0, 1, 1, 0, 0, 1, 1}, cz[8] = {0, 0, 0, 0, 1, 1, 1, 1};
+        static const int cx[8] = {0, 1, 1, 0, 0, 1, 1, 0}, cy[8] = {0, 0, 1, 1, 0, 0, 1, 1},
+                         cz[8] = {0, 0, 0, 0, 1, 1, 1, 1};
         std::array<double, 3> p{0, 0, 0}, p0{0, 0, 0};
         double stress = 0;
         for (int c = 0; c < 8; ++c) {
@@ -388,7 +383,8 @@ TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantis
         }
         // Extrapolated vertices (weights outside [0, 1]) show no stress below 0.
         stress = std::max(stress, 0.0);
-        worstStress = std::max(worstStress, std::abs(stresses[v] * stressMax / 65535 - stress) / (stressMax / 65535 / 2));
+        worstStress =
+            std::max(worstStress, std::abs(stresses[v] * stressMax / 65535 - stress) / (stressMax / 65535 / 2));
       }
   }
   // In half steps of the quantisation.
@@ -427,10 +423,12 @@ TEST_F(ReportSkinBlock, CompareShowsTwoRunsWithOneCameraAndOneSlider) {
   const auto a = callArgument(out / "compare/viewer/a/run.js", "HexfleshViewer.addRun");
   const auto b = callArgument(out / "compare/viewer/b/run.js", "HexfleshViewer.addRun");
   EXPECT_EQ(a["rest"], b["rest"]);
-  EXPECT_EQ(readText(out / "compare/viewer/a/frame-00002.js").substr(30), readText(out / "compare/viewer/b/frame-00002.js").substr(30));
+  EXPECT_EQ(readText(out / "compare/viewer/a/frame-00002.js").substr(30),
+            readText(out / "compare/viewer/b/frame-00002.js").substr(30));
   const auto one = runCommand(kReport + " --compare " + work_.string());
   EXPECT_NE(one.exitCode, 0);
-  const auto both = runCommand(kReport + " --compare " + work_.string() + " " + work_.string() + " --work " + work_.string());
+  const auto both =
+      runCommand(kReport + " --compare " + work_.string() + " " + work_.string() + " --work " + work_.string());
   EXPECT_NE(both.exitCode, 0);
   EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
   if (const std::string missing = browserMissing(); !missing.empty())

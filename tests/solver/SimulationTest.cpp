@@ -72,7 +72,46 @@ TEST(ModelFile, WriteThenReadKeepsEveryField) {
   EXPECT_EQ(read.boundSurfaces[0].element, model.boundSurfaces[0].element);
   EXPECT_EQ(read.boundSurfaces[0].weights, model.boundSurfaces[0].weights);
   EXPECT_EQ(read.boundSurfaces[0].triangles, model.boundSurfaces[0].triangles);
+  EXPECT_TRUE(read.boundSurfaces[0].blend.empty());
   EXPECT_EQ(read.inputHash, model.inputHash);
+}
+
+TEST(ModelFile, ABlendedSurfaceIsKeptAndAWrongBlendIsNamed) {
+  const auto folder = freshFolder("blend");
+  SolverModel model = richModel();
+  BoundSurface& surface = model.boundSurfaces[0];
+  const std::size_t V = surface.element.size();
+  surface.blend.elements.assign(V, {-1, -1, -1, -1, -1, -1, -1, -1});
+  surface.blend.weights.assign(V, {0, 0, 0, 0, 0, 0, 0, 0});
+  for (std::size_t v = 0; v < V; v += 2) {
+    surface.blend.elements[v] = {surface.element[v], std::int32_t(v % model.elementCount()), -1, -1, -1, -1, -1, -1};
+    if (surface.blend.elements[v][1] == surface.element[v]) surface.blend.elements[v][1] = -1;
+    surface.blend.weights[v] = {surface.blend.elements[v][1] < 0 ? 1.0 : 0.625,
+                                surface.blend.elements[v][1] < 0 ? 0.0 : 0.375,
+                                0,
+                                0,
+                                0,
+                                0,
+                                0,
+                                0};
+  }
+  validateModel(model, "blended model");
+  writeModel(folder / "model.h5", model);
+  const SolverModel read = readModel(folder / "model.h5");
+  EXPECT_EQ(read.boundSurfaces[0].blend.elements, surface.blend.elements);
+  EXPECT_EQ(read.boundSurfaces[0].blend.weights, surface.blend.weights);
+
+  SolverModel wrong = model;
+  wrong.boundSurfaces[0].blend.elements[4][0] = std::int32_t(model.elementCount());
+  const std::string outOfRange = test::errorMessageOf([&] { validateModel(wrong, "m.h5"); });
+  EXPECT_NE(outOfRange.find(
+                fmt::format("m.h5: surface 'skin': vertex 4 is blended with element {}, but there are {} elements",
+                            model.elementCount(), model.elementCount())),
+            std::string::npos)
+      << outOfRange;
+  wrong = model;
+  wrong.boundSurfaces[0].blend.weights.pop_back();
+  EXPECT_NE(test::errorMessageOf([&] { validateModel(wrong, "m.h5"); }).find("blend weights for"), std::string::npos);
 }
 
 TEST(ModelFile, ErrorsNameTheFileAndTheField) {
