@@ -14,7 +14,7 @@ BoundSurface bindSurface(const NearestElement& nearest, SurfaceMesh mesh) {
     throw Error(fmt::format("{}: surface '{}' has no element to be bound to (the model has no elements)",
                             mesh.file.string(), mesh.name));
   const std::size_t count = mesh.vertices.size();
-  BoundSurface bound{std::move(mesh), std::vector<std::int32_t>(count), std::vector<std::array<double, 3>>(count)};
+  BoundSurface bound{std::move(mesh), std::vector<std::int32_t>(count), std::vector<std::array<double, 3>>(count), {}};
   const GridFrame& frame = nearest.frame();
   const std::vector<Eigen::Vector3d>& vertices = bound.mesh.vertices;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1024), [&](const tbb::blocked_range<std::size_t>& range) {

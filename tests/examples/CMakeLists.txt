@@ -5,3 +5,4 @@ hexflesh_add_test(test_examples LABEL example
   LIBS hexflesh_boundary hexflesh_model hexflesh_hdf5
   NEEDS hexflesh-prepare-example hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary hexflesh-bind
         hexflesh-assemble hexflesh-simulate hexflesh-wrinkles)
+hexflesh_add_test(test_fair_surface LABEL unit SOURCES FairSurfaceTest.cpp LIBS hexflesh_prepare_fairing)

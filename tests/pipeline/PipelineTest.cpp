@@ -353,7 +353,9 @@ TEST_F(Pipeline, ADamagedOrCutTableIsMadeAgainWithWhatFollows) {
     else
       flipByteKeepingTime(work / damage.table);
     const std::string damaged = removed ? "" : readText(work / damage.table);
-    if (!removed) ASSERT_FALSE(sameBytes(work / damage.table, first / damage.table));
+    if (!removed) {
+      ASSERT_FALSE(sameBytes(work / damage.table, first / damage.table));
+    }
     if (&damage == &damages.front()) {
       // A dry run says what a run would do, and touches nothing.
       const CommandResult dry = runCommand(run(model(), work, "--dry-run"));

@@ -182,7 +182,9 @@ TEST_F(GltfExport, ColoursRunFromCoolToWarmWithTheLastFramesStress) {
       EXPECT_FLOAT_EQ(colours[3 * v], 0.706f);
       EXPECT_FLOAT_EQ(colours[3 * v + 2], 0.150f);
     }
-    if (share == 0.0f) EXPECT_FLOAT_EQ(colours[3 * v + 2], 0.754f);
+    if (share == 0.0f) {
+      EXPECT_FLOAT_EQ(colours[3 * v + 2], 0.754f);
+    }
   }
 }
 

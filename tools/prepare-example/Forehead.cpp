@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "FairSurface.h"
 #include "ScalpAnchor.h"
 #include "VolumeMesh.h"
 #include "hexflesh/mesh/WriteBinaryPly.h"
@@ -35,10 +36,10 @@ constexpr const char* kFrontalisFibres =
 constexpr const char* kNurbsFibres = "nurbs: {0}.nurbs";
 
 const MuscleSource kMuscles[] = {
-    {"frontalis_left", "FMA46760", kFrontalisFibres},        {"frontalis_right", "FMA46759", kFrontalisFibres},
-    {"procerus_left", "FMA55611", kNurbsFibres},             {"procerus_right", "FMA55610", kNurbsFibres},
-    {"corrugator_left", "FMA46797", kNurbsFibres},           {"corrugator_right", "FMA46796", kNurbsFibres},
-    {"orbicularis_oculi_left", "FMA46786", kNurbsFibres},    {"orbicularis_oculi_right", "FMA46785", kNurbsFibres},
+    {"frontalis_left", "FMA46760", kFrontalisFibres},     {"frontalis_right", "FMA46759", kFrontalisFibres},
+    {"procerus_left", "FMA55611", kNurbsFibres},          {"procerus_right", "FMA55610", kNurbsFibres},
+    {"corrugator_left", "FMA46797", kNurbsFibres},        {"corrugator_right", "FMA46796", kNurbsFibres},
+    {"orbicularis_oculi_left", "FMA46786", kNurbsFibres}, {"orbicularis_oculi_right", "FMA46785", kNurbsFibres},
 };
 
 /// A tissue point is in front of the forehead when the bone's outward normal nearest to it has n_y < −kFacing.
@@ -54,6 +55,59 @@ double sampleDistance(const openvdb::FloatGrid& grid, const Eigen::Vector3d& p) 
   const auto accessor = grid.getConstAccessor();
   const openvdb::Vec3d index = grid.worldToIndex(openvdb::Vec3d(p.x(), p.y(), p.z()));
   return openvdb::tools::BoxSampler::sample(accessor, index);
+}
+
+/// Fairs the outer skin's part of `tissue` (triangles `outer`) along the bone distance's gradient, so that
+/// the skin keeps its distance from the bone to within skinFairingOffset while its terraces smooth out:
+/// the offset of the bone, a BodyParts3D mesh segmented from CT slices, keeps the slices' ridges, and
+/// marching cubes adds voxel-scale relief. The vertices of the skin's rim and the ring inside it stay,
+/// so the skin still meets the cut faces where it did.
+void fairOuterSkin(SurfaceMesh& tissue, const std::vector<std::int32_t>& outer, const openvdb::FloatGrid& bone,
+                   const ForeheadOptions& o) {
+  if (o.skinFairing == 0) return;
+  const std::size_t n = tissue.vertices.size();
+  std::vector<bool> isOuter(tissue.triangles.size(), false), rim(n, false);
+  for (std::int32_t f : outer) isOuter[f] = true;
+  std::vector<bool> onSkin(n, false);
+  for (std::size_t f = 0; f < tissue.triangles.size(); ++f)
+    for (std::int32_t v : tissue.triangles[f]) (isOuter[f] ? onSkin : rim)[v] = true;
+  // The ring inside the rim stays too.
+  std::vector<bool> fixed = rim;
+  for (const auto& t : tissue.triangles)
+    if (rim[t[0]] || rim[t[1]] || rim[t[2]])
+      for (std::int32_t v : t) fixed[v] = true;
+  std::vector<bool> movable(n, false);
+  std::vector<Eigen::Vector3d> directions(n, Eigen::Vector3d::Zero());
+  const double h = o.voxel;
+  double before = 0.0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!onSkin[v] || fixed[v]) continue;
+    const Eigen::Vector3d& p = tissue.vertices[v];
+    Eigen::Vector3d gradient;
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3d step = Eigen::Vector3d::Zero();
+      step[a] = h;
+      gradient[a] = sampleDistance(bone, p + step) - sampleDistance(bone, p - step);
+    }
+    if (!(gradient.norm() > 0.0)) continue;
+    movable[v] = true;
+    directions[v] = gradient.normalized();
+    before = std::max(before, std::abs(sampleDistance(bone, p) - o.thickness));
+  }
+  // Far below any real edge (about h), far above the pairs marching cubes leaves a few 1e-6 mm apart.
+  const double weldDistance = 0.01 * h;
+  const FairingResult result =
+      fairAlongDirections(tissue, movable, directions, o.skinFairing, o.skinFairingOffset, weldDistance);
+  double after = 0.0;
+  for (std::size_t v = 0; v < n; ++v)
+    if (movable[v]) after = std::max(after, std::abs(sampleDistance(bone, tissue.vertices[v]) - o.thickness));
+  logInfo(
+      "outer skin faired ({} pairs of Taubin steps along the bone distance's gradient): {} vertices moved ({} with a vertex "
+      "closer than {} mm), by {:.3f} mm at most ({} held at {} mm, {} vertex step pairs taken back that would have "
+      "turned a triangle over); their distance from the bone is within {:.3f} mm "
+      "of {} mm ({:.3f} before)",
+      o.skinFairing, result.moved, result.welded, weldDistance, result.largestOffset, result.clamped,
+      o.skinFairingOffset, result.heldBack, after, o.thickness, before);
 }
 
 /// The largest connected piece of a BodyParts3D muscle mesh (the others are fragments of a few triangles).
@@ -159,6 +213,9 @@ void ForeheadOptions::check() const {
   if (!(rigidInset >= 0.0 && rigidInset < halfWidth)) throw Error("--rigid-inset must lie in [0, --half-width)");
   if (!(modelVoxel > 0.0)) throw Error("--model-voxel must be positive");
   if (samples < 1 || samples > 64) throw Error("--samples must lie in [1, 64]");
+  if (skinFairing < 0 || skinFairing > 10000) throw Error("--skin-fairing must lie in [0, 10000]");
+  if (!(skinFairingOffset >= 0.0 && skinFairingOffset <= thickness / 10))
+    throw Error("--skin-fairing-offset must lie in [0, --thickness / 10]");
 }
 
 int prepareForehead(const ForeheadOptions& o) {
@@ -216,7 +273,7 @@ int prepareForehead(const ForeheadOptions& o) {
   if (kept == 0) throw Error("no tissue in front of the frontal bone at the midline: check --midline and the crop box");
   logInfo("tissue voxels: {} within {} mm of the bone in the crop box, {} of them in front ({:.1f} cm³ dropped behind)",
           inside, T, kept, double(inside - kept) * h * h * h * 1e-3);
-  const SurfaceMesh tissueMesh = levelSetMesh(tissue, front, o.adaptivity, "tissue");
+  SurfaceMesh tissueMesh = levelSetMesh(tissue, front, o.adaptivity, "tissue");
   logInfo("tissue mesh: volume {:.0f} mm³ (voxels {:.0f} mm³)", enclosedVolume(tissueMesh), double(kept) * h * h * h);
 
   // The outer skin: the tissue surface's triangles where the offset (d = T) bounds it, rather than the
@@ -237,9 +294,11 @@ int prepareForehead(const ForeheadOptions& o) {
         worst = std::max(worst, std::abs(d - T));
       }
     }
+    logInfo("outer skin: {} triangles, their centres {:.3f} mm from the offset at most", outer.size(), worst);
+    fairOuterSkin(tissueMesh, outer, *boneGrid, o);
     skin = subMesh(tissueMesh, outer, "skin_outer");
     canonicalise(skin);
-    logInfo("outer skin: {} triangles, their centres {:.3f} mm from the offset at most", skin.triangles.size(), worst);
+    canonicalise(tissueMesh);
   }
 
   // The galea aponeurotica: a sheet from galeaInner to galeaOuter in front of the bone above galeaBottom,
@@ -280,20 +339,21 @@ int prepareForehead(const ForeheadOptions& o) {
   writeMesh(galeaMesh, "galea.ply");
   writeMesh(boneNear, "frontal_bone.ply");
   for (const auto& source : kMuscles)
-    writeMesh(cleanMuscle(o.source / (std::string(source.fma) + ".stl"), source.name), std::string(source.name) + ".ply");
+    writeMesh(cleanMuscle(o.source / (std::string(source.fma) + ".stl"), source.name),
+              std::string(source.name) + ".ply");
 
   // The rigid box: the tissue's bounds (the grid's origin lies on their lowest corner) shrunk by the inset,
   // except in front and below (the skin and the brows are free), so that the first layer of nodes of each
-  // side cut face lies outside it (modelDescription takes its x bounds). Adaptive meshing moves the cut faces' vertices by a fraction
-  // of a voxel, so the crop box itself would miss some.
+  // side cut face lies outside it (modelDescription takes its x bounds). Adaptive meshing moves the cut faces' vertices
+  // by a fraction of a voxel, so the crop box itself would miss some.
   const Eigen::AlignedBox3d tissueBounds = vertexBounds(tissueMesh);
   const Eigen::Vector3d inset = Eigen::Vector3d::Constant(o.rigidInset);
   Eigen::Vector3d rigidLow = tissueBounds.min() + inset;
   rigidLow.y() = low.y() - 10.0;
   rigidLow.z() = low.z() - 10.0;
   const Eigen::Vector3d rigidHigh = tissueBounds.max() - inset;
-  const ScalpAnchor scalp = deriveScalpAnchor(o.source, o.midline, o.top, 2.0 * o.halfWidth, o.thickness,
-                                              o.galeaOuter - o.galeaInner);
+  const ScalpAnchor scalp =
+      deriveScalpAnchor(o.source, o.midline, o.top, 2.0 * o.halfWidth, o.thickness, o.galeaOuter - o.galeaInner);
   for (const bool layered : {true, false}) {
     std::ofstream(output.add(o.output / (layered ? "model.yaml" : "model-single-layer.yaml")))
         << modelDescription(o, rigidLow, rigidHigh, scalp, layered);

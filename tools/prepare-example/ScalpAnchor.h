@@ -15,7 +15,7 @@ struct ScalpAnchor {
   double cutWidth = 0;              ///< the forehead's top cut face, across
   double tissueThickness = 0;       ///< the cut face's depth: all of the tissue moves with the galea
   double tendonModulus = 0, muscleModulus = 0;  ///< E of tendon and (passive) muscle, MPa (Table 1)
-  double stiffness = 0;             ///< MPa/mm: the traction per displacement of the cut face (below)
+  double stiffness = 0;                         ///< MPa/mm: the traction per displacement of the cut face (below)
 };
 
 /// Measures the scalp's path from the BodyParts3D meshes and derives the anchor's stiffness: the galea

@@ -29,6 +29,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   f->add_option("--adaptivity", forehead.adaptivity, "OpenVDB mesh adaptivity in [0, 1] (larger: fewer triangles)")
       ->capture_default_str();
+  f->add_option("--skin-fairing", forehead.skinFairing,
+                "Taubin step pairs fairing the outer skin along the bone distance's gradient (0: none)")
+      ->capture_default_str();
+  f->add_option("--skin-fairing-offset", forehead.skinFairingOffset,
+                "the fairing moves the skin at most this far from the offset surface, mm")
+      ->capture_default_str();
   f->add_option("--midline", forehead.midline, "x of the sagittal midline, mm")->capture_default_str();
   f->add_option("--half-width", forehead.halfWidth, "crop: |x - midline| <= this, mm")->capture_default_str();
   f->add_option("--bottom", forehead.bottom, "crop: z >= this, mm")->capture_default_str();
