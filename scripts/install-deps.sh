@@ -13,7 +13,7 @@ packages=(
   calculix-ccx
   snakemake slurm-wlm munge
   libvtk9-dev xvfb xauth libgl1-mesa-dri
-  chromium
+  chromium firefox-esr
 )
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -39,10 +39,11 @@ fi
 
 # From the npm registry into the checkout's .node/ (ignored by git), at fixed versions: three.js and esbuild,
 # which the build bundles into the report viewer (stages/report/CMakeLists.txt); Playwright's core, which
-# drives Debian's chromium in the viewer's browser test; the Khronos glTF-Validator, for the tests of
+# drives Debian's chromium in the viewer's browser test, and Puppeteer's core Debian's firefox-esr (over
+# WebDriver BiDi; Playwright drives only its own Firefox builds); the Khronos glTF-Validator, for the tests of
 # hexflesh-simulate's .glb files. Node.js and npm come with the machine.
 root="$(cd "$(dirname "$0")/.." && pwd)"
-node_packages=(three@0.187.0 esbuild@0.28.2 playwright-core@1.66.0 gltf-validator@2.0.0-dev.3.10)
+node_packages=(three@0.187.0 esbuild@0.28.2 playwright-core@1.66.0 puppeteer-core@26.3.0 gltf-validator@2.0.0-dev.3.10)
 if ! command -v npm > /dev/null; then
   echo "install-deps.sh: npm is missing: the report viewer cannot be built (install Node.js and npm)" >&2
   exit 1

@@ -124,6 +124,16 @@ test::CommandResult checkViewerInChromium(const fs::path& folder, const fs::path
                     HEXFLESH_SOURCE_DIR + "/tests/report/check_viewer.js " + folder.string() + " " + shots.string());
 }
 
+/// What the Firefox check needs and this machine lacks, or "".
+std::string firefoxMissing() {
+  if (!fs::exists("/usr/bin/firefox-esr")) return "/usr/bin/firefox-esr (Debian firefox-esr)";
+  if (!fs::exists(fs::path(HEXFLESH_SOURCE_DIR) / ".node/node_modules/puppeteer-core"))
+    return ".node/node_modules/puppeteer-core (scripts/install-deps.sh)";
+  if (runCommand("command -v node").exitCode != 0) return "node (Node.js)";
+  if (runCommand("command -v Xvfb").exitCode != 0) return "Xvfb";
+  return "";
+}
+
 /// The skin block at 1 mm voxels through every stage and the first ms of its contraction (5 frames), once
 /// for the suite.
 class ReportSkinBlock : public ::testing::Test {
@@ -406,6 +416,26 @@ TEST_F(ReportSkinBlock, TheViewerPlaysEveryFrameInChromiumFromFileAndFromAWebSer
   ASSERT_EQ(run.exitCode, 0) << run.output;
   const auto browser = checkViewerInChromium(out / "report", out / "screenshots");
   EXPECT_EQ(browser.exitCode, 0) << browser.output << "\nscreenshots kept in " << (out / "screenshots").string();
+  if (!HasFailure()) fs::remove_all(out / "screenshots");
+}
+
+// The same viewer in Debian's Firefox ESR, from file:// and from a local web server: every frame loads,
+// the canvas shows the surface, the slider changes the picture and the time, no console errors
+// (tests/report/check_viewer_firefox.js). Firefox's WebGL needs an X server here (Xvfb, as the report's
+// pictures do): headless, it finds no GL driver.
+TEST_F(ReportSkinBlock, TheViewerPlaysEveryFrameInFirefoxFromFileAndFromAWebServer) {
+  if (const std::string missing = firefoxMissing(); !missing.empty())
+    GTEST_SKIP() << missing << " is missing: the viewer's Firefox test skipped";
+  const fs::path out = test::scratchFolder();
+  const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + (out / "report").string() +
+                                            " --width 320 --height 240"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const auto browser = runCommand("NODE_PATH=" + std::string(HEXFLESH_SOURCE_DIR) + "/.node/node_modules " +
+                                  HEXFLESH_SOURCE_DIR + "/pipelines/with-display.sh node " + HEXFLESH_SOURCE_DIR +
+                                  "/tests/report/check_viewer_firefox.js " + (out / "report").string() + " " +
+                                  (out / "screenshots").string());
+  EXPECT_EQ(browser.exitCode, 0) << browser.output << "\nscreenshots kept in " << (out / "screenshots").string();
+  EXPECT_NE(browser.output.find("\"version\":\"firefox/"), std::string::npos) << browser.output;
   if (!HasFailure()) fs::remove_all(out / "screenshots");
 }
 
