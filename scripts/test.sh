@@ -21,8 +21,19 @@ esac
 bash scripts/install-deps.sh
 bash scripts/build.sh
 cd build
+status=0
 if [ -n "$label" ]; then
-  ctest --output-on-failure --timeout 900 -j 2 -L "^${label}\$"
+  ctest --output-on-failure --timeout 900 -j 2 -L "^${label}\$" || status=$?
 else
-  ctest --output-on-failure --timeout 900 -j 2
+  ctest --output-on-failure --timeout 900 -j 2 || status=$?
 fi
+# What was skipped and why: GTEST_SKIP's message is the line after "<file>:<line>: Skipped".
+log=Testing/Temporary/LastTest.log
+if [ -f "$log" ]; then
+  skipped=$(grep -c '^\[  SKIPPED \] .* ([0-9]* ms)$' "$log" || true)
+  echo "test.sh: $skipped tests skipped"
+  if [ "$skipped" -gt 0 ]; then
+    grep -A1 ': Skipped$' "$log" | grep -v -e ': Skipped$' -e '^--$' | sort | uniq -c | sed 's/^ *\([0-9]*\) /  \1 x: /'
+  fi
+fi
+exit "$status"
