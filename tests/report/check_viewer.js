@@ -4,37 +4,16 @@
 // of what it found. Exits 1 naming the first check that failed. Screenshots go into SHOTS.
 'use strict';
 const fs = require('fs');
-const http = require('http');
 const path = require('path');
 const { launch, openViewer } = require('./viewer_browser.js');
+const { serveFolder, canvasStats } = require('./viewer_page.js');
 
 const [folder, shots] = process.argv.slice(2).map((p) => path.resolve(p));
 const found = {};
 const failures = [];
 function check(ok, message) { if (!ok) failures.push(message); return ok; }
 
-// Luminance variance and a hash of panel `v`'s canvas; the colour around (x, y) in page pixels.
-async function canvasStats(page, v) {
-  return page.evaluate((v) => {
-    const canvas = document.querySelectorAll('.view canvas')[v];
-    const copy = document.createElement('canvas');
-    copy.width = canvas.width;
-    copy.height = canvas.height;
-    const context = copy.getContext('2d');
-    context.drawImage(canvas, 0, 0);
-    const data = context.getImageData(0, 0, copy.width, copy.height).data;
-    let sum = 0, sumSquares = 0, hash = 2166136261;
-    for (let i = 0; i < data.length; i += 4) {
-      const y = 0.299 * data[i] + 0.587 * data[i + 1] + 0.114 * data[i + 2];
-      sum += y;
-      sumSquares += y * y;
-      hash = Math.imul(hash ^ data[i] ^ (data[i + 1] << 8) ^ (data[i + 2] << 16), 16777619) >>> 0;
-    }
-    const n = data.length / 4;
-    return { variance: sumSquares / n - (sum / n) * (sum / n), hash };
-  }, v);
-}
-
+// The colour around (x, y) in page pixels of panel `v`'s canvas.
 async function colourAt(page, v, point) {
   return page.evaluate(({ v, point }) => {
     const canvas = document.querySelectorAll('.view canvas')[v];
@@ -175,19 +154,8 @@ async function main() {
     await page.close();
 
     // From a static web server with every other address cut off, as a group's web page serves it.
-    const server = http.createServer((request, response) => {
-      const file = path.join(folder, decodeURIComponent(new URL(request.url, 'http://x').pathname));
-      if (!file.startsWith(folder) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
-        response.writeHead(404);
-        response.end();
-        return;
-      }
-      const type = file.endsWith('.html') ? 'text/html' : file.endsWith('.css') ? 'text/css' : 'text/javascript';
-      response.writeHead(200, { 'Content-Type': type });
-      fs.createReadStream(file).pipe(response);
-    });
-    await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-    const origin = 'http://127.0.0.1:' + server.address().port;
+    const server = await serveFolder(folder);
+    const origin = server.origin;
     const context = await browser.newContext({ viewport: { width: 1000, height: 700 } });
     const blocked = [];
     await context.route('**/*', (route) => {

@@ -6,37 +6,15 @@
 // request outside the folder occurs. Prints one JSON line; exits 1 naming the first check that failed.
 'use strict';
 const fs = require('fs');
-const http = require('http');
 const path = require('path');
 const puppeteer = require('puppeteer-core');
+const { serveFolder, canvasStats } = require('./viewer_page.js');
 
 const firefoxPath = process.env.HEXFLESH_FIREFOX || '/usr/bin/firefox-esr';
 const [folder, shots] = process.argv.slice(2).map((p) => path.resolve(p));
 const found = {};
 const failures = [];
 function check(ok, message) { if (!ok) failures.push(message); return ok; }
-
-// Luminance variance and a hash of the first panel's canvas.
-function canvasStats(page) {
-  return page.evaluate(() => {
-    const canvas = document.querySelector('.view canvas');
-    const copy = document.createElement('canvas');
-    copy.width = canvas.width;
-    copy.height = canvas.height;
-    const context = copy.getContext('2d');
-    context.drawImage(canvas, 0, 0);
-    const data = context.getImageData(0, 0, copy.width, copy.height).data;
-    let sum = 0, sumSquares = 0, hash = 2166136261;
-    for (let i = 0; i < data.length; i += 4) {
-      const y = 0.299 * data[i] + 0.587 * data[i + 1] + 0.114 * data[i + 2];
-      sum += y;
-      sumSquares += y * y;
-      hash = Math.imul(hash ^ data[i] ^ (data[i + 1] << 8) ^ (data[i + 2] << 16), 16777619) >>> 0;
-    }
-    const n = data.length / 4;
-    return { variance: sumSquares / n - (sum / n) * (sum / n), hash };
-  });
-}
 
 const twoAnimationFrames = (page) =>
   page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
@@ -60,7 +38,7 @@ async function checkPage(browser, url, name, allowed) {
     const last = status.frameCount - 1;
     await page.evaluate(() => { window.hexfleshViewer.setColour('displacement'); window.hexfleshViewer.setFrame(0); });
     await twoAnimationFrames(page);
-    const first = await canvasStats(page);
+    const first = await canvasStats(page, 0);
     result.variance = first.variance;
     check(first.variance > 20, name + ': the canvas is blank (luminance variance ' + first.variance.toFixed(2) + ')');
     const timeBefore = await page.$eval('#time', (e) => e.textContent);
@@ -70,7 +48,7 @@ async function checkPage(browser, url, name, allowed) {
       slider.dispatchEvent(new Event('input', { bubbles: true }));
     }, last);
     await twoAnimationFrames(page);
-    const after = await canvasStats(page);
+    const after = await canvasStats(page, 0);
     const timeAfter = await page.$eval('#time', (e) => e.textContent);
     result.slider = { timeBefore, timeAfter };
     check(first.hash !== after.hash, name + ': moving the frame slider does not change the picture');
@@ -99,19 +77,8 @@ async function main() {
     found.version = await browser.version();
     found.file = await checkPage(browser, 'file://' + path.join(folder, 'viewer.html'), 'file', 'file://' + folder + '/');
 
-    const server = http.createServer((request, response) => {
-      const file = path.join(folder, decodeURIComponent(new URL(request.url, 'http://x').pathname));
-      if (!file.startsWith(folder) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
-        response.writeHead(404);
-        response.end();
-        return;
-      }
-      const type = file.endsWith('.html') ? 'text/html' : file.endsWith('.css') ? 'text/css' : 'text/javascript';
-      response.writeHead(200, { 'Content-Type': type });
-      fs.createReadStream(file).pipe(response);
-    });
-    await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-    const origin = 'http://127.0.0.1:' + server.address().port;
+    const server = await serveFolder(folder);
+    const origin = server.origin;
     found.served = await checkPage(browser, origin + '/viewer.html', 'served', origin + '/');
     check(found.served.status.framesLoaded === found.file.status.framesLoaded, 'from a web server not every frame loaded');
     server.close();
