@@ -17,12 +17,16 @@ ElementBlend blendSurface(const NearestElement& nearest, const SurfaceMesh& mesh
       const Eigen::Vector3d& p = mesh.vertices[v];
       std::array<std::int64_t, 3> base;
       std::array<double, 3> fraction;
+      bool nearGrid = true;
       for (int a = 0; a < 3; ++a) {
         const double c = (p[a] - frame.origin[a]) / frame.voxelSize[a] - 0.5;
         const double cell = std::floor(c);
-        base[a] = std::int64_t(cell);
+        // Off the grid by more than a voxel no corner is an element (and the cell may not fit an integer).
+        nearGrid = nearGrid && cell >= -1.0 && cell <= double(frame.voxels[a]);
+        base[a] = nearGrid ? std::int64_t(cell) : 0;
         fraction[a] = c - cell;
       }
+      if (!nearGrid) continue;
       std::array<std::int32_t, 8>& ids = blend.elements[v];
       std::array<double, 8>& weights = blend.weights[v];
       int used = 0;

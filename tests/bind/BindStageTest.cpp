@@ -174,6 +174,9 @@ TEST(BindStage, BlendedBindingAddsTheBlendAndElementBindingIsTheDefault) {
   // Naming the default changes neither the key nor a byte of the table's data.
   test::writeText(folder / "element.yaml", test::readText(plain) + "binding: element\n");
   EXPECT_EQ(hashBindInputs(loadModelDescription(folder / "element.yaml")), defaultKey);
+  ASSERT_EQ(runCommand(stage("bind", folder / "element.yaml", work, "--force")).exitCode, 0);
+  const auto same = runCommand("h5diff " + (folder / "default.h5").string() + " " + (work / "binding.h5").string());
+  EXPECT_EQ(same.exitCode, 0) << same.output;
   const auto blendedModel = folder / "blended.yaml";
   test::writeText(blendedModel, test::readText(plain) + "binding: blended\n");
   ASSERT_NE(hashBindInputs(loadModelDescription(blendedModel)), defaultKey);

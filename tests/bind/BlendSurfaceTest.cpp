@@ -110,6 +110,16 @@ TEST(BlendSurface, WeightsAreTheElementCentresTentFunctionsRenormalisedOverTheEl
   EXPECT_EQ(elementBlendProblem(blend, points.vertices.size(), box.model.elementCount()), "");
 }
 
+TEST(BlendSurface, AVertexFarOffTheGridKeepsEquationSix) {
+  const NotchedBox box;
+  SurfaceMesh far;
+  far.name = "far";
+  far.vertices = {{1e30, 0, 0}, {3.1, -1e300, 2}, {-4e18, 3e18, 9e18}};
+  const ElementBlend blend = blendSurface(box.nearest(), far);
+  for (const auto& row : blend.elements) EXPECT_EQ(row[0], -1);
+  EXPECT_EQ(blendedVertexCount(blend), 0);
+}
+
 TEST(BlendSurface, OneAndTwoThreadsBlendBitwiseAlike) {
   const NotchedBox box;
   const SurfaceMesh points = scatteredPoints(50000, 12);

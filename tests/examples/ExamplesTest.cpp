@@ -186,7 +186,8 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
   const auto region = boundary.read<std::int32_t>("nodes/rigid_region");
   const auto anchor = boundary.read<std::int32_t>("nodes/anchor");
   const auto spring = boundary.read<double>("nodes/anchor_stiffness");
-  const auto beyond = [](const Eigen::Vector3d& p, const std::array<double, 3>& low, const std::array<double, 3>& high) {
+  const auto beyond = [](const Eigen::Vector3d& p, const std::array<double, 3>& low,
+                         const std::array<double, 3>& high) {
     double distance = -1e300;
     for (int a = 0; a < 3; ++a) distance = std::max({distance, low[a] - p[a], p[a] - high[a]});
     return distance;
@@ -229,9 +230,11 @@ struct ForeheadRun {
   nlohmann::json furrows, motion;
 };
 
-ForeheadRun foreheadAtOneMillimetre(const std::string& file) {
+/// `extra` is appended to the model description (a top-level key such as `binding: blended`).
+ForeheadRun foreheadAtOneMillimetre(const std::string& file, const std::string& extra = "") {
   const fs::path work = scratchFolder();
   const std::string model = coarseCopy("forehead", work / "model", "1", file).string();
+  if (!extra.empty()) test::writeText(model, readBytes(model) + extra + "\n");
   const bool layered = file == "model.yaml";
   for (const char* stage : {"voxelise", "layers", "fibres", "boundary", "bind", "assemble"}) {
     if (!layered && std::string(stage) == "layers") continue;
@@ -248,7 +251,8 @@ ForeheadRun foreheadAtOneMillimetre(const std::string& file) {
                                      (frames / "skin_outer_00000.obj").string() + " --deformed " +
                                      (frames / "skin_outer_00024.obj").string() +
                                      " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
-                                     " --region=" + region + " --output " + (work / output).string());
+                                     " --region=" +
+                                     region + " --output " + (work / output).string());
     EXPECT_EQ(measured.exitCode, 0) << measured.output;
     std::ifstream in(work / output);
     return nlohmann::json::parse(in);
@@ -257,6 +261,12 @@ ForeheadRun foreheadAtOneMillimetre(const std::string& file) {
   // (the eyebrow landmark FMA71098 spans z 1544.5–1553.5) to the frontalis's top, z = 1607.5.
   return {measure("-40.5,-250,1554,39.3,-100,1606.8", "wrinkles.json"),
           measure("-40.5,-250,1549,39.3,-100,1607.5", "motion.json")};
+}
+
+/// The terraces hexflesh-wrinkles reports in `run` (docs/wrinkles.md, "Terraces"): `kind` rest or motion.
+double largestTerrace(const nlohmann::json& run, const std::string& kind) {
+  return std::max(run["vertical"]["terraces"][kind]["max"].get<double>(),
+                  run["horizontal"]["terraces"][kind]["max"].get<double>());
 }
 
 TEST(ForeheadExample, AtOneMillimetreTheLayeredSkinFurrowsAndRisesBelowTheVolunteersLineOfConvergence) {
@@ -278,6 +288,34 @@ TEST(ForeheadExample, AtOneMillimetreTheLayeredSkinFurrowsAndRisesBelowTheVolunt
   EXPECT_NEAR(motion["median_convergence_fraction"].get<double>(), 0.609, 2 * 0.102) << motion;
   const ForeheadRun single = foreheadAtOneMillimetre("model-single-layer.yaml");
   EXPECT_EQ(single.furrows["verdict"], "no_furrows") << single.furrows["verdict_line"];
+}
+
+// The blended binding (docs/stages/bind.md) on the same model: the same furrows, and no more relief at
+// the voxel scale under motion than equation 6 gives (docs/wrinkles.md, "Terraces": 0.787 mm with eq. 6,
+// 0.785 mm blended, measured 2026-12-21). A test of its own, so that ctest runs it beside the one above.
+TEST(ForeheadExample, AtOneMillimetreTheBlendedBindingGivesTheSameFurrowsAndNoMoreRelief) {
+  const ForeheadRun blended = foreheadAtOneMillimetre("model.yaml", "binding: blended");
+  EXPECT_EQ(blended.furrows["verdict"], "horizontal_furrows") << blended.furrows["verdict_line"];
+  EXPECT_LT(largestTerrace(blended.furrows, "rest"), 0.05);
+  EXPECT_LE(largestTerrace(blended.furrows, "motion"), 1.05 * 0.787);
+}
+
+// The shipped skin is faired (data/small/forehead/README.md, step 3): at rest, its relief shorter than
+// 4 mm, measured with the forehead's settings, stays below 0.05 mm (0.084 and 0.095 mm unfaired).
+TEST(ForeheadExample, TheShippedSkinsRestTerracesAreBelowATwentiethOfAMillimetre) {
+  const fs::path work = scratchFolder();
+  const std::string skin = std::string(HEXFLESH_SOURCE_DIR) + "/data/small/forehead/skin_outer.ply";
+  const auto measured =
+      runCommand(test::executable("wrinkles", "hexflesh-wrinkles") + " --rest " + skin + " --deformed " + skin +
+                 " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
+                 " --region=-40.5,-250,1554,39.3,-100,1606.8 --output " +
+                 (work / "rest.json").string());
+  ASSERT_EQ(measured.exitCode, 0) << measured.output;
+  std::ifstream in(work / "rest.json");
+  const nlohmann::json rest = nlohmann::json::parse(in);
+  EXPECT_LT(largestTerrace(rest, "rest"), 0.05) << rest["vertical"]["terraces"] << rest["horizontal"]["terraces"];
+  EXPECT_GT(largestTerrace(rest, "rest"), 0.0);
+  EXPECT_EQ(largestTerrace(rest, "motion"), 0.0);
 }
 
 TEST(ArmadilloExample, AboutThePapersElementCountWithRigidFeet) {
@@ -340,10 +378,10 @@ TEST(BustExample, TheOpenScanGoesByWindingNumbersToAModelThatSimulates) {
   const double count = double(elements.shape("elements/voxel")[0]);
   EXPECT_NEAR(count, volume / 1000.0, 0.03 * count);
   // The base is held and the rest sags under gravity without blowing up.
-  const auto simulate = runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " +
-                                   (work / "model.h5").string() + " --work " + (work / "sim").string() +
-                                   " --scenario " + (work / "model/gravity.json").string() +
-                                   " --steps 40 --frame-every 1e9");
+  const auto simulate =
+      runCommand(test::executable("simulate", "hexflesh-simulate") + " --model " + (work / "model.h5").string() +
+                 " --work " + (work / "sim").string() + " --scenario " + (work / "model/gravity.json").string() +
+                 " --steps 40 --frame-every 1e9");
   ASSERT_EQ(simulate.exitCode, 0) << simulate.output;
   EXPECT_NE(simulate.output.find("max displacement"), std::string::npos) << simulate.output;
 }
