@@ -1,8 +1,8 @@
 // hexflesh-fit-muscle: a muscle's closed surface mesh to the NURBS volume the fibres stage reads
 // (docs/nurbs-format.md; paper section 4.3, Figure 7; docs/stages/fit-muscle.md).
 //
-//   hexflesh-fit-muscle --mesh frontalis.stl --output frontalis.nurbs --shape sheet \
-//       --origin box:-60,-200,1590,0,-130,1610 --insertion box:-60,-200,1535,0,-130,1550
+//   hexflesh-fit-muscle --mesh frontalis.stl --output frontalis.nurbs --shape sheet
+//       --origin box:-60,-200,1590,0,-130,1610 --insertion box:-60,-200,1535,0,-130,1550  (one line)
 //   hexflesh-fit-muscle --mesh orbicularis_oculi.stl --output orbicularis_oculi.nurbs   # shape found: ring
 //   hexflesh-fit-muscle --mesh zygomaticus.stl --centre-line zyg.txt --output zyg.nurbs  # a tube
 //
