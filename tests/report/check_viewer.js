@@ -6,7 +6,7 @@
 const fs = require('fs');
 const path = require('path');
 const { launch, openViewer } = require('./viewer_browser.js');
-const { serveFolder, canvasStats } = require('./viewer_page.js');
+const { serveFolder, canvasStats, finish } = require('./viewer_page.js');
 
 const [folder, shots] = process.argv.slice(2).map((p) => path.resolve(p));
 const found = {};
@@ -180,14 +180,4 @@ async function main() {
   }
 }
 
-main().then(() => {
-  console.log(JSON.stringify(found));
-  if (failures.length) {
-    console.error('viewer check failed: ' + failures.join('; ') + ' (screenshots in ' + shots + ')');
-    process.exit(1);
-  }
-}, (error) => {
-  console.log(JSON.stringify(found));
-  console.error('viewer check could not run: ' + (error.stack || error));
-  process.exit(1);
-});
+finish(main, found, failures, shots, 'viewer check');

@@ -8,7 +8,7 @@
 const fs = require('fs');
 const path = require('path');
 const puppeteer = require('puppeteer-core');
-const { serveFolder, canvasStats } = require('./viewer_page.js');
+const { serveFolder, canvasStats, finish } = require('./viewer_page.js');
 
 const firefoxPath = process.env.HEXFLESH_FIREFOX || '/usr/bin/firefox-esr';
 const [folder, shots] = process.argv.slice(2).map((p) => path.resolve(p));
@@ -87,14 +87,4 @@ async function main() {
   }
 }
 
-main().then(() => {
-  console.log(JSON.stringify(found));
-  if (failures.length) {
-    console.error('viewer check in Firefox failed: ' + failures.join('; ') + ' (screenshots in ' + shots + ')');
-    process.exit(1);
-  }
-}, (error) => {
-  console.log(JSON.stringify(found));
-  console.error('viewer check in Firefox could not run: ' + (error.stack || error));
-  process.exit(1);
-});
+finish(main, found, failures, shots, 'viewer check in Firefox');

@@ -1,6 +1,7 @@
 // What both browser checks of the report viewer (check_viewer.js in Chromium, check_viewer_firefox.js in
-// Firefox) need besides their browser: a static web server of the report folder, and a canvas's
-// statistics read in the page (page.evaluate has one signature in Playwright and Puppeteer).
+// Firefox) need besides their browser: a static web server of the report folder, a canvas's
+// statistics read in the page (page.evaluate has one signature in Playwright and Puppeteer), and the
+// way a check reports and exits.
 'use strict';
 const fs = require('fs');
 const http = require('http');
@@ -45,4 +46,20 @@ async function canvasStats(page, v) {
   }, v);
 }
 
-module.exports = { serveFolder, canvasStats };
+// Runs a check's `main`, prints what it `found` as one JSON line, and exits 1 naming the `failures`
+// (or the error that stopped it); `what` names the check in the messages.
+function finish(main, found, failures, shots, what) {
+  main().then(() => {
+    console.log(JSON.stringify(found));
+    if (failures.length) {
+      console.error(what + ' failed: ' + failures.join('; ') + ' (screenshots in ' + shots + ')');
+      process.exit(1);
+    }
+  }, (error) => {
+    console.log(JSON.stringify(found));
+    console.error(what + ' could not run: ' + (error.stack || error));
+    process.exit(1);
+  });
+}
+
+module.exports = { serveFolder, canvasStats, finish };
