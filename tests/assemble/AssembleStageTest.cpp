@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -358,9 +360,15 @@ TEST_F(AssembleSkinBlock, SummaryHasTable2AndEveryStage) {
   EXPECT_EQ(stages, (std::vector<std::string>{"voxelise", "layers", "fibres", "boundary", "bind", "assemble"}));
   const auto layers = nlohmann::json::parse(readText(work / "layers.report.json"));
   EXPECT_EQ(summary["stages"][1]["seconds"], layers["seconds"]["total"]);
-  // The critical step of the stiffest blended element (docs/solver.md): 0.5/√3 mm over its wave speed.
-  EXPECT_GT(summary["critical_time_step_ms"].get<double>(), 1e-4);
-  EXPECT_LT(summary["critical_time_step_ms"].get<double>(), 0.05);
+  // The critical step of the stiffest blended element (docs/solver.md): L / c, L = 0.5/√3 mm for a cube
+  // of 0.5 mm, c = sqrt((κ + 4μ/3)/ρ), the smallest over the elements (the block has no elastic anchors).
+  const solver::SolverModel model = solver::readModel(work / "model.h5");
+  ASSERT_TRUE(model.elasticAnchorStiffness.empty());
+  double expected = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < model.elementCount(); ++e)
+    expected = std::min(expected, (0.5 / std::sqrt(3.0)) /
+                                      std::sqrt((model.kappa[e] + 4.0 * model.mu[e] / 3.0) / model.density[e]));
+  EXPECT_NEAR(summary["critical_time_step_ms"].get<double>(), expected, 1e-9 * expected);
   const std::string table = readText(work / "summary.md");
   EXPECT_NE(table.find("| Nodes | 146,410 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| Element size (mm³) | 0.5³ |"), std::string::npos) << table;

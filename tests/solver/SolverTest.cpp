@@ -184,7 +184,9 @@ TEST_P(SolverOnBackend, DilatationalWaveSpeedMatchesTheAnalyticSpeed) {
   // uniaxial strain and waves travel at c = sqrt((λ + 2μ)/ρ). Both end nodes are fixed; the column
   // starts in its first mode u = A sin(πX/L), whose period is 2L/c.
   const std::int32_t count = 40;
-  const double h = 0.5, mu = 0.1, kappa = 2.0, density = 1e-3;
+  // κ/μ = 2, where c² = (κ + 4μ/3)/ρ is 11% above (κ + μ)/ρ: a wrong shear term cannot hide in the
+  // tolerance. The discrete first mode of 40 lumped elements is slow by 1 − sin(x)/x, x = π/80: 0.026%.
+  const double h = 0.5, mu = 0.1, kappa = 0.2, density = 1e-3;
   SolverModel model;
   model.frame.voxelSize = {h, h, h};
   model.frame.voxels = {count, 1, 1};
@@ -225,7 +227,7 @@ TEST_P(SolverOnBackend, DilatationalWaveSpeedMatchesTheAnalyticSpeed) {
   const double period = (crossings[4] - crossings[0]) / 2.0;  // four half periods
   const double measured = 2.0 * L / period;
   const double analytic = std::sqrt((kappa - 2.0 * mu / 3.0 + 2.0 * mu) / density);
-  EXPECT_NEAR(measured, analytic, 0.02 * analytic);
+  EXPECT_NEAR(measured, analytic, 0.002 * analytic);
 }
 
 TEST_P(SolverOnBackend, UndampedTotalEnergyDriftsAtMostOnePercentOverTenThousandSteps) {
