@@ -198,5 +198,46 @@ TEST(ElementKernel, ActiveFibreStressAddsTheTrueStressAlongTheDeformedFibre) {
   EXPECT_NEAR(active.diagnostics.cauchy[1] - passive.diagnostics.cauchy[1], 0.0, 1e-6);
 }
 
+TEST(ElementKernel, AnOffAxisFibreUnderShearPullsAlongItsDeformedDirection) {
+  // Shear, stretch and a change of volume, with a fibre off every axis: the active part of S must be
+  // J T / (aᵀ C a) a⊗a, so the active Cauchy stress is T n⊗n along the deformed fibre n = F a / |F a|
+  // and the active nodal forces are V (F S_active) ∇N_c. A kernel that left the fibre unrotated (T a⊗a)
+  // or dropped J or the stretch would miss every component.
+  const Matrix F{{{1.1, 0.35, 0.0}, {0.0, 0.95, 0.1}, {-0.05, 0.0, 1.02}}};
+  const double T = 0.03;
+  const std::array<double, 3> a = [] {
+    const double x = 0.8, y = 0.5, z = 0.33, norm = std::sqrt(x * x + y * y + z * z);
+    return std::array<double, 3>{x / norm, y / norm, z / norm};
+  }();
+  Vec3 u[kCorners];
+  affineDisplacements(F, {0, 0, 0}, u);
+  const Result passive = evaluate(u, 0.1, 1.0);
+  const Result active =
+      evaluate(u, 0.1, 1.0, 1.0, {FibreStress{Vec3(float(a[0]), float(a[1]), float(a[2])), float(T)}});
+
+  std::array<double, 3> Fa{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Fa[i] += F[i][j] * a[j];
+  const double stretchSquared = Fa[0] * Fa[0] + Fa[1] * Fa[1] + Fa[2] * Fa[2];
+  const int rows[6] = {0, 1, 2, 0, 1, 2}, columns[6] = {0, 1, 2, 1, 2, 0};  // xx yy zz xy yz zx
+  for (int k = 0; k < 6; ++k) {
+    const double expected = T * Fa[rows[k]] * Fa[columns[k]] / stretchSquared;
+    EXPECT_NEAR(active.diagnostics.cauchy[k] - passive.diagnostics.cauchy[k], expected, 2e-6) << "component " << k;
+  }
+
+  const double J = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
+                   F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+                   F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
+  // P_active = F S_active = J T / λ² (F a) ⊗ a.
+  const ElementShape shape = computeElementShape(kVoxel);
+  for (int c = 0; c < kCorners; ++c)
+    for (int i = 0; i < 3; ++i) {
+      double expected = 0;
+      for (int j = 0; j < 3; ++j) expected += J * T / stretchSquared * Fa[i] * a[j] * shape.gradient[c][j];
+      expected *= shape.volume;
+      EXPECT_NEAR(active.force[c][i] - passive.force[c][i], expected, 1e-7) << "corner " << c << ", axis " << i;
+    }
+}
+
 }  // namespace
 }  // namespace hexflesh::solver
