@@ -4,9 +4,11 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "Scratch.h"
 #include "SolverTestSupport.h"
@@ -365,9 +367,75 @@ TEST(Simulate, StopsOnABlowUpNamingTheStepAndTheWorstElementAndKeepsTheFrames) {
   const std::string message = test::errorMessageOf([&] { runSimulation(options); });
   EXPECT_NE(message.find("blew up by step"), std::string::npos) << message;
   EXPECT_NE(message.find("worst element"), std::string::npos) << message;
+  // The default limit is the bounding box's diagonal: sqrt(3² + 2² + 2²) = 4.123 mm.
+  EXPECT_NE(message.find("one above 4.123 mm"), std::string::npos) << message;
   const TableFile sim(folder / "sim" / "sim.h5", TableFile::Mode::Read);
   EXPECT_GE(sim.shape("frames/time").at(0), 1u);
   EXPECT_TRUE(std::filesystem::exists(folder / "sim" / "sim.xdmf"));
+}
+
+TEST(Simulate, ABlowUpNamesTheFirstCheckedStepTheLowestNodePastTheLimitAndTheElementThatSpreadMost) {
+  // A cantilever: a box hanging from its x = 0 face under gravity, with a custom limit of 0.02 mm that
+  // its free end passes after some 50 steps. The reference steps the same model one step at a
+  // time and finds, independently of the run's check, the first step any node passes the limit, the
+  // lowest node past it by the next check (every 100 steps), and the element whose corners spread most.
+  const auto folder = freshFolder("blowup-limit");
+  SolverModel model = makeBoxModel({{6, 2, 2}, {0.5, 0.5, 0.5}, {0, 0, 0}, 0.01, 0.1, 1e-3});
+  testing::prepareNodeArrays(model);
+  for (std::size_t n = 0; n < model.nodeCount(); ++n)
+    if (model.nodeIjk[n][0] == 0) model.nodeKind[n] = NodeKindCode::Rigid;
+  writeModel(folder / "model.h5", model);
+  const std::string scenarioText =
+      R"({"steps": 20000, "frameInterval": 1000, "damping": 0, "gravity": [0, 0, -0.01], "blowupDisplacement": 0.02})";
+  std::ofstream(folder / "scenario.json") << scenarioText;
+  SimulateOptions options;
+  options.model = folder / "model.h5";
+  options.work = folder / "sim";
+  options.scenario = folder / "scenario.json";
+  options.backend = BackendKind::Cpu;
+  const std::string message = test::errorMessageOf([&] { runSimulation(options); });
+
+  Solver reference(model, parseScenario(scenarioText, "scenario.json"), BackendKind::Cpu);
+  std::int64_t first = -1, named = -1;
+  std::int32_t lowest = std::numeric_limits<std::int32_t>::max();
+  std::vector<std::array<double, 3>> u;
+  for (std::int64_t step = 0; step < 20000 && named < 0; ++step) {
+    reference.advance(1);
+    u = reference.displacements();
+    for (std::size_t n = 0; n < u.size(); ++n) {
+      const double d2 = u[n][0] * u[n][0] + u[n][1] * u[n][1] + u[n][2] * u[n][2];
+      if (d2 > 0.02 * 0.02) {
+        if (first < 0) first = step;
+        lowest = std::min(lowest, std::int32_t(n));
+      }
+    }
+    if (first >= 0 && (step == 0 || (step + 1) % 100 == 0)) named = step;
+  }
+  ASSERT_GE(first, 10) << "the limit should take some steps to pass";
+  ASSERT_GT(named, first) << "the check should come after the step that passed the limit";
+  // The corner spread: the largest distance of an element's corner displacements from their mean.
+  std::size_t worst = 0;
+  double worstSpread = -1;
+  for (std::size_t e = 0; e < model.elementCount(); ++e) {
+    std::array<double, 3> mean{0, 0, 0};
+    for (std::int32_t n : model.elementNodes[e])
+      for (int a = 0; a < 3; ++a) mean[a] += u[n][a] / 8;
+    double spread = 0;
+    for (std::int32_t n : model.elementNodes[e])
+      spread = std::max(spread, std::hypot(u[n][0] - mean[0], u[n][1] - mean[1], u[n][2] - mean[2]));
+    if (spread > worstSpread) worstSpread = spread, worst = e;
+  }
+  EXPECT_NE(message.find(fmt::format("blew up by step {} ", named)), std::string::npos)
+      << message << "\nfirst past " << first;
+  EXPECT_NE(message.find(fmt::format("node {} has", lowest)), std::string::npos) << message;
+  EXPECT_NE(message.find("one above 0.02 mm"), std::string::npos) << message;
+  EXPECT_NE(message.find(fmt::format("worst element {} (voxel {} {} {}", worst, model.elementIjk[worst][0],
+                                     model.elementIjk[worst][1], model.elementIjk[worst][2])),
+            std::string::npos)
+      << message;
+  // By the check the nodes past the limit reach back from the free end (x = 3 mm) to x = 2 mm; the
+  // hanging face never moves.
+  EXPECT_GE(model.nodeIjk[std::size_t(lowest)][0], 4) << message;
 }
 
 }  // namespace
