@@ -80,6 +80,7 @@ if command -v ncu > /dev/null; then
   grep -E "elementKernel|nodeKernel|Duration|DRAM Throughput|Memory Throughput|Registers Per|Achieved Occupancy|Compute \(SM\) Throughput|L2 Hit|L1/TEX Hit" "$out/ncu.log" | head -60 || true
 fi
 
+models_status=0
 for folder in "${models[@]}"; do
   name=$(basename "$folder")
   echo "== model $name on CUDA"
@@ -96,6 +97,7 @@ for folder in "${models[@]}"; do
     echo "check $name: CUDA against CPU after 200 steps: bound surface positions bitwise equal" | tee "$out/$name-check.log"
   else
     echo "check $name: CUDA against CPU after 200 steps: bound surface positions DIFFER" | tee "$out/$name-check.log"
+    models_status=1
   fi
   "$bench" --model "$work/model.h5" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-bench.log"
   "$simulate" --model "$work/model.h5" --work "$work/cuda" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-cuda.log"
@@ -121,4 +123,5 @@ for folder in "${models[@]}"; do
   grep -E "ms/step" "$out/$name-bench.log" | tail -1
   grep -E "steps of .* ms:" "$out/$name-cuda.log" | sed "s/^hexflesh-simulate: /$name, whole scenario: /"
 done
-[ "$tests_status" -eq 0 ] && [ "$check_status" -eq 0 ]
+# Non-zero when a test failed, the skin block's check was not bitwise equal, or a model's point caches differ.
+[ "$tests_status" -eq 0 ] && [ "$check_status" -eq 0 ] && [ "$models_status" -eq 0 ]

@@ -153,7 +153,7 @@ int checkBackends(int steps, double tolerance) {
   const bool pass = std::isfinite(relative) && relative <= tolerance && maxDisplacement > 0;
   fmt::print(
       "check cuda-vs-cpu skin-block steps={} max|u|={:.6g} mm max|du|={:.3g} mm relative={:.3g} "
-      "tolerance={:.1g} {}\n",
+      "tolerance={:.3g} {}\n",
       steps, maxDisplacement, maxDifference, relative, tolerance, pass ? "PASS" : "FAIL");
   return pass ? 0 : 1;
 }
@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
     std::string scenes = "skin,face", backends = "auto", writeModelTo, modelFile, scenarioFile;
     int warmup = 200, batches = 15, batchSteps = 100, checkSteps = 1000;
     bool check = false;
-    double tolerance = 1e-5;
+    double tolerance = 0;  // the backends do the same float operations in the same order (docs/solver.md)
     int threads = 0;
     CLI::App app{"Benchmarks the TLED step (ms/step, effective bandwidth vs a device-to-device copy)",
                  "hexflesh-bench-simulate"};
@@ -176,7 +176,9 @@ int main(int argc, char** argv) {
     app.add_option("--batch-steps", batchSteps, "steps per timed batch")->check(CLI::PositiveNumber);
     app.add_flag("--check-backends", check, "compare CUDA with the CPU on the skin block and exit");
     app.add_option("--check-steps", checkSteps, "steps of the CUDA-vs-CPU check")->check(CLI::PositiveNumber);
-    app.add_option("--check-tolerance", tolerance, "max relative displacement difference of the check");
+    app.add_option("--check-tolerance", tolerance,
+                   "max relative displacement difference of the check (default 0: bitwise equal)")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--threads", threads, "CPU threads for the TBB backend (0: all)")->check(CLI::NonNegativeNumber);
     app.add_option("--model", modelFile,
                    "time this model.h5 (written by hexflesh-assemble) instead of the synthetic scenes")

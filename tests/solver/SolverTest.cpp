@@ -487,8 +487,7 @@ TEST_P(SolverOnBackend, TheCriticalStepAllowsForStiffAnchorSprings) {
     std::vector<Vec4> state;
     solver.backend().getState(&state, nullptr);
     double largest = 0;
-    for (const Vec4& v : state)
-      largest = std::max(largest, std::isfinite(v.x) ? double(std::abs(v.x)) : 1e30);
+    for (const Vec4& v : state) largest = std::max(largest, std::isfinite(v.x) ? double(std::abs(v.x)) : 1e30);
     return largest;
   };
   EXPECT_LT(largestAfter(0.97), 2e-4);
@@ -573,14 +572,19 @@ TEST(Backends, CudaMatchesTheCpuOnASkinBlockAfterAThousandSteps) {
   Solver cpu(model, scenario, BackendKind::Cpu), cuda(model, scenario, BackendKind::Cuda);
   cpu.advance(1000);
   cuda.advance(1000);
+  // The two backends do the same IEEE float operations in the same order (no FMA contraction, the same
+  // Newton J^(-2/3); docs/solver.md), so their states are bitwise equal.
   const auto a = cpu.displacements(), b = cuda.displacements();
   double difference = 0, largest = 0;
+  std::size_t differing = 0;
   for (std::size_t n = 0; n < a.size(); ++n) {
+    differing += a[n] != b[n];
     difference = std::max(difference, std::hypot(a[n][0] - b[n][0], a[n][1] - b[n][1], a[n][2] - b[n][2]));
     largest = std::max(largest, std::hypot(a[n][0], a[n][1], a[n][2]));
   }
   ASSERT_GT(largest, 0.0);
-  EXPECT_LE(difference / largest, 1e-5) << "max |u| " << largest << " mm, max difference " << difference << " mm";
+  EXPECT_EQ(differing, 0u) << "of " << a.size() << " nodes; max |u| " << largest << " mm, max difference " << difference
+                           << " mm";
 }
 
 }  // namespace
