@@ -37,6 +37,8 @@ nvcc --version | tail -1
 cmake --version | head -1
 
 echo "== build"
+# Before the build: gtest_discover_tests runs test_solver while building, and it needs the carried TBB and stb.
+export LD_LIBRARY_PATH="$deps/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 tbb_dir=$(dirname "$(find "$deps" -name TBBConfig.cmake | head -1)")
 tinygltf_dir=$(dirname "$(find "$deps" -name TinyGLTFConfig.cmake | head -1)")
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
@@ -47,7 +49,6 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$build" --target test_solver hexflesh-simulate hexflesh-bench-simulate > "$out/build.log" 2>&1 ||
   { grep -E "error|Error" -A3 "$out/build.log" | head -60; exit 1; }
 grep -E "spill|stack frame" "$out/build.log" | sort | uniq -c | head -10 || true
-export LD_LIBRARY_PATH="$deps/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 bench=$build/bench/simulate/hexflesh-bench-simulate
 simulate=$build/stages/simulate/hexflesh-simulate
 
