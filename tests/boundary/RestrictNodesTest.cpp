@@ -288,6 +288,50 @@ TEST(RestrictNodes, RigidRegionSurfaceHoldsTheNodesInsideIt) {
   EXPECT_GT(inside, 100);
 }
 
+TEST(RestrictNodes, AnOutermostNodeWithAZeroNormalIsClaimedByItsBoxAlone) {
+  // Two 2 × 2 × 4 mm blocks that touch along the edge x = y = 2: the nodes (4, 4, 1 … 7) of that edge
+  // have elements only at opposite corners (below in x and y, and above in both), so their exposed
+  // faces cancel. A plane z = 2.2 facing up meets the boxes (± 0.5) of the layers z = 2 and 2.5 only.
+  // Every other node there is on a side face, with a horizontal normal 90° from the plane's reversed
+  // normal and so rejected at 45°; the two edge nodes have no normal and are claimed on the box test.
+  const VoxelModel model = test::voxelise(
+      {{test::makeBox({0, 0, 0}, {2, 2, 4}, "a"), 0}, {test::makeBox({2, 2, 0}, {4, 4, 4}, "b"), 0}}, test::cubes(0.5));
+  const ElementLattice lattice(model);
+  std::int64_t edgeNodes = 0;
+  for (std::size_t n = 0; n < model.nodeIndex.size(); ++n) {
+    const auto& index = model.nodeIndex[n];
+    const std::uint8_t around = lattice.aroundNode(index);
+    if (!isOutermost(around)) continue;
+    const bool onTheEdge = index[0] == 4 && index[1] == 4 && index[2] > 0 && index[2] < 8;
+    edgeNodes += onTheEdge;
+    if (onTheEdge) {
+      ASSERT_EQ(around, 0b11000011) << index[2];  // voxels (3, 3, ·) and (4, 4, ·)
+    }
+    ASSERT_EQ(nodeNormal(around, model.frame.voxelSize).squaredNorm() == 0, onTheEdge)
+        << index[0] << " " << index[1] << " " << index[2];
+  }
+  EXPECT_EQ(edgeNodes, 7);
+
+  Boundary boundary;
+  boundary.restrict(makeSquare({2.3, 1.9, 2.2}, {0, 0, 1}, 10, "shelf"), RestrictionKind::Sliding,
+                    RestrictionPlacement::External, 45);
+  BoundaryStatistics stats;
+  const BoundaryNodes nodes = boundary.run(model, &stats);
+  for (std::size_t n = 0; n < model.nodeIndex.size(); ++n) {
+    const auto& index = model.nodeIndex[n];
+    const bool claimed = index[0] == 4 && index[1] == 4 && (index[2] == 4 || index[2] == 5);
+    ASSERT_EQ(nodes.kind[n], claimed ? NodeKind::Sliding : NodeKind::Free)
+        << index[0] << " " << index[1] << " " << index[2];
+    // Below the plane, against its normal: −0.2 and −0.3 mm.
+    ASSERT_NEAR(nodes.signedDistance[n], claimed ? 0.5 * index[2] - 2.2 : 0.0, 1e-12);
+  }
+  // Each of the two layers has the 2 × 16 − 1 outermost nodes of the two squares' rims.
+  EXPECT_EQ(stats.restrictions[0].boxHits, 2 * 31);
+  EXPECT_EQ(stats.restrictions[0].zeroNormals, 2);
+  EXPECT_EQ(stats.restrictions[0].angleRejections, 2 * 31 - 2);
+  EXPECT_EQ(stats.restrictions[0].restricted, 2);
+}
+
 /// A voxelised sphere (staircase normals in every direction) with a tilted skull plane under it, an
 /// internal plane through it and a rigid box.
 Boundary sphereBoundary() {
@@ -297,8 +341,8 @@ Boundary sphereBoundary() {
   boundary.restrict(makeSquare({0.3, 0, 0.4}, Vector3d(0.1, 0.5, 1), 30, "galea"), RestrictionKind::Sliding,
                     RestrictionPlacement::Internal);
   boundary.region({"cap", RigidRegionSpec::Shape::InsideBox, {-10, -10, 3}, {10, 10, 10}, ""});
-  boundary.spec.elasticAnchors.push_back({{"side", RigidRegionSpec::Shape::InsideBox, {1.2, -10, -10}, {10, 10, 10}, ""},
-                                          0.02});
+  boundary.spec.elasticAnchors.push_back(
+      {{"side", RigidRegionSpec::Shape::InsideBox, {1.2, -10, -10}, {10, 10, 10}, ""}, 0.02});
   return boundary;
 }
 
@@ -314,8 +358,8 @@ TEST(AnchorNodes, TopFaceSpringsAreTheStiffnessTimesEachNodesQuarterOfItsFaces) 
   const double stiffness = 0.004;
   Boundary boundary;
   boundary.region({"strip", RigidRegionSpec::Shape::InsideBox, {-1, -1, -1}, {1, 9, 5}, ""});
-  boundary.spec.elasticAnchors.push_back({{"scalp", RigidRegionSpec::Shape::InsideBox, {-1, -1, 3.9}, {11, 9, 5}, ""},
-                                          stiffness});
+  boundary.spec.elasticAnchors.push_back(
+      {{"scalp", RigidRegionSpec::Shape::InsideBox, {-1, -1, 3.9}, {11, 9, 5}, ""}, stiffness});
   BoundaryStatistics stats;
   const BoundaryNodes nodes = boundary.run(model, &stats);
   double total = 0;

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "Scratch.h"
 #include "TestMeshes.h"
+#include "hexflesh/sampling/PlaceGrid.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh {
@@ -235,6 +238,218 @@ TEST(ModelDescription, BoundaryErrorsNameTheKey) {
     const std::string message = loadError(replaced(std::string(kValidModel) + kBoundarySection, c.from, c.to));
     EXPECT_NE(message.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << message;
   }
+}
+
+TEST(ModelDescription, ANewMaterialWithoutYoungsModulusOrPoissonRatioIsRefusedWhereABuiltInOneNeedsNeither) {
+  // `fat` is no Table 1 material: each field left out is an error at fat's entry (line 7, column 8).
+  for (const char* fields : {"{poisson_ratio: 0.45, density: 0.9e-3}", "{youngs_modulus: 0.02, density: 0.9e-3}",
+                             "{density: 0.9e-3}", "{}"}) {
+    const std::string message =
+        loadError(replaced(kValidModel, "{youngs_modulus: 0.02, poisson_ratio: 0.45, density: 0.9e-3}", fields));
+    EXPECT_NE(message.find("model.yaml:7:8: materials.fat: a new material needs youngs_modulus and poisson_ratio"),
+              std::string::npos)
+        << fields << ": " << message;
+  }
+  // A built-in name keeps the Table 1 values of the fields it leaves out.
+  const ModelDescription model = loadModelDescription(
+      modelFolder(replaced(kValidModel, "materials:\n", "materials:\n  tendon: {poisson_ratio: 0.3}\n")));
+  EXPECT_DOUBLE_EQ(model.material("tendon").youngsModulus, 24.0);
+  EXPECT_DOUBLE_EQ(model.material("tendon").poissonRatio, 0.3);
+  EXPECT_DOUBLE_EQ(model.material("dermis").poissonRatio, 0.49);
+}
+
+const char* kLayersSection = R"(layers:
+  volume: skin
+  outer_surface: skin
+  epidermis: {material: stratum_corneum, thickness: 0.02}
+  layers:
+    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}
+    - {name: fat, material: fat, start_depth: 1.82, thickness: 1.0}
+)";
+
+/// kValidModel with every optional grid key, the layers and the boundary.
+std::string fullModel() {
+  return replaced(kValidModel, "  voxel_size: [0.5, 0.5, 1.0]\n",
+                  "  voxel_size: [0.5, 0.5, 1.0]\n  samples_per_axis: 4\n  min_inside_fraction: 0.5\n") +
+         kLayersSection + kBoundarySection;
+}
+
+TEST(ModelDescription, EveryRangeCheckAcceptsItsBoundaryValueAndRefusesJustBeyondNamingTheField) {
+  // docs/model-format.md: > 0, ≥ 0, (−1, 0.5), [1, 64], [0, 1) and (0, 180). Each limit that the range
+  // includes is accepted and read as given; each value just beyond a limit is refused, naming the key.
+  struct Case {
+    std::string from;                   // the field as fullModel() gives it
+    std::string key;                    // the key its errors name
+    std::vector<std::string> accepted;  // values at or just inside the limits
+    std::function<double(const ModelDescription&)> read;
+    std::vector<std::pair<std::string, std::string>> refused;  // a value and what the error says of it
+  };
+  const Case cases[] = {
+      {"thickness: 0.02}",
+       "layers.epidermis.thickness",
+       {"1e-9"},
+       [](const ModelDescription& m) { return m.layers->epidermis->thickness; },
+       {{"0", "must be positive, got 0"}, {"-0.02", "must be positive, got -0.02"}}},
+      {"start_depth: 0.02",
+       "layers.layers[0].start_depth",
+       {"0", "1e-9"},
+       [](const ModelDescription& m) { return m.layers->layers[0].startDepth; },
+       {{"-1e-9", "must be 0 or more, got -1e-09"}, {"-0.5", "must be 0 or more, got -0.5"}}},
+      {"thickness: 1.8}",
+       "layers.layers[0].thickness",
+       {"1e-9"},
+       [](const ModelDescription& m) { return m.layers->layers[0].thickness; },
+       {{"0", "must be positive, got 0"}, {"-1.8", "must be positive, got -1.8"}}},
+      {"youngs_modulus: 0.02",
+       "materials.fat.youngs_modulus",
+       {"1e-9"},
+       [](const ModelDescription& m) { return m.material("fat").youngsModulus; },
+       {{"0", "must be positive, got 0"}}},
+      {"poisson_ratio: 0.45",
+       "materials.fat.poisson_ratio",
+       {"0.4999999", "-0.9999999"},
+       [](const ModelDescription& m) { return m.material("fat").poissonRatio; },
+       {{"0.5", "must lie in (-1, 0.5)"}, {"-1", "must lie in (-1, 0.5)"}}},
+      {"density: 0.9e-3",
+       "materials.fat.density",
+       {"1e-12"},
+       [](const ModelDescription& m) { return m.material("fat").density; },
+       {{"0", "must be positive, got 0"}}},
+      {"samples_per_axis: 4",
+       "grid.samples_per_axis",
+       {"1", "64"},
+       [](const ModelDescription& m) { return double(m.grid.samplesPerAxis); },
+       {{"0", "must lie in [1, 64]"}, {"65", "must lie in [1, 64]"}}},
+      {"min_inside_fraction: 0.5",
+       "grid.min_inside_fraction",
+       {"0", "0.9999999"},
+       [](const ModelDescription& m) { return m.grid.minInsideFraction; },
+       {{"-1e-9", "must lie in [0, 1)"}, {"1", "must lie in [0, 1)"}}},
+      {"max_active_stress: 0.1",
+       "volumes[1].muscle.max_active_stress",
+       {"1e-9"},
+       [](const ModelDescription& m) { return m.volumes[1].muscle->maxActiveStress; },
+       {{"0", "must be positive, got 0"}}},
+      {"max_angle: 60",
+       "boundary.surfaces[0].max_angle",
+       {"1e-6", "179.999999"},
+       [](const ModelDescription& m) { return m.boundary->restrictions[0].maxAngleDegrees; },
+       {{"0", "must lie in (0, 180) degrees, got 0"}, {"180", "must lie in (0, 180) degrees, got 180"}}},
+      {"stiffness: 2}",
+       "boundary.elastic_anchors[1].stiffness",
+       {"1e-9"},
+       [](const ModelDescription& m) { return m.boundary->elasticAnchors[1].stiffness; },
+       {{"0", "must be a positive traction per displacement, MPa/mm, got 0"}}},
+  };
+  const std::string model = fullModel();
+  for (const Case& c : cases) {
+    const std::string name = c.from.substr(0, c.from.find(':') + 2);
+    const std::string tail = c.from.back() == '}' ? "}" : "";
+    for (const std::string& value : c.accepted) {
+      try {
+        EXPECT_EQ(c.read(loadModelDescription(modelFolder(replaced(model, c.from, name + value + tail)))),
+                  std::stod(value))
+            << c.key << " = " << value;
+      } catch (const Error& error) {
+        ADD_FAILURE() << c.key << " = " << value << " was refused: " << error.what();
+      }
+    }
+    for (const auto& [value, problem] : c.refused) {
+      const std::string message = loadError(replaced(model, c.from, name + value + tail));
+      EXPECT_NE(message.find(c.key + ": " + problem), std::string::npos) << c.key << " = " << value << ": " << message;
+    }
+  }
+}
+
+/// `count` lines `prefix` + index + `suffix`.
+std::string numbered(int count, const std::string& prefix, const std::string& suffix) {
+  std::string lines;
+  for (int i = 0; i < count; ++i) lines += prefix + std::to_string(i) + suffix + "\n";
+  return lines;
+}
+
+/// kValidModel with 17 more surfaces s0 … s16 and a boundary of `sliding` sliding surfaces on s0 …, one
+/// rigid surface (skin), `regions` rigid regions and `anchors` elastic anchors.
+std::string boundaryWith(int sliding, int regions, int anchors) {
+  return replaced(kValidModel, "  muscle: muscle.obj\n",
+                  "  muscle: muscle.obj\n" + numbered(17, "  s", ": muscle.obj")) +
+         "boundary:\n  surfaces:\n" + numbered(sliding, "    - {surface: s", ", kind: sliding, placement: external}") +
+         "    - {surface: skin, kind: rigid, placement: external}\n" + "  rigid_regions:\n" +
+         numbered(regions, "    - {name: r", ", box: {min: [0, 0, 0], max: [1, 1, 1]}}") + "  elastic_anchors:\n" +
+         numbered(anchors, "    - {name: a", ", box: {min: [0, 0, 0], max: [1, 1, 1]}, stiffness: 1}");
+}
+
+TEST(ModelDescription, LimitsOf64Layers16SlidingSurfaces31RigidRegionsAnd16AnchorsAcceptTheLimitAndRefuseOneMore) {
+  const auto withLayers = [](int count) {
+    return std::string(kValidModel) + "layers:\n  volume: skin\n  outer_surface: skin\n  layers:\n" +
+           numbered(count, "    - {name: l", ", material: dermis, start_depth: 0, thickness: 1}");
+  };
+  EXPECT_EQ(loadModelDescription(modelFolder(withLayers(64))).layers->layers.size(), 64u);
+  EXPECT_NE(loadError(withLayers(65)).find("model.yaml:21:5: layers.layers: at most 64 layers"), std::string::npos);
+
+  // One limit at a time, the others at 1; the rigid surface does not count among the 16 sliding ones.
+  struct Case {
+    int sliding, regions, anchors;
+    std::string expected;  // empty: accepted
+  };
+  const Case cases[] = {
+      {16, 1, 1, ""}, {17, 1, 1, "boundary.surfaces: at most 16 sliding surfaces"},
+      {1, 31, 1, ""}, {1, 32, 1, "boundary.rigid_regions: at most 31 rigid regions"},
+      {1, 1, 16, ""}, {1, 1, 17, "boundary.elastic_anchors: at most 16 elastic anchors"},
+  };
+  for (const Case& c : cases) {
+    const std::string model = boundaryWith(c.sliding, c.regions, c.anchors);
+    if (!c.expected.empty()) {
+      const std::string message = loadError(model);
+      EXPECT_NE(message.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << message;
+      continue;
+    }
+    try {
+      const BoundarySpec boundary = *loadModelDescription(modelFolder(model)).boundary;
+      EXPECT_EQ(boundary.restrictions.size(), std::size_t(c.sliding + 1));
+      EXPECT_EQ(boundary.rigidRegions.size(), std::size_t(c.regions));
+      EXPECT_EQ(boundary.elasticAnchors.size(), std::size_t(c.anchors));
+    } catch (const Error& error) {
+      ADD_FAILURE() << c.sliding << " sliding surfaces, " << c.regions << " rigid regions and " << c.anchors
+                    << " anchors were refused: " << error.what();
+    }
+  }
+}
+
+TEST(ModelDescription, GridOriginMayLieBelowTheLevelZeroBoundsOrOnThemButNotAbove) {
+  // The skin box spans [0, 4]³; voxels 0.5 × 0.5 × 1 mm.
+  const Eigen::Vector3d low(0, 0, 0), high(4, 4, 4);
+  const auto gridWithOrigin = [](const std::string& origin) {
+    return loadModelDescription(modelFolder(replaced(kValidModel, "  voxel_size: [0.5, 0.5, 1.0]\n",
+                                                     "  voxel_size: [0.5, 0.5, 1.0]\n  origin: " + origin + "\n")))
+        .grid;
+  };
+  const GridFrame byDefault = placeGrid(low, high, loadModelDescription(modelFolder(kValidModel)).grid);
+  EXPECT_EQ(byDefault.origin, (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(byDefault.voxels, (std::array<std::int32_t, 3>{8, 8, 4}));
+  // Below on x and z, on the bounds on y: ceil((4 + 1) / 0.5) = 10, 8, ceil(4.25 / 1) = 5 voxels.
+  const GridSpec below = gridWithOrigin("[-1, 0, -0.25]");
+  EXPECT_EQ(*below.origin, (std::array<double, 3>{-1, 0, -0.25}));
+  const GridFrame frame = placeGrid(low, high, below);
+  EXPECT_EQ(frame.origin, (std::array<double, 3>{-1, 0, -0.25}));
+  EXPECT_EQ(frame.voxels, (std::array<std::int32_t, 3>{10, 8, 5}));
+  for (int axis = 0; axis < 3; ++axis) {
+    std::array<std::string, 3> origin{"0", "0", "0"};
+    origin[std::size_t(axis)] = "1e-9";
+    const GridSpec above = gridWithOrigin("[" + origin[0] + ", " + origin[1] + ", " + origin[2] + "]");
+    try {
+      placeGrid(low, high, above);
+      ADD_FAILURE() << "an origin above the bounds on axis " << axis << " was accepted";
+    } catch (const Error& error) {
+      EXPECT_NE(std::string(error.what()).find("grid.origin[" + std::to_string(axis) + "] = 1e-09 lies above"),
+                std::string::npos)
+          << error.what();
+    }
+  }
+  EXPECT_NE(loadError(replaced(kValidModel, "  voxel_size: [0.5, 0.5, 1.0]\n",
+                               "  voxel_size: [0.5, 0.5, 1.0]\n  origin: [0, 0]\n"))
+                .find("grid.origin: expected a list of 3 numbers"),
+            std::string::npos);
 }
 
 TEST(ModelDescription, MalformedYamlNamesTheLine) {
