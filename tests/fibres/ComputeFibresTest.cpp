@@ -92,5 +92,87 @@ TEST(ComputeFibres, TubeBentAlongAnArcHasFibresWithinHalfADegreeOfItsTangent) {
   EXPECT_GT(checked, 500u);
 }
 
+/// A fan-shaped NURBS volume: the points apex + r (cos θ, sin θ, 0) + (0, 0, z) for r in 4…10 (the
+/// along direction), θ in ±30° (an exact rational quadratic arc) and z in 1…3, apex at the origin. Its
+/// fibres run radially; its outer face r = 10 is a cylinder, so the nearest point of the volume to a
+/// point just beyond it is its radial projection, where the fibre is the point's own radial direction.
+NurbsVolume fanVolume() {
+  NurbsVolume fan;
+  fan.name = "muscle";
+  fan.degrees = {1, 2, 1};
+  fan.counts = {2, 3, 2};
+  fan.knots = {std::vector<double>{0, 0, 1, 1}, {0, 0, 0, 1, 1, 1}, {0, 0, 1, 1}};
+  fan.closedDirection = -1;
+  fan.alongDirection = 0;
+  fan.collapsedDirection = -1;
+  const double half = M_PI / 6;
+  const Eigen::Vector2d arc[3] = {
+      {std::cos(half), -std::sin(half)}, {1 / std::cos(half), 0}, {std::cos(half), std::sin(half)}};
+  const double weights[3] = {1, std::cos(half), 1}, radii[2] = {4, 10}, heights[2] = {1, 3};
+  fan.homogeneousControlPoints.resize(12);
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const Eigen::Vector3d p(radii[i] * arc[j].x(), radii[i] * arc[j].y(), heights[k]);
+        fan.homogeneousControlPoints[std::size_t(fan.index(i, j, k))] << weights[j] * p, weights[j];
+      }
+  checkNurbsVolume(fan, "fan");
+  return fan;
+}
+
+TEST(ComputeFibres, ElementsBeyondTheVolumeTakeTheFibreAtItsNearestPointsAsSource1) {
+  // The muscle mesh, a box on voxel faces, reaches 1.5 mm beyond the fan's outer face r = 10.
+  const SurfaceMesh skin = test::makeBox({0, -4, 0}, {14, 4, 4}, "skin"),
+                    muscle = test::makeBox({5, -2, 1}, {11.5, 2, 3}, "muscle");
+  const GridSpec grid = test::cubes(0.5, 4);
+  const std::vector<const SurfaceMesh*> meshes{&skin, &muscle};
+  const VoxeliseSetup setup = planVoxelise(meshes, {{"skin", 0, {0}}, {"muscle", 1, {1}}}, grid, ChunkSpec{});
+  const RayScene scene(meshes);
+  const LevelRules rules({0, 1});
+  const VoxelModel model = voxeliseVolumes(scene, rules, setup);
+  MuscleVolume volume;
+  volume.name = "muscle";
+  volume.volume = 1;
+  volume.nurbs = fanVolume();
+  volume.lattice = buildNurbsInverseLattice(volume.nurbs);
+  std::vector<FibreStatistics> stats;
+  const MuscleFibres fibres =
+      computeMuscleFibres(scene, rules, setup, model, {volume}, NurbsInverseOptions{}, &stats).at(0);
+
+  // Reference per element: the sign-free mean of the radial directions at its samples inside the fan
+  // (source 0) or, where none is, at its samples beyond it (source 1), computed here from the geometry.
+  const int n = 4;
+  int beyond = 0;
+  double worst[2] = {0, 0};
+  for (std::size_t k = 0; k < fibres.element.size(); ++k) {
+    const auto& v = model.voxels.index[std::size_t(model.elements.voxel[std::size_t(fibres.element[k])])];
+    Eigen::Vector3d inside = Eigen::Vector3d::Zero(), outside = Eigen::Vector3d::Zero();
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        for (int c = 0; c < n; ++c) {
+          const Eigen::Vector3d x(setup.frame.sampleCoordinate(0, v[0], a), setup.frame.sampleCoordinate(1, v[1], b),
+                                  0);
+          (x.norm() < 10 ? inside : outside) += x.normalized();
+        }
+    const bool allBeyond = inside.isZero();
+    ASSERT_EQ(fibres.source[k], allBeyond ? FibreSource::Boundary : FibreSource::Converged)
+        << "element (" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+    const Eigen::Vector3d reference = (allBeyond ? outside : inside).normalized();
+    // atan2 of the cross and dot products keeps small angles exact, where acos of the dot would not.
+    const double angle =
+        std::atan2(fibres.direction[k].cross(reference).norm(), std::abs(fibres.direction[k].dot(reference))) * 180.0 /
+        M_PI;
+    worst[allBeyond] = std::max(worst[allBeyond], angle);
+    beyond += allBeyond;
+  }
+  // Every sample lies beyond r = 10 in the elements of x 10…11.5: 3 columns × 8 × 4.
+  EXPECT_EQ(beyond, 96);
+  EXPECT_EQ(stats[0].elementsFromBoundary, beyond);
+  EXPECT_EQ(stats[0].elementsWithoutDirection, 0);
+  EXPECT_LT(worst[0], 1e-6) << "source 0, degrees";
+  // Newton stops on the outer face once x − V(u) is near its normal (NurbsInverse.h): 0.025° measured.
+  EXPECT_LT(worst[1], 0.1) << "source 1, degrees";
+}
+
 }  // namespace
 }  // namespace hexflesh

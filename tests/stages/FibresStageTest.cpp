@@ -4,8 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "Scratch.h"
+#include "TestMeshes.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/tables/ElementsTable.h"
 
@@ -109,7 +113,8 @@ std::filesystem::path harmonicSkinBlock(const std::filesystem::path& folder, con
   std::ifstream in(kSkinBlock);
   std::string yaml((std::istreambuf_iterator<char>(in)), {});
   const std::string nurbs = ", nurbs: muscle.nurbs";
-  yaml.replace(yaml.find(nurbs), nurbs.size(), ", fibres: harmonic, origin: '" + origin + "', insertion: '" + insertion + "'");
+  yaml.replace(yaml.find(nurbs), nurbs.size(),
+               ", fibres: harmonic, origin: '" + origin + "', insertion: '" + insertion + "'");
   test::copyExample("skin_block", folder);
   test::writeText(folder / "model.yaml", yaml);
   return folder / "model.yaml";
@@ -163,6 +168,85 @@ TEST(FibresStage, HarmonicRegionsThatMissTheMuscleFailNamingIt) {
   EXPECT_NE(run.output.find("muscle 'muscle'"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("does not touch the muscle"), std::string::npos) << run.output;
   EXPECT_FALSE(std::filesystem::exists(folder / "work" / "fibres.h5"));
+}
+
+/// A skin box (20 × 6 × 4 mm, 0.5 mm voxels) holding one harmonic muscle made of two separate boxes on
+/// voxel faces: piece A (x 2…10) holds the origin (its face x = 2) and the insertion (x = 10); piece B
+/// (x 13…18, 320 voxels) touches neither, so its field cells get no value (HarmonicFibreField.h) and
+/// its samples no direction. Returns the model.yaml.
+std::filesystem::path muscleWithAPieceWithoutFibres(const std::filesystem::path& folder) {
+  test::writeObj(test::makeBox({0, 0, 0}, {20, 6, 4}, "skin"), (folder / "skin.obj").string());
+  SurfaceMesh muscle = test::makeBox({2, 1, 1}, {10, 5, 3}, "muscle");
+  const SurfaceMesh loose = test::makeBox({13, 1, 1}, {18, 5, 3});
+  const auto offset = std::int32_t(muscle.vertices.size());
+  muscle.vertices.insert(muscle.vertices.end(), loose.vertices.begin(), loose.vertices.end());
+  for (const auto& t : loose.triangles) muscle.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  test::writeObj(muscle, (folder / "muscle.obj").string());
+  test::writeText(folder / "model.yaml",
+                  "units: {length: mm, time: ms, mass: g}\nsurfaces: {skin: skin.obj, muscle: muscle.obj}\n"
+                  "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: dermis}\n"
+                  "  - {name: muscle, level: 1, surfaces: [muscle], material: muscle, muscle: {max_active_stress: "
+                  "0.1, fibres: harmonic, origin: 'box:1.9,0.9,0.9,2.1,5.1,3.1', insertion: "
+                  "'box:9.9,0.9,0.9,10.1,5.1,3.1'}}\n"
+                  "grid: {voxel_size: 0.5}\n");
+  return folder / "model.yaml";
+}
+
+TEST(FibresStage, ElementsWithoutADirectionAreCountedInAWarningStoredAsSource2AndLeftPassiveByAssemble) {
+  const auto folder = scratchFolder();
+  const std::string model = muscleWithAPieceWithoutFibres(folder).string();
+  const auto work = folder / "work";
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work, "", model)).exitCode, 0);
+  const auto run = runCommand(stageCommand("fibres", work, "", model));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  // Both pieces lie on voxel faces: A has 16 × 8 × 4 = 512 voxels, B 10 × 8 × 4 = 320, 64 samples each.
+  EXPECT_NE(run.output.find("muscle 'muscle': 0 of 53248 sample inversions did not converge; 320 element(s) got "
+                            "no direction"),
+            std::string::npos)
+      << run.output;
+  const Fibres fibres = readFibres(work / "fibres.h5");
+  const TableFile file(work / "fibres.h5", TableFile::Mode::Read);
+  const auto samples = file.read<std::int32_t>("muscles/muscle/samples");
+  const auto converged = file.read<std::int32_t>("muscles/muscle/converged_samples");
+  ASSERT_EQ(fibres.source.size(), 832u);
+  const auto elementIds = file.read<std::int32_t>("muscles/muscle/element");
+  std::set<std::int32_t> withoutDirection;
+  for (std::size_t k = 0; k < fibres.source.size(); ++k) {
+    const bool inB = fibres.index[3 * k] >= 26;  // B starts at x = 13 mm, voxel 26
+    EXPECT_EQ(fibres.weight[k], 1.0);
+    EXPECT_EQ(samples[k], 64);
+    if (inB) {
+      EXPECT_EQ(fibres.source[k], 2) << "element " << elementIds[k];
+      EXPECT_EQ(converged[k], 0);
+      for (int a = 0; a < 3; ++a) EXPECT_EQ(fibres.direction[3 * k + a], 0.0);
+      withoutDirection.insert(elementIds[k]);
+    } else {
+      EXPECT_EQ(fibres.source[k], 0) << "element " << elementIds[k];
+      EXPECT_EQ(converged[k], 64);
+      EXPECT_GT(fibres.direction[3 * k], 0.0);  // from the origin towards the insertion
+    }
+  }
+  EXPECT_EQ(withoutDirection.size(), 320u);
+  std::ifstream reportFile(work / "fibres.report.json");
+  EXPECT_EQ(nlohmann::json::parse(reportFile)["muscles"][0]["elements_without_direction"], 320);
+
+  // Downstream: assemble (docs/stages/assemble.md) hands the solver only pairs with a direction; the
+  // solver's active stress acts on model.h5's fibres/ pairs alone (docs/solver.md), so B stays passive.
+  ASSERT_EQ(runCommand(stageCommand("bind", work, "", model)).exitCode, 0);
+  const auto assemble = runCommand(stageCommand("assemble", work, "", model));
+  ASSERT_EQ(assemble.exitCode, 0) << assemble.output;
+  EXPECT_NE(assemble.output.find("320 (element, muscle) pairs of fibres.h5 have no fibre direction (source 2); "
+                                 "they stay passive"),
+            std::string::npos)
+      << assemble.output;
+  const TableFile solverModel(work / "model.h5", TableFile::Mode::Read);
+  const auto pairs = solverModel.read<std::int32_t>("fibres/element");
+  const auto directions = solverModel.read<double>("fibres/direction");
+  EXPECT_EQ(pairs.size(), 512u);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    EXPECT_FALSE(withoutDirection.count(pairs[p])) << "element " << pairs[p] << " of piece B is active";
+    EXPECT_NEAR(std::hypot(directions[3 * p], directions[3 * p + 1], directions[3 * p + 2]), 1.0, 1e-12);
+  }
 }
 
 }  // namespace

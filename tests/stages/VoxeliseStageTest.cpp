@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "Scratch.h"
 #include "TestMeshes.h"
+#include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
 
@@ -137,6 +140,142 @@ TEST(VoxeliseStage, ChunksMergeIntoTheWholeModel) {
   EXPECT_EQ(merged.nodeIndex, whole.nodeIndex);
 }
 
+/// A box whose faces lie a quarter, a half or three quarters into the voxels of a cuboid grid with an
+/// origin away from zero (docs/formats.md, "Grid frame"): with 4 samples per axis every voxel's sampled
+/// fraction is then its exact volume fraction, the product of the box's overlap with it along each axis.
+/// The grid has 19 × 12 × 21 voxels: several tiles along every axis, the last ones partial.
+struct QuarterBox {
+  static constexpr double kOrigin[3] = {-1.0, 2.0, 0.5}, kSize[3] = {0.5, 0.75, 0.25};
+  static constexpr double kLow[3] = {1.25, 2.5, 0.75}, kHigh[3] = {18.75, 11.5, 20.25};  ///< in voxels
+  static constexpr std::int32_t kVoxels[3] = {19, 12, 21};
+
+  /// The box's share of voxel (i, j, k)'s volume.
+  static double fraction(const std::array<std::int32_t, 3>& v) {
+    double share = 1;
+    for (int a = 0; a < 3; ++a)
+      share *= std::max(0.0, std::min(v[a] + 1.0, kHigh[a]) - std::max(double(v[a]), kLow[a]));
+    return share;
+  }
+  /// Voxelises the box into `work`; the model.yaml goes into `folder`.
+  static void voxelise(const std::filesystem::path& folder, const std::filesystem::path& work) {
+    Eigen::Vector3d low, high;
+    for (int a = 0; a < 3; ++a) {
+      low[a] = kOrigin[a] + kLow[a] * kSize[a];
+      high[a] = kOrigin[a] + kHigh[a] * kSize[a];
+    }
+    test::writeObj(test::makeBox(low, high), (folder / "box.obj").string());
+    test::writeText(folder / "model.yaml",
+                    "units: {length: mm, time: ms, mass: g}\nsurfaces:\n  skin: box.obj\nvolumes:\n"
+                    "  - {name: skin, level: 0, surfaces: [skin], material: dermis}\n"
+                    "grid: {voxel_size: [0.5, 0.75, 0.25], samples_per_axis: 4, min_inside_fraction: 0.5, "
+                    "origin: [-1, 2, 0.5]}\n");
+    const auto run = runCommand(voxeliseCommand((folder / "model.yaml").string(), work));
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+  }
+};
+
+/// docs/formats.md's storage order written out from the text: tiles of 8³ in x-major order (z
+/// fastest) over the lattice's tiles per axis, then 64·(i mod 8) + 8·(j mod 8) + (k mod 8) in the tile.
+std::uint64_t documentedTileOrder(const std::array<std::int64_t, 3>& tiles, const std::array<std::int32_t, 3>& p) {
+  const std::uint64_t tile = (std::uint64_t(p[0] / 8) * tiles[1] + std::uint64_t(p[1] / 8)) * tiles[2] + p[2] / 8;
+  return tile * 512 + 64 * (p[0] % 8) + 8 * (p[1] % 8) + (p[2] % 8);
+}
+
+/// Rows of an N × 3 int32 dataset of elements.h5, read as stored (not through readVoxelModel, whose
+/// checks share the library's idea of tile order).
+std::vector<std::array<std::int32_t, 3>> indexRows(const TableFile& file, const std::string& name) {
+  const std::vector<std::int32_t> flat = file.read<std::int32_t>(name);
+  std::vector<std::array<std::int32_t, 3>> rows(flat.size() / 3);
+  for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = {flat[3 * r], flat[3 * r + 1], flat[3 * r + 2]};
+  return rows;
+}
+
+TEST(VoxeliseStage, ElementsVoxelsAndNodesAreNumberedInTheDocumentedTileOrder) {
+  const auto folder = scratchFolder();
+  QuarterBox::voxelise(folder, folder / "work");
+  const TableFile file(folder / "work" / "elements.h5", TableFile::Mode::Read);
+  const std::array<std::int64_t, 3> voxelTiles{3, 2, 3}, nodeTiles{3, 2, 3};  // 19 × 12 × 21 voxels, one node more
+  // The elements are exactly the voxels with more than half their volume inside, element e the e-th of
+  // them in the documented order.
+  std::vector<std::array<std::int32_t, 3>> expected;
+  for (std::int32_t i = 0; i < QuarterBox::kVoxels[0]; ++i)
+    for (std::int32_t j = 0; j < QuarterBox::kVoxels[1]; ++j)
+      for (std::int32_t k = 0; k < QuarterBox::kVoxels[2]; ++k)
+        if (QuarterBox::fraction({i, j, k}) > 0.5) expected.push_back({i, j, k});
+  std::sort(expected.begin(), expected.end(), [&](const auto& a, const auto& b) {
+    return documentedTileOrder(voxelTiles, a) < documentedTileOrder(voxelTiles, b);
+  });
+  ASSERT_EQ(indexRows(file, "elements/index"), expected);
+  const auto voxels = indexRows(file, "voxels/index"), nodes = indexRows(file, "nodes/index");
+  for (std::size_t row = 1; row < voxels.size(); ++row)
+    ASSERT_LT(documentedTileOrder(voxelTiles, voxels[row - 1]), documentedTileOrder(voxelTiles, voxels[row]))
+        << "voxel row " << row;
+  for (std::size_t node = 1; node < nodes.size(); ++node)
+    ASSERT_LT(documentedTileOrder(nodeTiles, nodes[node - 1]), documentedTileOrder(nodeTiles, nodes[node]))
+        << "node " << node;
+  // Corners in VTK order: node ids point at the voxel index plus the documented offsets.
+  const std::vector<std::int32_t> corners = file.read<std::int32_t>("elements/nodes");
+  const int offsets[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  ASSERT_EQ(corners.size(), 8 * expected.size());
+  for (std::size_t e = 0; e < expected.size(); ++e)
+    for (int c = 0; c < 8; ++c)
+      ASSERT_EQ(nodes.at(std::size_t(corners[8 * e + c])),
+                (std::array<std::int32_t, 3>{expected[e][0] + offsets[c][0], expected[e][1] + offsets[c][1],
+                                             expected[e][2] + offsets[c][2]}))
+          << "element " << e << " corner " << c;
+}
+
+TEST(VoxeliseStage, VoxelGridsCentreVoxelsOnTheFrameAndHoldExactVolumeFractions) {
+  const auto folder = scratchFolder();
+  QuarterBox::voxelise(folder, folder / "work");
+  initialiseOpenVdb();
+  openvdb::io::File file((folder / "work" / "voxels.vdb").string());
+  file.open();
+  const auto fraction = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("fraction"));
+  const auto elementIndex = openvdb::gridPtrCast<openvdb::Int32Grid>(file.readGrid("element_index"));
+  ASSERT_TRUE(fraction && elementIndex);
+  for (const openvdb::GridBase* grid : {static_cast<const openvdb::GridBase*>(fraction.get()),
+                                        static_cast<const openvdb::GridBase*>(elementIndex.get())}) {
+    EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.5, 0.75, 0.25)) << grid->getName();
+    // Voxel (i, j, k)'s centre at origin + (i + ½, j + ½, k + ½)∘size.
+    for (const openvdb::Coord ijk : {openvdb::Coord(0, 0, 0), openvdb::Coord(18, 11, 20), openvdb::Coord(3, 7, 12)})
+      EXPECT_EQ(grid->indexToWorld(ijk), openvdb::Vec3d(-1.0 + (ijk.x() + 0.5) * 0.5, 2.0 + (ijk.y() + 0.5) * 0.75,
+                                                        0.5 + (ijk.z() + 0.5) * 0.25))
+          << grid->getName() << " " << ijk;
+  }
+  // Known voxels: inside, on one face (¾, ½ or ¼ of it inside), on an edge, at a corner.
+  const auto at = [&](int i, int j, int k) { return fraction->tree().getValue(openvdb::Coord(i, j, k)); };
+  EXPECT_EQ(at(9, 6, 10), 1.0f);
+  EXPECT_EQ(at(1, 6, 10), 0.75f);
+  EXPECT_EQ(at(9, 11, 10), 0.5f);
+  EXPECT_EQ(at(9, 6, 0), 0.25f);
+  EXPECT_EQ(at(18, 2, 10), 0.375f);
+  EXPECT_EQ(at(1, 2, 20), 0.09375f);
+  // Every voxel with some of the box is active with its volume fraction, and an element exactly when
+  // more than half of it is inside; no other voxel is active.
+  const auto elementVoxels =
+      indexRows(TableFile(folder / "work" / "elements.h5", TableFile::Mode::Read), "elements/index");
+  std::size_t occupied = 0, elements = 0;
+  for (std::int32_t i = 0; i < QuarterBox::kVoxels[0]; ++i)
+    for (std::int32_t j = 0; j < QuarterBox::kVoxels[1]; ++j)
+      for (std::int32_t k = 0; k < QuarterBox::kVoxels[2]; ++k) {
+        const double share = QuarterBox::fraction({i, j, k});
+        const openvdb::Coord ijk(i, j, k);
+        EXPECT_EQ(fraction->tree().isValueOn(ijk), share > 0) << ijk;
+        EXPECT_EQ(fraction->tree().getValue(ijk), float(share)) << ijk;
+        EXPECT_EQ(elementIndex->tree().isValueOn(ijk), share > 0.5) << ijk;
+        occupied += share > 0;
+        if (share <= 0.5) continue;
+        const std::int32_t e = elementIndex->tree().getValue(ijk);
+        ASSERT_GE(e, 0) << ijk;
+        EXPECT_EQ(elementVoxels.at(std::size_t(e)), (std::array<std::int32_t, 3>{i, j, k}));
+        ++elements;
+      }
+  EXPECT_EQ(fraction->activeVoxelCount(), openvdb::Index64(occupied));
+  EXPECT_EQ(elementIndex->activeVoxelCount(), openvdb::Index64(elements));
+  EXPECT_EQ(elementIndex->background(), -1);
+}
+
 /// A work folder holds no file after a failed run.
 void expectFailureNaming(const std::string& command, const std::filesystem::path& work,
                          const std::vector<std::string>& culprits) {
@@ -160,8 +299,9 @@ TEST(VoxeliseStage, BadInputFailsNamingTheCulpritAndLeavesNoOutput) {
   lidless.triangles.resize(lidless.triangles.size() - 2);  // one face missing: 4 boundary edges, 1 hole
   test::writeObj(lidless, folder / "lidless.obj");
   const std::string open = write("open.yaml", "  skin: lidless.obj\n", ", inside: parity");
-  expectFailureNaming(voxeliseCommand(open, folder / "w1"), folder / "w1",
-                      {"volume 'skin'", "surface 'skin'", "lidless.obj", "4 boundary edges in 1 holes", "inside: parity"});
+  expectFailureNaming(
+      voxeliseCommand(open, folder / "w1"), folder / "w1",
+      {"volume 'skin'", "surface 'skin'", "lidless.obj", "4 boundary edges in 1 holes", "inside: parity"});
   const std::string unknown = write("unknown.yaml", "  skin: box.obj\n", ", inside: sometimes");
   expectFailureNaming(voxeliseCommand(unknown, folder / "w6"), folder / "w6",
                       {"unknown.yaml", "volumes[0].inside", "'sometimes'", "auto, parity, winding"});
@@ -196,7 +336,8 @@ TEST(VoxeliseStage, AnOpenSurfaceGoesByWindingNumbersAndTheMeshReportSaysWhy) {
   const auto check = runCommand(voxeliseCommand(model("holed.yaml", "holed.obj"), folder / "w", "--check-meshes"));
   ASSERT_EQ(check.exitCode, 0) << check.output;
   EXPECT_NE(check.output.find("3 boundary edges in 1 holes"), std::string::npos) << check.output;
-  EXPECT_NE(check.output.find("inside by winding (auto: surface 'skin' is not clean)"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("inside by winding (auto: surface 'skin' is not clean)"), std::string::npos)
+      << check.output;
   EXPECT_FALSE(std::filesystem::exists(folder / "w")) << "--check-meshes wrote into the work folder";
 
   ASSERT_EQ(runCommand(voxeliseCommand(model("holed.yaml", "holed.obj"), folder / "holed")).exitCode, 0);
