@@ -143,14 +143,19 @@ class FilmOnSubstrate : public ::testing::TestWithParam<BackendKind> {
 };
 
 TEST_P(FilmOnSubstrate, StaysFlatBelowTheCriticalStrainAndWrinklesAboveItAtTheAnalyticWavelength) {
-  // ε_c = 6.15%, λ = 6.33 mm for these moduli and a 0.5 mm film.
-  const Wrinkles below = compress(GetParam(), 0.5 * criticalStrain());
+  // ε_c = 6.15%, λ = 6.33 mm for these moduli and a 0.5 mm film. The film's bending stiffness is the
+  // hourglass coefficient's, and ε_c grows with it as coefficient^(2/3), λ as coefficient^(1/3): at 0.9
+  // and 1.3 ε_c and ±12% on λ, a coefficient of 0.5 wrinkles below ε_c (3 crests) and one of 1.5 stays
+  // flat above it (0.02 mm rms, 1 crest); even 0.8 and 1.2 fail (2 crests each). The calibrated one: 0.007 mm rms and
+  // no crest at 0.9 ε_c; 0.10 mm rms and 4 crests 6.83 mm apart (+7.9%) at 1.3 ε_c, near the onset (1.1–1.3 ε_c for
+  // this strip, docs/solver.md), where the amplitude is still growing as sqrt(ε / ε_onset − 1).
+  const Wrinkles below = compress(GetParam(), 0.9 * criticalStrain());
   EXPECT_LT(below.rms, 0.02) << "flat below the critical strain";
-  EXPECT_EQ(below.crests, 0);
-  const Wrinkles above = compress(GetParam(), 1.6 * criticalStrain());
-  EXPECT_GT(above.rms, 0.1) << "wrinkled above it";
+  EXPECT_EQ(below.crests, 0) << "rms " << below.rms << " mm";
+  const Wrinkles above = compress(GetParam(), 1.3 * criticalStrain());
+  EXPECT_GT(above.rms, 0.05) << "wrinkled above it";
   EXPECT_GE(above.crests, 3) << "spacing " << above.spacing << " mm, rms " << above.rms << " mm";
-  EXPECT_NEAR(above.spacing, wrinkleWavelength(), 0.25 * wrinkleWavelength())
+  EXPECT_NEAR(above.spacing, wrinkleWavelength(), 0.12 * wrinkleWavelength())
       << above.crests << " crests, rms " << above.rms << " mm";
 }
 
