@@ -1,20 +1,25 @@
-// model.h5 and scenario files, and a whole hexflesh-simulate run: its outputs, and its stop on a
-// blow-up.
+// model.h5 and scenario files and the solver's limits on a model, and whole hexflesh-simulate runs: their
+// outputs recomputed from sim.h5 and model.h5, the energies and stresses of prescribed deformations, and
+// the stop on a blow-up.
 #include <gtest/gtest.h>
 
 #include <fmt/core.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "Scratch.h"
 #include "SolverTestSupport.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/solver/Simulation.h"
-#include "hexflesh/solver/SimulationOutput.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
@@ -39,26 +44,64 @@ SolverModel richModel() {
   return model;
 }
 
+/// The options of a CPU run of folder/model.h5 with folder/scenario.json into folder/sim.
+SimulateOptions cpuRunIn(const std::filesystem::path& folder) {
+  SimulateOptions options;
+  options.model = folder / "model.h5";
+  options.work = folder / "sim";
+  options.scenario = folder / "scenario.json";
+  options.backend = BackendKind::Cpu;
+  return options;
+}
+
 TEST(ModelFile, WriteThenReadKeepsEveryField) {
   const auto folder = freshFolder("roundtrip");
-  const SolverModel model = richModel();
+  // Every optional table filled (but the blend, the next test's), with rows that differ from each other,
+  // so that a reader which repeats one row, drops a column or mixes two up cannot give the model back.
+  SolverModel model = richModel();
+  model.frame.samplesPerAxis = 3;
+  model.muscles.push_back({"second", 0.25});
+  for (std::size_t f = 0; f < model.fibres.size(); ++f) {
+    ElementFibre& fibre = model.fibres[f];
+    fibre.muscle = std::int32_t(f % 2);
+    fibre.weight = double(f % 7 + 1) / 8;
+    const double angle = 0.1 * double(f);
+    fibre.direction = {std::cos(angle), std::sin(angle) * 0.6, std::sin(angle) * 0.8};
+  }
+  model.loadGroupNames.push_back("brow");
+  model.elasticAnchorStiffness.assign(model.nodeCount(), 0.0);
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    if (model.nodeKind[n] == NodeKindCode::Free && model.loadGroup[n] < 0 && model.nodeIjk[n][2] == 4 &&
+        model.nodeIjk[n][0] == 2)
+      model.loadGroup[n] = 1;
+    if (model.nodeKind[n] != NodeKindCode::Rigid && n % 5 == 0) model.elasticAnchorStiffness[n] = 1e-3 * double(n + 1);
+  }
+  validateModel(model, "round-trip model");
   writeModel(folder / "model.h5", model);
   const SolverModel read = readModel(folder / "model.h5");
+
   EXPECT_EQ(read.frame.origin, model.frame.origin);
   EXPECT_EQ(read.frame.voxelSize, model.frame.voxelSize);
   EXPECT_EQ(read.frame.voxels, model.frame.voxels);
+  EXPECT_EQ(read.frame.samplesPerAxis, 3);
   EXPECT_EQ(read.nodeIjk, model.nodeIjk);
   EXPECT_EQ(read.elementNodes, model.elementNodes);
   EXPECT_EQ(read.elementIjk, model.elementIjk);
   EXPECT_EQ(read.mu, model.mu);
   EXPECT_EQ(read.kappa, model.kappa);
   EXPECT_EQ(read.density, model.density);
-  ASSERT_EQ(read.muscles.size(), 1u);
-  EXPECT_EQ(read.muscles[0].name, "muscle");
-  EXPECT_EQ(read.muscles[0].maxStress, model.muscles[0].maxStress);
+  ASSERT_EQ(read.muscles.size(), model.muscles.size());
+  for (std::size_t m = 0; m < model.muscles.size(); ++m) {
+    EXPECT_EQ(read.muscles[m].name, model.muscles[m].name) << "muscle " << m;
+    EXPECT_EQ(read.muscles[m].maxStress, model.muscles[m].maxStress) << "muscle " << m;
+  }
   ASSERT_EQ(read.fibres.size(), model.fibres.size());
-  EXPECT_EQ(read.fibres.back().element, model.fibres.back().element);
-  EXPECT_EQ(read.fibres.back().direction, model.fibres.back().direction);
+  for (std::size_t f = 0; f < model.fibres.size(); ++f) {
+    EXPECT_EQ(read.fibres[f].element, model.fibres[f].element) << "fibre " << f;
+    EXPECT_EQ(read.fibres[f].muscle, model.fibres[f].muscle) << "fibre " << f;
+    EXPECT_EQ(read.fibres[f].weight, model.fibres[f].weight) << "fibre " << f;
+    EXPECT_EQ(read.fibres[f].direction, model.fibres[f].direction) << "fibre " << f;
+  }
   EXPECT_EQ(read.nodeKind, model.nodeKind);
   EXPECT_EQ(read.rigidGroup, model.rigidGroup);
   EXPECT_EQ(read.rigidGroupNames, model.rigidGroupNames);
@@ -66,15 +109,23 @@ TEST(ModelFile, WriteThenReadKeepsEveryField) {
   EXPECT_EQ(read.loadGroupNames, model.loadGroupNames);
   EXPECT_EQ(read.slidingSurface, model.slidingSurface);
   EXPECT_EQ(read.slidingDistance, model.slidingDistance);
-  ASSERT_EQ(read.slidingSurfaces.size(), 1u);
-  EXPECT_EQ(read.slidingSurfaces[0].counts, model.slidingSurfaces[0].counts);
-  EXPECT_EQ(read.slidingSurfaces[0].origin, model.slidingSurfaces[0].origin);
-  EXPECT_EQ(read.slidingSurfaces[0].values, model.slidingSurfaces[0].values);
-  ASSERT_EQ(read.boundSurfaces.size(), 1u);
-  EXPECT_EQ(read.boundSurfaces[0].element, model.boundSurfaces[0].element);
-  EXPECT_EQ(read.boundSurfaces[0].weights, model.boundSurfaces[0].weights);
-  EXPECT_EQ(read.boundSurfaces[0].triangles, model.boundSurfaces[0].triangles);
-  EXPECT_TRUE(read.boundSurfaces[0].blend.empty());
+  EXPECT_EQ(read.elasticAnchorStiffness, model.elasticAnchorStiffness);
+  ASSERT_EQ(read.slidingSurfaces.size(), model.slidingSurfaces.size());
+  for (std::size_t s = 0; s < model.slidingSurfaces.size(); ++s) {
+    EXPECT_EQ(read.slidingSurfaces[s].name, model.slidingSurfaces[s].name) << "sliding surface " << s;
+    EXPECT_EQ(read.slidingSurfaces[s].counts, model.slidingSurfaces[s].counts) << "sliding surface " << s;
+    EXPECT_EQ(read.slidingSurfaces[s].origin, model.slidingSurfaces[s].origin) << "sliding surface " << s;
+    EXPECT_EQ(read.slidingSurfaces[s].spacing, model.slidingSurfaces[s].spacing) << "sliding surface " << s;
+    EXPECT_EQ(read.slidingSurfaces[s].values, model.slidingSurfaces[s].values) << "sliding surface " << s;
+  }
+  ASSERT_EQ(read.boundSurfaces.size(), model.boundSurfaces.size());
+  for (std::size_t b = 0; b < model.boundSurfaces.size(); ++b) {
+    EXPECT_EQ(read.boundSurfaces[b].name, model.boundSurfaces[b].name) << "surface " << b;
+    EXPECT_EQ(read.boundSurfaces[b].element, model.boundSurfaces[b].element) << "surface " << b;
+    EXPECT_EQ(read.boundSurfaces[b].weights, model.boundSurfaces[b].weights) << "surface " << b;
+    EXPECT_EQ(read.boundSurfaces[b].triangles, model.boundSurfaces[b].triangles) << "surface " << b;
+    EXPECT_TRUE(read.boundSurfaces[b].blend.empty()) << "surface " << b;
+  }
   EXPECT_EQ(read.inputHash, model.inputHash);
 }
 
@@ -140,6 +191,64 @@ TEST(ModelFile, ErrorsNameTheFileAndTheField) {
   const std::string notModel = test::errorMessageOf([&] { readModel(folder / "other.h5"); });
   EXPECT_NE(notModel.find("not a hexflesh model"), std::string::npos) << notModel;
   EXPECT_NE(test::errorMessageOf([&] { readModel(folder / "missing.h5"); }).find("no such file"), std::string::npos);
+}
+
+// docs/solver.md: at most 64 muscles, 31 rigid groups, 16 load groups and 16 sliding surfaces. A model
+// at every limit runs, and its last muscle, group and surface act; one more of any is refused by name.
+TEST(ModelFile, AModelAtTheGroupMuscleAndSurfaceLimitsRunsAndOneMoreIsRefused) {
+  SolverModel model = makeBoxModel({{4, 2, 2}, {1, 1, 1}, {0, 0, 0}, 0.1, 1.0, 1e-3});
+  testing::prepareNodeArrays(model);
+  for (int m = 0; m < 64; ++m) model.muscles.push_back({fmt::format("m{}", m), 0.01});
+  model.fibres = {{0, 63, 1.0, {0, 1, 0}}};
+  for (int g = 0; g < 31; ++g) model.rigidGroupNames.push_back(fmt::format("g{}", g));
+  for (int l = 0; l < 16; ++l) model.loadGroupNames.push_back(fmt::format("l{}", l));
+  for (int s = 0; s < 16; ++s)
+    model.slidingSurfaces.push_back(sampleDistanceField(fmt::format("s{}", s), {-1, -1, -1}, {1, 1, 1}, {7, 5, 4},
+                                                        [s](double, double, double z) { return z - (15 - s); }));
+  const std::int32_t driven = findNode(model, 0, 0, 0), pushed = findNode(model, 4, 2, 2);
+  std::vector<std::int32_t> sliding;
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    if (model.nodeIjk[n][0] == 0) model.nodeKind[n] = NodeKindCode::Rigid;  // fixed, but for `driven`
+    if (model.nodeIjk[n][0] > 0 && model.nodeIjk[n][2] == 0) {
+      model.nodeKind[n] = NodeKindCode::Sliding;  // on the last surface, the plane z = 0 (surface s: z = 15 − s)
+      model.slidingSurface[n] = 15;
+      sliding.push_back(std::int32_t(n));
+    }
+  }
+  model.rigidGroup[driven] = 30;
+  model.loadGroup[pushed] = 15;
+  validateModel(model, "at the limits");
+
+  Scenario scenario = parseScenario(R"({"gravity": [0, 0, -1], "activations": {"m63": [[0, 1]]},
+      "prescribed": {"g30": [[0, 0, 0, 0], [1, 0, 0, 1]]}, "loads": {"l15": [[0, 0.001, 0, 0]]}})",
+                                    "limits.json");
+  Solver solver(model, scenario, BackendKind::Cpu);
+  // At rest only the fibre of muscle 63 is stressed: uniaxially, by its maximum stress.
+  const Frame rest = solver.stepWithFrame();
+  EXPECT_NEAR(rest.diagnostics.vonMises[0], 0.01, 1e-8);
+  for (std::size_t e = 1; e < model.elementCount(); ++e) EXPECT_EQ(rest.diagnostics.vonMises[e], 0.0f) << e;
+  solver.advance(19);
+  const auto u = solver.displacements();
+  EXPECT_NEAR(u[driven][2], 20 * solver.timeStep(), 1e-7) << "rigid group 30 follows its curve";
+  EXPECT_GT(u[pushed][0], 0.0) << "load group 15 pushes along +x";
+  for (std::int32_t n : sliding) EXPECT_NEAR(u[n][2], 0.0, 1e-6) << "node " << n << " keeps to surface 15";
+  EXPECT_LT(u[pushed][2], -1e-4) << "gravity pulls the nodes off the plane";
+
+  auto refusal = [&](const std::function<void(SolverModel&)>& addOne) {
+    SolverModel beyond = model;
+    addOne(beyond);
+    return test::errorMessageOf([&] { Solver(beyond, Scenario{}, BackendKind::Cpu); });
+  };
+  EXPECT_EQ(refusal([](SolverModel& m) {
+              m.muscles.push_back({"m64", 0.01});
+            }),
+            "the model has 65 muscles; the solver handles at most 64");
+  EXPECT_EQ(refusal([](SolverModel& m) { m.rigidGroupNames.push_back("g31"); }),
+            "the model has 32 rigid groups; the solver handles at most 31");
+  EXPECT_EQ(refusal([](SolverModel& m) { m.loadGroupNames.push_back("l16"); }),
+            "the model has 17 load groups; the solver handles at most 16");
+  EXPECT_EQ(refusal([](SolverModel& m) { m.slidingSurfaces.push_back(m.slidingSurfaces[0]); }),
+            "the model has 17 sliding surfaces; the solver handles at most 16");
 }
 
 TEST(ScenarioFile, CurvesInterpolateAndMistakesAreNamed) {
@@ -270,21 +379,104 @@ TEST(ScenarioFile, StepsAndFrameIntervalOfARun) {
   EXPECT_EQ(scenario.frameEverySteps(0.1, 7), Scenario::maxSteps);
 }
 
+/// A bound surface as model.h5 stores it (docs/solver.md, "Bound visual surfaces"), read from the file
+/// itself rather than through readModel.
+struct StoredSurface {
+  std::string name;
+  std::vector<std::int32_t> element, blendElements;  ///< V; V x 8 or empty
+  std::vector<double> weights, blendWeights;         ///< V x 3; V x 8 or empty
+  std::size_t triangles = 0;
+};
+
+std::vector<StoredSurface> readStoredSurfaces(const TableFile& file) {
+  std::vector<StoredSurface> surfaces;
+  const auto names = file.readStrings("surfaces/names");
+  for (std::size_t b = 0; b < names.size(); ++b) {
+    const std::string group = fmt::format("surfaces/{}/", b);
+    StoredSurface surface{names[b], file.read<std::int32_t>(group + "element"),
+                          {},       file.read<double>(group + "weights"),
+                          {},       std::size_t(file.shape(group + "triangles").at(0))};
+    if (file.exists(group + "blend_elements")) {
+      surface.blendElements = file.read<std::int32_t>(group + "blend_elements");
+      surface.blendWeights = file.read<double>(group + "blend_weights");
+    }
+    surfaces.push_back(std::move(surface));
+  }
+  return surfaces;
+}
+
+/// x(p) = Σ_c N_c(t) (X_c + u_c) over the corners of element e (docs/solver.md, eq. 6): t_i = 1 − w_i,
+/// N_c = Π_i (t_i if corner c is on the far side of axis i, else 1 − t_i), the corners in the VTK order
+/// the format documents. `nodes` and `hexahedra` are sim.h5's mesh, `u` one frame of its displacements.
+std::array<double, 3> trilinearPoint(const std::vector<double>& nodes, const std::vector<std::int32_t>& hexahedra,
+                                     const float* u, std::size_t e, const double* w) {
+  static const int far[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  std::array<double, 3> x{0, 0, 0};
+  for (int c = 0; c < 8; ++c) {
+    double N = 1;
+    for (int i = 0; i < 3; ++i) N *= far[c][i] ? 1 - w[i] : w[i];
+    const std::size_t node = std::size_t(hexahedra[e * 8 + c]);
+    for (int i = 0; i < 3; ++i) x[i] += N * (nodes[node * 3 + i] + double(u[node * 3 + i]));
+  }
+  return x;
+}
+
+/// Every vertex of `surface` in the frame of displacements `u`: eq. 6 in its element, or for a blended
+/// vertex Σ_e β_e x_e(p), x_e being eq. 6 in element e with the weights of the rest position p.
+std::vector<std::array<double, 3>> referenceVertices(const StoredSurface& surface, const std::vector<double>& nodes,
+                                                     const std::vector<std::int32_t>& hexahedra,
+                                                     const std::array<double, 3>& voxelSize, const float* u) {
+  const std::vector<float> rest(nodes.size(), 0.0f);
+  std::vector<std::array<double, 3>> vertices(surface.element.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    const std::size_t bound = std::size_t(surface.element[v]);
+    if (surface.blendElements.empty() || surface.blendElements[v * 8] < 0) {
+      vertices[v] = trilinearPoint(nodes, hexahedra, u, bound, &surface.weights[v * 3]);
+      continue;
+    }
+    const auto p = trilinearPoint(nodes, hexahedra, rest.data(), bound, &surface.weights[v * 3]);
+    vertices[v] = {0, 0, 0};
+    for (int s = 0; s < 8; ++s) {
+      const std::int32_t e = surface.blendElements[v * 8 + s];
+      if (e < 0) continue;
+      const std::size_t first = std::size_t(hexahedra[std::size_t(e) * 8]);
+      double w[3];
+      for (int i = 0; i < 3; ++i) w[i] = 1 - (p[i] - nodes[first * 3 + i]) / voxelSize[i];
+      const auto q = trilinearPoint(nodes, hexahedra, u, std::size_t(e), w);
+      for (int i = 0; i < 3; ++i) vertices[v][i] += surface.blendWeights[v * 8 + s] * q[i];
+    }
+  }
+  return vertices;
+}
+
 TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
   const auto folder = freshFolder("run");
-  const SolverModel model = richModel();
+  SolverModel model = richModel();
+  // Beside the skin, whose vertices sit on nodes, a surface of vertices inside and outside their
+  // elements (weights in [-0.2, 1.2]), every third one blended over two elements, so that every corner's
+  // shape function counts.
+  BoundSurface probe;
+  probe.name = "probe";
+  const std::size_t E = model.elementCount();
+  for (std::size_t v = 0; v < 30; ++v) {
+    probe.element.push_back(std::int32_t(v * 7 % E));
+    probe.weights.push_back({-0.2 + 1.4 * double(v * 37 % 101) / 100, -0.2 + 1.4 * double(v * 53 % 101) / 100,
+                             -0.2 + 1.4 * double(v * 71 % 101) / 100});
+    const bool blended = v % 3 == 0;
+    probe.blend.elements.push_back(
+        {blended ? probe.element[v] : -1, blended ? std::int32_t((v * 7 + 9) % E) : -1, -1, -1, -1, -1, -1, -1});
+    probe.blend.weights.push_back({blended ? 0.7 : 0.0, blended ? 0.3 : 0.0, 0, 0, 0, 0, 0, 0});
+    if (v % 3 == 2) probe.triangles.push_back({std::int32_t(v - 2), std::int32_t(v - 1), std::int32_t(v)});
+  }
+  model.boundSurfaces.push_back(probe);
+  validateModel(model, "run model");
   writeModel(folder / "model.h5", model);
   std::ofstream(folder / "scenario.json") << R"({"duration": 0.2, "frameInterval": 0.05, "damping": 1,
       "gravity": [0, 0, -0.01], "activations": {"muscle": [[0, 0], [0.1, 1]]},
       "prescribed": {"jaw": [[0, 0, 0, 0], [0.2, 0.01, 0, 0]]}, "loads": {"tip": [[0, 0, 0, 0.0001]]}})";
-  SimulateOptions options;
-  options.model = folder / "model.h5";
-  options.work = folder / "sim";
-  options.scenario = folder / "scenario.json";
-  options.backend = BackendKind::Cpu;
-  const SimulationSummary summary = runSimulation(options);
+  const SimulationSummary summary = runSimulation(cpuRunIn(folder));
   ASSERT_GE(summary.frames, 5);
-  const std::size_t frames = static_cast<std::size_t>(summary.frames), N = model.nodeCount(), E = model.elementCount();
+  const std::size_t frames = static_cast<std::size_t>(summary.frames), N = model.nodeCount();
 
   const TableFile sim(folder / "sim" / "sim.h5", TableFile::Mode::Read);
   EXPECT_EQ(sim.stringAttribute("/", "format"), "hexflesh-sim");
@@ -311,45 +503,186 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
   EXPECT_NE(xdmfText.find(fmt::format("Name=\"frame{}\"", frames - 1)), std::string::npos);
   EXPECT_NE(xdmfText.find("sim.h5:/frames/displacement"), std::string::npos);
 
-  // PC2: header then frames × points × xyz float32.
-  const BoundSurface& skin = model.boundSurfaces[0];
-  std::ifstream cache(folder / "sim" / "surfaces" / "skin.pc2", std::ios::binary);
-  char signature[12];
-  std::int32_t version = 0, points = 0, samples = 0;
-  float start = -1, rate = 0;
-  cache.read(signature, 12);
-  cache.read(reinterpret_cast<char*>(&version), 4);
-  cache.read(reinterpret_cast<char*>(&points), 4);
-  cache.read(reinterpret_cast<char*>(&start), 4);
-  cache.read(reinterpret_cast<char*>(&rate), 4);
-  cache.read(reinterpret_cast<char*>(&samples), 4);
-  EXPECT_EQ(std::memcmp(signature, "POINTCACHE2\0", 12), 0);
-  EXPECT_EQ(version, 1);
-  EXPECT_EQ(points, static_cast<std::int32_t>(skin.element.size()));
-  EXPECT_EQ(samples, static_cast<std::int32_t>(frames));
-  EXPECT_EQ(std::filesystem::file_size(folder / "sim" / "surfaces" / "skin.pc2"), 32 + frames * points * 12);
-  EXPECT_FALSE(std::filesystem::exists(folder / "sim" / "surfaces" / "skin.glb")) << "a glTF file without --gltf";
+  // Every frame of every surface, recomputed from the binding in model.h5 and the mesh and displacements
+  // in sim.h5: the PC2 cache holds them as float32 (to the rounding of the float, 4 ulps), the OBJ files
+  // with 7 significant digits.
+  const TableFile stored(folder / "model.h5", TableFile::Mode::Read);
+  const auto surfaces = readStoredSurfaces(stored);
+  ASSERT_EQ(surfaces.size(), 2u);
+  const auto voxelSize = stored.doubleAttribute("/", "voxelSize");
+  const auto nodes = sim.read<double>("mesh/nodes");
+  const auto hexahedra = sim.read<std::int32_t>("mesh/hexahedra");
+  for (const StoredSurface& surface : surfaces) {
+    const std::size_t V = surface.element.size();
+    const std::string cache = test::readText(folder / "sim" / "surfaces" / (surface.name + ".pc2"));
+    ASSERT_EQ(cache.size(), 32 + frames * V * 12) << surface.name;
+    std::int32_t version = 0, points = 0, samples = 0;
+    float start = -1, rate = 0;
+    std::memcpy(&version, cache.data() + 12, 4);
+    std::memcpy(&points, cache.data() + 16, 4);
+    std::memcpy(&start, cache.data() + 20, 4);
+    std::memcpy(&rate, cache.data() + 24, 4);
+    std::memcpy(&samples, cache.data() + 28, 4);
+    EXPECT_EQ(cache.compare(0, 12, std::string("POINTCACHE2\0", 12)), 0);
+    EXPECT_EQ(version, 1);
+    EXPECT_EQ(points, std::int32_t(V));
+    EXPECT_EQ(start, 0.0f);
+    EXPECT_EQ(rate, 1.0f);
+    EXPECT_EQ(samples, std::int32_t(frames));
+    std::vector<float> cached(frames * V * 3);
+    std::memcpy(cached.data(), cache.data() + 32, cached.size() * sizeof(float));
 
-  // Frame 0 is the undeformed model: its OBJ vertices are the bound positions of eq. 6.
-  std::ifstream obj(folder / "sim" / "surfaces" / "skin" / "skin_00000.obj");
-  std::string line;
-  std::size_t vertex = 0, faces = 0;
-  while (std::getline(obj, line)) {
-    if (line.rfind("v ", 0) == 0) {
-      double x, y, z;
-      std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z);
-      const auto rest = boundVertexRestPosition(model, skin, vertex++);
-      EXPECT_NEAR(x, rest[0], 1e-6);
-      EXPECT_NEAR(y, rest[1], 1e-6);
-      EXPECT_NEAR(z, rest[2], 1e-6);
-    } else if (line.rfind("f ", 0) == 0) {
-      ++faces;
+    std::size_t cacheMismatches = 0, objMismatches = 0;
+    std::string firstMismatch;
+    for (std::size_t f = 0; f < frames; ++f) {
+      const auto reference = referenceVertices(surface, nodes, hexahedra, {voxelSize[0], voxelSize[1], voxelSize[2]},
+                                               &displacement[f * N * 3]);
+      std::vector<std::array<double, 3>> obj;
+      std::size_t faces = 0;
+      std::ifstream objFile(folder / "sim" / "surfaces" / surface.name / fmt::format("{}_{:05d}.obj", surface.name, f));
+      for (std::string line; std::getline(objFile, line);) {
+        std::array<double, 3> p;
+        if (std::sscanf(line.c_str(), "v %lf %lf %lf", &p[0], &p[1], &p[2]) == 3) obj.push_back(p);
+        if (line.rfind("f ", 0) == 0) ++faces;
+      }
+      ASSERT_EQ(obj.size(), V) << surface.name << " frame " << f;
+      EXPECT_EQ(faces, surface.triangles) << surface.name << " frame " << f;
+      for (std::size_t v = 0; v < V; ++v)
+        for (int i = 0; i < 3; ++i) {
+          const double expected = reference[v][i];
+          const float inCache = cached[(f * V + v) * 3 + i];
+          const bool cacheOk = ::testing::internal::FloatingPoint<float>(inCache).AlmostEquals(
+              ::testing::internal::FloatingPoint<float>(float(expected)));
+          const bool objOk = std::abs(obj[v][i] - expected) <= 5e-7 * std::abs(expected) + 1e-12;
+          cacheMismatches += !cacheOk;
+          objMismatches += !objOk;
+          if ((!cacheOk || !objOk) && firstMismatch.empty())
+            firstMismatch = fmt::format("frame {} vertex {} axis {}: expected {:.9g}, PC2 {:.9g}, OBJ {:.9g}", f, v, i,
+                                        expected, inCache, obj[v][i]);
+        }
+    }
+    EXPECT_EQ(cacheMismatches, 0u) << surface.name << ", first: " << firstMismatch;
+    EXPECT_EQ(objMismatches, 0u) << surface.name << ", first: " << firstMismatch;
+    EXPECT_FALSE(std::filesystem::exists(folder / "sim" / "surfaces" / (surface.name + ".glb")))
+        << "a glTF file without --gltf";
+  }
+}
+
+/// W = μ/2 (J^(−2/3) tr C − 3) + κ/2 (J − 1)² of docs/solver.md, C = FᵀF.
+double neoHookeanEnergyDensity(const testing::Matrix& F, double mu, double kappa) {
+  const testing::Matrix C = testing::multiply(testing::transpose(F), F);
+  const double J = testing::determinant(F);
+  return 0.5 * mu * (std::pow(J, -2.0 / 3.0) * (C[0][0] + C[1][1] + C[2][2]) - 3) + 0.5 * kappa * (J - 1) * (J - 1);
+}
+
+double vonMisesOf(const testing::Matrix& s) {
+  return std::sqrt(0.5 * ((s[0][0] - s[1][1]) * (s[0][0] - s[1][1]) + (s[1][1] - s[2][2]) * (s[1][1] - s[2][2]) +
+                          (s[2][2] - s[0][0]) * (s[2][2] - s[0][0])) +
+                   3 * (s[0][1] * s[0][1] + s[1][2] * s[1][2] + s[2][0] * s[2][0]));
+}
+
+TEST(Simulate, FrameEnergiesAndVonMisesAreTheHandComputedOnesOfPrescribedDeformations) {
+  // Two elements of 1 x 0.8 x 0.6 mm of different materials, one with an active fibre, and every node
+  // its own rigid group, so that the scenario prescribes the deformation of each frame: at rest
+  // (frame 0), a homogeneous deformation F = I + H (frame 1), then two hourglass modes (frame 2).
+  const auto folder = freshFolder("energies");
+  const std::array<double, 3> h{1.0, 0.8, 0.6};
+  SolverModel model = makeBoxModel({{2, 1, 1}, h, {0.5, -0.25, 1.0}, 0.02, 0.3, 1e-3});
+  testing::prepareNodeArrays(model);
+  const std::size_t N = model.nodeCount(), E = model.elementCount();
+  for (std::size_t n = 0; n < N; ++n) {
+    model.nodeKind[n] = NodeKindCode::Rigid;
+    model.rigidGroup[n] = std::int32_t(n);
+    model.rigidGroupNames.push_back(fmt::format("n{}", n));
+  }
+  const std::size_t fibred = model.elementIjk[0][0] == 1 ? 0 : 1;
+  model.mu[fibred] = 0.05;
+  model.kappa[fibred] = 0.8;
+  const double maxStress = 0.05, weight = 0.8, activation = 0.75;
+  const std::array<double, 3> a{1.0 / 3, 2.0 / 3, 2.0 / 3};
+  model.muscles = {{"m", maxStress}};
+  model.fibres = {{std::int32_t(fibred), 0, weight, a}};
+  validateModel(model, "two elements");
+  writeModel(folder / "model.h5", model);
+
+  const double dt = 1.0 / 1024, hourglassCoefficient = 1.5, delta = 0.03, epsilon = -0.02;
+  const testing::Matrix H{{{0.08, 0.03, -0.02}, {0.01, -0.05, 0.04}, {0.02, 0.0, 0.06}}};
+  // u_x = δ (−1)^(j+k) and u_y = ε (−1)^(i+k): in each element the base vectors s_y s_z and ±s_x s_z, which
+  // leave the centre unstrained.
+  std::vector<std::array<double, 3>> homogeneous(N), hourglass(N);
+  std::string prescribed;
+  for (std::size_t n = 0; n < N; ++n) {
+    const auto X = model.nodePosition(n);
+    for (int i = 0; i < 3; ++i) homogeneous[n][i] = H[i][0] * X[0] + H[i][1] * X[1] + H[i][2] * X[2];
+    const auto& ijk = model.nodeIjk[n];
+    hourglass[n] = {(ijk[1] + ijk[2]) % 2 ? -delta : delta, (ijk[0] + ijk[2]) % 2 ? -epsilon : epsilon, 0};
+    prescribed += fmt::format(R"({}"n{}": [[0, 0, 0, 0], [{}, {:.17g}, {:.17g}, {:.17g}], [{}, {:.17g}, {:.17g}, 0]])",
+                              n ? ", " : "", n, dt, homogeneous[n][0], homogeneous[n][1], homogeneous[n][2], 2 * dt,
+                              hourglass[n][0], hourglass[n][1]);
+  }
+  std::ofstream(folder / "scenario.json") << fmt::format(
+      R"({{"steps": 2, "timeStep": {}, "frameInterval": {}, "hourglassCoefficient": {},
+          "activations": {{"m": [[0, {}]]}}, "prescribed": {{{}}}}})",
+      dt, dt, hourglassCoefficient, activation, prescribed);
+  ASSERT_EQ(runSimulation(cpuRunIn(folder)).frames, 3);
+
+  const TableFile sim(folder / "sim" / "sim.h5", TableFile::Mode::Read);
+  EXPECT_EQ(sim.read<std::int64_t>("frames/step"), (std::vector<std::int64_t>{0, 1, 2}));
+  const auto displacement = sim.read<float>("frames/displacement");
+  for (std::size_t n = 0; n < N; ++n)
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(displacement[(N + n) * 3 + i], float(homogeneous[n][i])) << "node " << n;
+      ASSERT_EQ(displacement[(2 * N + n) * 3 + i], float(hourglass[n][i])) << "node " << n;
+    }
+  const auto strain = sim.read<double>("frames/strainEnergy");
+  const auto hourglassEnergy = sim.read<double>("frames/hourglassEnergy");
+  const auto vonMises = sim.read<float>("frames/vonMises");
+
+  // By hand: the element volume V, the strain energy V W(F) of each element, the Cauchy stress
+  // σ = μ J^(−5/3) (B − tr B/3 I) + κ (J − 1) I plus T f⊗f along the deformed fibre f = Fa/|Fa|, and the
+  // hourglass energy ½ k Σ_α |q_α|², q_α = Σ_c h_αc u_c, k = coefficient · μ · V · Σ_c |∇N_c|² / 18 with
+  // ∇N_c = (s_x/4h_x, s_y/4h_y, s_z/4h_z) at the centre.
+  const double V = h[0] * h[1] * h[2];
+  const double gradientNormSquared = 8 * (1 / (16 * h[0] * h[0]) + 1 / (16 * h[1] * h[1]) + 1 / (16 * h[2] * h[2]));
+  const double T = weight * activation * maxStress;
+  testing::Matrix F = H;
+  for (int i = 0; i < 3; ++i) F[i][i] += 1;
+  std::array<double, 3> Fa{0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Fa[i] += F[i][j] * a[j];
+  const double FaLength = std::hypot(Fa[0], Fa[1], Fa[2]);
+  double strainOfF = 0, hourglassOfModes = 0;
+  for (std::size_t e = 0; e < E; ++e) {
+    strainOfF += V * neoHookeanEnergyDensity(F, model.mu[e], model.kappa[e]);
+    testing::Matrix sigma = testing::neoHookeanCauchy(F, model.mu[e], model.kappa[e]);
+    if (e == fibred)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) sigma[i][j] += T * Fa[i] * Fa[j] / (FaLength * FaLength);
+    EXPECT_NEAR(vonMises[0 * E + e], e == fibred ? T : 0.0, 1e-6 * T) << "at rest, element " << e;
+    EXPECT_NEAR(vonMises[1 * E + e], vonMisesOf(sigma), 1e-5 * vonMisesOf(sigma)) << "F, element " << e;
+    EXPECT_NEAR(vonMises[2 * E + e], e == fibred ? T : 0.0, 1e-6 * T) << "hourglass modes, element " << e;
+
+    const double k = hourglassCoefficient * model.mu[e] * V * gradientNormSquared / 18;
+    for (int alpha = 0; alpha < 4; ++alpha) {
+      std::array<double, 3> q{0, 0, 0};
+      for (std::int32_t node : model.elementNodes[e]) {
+        int sign[3];
+        for (int i = 0; i < 3; ++i) sign[i] = 2 * (model.nodeIjk[node][i] - model.elementIjk[e][i]) - 1;
+        const int base[4] = {sign[1] * sign[2], sign[0] * sign[2], sign[0] * sign[1], sign[0] * sign[1] * sign[2]};
+        for (int i = 0; i < 3; ++i) q[i] += base[alpha] * hourglass[node][i];
+      }
+      hourglassOfModes += 0.5 * k * (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
     }
   }
-  EXPECT_EQ(vertex, skin.element.size());
-  EXPECT_EQ(faces, skin.triangles.size());
-  EXPECT_TRUE(
-      std::filesystem::exists(folder / "sim" / "surfaces" / "skin" / fmt::format("skin_{:05d}.obj", frames - 1)));
+  ASSERT_GT(hourglassOfModes, 0.0);
+  EXPECT_EQ(strain[0], 0.0);
+  EXPECT_EQ(hourglassEnergy[0], 0.0);
+  EXPECT_NEAR(strain[1], strainOfF, 1e-5 * strainOfF);
+  // A homogeneous deformation has no hourglass part; what is left comes from rounding u to float.
+  EXPECT_LT(hourglassEnergy[1], 1e-9 * strainOfF);
+  // Nor do hourglass modes strain the centre, up to the rounding of the float sums.
+  EXPECT_LT(strain[2], 1e-9 * hourglassOfModes);
+  EXPECT_NEAR(hourglassEnergy[2], hourglassOfModes, 1e-6 * hourglassOfModes);
 }
 
 TEST(Simulate, StopsOnABlowUpNamingTheStepAndTheWorstElementAndKeepsTheFrames) {
@@ -359,12 +692,7 @@ TEST(Simulate, StopsOnABlowUpNamingTheStepAndTheWorstElementAndKeepsTheFrames) {
   // An absurd hourglass coefficient makes the hourglass modes far stiffer than the step allows.
   std::ofstream(folder / "scenario.json") << R"({"steps": 20000, "frameInterval": 0.01, "hourglassCoefficient": 10000,
       "gravity": [0.001, 0.002, -0.01]})";
-  SimulateOptions options;
-  options.model = folder / "model.h5";
-  options.work = folder / "sim";
-  options.scenario = folder / "scenario.json";
-  options.backend = BackendKind::Cpu;
-  const std::string message = test::errorMessageOf([&] { runSimulation(options); });
+  const std::string message = test::errorMessageOf([&] { runSimulation(cpuRunIn(folder)); });
   EXPECT_NE(message.find("blew up by step"), std::string::npos) << message;
   EXPECT_NE(message.find("worst element"), std::string::npos) << message;
   // The default limit is the bounding box's diagonal: sqrt(3² + 2² + 2²) = 4.123 mm.
@@ -388,12 +716,7 @@ TEST(Simulate, ABlowUpNamesTheFirstCheckedStepTheLowestNodePastTheLimitAndTheEle
   const std::string scenarioText =
       R"({"steps": 20000, "frameInterval": 1000, "damping": 0, "gravity": [0, 0, -0.01], "blowupDisplacement": 0.02})";
   std::ofstream(folder / "scenario.json") << scenarioText;
-  SimulateOptions options;
-  options.model = folder / "model.h5";
-  options.work = folder / "sim";
-  options.scenario = folder / "scenario.json";
-  options.backend = BackendKind::Cpu;
-  const std::string message = test::errorMessageOf([&] { runSimulation(options); });
+  const std::string message = test::errorMessageOf([&] { runSimulation(cpuRunIn(folder)); });
 
   Solver reference(model, parseScenario(scenarioText, "scenario.json"), BackendKind::Cpu);
   std::int64_t first = -1, named = -1;
