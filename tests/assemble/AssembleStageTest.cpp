@@ -1,17 +1,24 @@
 // hexflesh-assemble end to end on the skin block: model.h5 against the stage tables it was made from
 // (read back through the solver's readModel), model.xdmf against model.h5, model.inp's materials and
-// rigid nodes, the summary, threads, the stage cache and bad inputs.
+// rigid nodes, the summary, threads, the stage cache and bad inputs. On a shell around a spherical
+// skull: the sliding distances and the sampled field against the sphere, the options, model.inp's
+// geometry against the grid, and a model without layers or boundary.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <unistd.h>
 
+#include <fmt/core.h>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "Scratch.h"
+#include "TestMeshes.h"
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/hdf5/TableFile.h"
@@ -35,29 +42,72 @@ std::string readText(const std::filesystem::path& path) {
   return text.str();
 }
 
+/// Runs the stages `names` on `model` with outputs in `work`, each of which must succeed.
+void runStages(const std::vector<std::string>& names, const std::filesystem::path& work, const std::string& model) {
+  for (const auto& name : names) {
+    const auto run = runCommand(stageCommand(name, work, "", model));
+    ASSERT_EQ(run.exitCode, 0) << name << ": " << run.output;
+  }
+}
+
+/// A fresh folder for the running test with the tables of `work`, without assemble's outputs, to
+/// assemble (and break) without touching the shared ones.
+std::filesystem::path copyOfTables(const std::filesystem::path& work) {
+  const auto folder = test::scratchFolder();
+  std::filesystem::copy(work, folder,
+                        std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+  for (const char* output : {"model.h5", "model.xdmf", "model.inp", "assemble.manifest.json"})
+    std::filesystem::remove(folder / output);
+  return folder;
+}
+
+/// A per-process folder under the temporary directory: ctest runs each test in a process of its own,
+/// in parallel, and each process makes its own tables.
+std::filesystem::path processFolder(const std::string& suite) {
+  const auto folder =
+      std::filesystem::temp_directory_path() / "hexflesh-tests" / (suite + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+/// A node's rest position computed from the grid frame: origin + (i, j, k) ∘ voxel size.
+std::array<double, 3> restPosition(const GridFrame& frame, const std::array<std::int32_t, 3>& ijk) {
+  return {frame.origin[0] + ijk[0] * frame.voxelSize[0], frame.origin[1] + ijk[1] * frame.voxelSize[1],
+          frame.origin[2] + ijk[2] * frame.voxelSize[2]};
+}
+
+/// The field's trilinear value at `p`, as docs/solver.md defines it (sample (i, j, k) at origin + (i, j, k)
+/// ∘ spacing, k fastest), in double; `p` must lie inside the sampled box.
+double interpolate(const solver::SlidingSurfaceGrid& field, const std::array<double, 3>& p) {
+  std::array<int, 3> cell;
+  std::array<double, 3> t;
+  for (int a = 0; a < 3; ++a) {
+    const double x = (p[a] - field.origin[a]) / field.spacing[a];
+    EXPECT_GE(x, 0.0);
+    EXPECT_LE(x, field.counts[a] - 1.0);
+    cell[a] = std::clamp(int(std::floor(x)), 0, field.counts[a] - 2);
+    t[a] = x - cell[a];
+  }
+  double value = 0;
+  for (int c = 0; c < 8; ++c) {
+    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+    const double weight = (di ? t[0] : 1 - t[0]) * (dj ? t[1] : 1 - t[1]) * (dk ? t[2] : 1 - t[2]);
+    value += weight *
+             field.values[(std::size_t(cell[0] + di) * field.counts[1] + std::size_t(cell[1] + dj)) * field.counts[2] +
+                          std::size_t(cell[2] + dk)];
+  }
+  return value;
+}
+
 /// The skin block through every earlier stage once.
 class AssembleSkinBlock : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // ctest runs each test in a process of its own, in parallel: each process makes its own tables.
-    work_ =
-        std::filesystem::temp_directory_path() / "hexflesh-tests" / ("AssembleSkinBlock-" + std::to_string(getpid()));
-    std::filesystem::remove_all(work_);
-    std::filesystem::create_directories(work_);
-    for (const char* name : {"voxelise", "layers", "fibres", "boundary", "bind"}) {
-      const auto run = runCommand(stageCommand(name, work_));
-      ASSERT_EQ(run.exitCode, 0) << name << ": " << run.output;
-    }
+    work_ = processFolder("AssembleSkinBlock");
+    runStages({"voxelise", "layers", "fibres", "boundary", "bind"}, work_, kSkinBlock);
   }
-  /// A copy of the stage tables, to assemble (and break) without touching the shared ones.
-  static std::filesystem::path copyOfTables() {
-    const auto folder = test::scratchFolder();
-    std::filesystem::copy(work_, folder,
-                          std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
-    for (const char* output : {"model.h5", "model.xdmf", "model.inp", "assemble.manifest.json"})
-      std::filesystem::remove(folder / output);
-    return folder;
-  }
+  static std::filesystem::path copyOfTables() { return hexflesh::copyOfTables(work_); }
   static void TearDownTestSuite() { std::filesystem::remove_all(work_); }
   static std::filesystem::path work_;
 };
@@ -115,7 +165,12 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
     ASSERT_EQ(std::uint8_t(model.nodeKind[n]), kind[n]) << "node " << n;
     EXPECT_EQ(model.rigidGroup[n], kind[n] == 1 ? 0 : -1);
     EXPECT_EQ(model.slidingSurface[n], kind[n] == 2 ? 0 : -1);
-    EXPECT_EQ(model.slidingDistance[n], distance[n]);
+    // A sliding node keeps the field's value at its rest position (docs/assemble.md), which on this plane
+    // is boundary.h5's exact distance to float precision (checked below).
+    if (kind[n] == 2)
+      EXPECT_NEAR(model.slidingDistance[n], interpolate(model.slidingSurfaces[0], model.nodePosition(n)), 1e-5);
+    else
+      EXPECT_EQ(model.slidingDistance[n], 0.0);
     rigid += kind[n] == 1;
     sliding += kind[n] == 2;
   }
@@ -257,9 +312,12 @@ struct Deck {
   std::map<std::string, std::vector<int>> sets;           // *ELSET and *NSET ids by name
   std::map<std::string, std::array<double, 3>> material;  // C10, D1, density
   std::map<std::string, std::string> section;             // element set → material
-  int nodes = 0, elements = 0;
+  std::vector<int> nodeIds, elementIds;                   // in file order
+  std::vector<std::array<double, 3>> nodes;               // *NODE positions
+  std::vector<std::array<int, 8>> elements;               // C3D8R corner node ids
   std::vector<std::string> boundary;
   std::string dload;
+  bool step = false;  // a line *STEP
 };
 
 Deck readDeck(const std::filesystem::path& path) {
@@ -267,13 +325,14 @@ Deck readDeck(const std::filesystem::path& path) {
   Deck deck;
   std::string line, keyword, name;
   std::vector<int>* set = nullptr;
-  int dataLine = 0;
+  bool hexahedra = false;
   while (std::getline(in, line)) {
     if (line.rfind("**", 0) == 0) continue;
     if (line[0] == '*') {
       keyword = line.substr(0, line.find(','));
       set = nullptr;
-      dataLine = 0;
+      hexahedra = line.find("TYPE=C3D8R") != std::string::npos;
+      deck.step = deck.step || keyword == "*STEP";
       const auto at = [&](const std::string& key) {
         const std::size_t p = line.find(key + "=");
         return p == std::string::npos ? std::string()
@@ -285,9 +344,17 @@ Deck readDeck(const std::filesystem::path& path) {
       if (keyword == "*SOLID SECTION") deck.section[at("ELSET")] = at("MATERIAL");
       continue;
     }
-    ++dataLine;
-    if (keyword == "*NODE") ++deck.nodes;
-    if (keyword == "*ELEMENT") ++deck.elements;
+    std::istringstream fields(line);
+    char comma;
+    if (keyword == "*NODE") {
+      auto& p = deck.nodes.emplace_back();
+      fields >> deck.nodeIds.emplace_back() >> comma >> p[0] >> comma >> p[1] >> comma >> p[2];
+    }
+    if (keyword == "*ELEMENT" && hexahedra) {
+      auto& corners = deck.elements.emplace_back();
+      fields >> deck.elementIds.emplace_back();
+      for (int& corner : corners) fields >> comma >> corner;
+    }
     if (set) {
       std::istringstream ids(line);
       for (std::string id; std::getline(ids, id, ',');)
@@ -302,13 +369,41 @@ Deck readDeck(const std::filesystem::path& path) {
   return deck;
 }
 
-TEST_F(AssembleSkinBlock, InpHasEveryElementsNeoHookeanParametersAndTheRigidNodes) {
+/// Expects the deck's nodes and hexahedra to be those of elements.h5, computed from the grid frame and
+/// the grid indices alone: node n is n + 1 at origin + (i, j, k) ∘ voxel size (printed with round-trip
+/// digits), element e is e + 1 and its corners are its voxel's in VTK / C3D8 order (the bottom face
+/// counter-clockwise seen from above, then the top face).
+void expectDeckGeometryIsTheGrids(const Deck& deck, const VoxelModel& voxels) {
+  ASSERT_EQ(deck.nodes.size(), voxels.nodeIndex.size());
+  ASSERT_EQ(deck.elements.size(), voxels.elements.voxel.size());
+  for (std::size_t n = 0; n < deck.nodes.size(); ++n) {
+    ASSERT_EQ(deck.nodeIds[n], int(n) + 1);
+    const auto p = restPosition(voxels.frame, voxels.nodeIndex[n]);
+    for (int a = 0; a < 3; ++a) ASSERT_NEAR(deck.nodes[n][a], p[a], 1e-12) << "node " << n + 1;
+  }
+  const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  for (std::size_t e = 0; e < deck.elements.size(); ++e) {
+    ASSERT_EQ(deck.elementIds[e], int(e) + 1);
+    const auto& voxel = voxels.voxels.index[std::size_t(voxels.elements.voxel[e])];
+    for (int c = 0; c < 8; ++c) {
+      const int id = deck.elements[e][c];
+      ASSERT_GE(id, 1);
+      ASSERT_LE(std::size_t(id), deck.nodes.size());
+      for (int a = 0; a < 3; ++a)
+        ASSERT_EQ(voxels.nodeIndex[std::size_t(id - 1)][a], voxel[a] + corner[c][a])
+            << "element " << e + 1 << " corner " << c;
+    }
+  }
+}
+
+TEST_F(AssembleSkinBlock, InpHasTheGridsHexahedraEveryElementsNeoHookeanParametersAndTheRigidNodes) {
   const auto work = copyOfTables();
   ASSERT_EQ(runCommand(stageCommand("assemble", work)).exitCode, 0);
   const solver::SolverModel model = solver::readModel(work / "model.h5");
   const Deck deck = readDeck(work / "model.inp");
-  EXPECT_EQ(deck.nodes, 146410);
-  EXPECT_EQ(deck.elements, 129600);
+  EXPECT_EQ(deck.nodes.size(), 146410u);
+  EXPECT_EQ(deck.elements.size(), 129600u);
+  expectDeckGeometryIsTheGrids(deck, readVoxelModel(work / "elements.h5"));
   std::vector<int> covered(model.elementCount(), 0);
   for (const auto& [set, material] : deck.section) {
     const auto& p = deck.material.at(material);
@@ -366,8 +461,8 @@ TEST_F(AssembleSkinBlock, SummaryHasTable2AndEveryStage) {
   ASSERT_TRUE(model.elasticAnchorStiffness.empty());
   double expected = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < model.elementCount(); ++e)
-    expected = std::min(expected, (0.5 / std::sqrt(3.0)) /
-                                      std::sqrt((model.kappa[e] + 4.0 * model.mu[e] / 3.0) / model.density[e]));
+    expected = std::min(
+        expected, (0.5 / std::sqrt(3.0)) / std::sqrt((model.kappa[e] + 4.0 * model.mu[e] / 3.0) / model.density[e]));
   EXPECT_NEAR(summary["critical_time_step_ms"].get<double>(), expected, 1e-9 * expected);
   const std::string table = readText(work / "summary.md");
   EXPECT_NE(table.find("| Nodes | 146,410 |"), std::string::npos) << table;
@@ -391,11 +486,12 @@ TEST_F(AssembleSkinBlock, OneAndTwoThreadsGiveTheSameModel) {
   EXPECT_NE(again.output.find("up to date"), std::string::npos) << again.output;
 }
 
-/// Runs assemble on `work` and expects a failure whose message holds every one of `words`, and no output.
+/// Runs assemble on `work` and expects it to stop with exit status 1 (an Error caught by runMain, not a
+/// crash) and a message holding every one of `words`, writing nothing.
 void expectRefused(const std::filesystem::path& work, const std::vector<std::string>& words,
                    const std::string& model = kSkinBlock) {
   const auto run = runCommand(stageCommand("assemble", work, "", model));
-  EXPECT_NE(run.exitCode, 0) << run.output;
+  EXPECT_EQ(run.exitCode, 1) << run.output;
   for (const auto& word : words) EXPECT_NE(run.output.find(word), std::string::npos) << word << " in: " << run.output;
   for (const char* output : {"model.h5", "model.xdmf", "model.inp", "assemble.manifest.json", "summary.json"})
     EXPECT_FALSE(std::filesystem::exists(work / output)) << output;
@@ -440,7 +536,7 @@ TEST_F(AssembleSkinBlock, RefusesTablesMadeFromOtherInputs) {
 
   // Another fibres tolerance than the one fibres.h5 was made with.
   const auto run = runCommand(stageCommand("assemble", work, "--fibres-tolerance 1e-5"));
-  EXPECT_NE(run.exitCode, 0);
+  EXPECT_EQ(run.exitCode, 1);
   EXPECT_NE(run.output.find("fibres.h5: made from other inputs"), std::string::npos) << run.output;
 
   // A binding of another surface list than visual_surfaces.
@@ -455,45 +551,353 @@ TEST_F(AssembleSkinBlock, RefusesTablesMadeFromOtherInputs) {
   expectRefused(other, {"binding.h5", "skin_copy", "visual_surfaces"});
 }
 
-TEST_F(AssembleSkinBlock, RefusesABoundaryTableOfOtherNodes) {
-  const auto work = copyOfTables();
-  // Swap two node rows: the node order is no longer elements.h5's.
-  const std::filesystem::path rewritten = work / "boundary-new.h5";
-  {
-    const TableFile in(work / "boundary.h5", TableFile::Mode::Read);
-    auto index = in.read<std::int32_t>("nodes/index");
-    std::swap_ranges(index.begin(), index.begin() + 3, index.begin() + 3);
-    const auto n = in.shape("nodes/index").at(0);
-    TableFile out(rewritten, TableFile::Mode::Create);
-    for (const char* attribute : {"format", "stage", "program_version", "input_hash", "chunk"})
-      out.setAttribute("/", attribute, in.stringAttribute("/", attribute));
-    out.setAttribute("/", "format_version", in.intAttribute("/", "format_version").at(0));
-    writeGridFrame(out, "grid", readGridFrame(in, "grid"));
-    for (const char* names : {"restrictions/names", "rigid_regions/names", "elastic_anchors/names"})
-      out.writeStrings(names, in.readStrings(names));
-    for (const char* column : {"restrictions/kind", "restrictions/placement", "nodes/owned", "nodes/kind"})
-      out.write(column, in.read<std::uint8_t>(column), in.shape(column));
-    for (const char* column : {"nodes/restriction", "nodes/rigid_region", "nodes/anchor"})
-      out.write(column, in.read<std::int32_t>(column), in.shape(column));
-    for (const char* column : {"nodes/signed_distance", "nodes/anchor_stiffness"})
-      out.write(column, in.read<double>(column), {n});
-    out.write("nodes/index", index, {n, 3});
-    out.close();
+/// Changes a stage table in place through the HDF5 API (TableFile only creates): the `double`
+/// attribute `name` of `object`, which keeps its size.
+void overwriteAttribute(const std::filesystem::path& path, const std::string& object, const std::string& name,
+                        const std::vector<double>& values) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0) << path;
+  // Opened through its object: HDF5 1.10 cannot write an attribute opened with H5Aopen_by_name.
+  const hid_t owner = H5Oopen(file, object.c_str(), H5P_DEFAULT);
+  const hid_t attribute = H5Aopen(owner, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(attribute, 0) << object << " " << name;
+  EXPECT_GE(H5Awrite(attribute, H5T_NATIVE_DOUBLE, values.data()), 0) << name;
+  H5Aclose(attribute);
+  H5Oclose(owner);
+  ASSERT_GE(H5Fclose(file), 0) << path;
+}
+
+/// Swaps rows 0 and 1 of the int32 rows × 3 dataset `name` in place: a table of other rows, of the
+/// right shape, whose every row still lies in the grid.
+void swapFirstRows(const std::filesystem::path& path, const std::string& name) {
+  std::vector<std::int32_t> rows = TableFile(path, TableFile::Mode::Read).read<std::int32_t>(name);
+  ASSERT_GE(rows.size(), 6u) << name;
+  std::swap_ranges(rows.begin(), rows.begin() + 3, rows.begin() + 3);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0) << path;
+  const hid_t dataset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(dataset, 0) << name;
+  EXPECT_GE(H5Dwrite(dataset, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), 0) << name;
+  H5Dclose(dataset);
+  ASSERT_GE(H5Fclose(file), 0) << path;
+}
+
+TEST_F(AssembleSkinBlock, RefusesTablesOfAnotherGridFrame) {
+  // Each table with its grid shifted by one voxel along x, recorded as its stage's own output so that
+  // the checksum lets it through to the frame check.
+  const struct {
+    const char* file;
+    const char* stage;
+    const char* message;
+  } cases[] = {{"materials.h5", "layers", "its grid frame differs from elements.h5's"},
+               {"fibres.h5", "fibres", "its grid frame differs from elements.h5's"},
+               {"boundary.h5", "boundary", "its grid frame differs from elements.h5's"},
+               {"binding.h5", "bind", "its grid frame differs from elements.h5's; run hexflesh-bind again"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.file);
+    const auto work = copyOfTables();
+    const auto frame = readGridFrame(TableFile(work / c.file, TableFile::Mode::Read), "grid");
+    overwriteAttribute(work / c.file, "grid", "origin",
+                       {frame.origin[0] + frame.voxelSize[0], frame.origin[1], frame.origin[2]});
+    test::recordOutputsAgain(work, c.stage);
+    expectRefused(work, {(work / c.file).string() + ": " + c.message});
   }
-  std::filesystem::rename(rewritten, work / "boundary.h5");
-  expectRefused(work, {"boundary.h5", "its bytes differ", "hexflesh-boundary again"});
-  test::recordOutputsAgain(work, "boundary");
-  expectRefused(work, {"boundary.h5", "nodes/index", "row 0"});
+}
+
+TEST_F(AssembleSkinBlock, RefusesTablesOfOtherElementOrNodeRows) {
+  // Rows 0 and 1 swapped: every row is a grid index of the model, but not in elements.h5's order.
+  const struct {
+    const char* file;
+    const char* stage;
+    const char* dataset;
+    std::vector<std::string> words;
+  } cases[] = {{"materials.h5",
+                "layers",
+                "elements/index",
+                {"'elements/index' row 0 is", "but elements.h5 has element", "the tables are of different runs"}},
+               {"fibres.h5",
+                "fibres",
+                "muscles/muscle/element_index",
+                {"'muscles/muscle/element_index' row 0 is not the grid index of element"}},
+               {"boundary.h5",
+                "boundary",
+                "nodes/index",
+                {"'nodes/index' row 0 is", "but elements.h5 has node", "the tables are of different runs"}}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.file);
+    const auto work = copyOfTables();
+    swapFirstRows(work / c.file, c.dataset);
+    expectRefused(work, {c.file, "its bytes differ", std::string("hexflesh-") + c.stage + " again"});
+    test::recordOutputsAgain(work, c.stage);
+    std::vector<std::string> words = c.words;
+    words.push_back((work / c.file).string());
+    expectRefused(work, words);
+  }
 }
 
 TEST(AssembleStage, RefusesAChunkAndShowsHelp) {
   const auto work = test::scratchFolder();
   const auto run = runCommand(stageCommand("assemble", work, "--chunk 0/2"));
-  EXPECT_NE(run.exitCode, 0);
+  EXPECT_EQ(run.exitCode, 1);
   EXPECT_NE(run.output.find("--chunk"), std::string::npos) << run.output;
   const auto help = runCommand(test::executable("assemble", "hexflesh-assemble") + " --help");
   EXPECT_EQ(help.exitCode, 0);
   EXPECT_NE(help.output.find("model.inp"), std::string::npos);
+}
+
+/// A 2 mm shell of soft tissue (a level-0 volume between a skin sphere of radius 6 and a skull sphere of
+/// radius 4) sliding on its skull, with a stiff level-1 volume below a plane that cuts the shell, so that
+/// elements blend two materials. No layers, no muscles.
+class AssembleCurvedSkull : public ::testing::Test {
+ protected:
+  static constexpr double kSkullRadius = 4, kSkinRadius = 6;
+  static constexpr double kCoreTop = 0.3;  // above the centre: the plane z = centre + kCoreTop
+  static inline const Eigen::Vector3d kCentre{1.1, 2.2, 3.3};
+  // Built-in materials are Table 1's; these two are ours, with distinct E, ν and ρ.
+  static constexpr double kSoftE = 0.03, kSoftNu = 0.45, kSoftDensity = 1.1e-3;
+  static constexpr double kStiffE = 0.9, kStiffNu = 0.3, kStiffDensity = 2e-3;
+
+  static void SetUpTestSuite() {
+    work_ = processFolder("AssembleCurvedSkull");
+    const SurfaceMesh skull = test::makeSphere(kCentre, kSkullRadius, 5, "skull");
+    // The facets lie inside the sphere, the deepest by the sagitta: R minus the nearest facet plane.
+    sagitta_ = 0;
+    for (const auto& t : skull.triangles) {
+      const Eigen::Vector3d& a = skull.vertices[t[0]];
+      const Eigen::Vector3d normal = (skull.vertices[t[1]] - a).cross(skull.vertices[t[2]] - a).normalized();
+      sagitta_ = std::max(sagitta_, kSkullRadius - std::abs(normal.dot(a - kCentre)));
+    }
+    test::writeObj(skull, (work_ / "skull.obj").string());
+    test::writeObj(test::makeSphere(kCentre, kSkinRadius, 3, "skin"), (work_ / "skin.obj").string());
+    test::writeObj(
+        test::makeBox(kCentre - Eigen::Vector3d(10, 10, 10), kCentre + Eigen::Vector3d(10, 10, kCoreTop), "core"),
+        (work_ / "core.obj").string());
+    const std::string head = fmt::format(
+        "units: {{length: mm, time: ms, mass: g}}\n"
+        "surfaces: {{skin: skin.obj, skull: skull.obj, core: core.obj}}\n"
+        "materials:\n"
+        "  soft: {{youngs_modulus: {}, poisson_ratio: {}, density: {}}}\n"
+        "  stiff: {{youngs_modulus: {}, poisson_ratio: {}, density: {}}}\n"
+        "volumes:\n"
+        "  - {{name: shell, level: 0, surfaces: [skin, skull], material: soft}}\n"
+        "  - {{name: core, level: 1, surfaces: [core], material: stiff}}\n"
+        "grid: {{voxel_size: 0.5, samples_per_axis: 2}}\n"
+        "visual_surfaces: [skin]\n",
+        kSoftE, kSoftNu, kSoftDensity, kStiffE, kStiffNu, kStiffDensity);
+    test::writeText(work_ / "free.yaml", head);
+    test::writeText(work_ / "model.yaml",
+                    head + "boundary:\n  surfaces:\n    - {surface: skull, kind: sliding, placement: external}\n");
+    runStages({"voxelise", "boundary", "bind"}, work_, model());
+  }
+  static void TearDownTestSuite() { std::filesystem::remove_all(work_); }
+  static std::filesystem::path copyOfTables() { return hexflesh::copyOfTables(work_); }
+  /// The model with the sliding skull; free.yaml is the same without `boundary:`.
+  static std::string model() { return (work_ / "model.yaml").string(); }
+  static std::string freeModel() { return (work_ / "free.yaml").string(); }
+
+  /// The signed distance of `p` to the skull sphere and its distance to the centre.
+  static double sphereDistance(const std::array<double, 3>& p) { return radius(p) - kSkullRadius; }
+  static double radius(const std::array<double, 3>& p) { return (Eigen::Vector3d(p[0], p[1], p[2]) - kCentre).norm(); }
+
+  /// Checks the sampled box of the sliding surface of `model`: `spacing` (mm) between samples, the
+  /// sliding nodes' bounds grown by `margin` (mm) on every side, the fewest samples that reach them; and
+  /// its samples near the skull against the sphere's distance.
+  static void expectSampledBox(const solver::SolverModel& model, double spacing, double margin) {
+    ASSERT_EQ(model.slidingSurfaces.size(), 1u);
+    const solver::SlidingSurfaceGrid& field = model.slidingSurfaces[0];
+    EXPECT_EQ(field.name, "skull");
+    std::array<double, 3> lo, hi;
+    lo.fill(std::numeric_limits<double>::infinity());
+    hi.fill(-std::numeric_limits<double>::infinity());
+    for (std::size_t n = 0; n < model.nodeCount(); ++n)
+      if (model.nodeKind[n] == solver::NodeKindCode::Sliding) {
+        const auto p = restPosition(model.frame, model.nodeIjk[n]);
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], p[a]);
+          hi[a] = std::max(hi[a], p[a]);
+        }
+      }
+    for (int a = 0; a < 3; ++a) {
+      SCOPED_TRACE(a);
+      EXPECT_DOUBLE_EQ(field.spacing[a], spacing);
+      EXPECT_NEAR(field.origin[a], lo[a] - margin, 1e-12);
+      EXPECT_GE(field.origin[a] + (field.counts[a] - 1) * spacing, hi[a] + margin - 1e-9);
+      EXPECT_LT(field.origin[a] + (field.counts[a] - 2) * spacing, hi[a] + margin);
+    }
+    ASSERT_EQ(field.values.size(), std::size_t(field.counts[0]) * field.counts[1] * field.counts[2]);
+    // Within 1.5 mm of the skull every sample lies in the boundary stage's band of exact distances to
+    // the facets, on voxels of h = 0.5 mm. Trilinear interpolation errs by at most h²/8 times the sum of
+    // the second derivatives, 2/r for a sphere's distance, r the least radius of the cell around the
+    // sample; the facets add their sagitta, the float mesh 1e-5 mm.
+    const double h = 0.5;
+    std::int64_t near = 0;
+    for (std::int32_t i = 0; i < field.counts[0]; ++i)
+      for (std::int32_t j = 0; j < field.counts[1]; ++j)
+        for (std::int32_t k = 0; k < field.counts[2]; ++k) {
+          const std::array<double, 3> x = {field.origin[0] + i * spacing, field.origin[1] + j * spacing,
+                                           field.origin[2] + k * spacing};
+          if (std::abs(sphereDistance(x)) > 1.5) continue;
+          ++near;
+          const double bound = h * h / 8 * 2 / (radius(x) - h * std::sqrt(3.0)) + sagitta_ + 1e-5;
+          ASSERT_NEAR(field.values[(std::size_t(i) * field.counts[1] + j) * field.counts[2] + k], sphereDistance(x),
+                      bound)
+              << "sample " << i << " " << j << " " << k;
+        }
+    EXPECT_GT(near, 1000);
+  }
+
+  /// Expects every sliding node's distance to be the field's value at its rest position (`interpolate`);
+  /// returns how many of them differ from `exact` (boundary.h5's distances) by more than 1e-3 mm, and the
+  /// largest difference.
+  static std::pair<std::int64_t, double> expectFieldDistances(const solver::SolverModel& model,
+                                                              const std::vector<double>& exact) {
+    const solver::SlidingSurfaceGrid& field = model.slidingSurfaces.at(0);
+    std::pair<std::int64_t, double> differ{0, 0.0};
+    std::int64_t off = 0;
+    std::string first;
+    for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+      if (model.nodeKind[n] != solver::NodeKindCode::Sliding) continue;
+      // The stage interpolates in float: positions of 10 mm resolve 1e-6 mm, distances of 1 mm 1e-7 mm.
+      const double value = interpolate(field, restPosition(model.frame, model.nodeIjk[n]));
+      if (!(std::abs(model.slidingDistance[n] - value) <= 1e-5) && off++ == 0)
+        first = fmt::format("node {} keeps {} mm, the field gives {} mm, boundary.h5 {} mm", n,
+                            model.slidingDistance[n], value, exact[n]);
+      const double difference = std::abs(model.slidingDistance[n] - exact[n]);
+      differ.first += difference > 1e-3;
+      differ.second = std::max(differ.second, difference);
+    }
+    EXPECT_EQ(off, 0) << "sliding nodes whose distance is not the field's at their rest position; the first: " << first;
+    return differ;
+  }
+
+  static std::filesystem::path work_;
+  static double sagitta_;
+};
+std::filesystem::path AssembleCurvedSkull::work_;
+double AssembleCurvedSkull::sagitta_ = 0;
+
+TEST_F(AssembleCurvedSkull, SlidingDistanceIsTheFieldsValueAtTheRestPositionNotTheExactDistance) {
+  const auto work = copyOfTables();
+  const auto run = runCommand(stageCommand("assemble", work, "", model()));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const solver::SolverModel model = solver::readModel(work / "model.h5");
+  const TableFile boundary(work / "boundary.h5", TableFile::Mode::Read);
+  const auto kind = boundary.read<std::uint8_t>("nodes/kind");
+  const auto exact = boundary.read<double>("nodes/signed_distance");
+  ASSERT_EQ(kind.size(), model.nodeCount());
+  std::int64_t sliding = 0;
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    ASSERT_EQ(std::uint8_t(model.nodeKind[n]), kind[n]) << "node " << n;
+    if (kind[n] != 2) continue;
+    ++sliding;
+    // boundary.h5's distance is the exact one to the skull's facets: within their sagitta of the sphere's.
+    ASSERT_NEAR(exact[n], sphereDistance(restPosition(model.frame, model.nodeIjk[n])), sagitta_ + 1e-5) << n;
+  }
+  EXPECT_GT(sliding, 500);
+  expectSampledBox(model, 0.25, 1.5);
+  // On a curved skull the field's trilinear value misses the exact distance (convex: it reads high, by
+  // up to about h²/4r): by far more than the float noise that separates it from the stored value.
+  const auto [differ, largest] = expectFieldDistances(model, exact);
+  EXPECT_GT(differ, sliding / 2);
+  EXPECT_GT(largest, 5e-3);
+}
+
+TEST_F(AssembleCurvedSkull, SlidingSpacingAndMarginSetTheSampledBox) {
+  const auto work = copyOfTables();
+  const auto run = runCommand(stageCommand("assemble", work, "--sliding-spacing 0.8 --sliding-margin 2", model()));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const solver::SolverModel model = solver::readModel(work / "model.h5");
+  // In smallest voxel edges of 0.5 mm: samples 0.4 mm apart, 1 mm beyond the sliding nodes.
+  expectSampledBox(model, 0.4, 1.0);
+  expectFieldDistances(model,
+                       TableFile(work / "boundary.h5", TableFile::Mode::Read).read<double>("nodes/signed_distance"));
+  const auto parameters =
+      nlohmann::json::parse(TableFile(work / "model.h5", TableFile::Mode::Read).stringAttribute("/", "parameters"));
+  EXPECT_EQ(parameters["sliding_spacing_voxels"], 0.8);
+  EXPECT_EQ(parameters["sliding_margin_voxels"], 2.0);
+}
+
+TEST_F(AssembleCurvedSkull, GravityIsTheDecksLoadAndZeroGravityLeavesNone) {
+  const auto work = copyOfTables();
+  ASSERT_EQ(runCommand(stageCommand("assemble", work, "--gravity 0.003 -0.004 0.012", model())).exitCode, 0);
+  // |g| = 0.013 mm/ms², direction (3, −4, 12) / 13.
+  Deck deck = readDeck(work / "model.inp");
+  double magnitude = 0;
+  std::array<double, 3> direction;
+  ASSERT_EQ(std::sscanf(deck.dload.c_str(), "EALL, GRAV, %lf, %lf, %lf, %lf", &magnitude, &direction[0], &direction[1],
+                        &direction[2]),
+            4)
+      << deck.dload;
+  EXPECT_NEAR(magnitude, 0.013, 1e-15);
+  EXPECT_NEAR(direction[0], 3.0 / 13, 1e-15);
+  EXPECT_NEAR(direction[1], -4.0 / 13, 1e-15);
+  EXPECT_NEAR(direction[2], 12.0 / 13, 1e-15);
+  const auto parameters =
+      nlohmann::json::parse(TableFile(work / "model.h5", TableFile::Mode::Read).stringAttribute("/", "parameters"));
+  EXPECT_EQ(parameters["gravity_mm_per_ms2"], (std::vector<double>{0.003, -0.004, 0.012}));
+
+  ASSERT_EQ(runCommand(stageCommand("assemble", work, "--gravity 0 0 0", model())).exitCode, 0);
+  deck = readDeck(work / "model.inp");
+  EXPECT_TRUE(deck.step);
+  EXPECT_EQ(deck.dload, "");
+}
+
+TEST_F(AssembleCurvedSkull, InpNodesAreAtTheirGridCornersAndElementsJoinTheirVoxelsCorners) {
+  const auto work = copyOfTables();
+  ASSERT_EQ(runCommand(stageCommand("assemble", work, "", model())).exitCode, 0);
+  expectDeckGeometryIsTheGrids(readDeck(work / "model.inp"), readVoxelModel(work / "elements.h5"));
+}
+
+TEST_F(AssembleCurvedSkull, WithoutLayersMaterialsBlendByVolumeWeightsAndWithoutBoundaryEveryNodeIsFree) {
+  // boundary.h5 and skull.sdf.vdb stay in the folder: without a `boundary:` section they are not read.
+  const auto work = copyOfTables();
+  const auto run = runCommand(stageCommand("assemble", work, "", freeModel()));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const solver::SolverModel model = solver::readModel(work / "model.h5");
+  const VoxelModel voxels = readVoxelModel(work / "elements.h5");
+  ASSERT_EQ(voxels.volumeNames, (std::vector<std::string>{"shell", "core"}));
+  ASSERT_EQ(model.elementCount(), voxels.elements.voxel.size());
+
+  // μ = E / 2(1 + ν), κ = E / 3(1 − 2ν), blended linearly by the volume weights of elements.h5.
+  const double soft[3] = {kSoftE / (2 * (1 + kSoftNu)), kSoftE / (3 * (1 - 2 * kSoftNu)), kSoftDensity};
+  const double stiff[3] = {kStiffE / (2 * (1 + kStiffNu)), kStiffE / (3 * (1 - 2 * kStiffNu)), kStiffDensity};
+  const TableFile h5(work / "model.h5", TableFile::Mode::Read);
+  const auto names = h5.readStrings("display/materials/names");
+  const auto weights = h5.read<double>("display/elements/material_weights");
+  const std::size_t m = names.size();
+  const std::size_t softColumn = std::size_t(std::find(names.begin(), names.end(), "soft") - names.begin());
+  const std::size_t stiffColumn = std::size_t(std::find(names.begin(), names.end(), "stiff") - names.begin());
+  ASSERT_LT(softColumn, m);
+  ASSERT_LT(stiffColumn, m);
+  ASSERT_EQ(weights.size(), model.elementCount() * m);
+  std::int64_t blended = 0;
+  for (std::size_t e = 0; e < model.elementCount(); ++e) {
+    const double* w = &voxels.voxels.volumeWeights[std::size_t(voxels.elements.voxel[e]) * 2];
+    blended += w[0] > 0 && w[1] > 0;
+    const double expected[3] = {w[0] * soft[0] + w[1] * stiff[0], w[0] * soft[1] + w[1] * stiff[1],
+                                w[0] * soft[2] + w[1] * stiff[2]};
+    ASSERT_NEAR(model.mu[e], expected[0], 1e-14 * expected[0]) << "element " << e;
+    ASSERT_NEAR(model.kappa[e], expected[1], 1e-14 * expected[1]) << "element " << e;
+    ASSERT_NEAR(model.density[e], expected[2], 1e-14 * expected[2]) << "element " << e;
+    for (std::size_t c = 0; c < m; ++c)
+      ASSERT_EQ(weights[e * m + c], c == softColumn ? w[0] : c == stiffColumn ? w[1] : 0.0) << e << " " << names[c];
+  }
+  // The plane z = centre + 0.3 and the spheres cut elements: many blend both materials.
+  EXPECT_GT(blended, 100);
+
+  // No `boundary:` section: every node free, no rigid group or sliding surface, nothing fixed in the deck.
+  EXPECT_EQ(h5.stringAttribute("/", "boundary_input_hash"), "");
+  EXPECT_EQ(h5.stringAttribute("/", "layers_input_hash"), "");
+  ASSERT_EQ(model.nodeKind.size(), model.nodeCount());
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) ASSERT_EQ(model.nodeKind[n], solver::NodeKindCode::Free) << n;
+  EXPECT_TRUE(model.rigidGroupNames.empty());
+  EXPECT_TRUE(model.slidingSurfaces.empty());
+  const auto restriction = h5.read<std::int32_t>("display/nodes/restriction");
+  EXPECT_EQ(std::count(restriction.begin(), restriction.end(), -1), std::ptrdiff_t(model.nodeCount()));
+  const Deck deck = readDeck(work / "model.inp");
+  EXPECT_TRUE(deck.boundary.empty());
+  for (const auto& [name, ids] : deck.sets)
+    EXPECT_TRUE(name.rfind("RIGID_", 0) != 0 && name.rfind("SLIDING_", 0) != 0) << name;
 }
 
 }  // namespace
