@@ -46,7 +46,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" -DTinyGLTF_DIR="$tinygltf_dir" \
   -DCMAKE_CXX_FLAGS="-isystem $deps/usr/include" -DCMAKE_CUDA_FLAGS="-isystem $deps/usr/include" \
   > "$out/configure.log" 2>&1 || { tail -40 "$out/configure.log"; exit 1; }
-cmake --build "$build" --target test_solver hexflesh-simulate hexflesh-bench-simulate > "$out/build.log" 2>&1 ||
+cmake --build "$build" --target test_solver test_simulate_stage hexflesh-simulate hexflesh-bench-simulate > "$out/build.log" 2>&1 ||
   { grep -E "error|Error" -A3 "$out/build.log" | head -60; exit 1; }
 grep -E "spill|stack frame" "$out/build.log" | sort | uniq -c | head -10 || true
 bench=$build/bench/simulate/hexflesh-bench-simulate
@@ -56,9 +56,10 @@ echo "== tests (CPU and CUDA)"
 set +e
 "$build/tests/solver/test_solver" > "$out/tests.log" 2>&1
 tests_status=$?
+"$build/tests/solver/test_simulate_stage" >> "$out/tests.log" 2>&1 || tests_status=1
 set -e
 grep -E "^\[ +(PASSED|FAILED|SKIPPED) +\]|Failure" "$out/tests.log" | head -40 || true
-tests_line=$(grep -E "^\[ +PASSED +\]" "$out/tests.log" | tail -1 || true)
+tests_line=$(grep -E "^\[ +PASSED +\]" "$out/tests.log" | tr "\n" " " || true)  # test_solver, then test_simulate_stage
 failed_line=$(grep -E "^\[ +FAILED +\].*listed below" "$out/tests.log" | tail -1 || true)
 
 echo "== CUDA against CPU"
