@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <ctime>
 #include <fstream>
 #include <iterator>
+#include <thread>
 
 #include "hexflesh/util/Error.h"
 
@@ -52,9 +55,13 @@ TEST(TableFile, RoundTripsDatasetsStringsAndAttributes) {
   EXPECT_FALSE(file.exists("nodes/ijk"));
 }
 
-TEST(TableFile, SameDataGivesSameBytes) {
+// HDF5 stamps an object it tracks the times of with time(nullptr), in whole seconds: the second file is
+// written in a later second than the first ended in, so stored object times would make the bytes differ.
+TEST(TableFile, SameDataWrittenInDifferentSecondsGivesSameBytes) {
   const auto first = scratch("same-a.h5"), second = scratch("same-b.h5");
   writeSample(first);
+  const std::time_t firstWritten = std::time(nullptr);
+  while (std::time(nullptr) <= firstWritten) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   writeSample(second);
   EXPECT_EQ(fileBytes(first), fileBytes(second));
 }

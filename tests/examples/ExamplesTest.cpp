@@ -5,8 +5,9 @@
 // in every muscle, sliding nodes on the bone, rigid nodes only at the temples' cut faces and anchored ones
 // only at the scalp's; at 1 mm, under the frontalis contraction, the multi-layer skin forms horizontal
 // furrows at the wavelength of its outer layer and the single-layer skin none (the paper's Figures
-// 11-12), and the skin moves up below and down above a line where volunteers have it. The armadillo: about the paper's
-// 15,107 elements at 2.5 mm, rigid feet.
+// 11-12), both verdicts at every point of a grid round the measure's settings, and the skin moves up
+// below and down above a line where volunteers have it. The armadillo: at 2.5 mm its elements fill the
+// volume its body's mesh encloses (divergence theorem), rigid feet.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "Scratch.h"
 #include "hexflesh/boundary/SurfaceProximity.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/mesh/MeshComponents.h"
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/model/ModelDescription.h"
 
@@ -65,10 +67,7 @@ Grid readGrid(const TableFile& file) {
   return {Eigen::Vector3d(origin[0], origin[1], origin[2]), Eigen::Vector3d(voxel[0], voxel[1], voxel[2])};
 }
 
-double meshVolume(const fs::path& path) {
-  const SurfaceMesh mesh = loadSurfaceMesh(path, path.stem().string());
-  return SurfaceProximity(mesh).signedVolume();
-}
+double meshVolume(const fs::path& path) { return enclosedVolume(loadSurfaceMesh(path, path.stem().string())); }
 
 TEST(ForeheadPrepare, TissueIsClosedOutwardWithinTheThicknessAndPreparationIsDeterministic) {
   HEXFLESH_SKIP_WITHOUT_REAL_DATA("bodyparts3d_head/FMA52734.stl");
@@ -224,10 +223,33 @@ TEST(ForeheadExample, CoarseGridHasTheTissueVolumeFibresInEveryMuscleAndItsBound
   EXPECT_GT(anchored, 0);
 }
 
+/// The settings of the forehead's measure (scripts/forehead.sh; docs/wrinkles.md, "The forehead").
+struct WrinkleSettings {
+  double window = 25, minWavelength = 4, minDepth = 1;
+};
+
+/// The furrows above the brows (docs/wrinkles.md, "The forehead"), as a box in rest coordinates.
+const std::string kFurrowRegion = "-40.5,-250,1554,39.3,-100,1606.8";
+
+/// hexflesh-wrinkles on the skin's rest frame and last frame (24) in `frames`, within `region`, as JSON.
+nlohmann::json measureWrinkles(const fs::path& frames, const std::string& region, const WrinkleSettings& settings,
+                               const fs::path& output) {
+  std::ostringstream command;
+  command << test::executable("wrinkles", "hexflesh-wrinkles") << " --rest " << (frames / "skin_outer_00000.obj")
+          << " --deformed " << (frames / "skin_outer_00024.obj") << " --outward 0,-1,0 --up 0,0,1 --window "
+          << settings.window << " --min-wavelength " << settings.minWavelength << " --min-depth " << settings.minDepth
+          << " --region=" << region << " --output " << output;
+  const auto measured = runCommand(command.str());
+  EXPECT_EQ(measured.exitCode, 0) << measured.output;
+  std::ifstream in(output);
+  return nlohmann::json::parse(in);
+}
+
 /// hexflesh-wrinkles' measurement of the forehead's skin after frontalis.json at 1 mm: the furrows above
-/// the brows, and the vertical motion from the brows to the frontalis's top.
+/// the brows, the vertical motion from the brows to the frontalis's top, and the frames it measured.
 struct ForeheadRun {
   nlohmann::json furrows, motion;
+  fs::path frames;
 };
 
 /// `extra` is appended to the model description (a top-level key such as `binding: blended`).
@@ -246,21 +268,26 @@ ForeheadRun foreheadAtOneMillimetre(const std::string& file, const std::string& 
                                     " --scenario " + (work / "model/frontalis.json").string() + " --backend cpu");
   EXPECT_EQ(simulated.exitCode, 0) << simulated.output;
   const fs::path frames = work / "sim/surfaces/skin_outer";
-  const auto measure = [&](const std::string& region, const std::string& output) {
-    const auto measured = runCommand(test::executable("wrinkles", "hexflesh-wrinkles") + " --rest " +
-                                     (frames / "skin_outer_00000.obj").string() + " --deformed " +
-                                     (frames / "skin_outer_00024.obj").string() +
-                                     " --outward 0,-1,0 --up 0,0,1 --window 25 --min-wavelength 4 --min-depth 1"
-                                     " --region=" +
-                                     region + " --output " + (work / output).string());
-    EXPECT_EQ(measured.exitCode, 0) << measured.output;
-    std::ifstream in(work / output);
-    return nlohmann::json::parse(in);
-  };
-  // The furrows above the brows (docs/wrinkles.md, "The forehead"); the motion from the brows' middle
-  // (the eyebrow landmark FMA71098 spans z 1544.5–1553.5) to the frontalis's top, z = 1607.5.
-  return {measure("-40.5,-250,1554,39.3,-100,1606.8", "wrinkles.json"),
-          measure("-40.5,-250,1549,39.3,-100,1607.5", "motion.json")};
+  // The motion from the brows' middle (the eyebrow landmark FMA71098 spans z 1544.5–1553.5) to the
+  // frontalis's top, z = 1607.5.
+  return {measureWrinkles(frames, kFurrowRegion, {}, work / "wrinkles.json"),
+          measureWrinkles(frames, "-40.5,-250,1549,39.3,-100,1607.5", {}, work / "motion.json"), frames};
+}
+
+/// The forehead's settings were chosen after seeing its verdicts: the verdict must hold at every point of
+/// a grid round them (each setting × 0.8, 1 and 1.25), not only on an edge of the settings where it turns.
+void expectTheVerdictRoundTheSettings(const fs::path& frames, const std::string& verdict) {
+  const WrinkleSettings chosen;
+  for (double window : {0.8, 1.0, 1.25})
+    for (double wavelength : {0.8, 1.0, 1.25})
+      for (double depth : {0.8, 1.0, 1.25}) {
+        const WrinkleSettings settings{window * chosen.window, wavelength * chosen.minWavelength,
+                                       depth * chosen.minDepth};
+        const nlohmann::json run = measureWrinkles(frames, kFurrowRegion, settings, frames / "grid.json");
+        EXPECT_EQ(run["verdict"], verdict)
+            << "--window " << settings.window << " --min-wavelength " << settings.minWavelength << " --min-depth "
+            << settings.minDepth << ": " << run["verdict_line"];
+      }
 }
 
 /// The terraces hexflesh-wrinkles reports in `run` (docs/wrinkles.md, "Terraces"): `kind` rest or motion.
@@ -286,8 +313,11 @@ TEST(ForeheadExample, AtOneMillimetreTheLayeredSkinFurrowsAndRisesBelowTheVolunt
   EXPECT_GE(motion["profiles_with_convergence"].get<int>(), 7) << motion;
   ASSERT_TRUE(motion["median_convergence_fraction"].is_number()) << motion;
   EXPECT_NEAR(motion["median_convergence_fraction"].get<double>(), 0.609, 2 * 0.102) << motion;
+  expectTheVerdictRoundTheSettings(layered.frames, "horizontal_furrows");
+  // The single-layer model's run takes the scratch folder over, so the layered one is measured first.
   const ForeheadRun single = foreheadAtOneMillimetre("model-single-layer.yaml");
   EXPECT_EQ(single.furrows["verdict"], "no_furrows") << single.furrows["verdict_line"];
+  expectTheVerdictRoundTheSettings(single.frames, "no_furrows");
 }
 
 // The blended binding (docs/stages/bind.md) on the same model: the same furrows, and no more relief at
@@ -318,18 +348,33 @@ TEST(ForeheadExample, TheShippedSkinsRestTerracesAreBelowATwentiethOfAMillimetre
   EXPECT_EQ(largestTerrace(rest, "motion"), 0.0);
 }
 
-TEST(ArmadilloExample, AboutThePapersElementCountWithRigidFeet) {
+// The preparation scaled the body to the paper's 15,107 elements at 2.5 mm (Table 2), so the count
+// itself proves nothing; the elements' volume must be the volume the body's mesh encloses.
+TEST(ArmadilloExample, TheElementsFillTheVolumeTheBodyEnclosesAndTheFeetAreRigid) {
   const fs::path work = scratchFolder();
   const fs::path model = coarseCopy("armadillo", work / "model", "2.5");
   for (const char* stage : {"voxelise", "layers", "boundary"}) {
     const auto result = runCommand(stageCommand(stage, work, "", model.string()));
     ASSERT_EQ(result.exitCode, 0) << stage << ": " << result.output;
   }
-  // The paper's Table 2: 15,107 elements at 2.5 mm; the preparation scaled the body to that volume.
+  const SurfaceMesh body = loadSurfaceMesh(work / "model/body.ply", "body");
+  const double volume = enclosedVolume(body), area = surfaceArea(body);
   const TableFile elements(work / "elements.h5", TableFile::Mode::Read);
+  const double h = 2.5, n = 10;  // model.yaml's voxel_size and samples_per_axis
+  ASSERT_EQ(elements.intAttribute("grid", "samples_per_axis").at(0), std::int64_t(n));
+  // A surface of area A cuts about 1.5 A / s² cells of a lattice of spacing s (1.5: the mean of
+  // |n_x| + |n_y| + |n_z| over directions). Only those err, each by at most half its volume and by
+  // zero on average where the surface is flat at that scale, so the errors add up like a random walk:
+  // within 3 standard deviations, 3 √(1.5 A / s²) s³ / √12.
+  const auto randomWalk = [&](double s) { return 3 * std::sqrt(1.5 * area / (s * s)) * s * s * s / std::sqrt(12.0); };
+  // The samples: each stands for a cube of (h / n)³, in or out by its centre.
+  const auto inside = elements.read<std::uint32_t>("voxels/inside_samples");
+  double sampled = 0;
+  for (std::uint32_t samples : inside) sampled += samples / (n * n * n) * h * h * h;
+  EXPECT_NEAR(sampled, volume, randomWalk(h / n));
+  // The elements: a voxel more than half inside counts whole, one less than half inside not at all.
   const double count = double(elements.shape("elements/voxel")[0]);
-  EXPECT_NEAR(count, 15107.0, 0.03 * 15107.0);
-  EXPECT_NEAR(count, meshVolume(work / "model/body.ply") / std::pow(2.5, 3), 0.03 * count);
+  EXPECT_NEAR(count * h * h * h, volume, randomWalk(h)) << count << " elements";
   // The core is a stiffer volume inside: some elements are mostly core.
   const auto weights = elements.read<double>("voxels/volume_weights");
   int core = 0;

@@ -6,7 +6,7 @@ endif()
 hexflesh_add_test(test_report LABEL unit SOURCES ReportViewsTest.cpp LIBS hexflesh_report)
 hexflesh_add_test(test_report_stage LABEL stage
   SOURCES ReportStageTest.cpp
-  LIBS hexflesh_report VTK::IOImage VTK::CommonDataModel
+  LIBS hexflesh_report VTK::IOImage VTK::CommonDataModel VTK::RenderingCore
   NEEDS hexflesh-voxelise hexflesh-layers hexflesh-fibres hexflesh-boundary hexflesh-bind hexflesh-assemble
         hexflesh-simulate hexflesh-report)
 add_executable(ReconnectToDisplay ReconnectToDisplay.cpp)

@@ -1,9 +1,11 @@
 // hexflesh-report end to end on the skin block at 1 mm voxels, through every stage and a short
 // simulation: every picture decodes at the requested size, is not one flat colour, the cut shows each
-// material its plane crosses in the legend's colour, and report.html links exactly the files written
-// and carries the summary's counts.
+// material its plane crosses in the legend's colour, the skin shows each vertex's stress in the colour
+// the documented scale gives it, and report.html links exactly the files written and carries the
+// summary's counts.
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
@@ -46,6 +48,8 @@ std::string reportCommand(const std::string& arguments) {
 struct Image {
   int width = 0, height = 0;
   std::map<std::array<int, 3>, int> pixels;  ///< RGB → pixel count
+  std::vector<std::array<int, 3>> rgb;       ///< row by row from the bottom, as VTK reads them
+  const std::array<int, 3>& at(int x, int y) const { return rgb[std::size_t(y) * width + x]; }
 };
 
 Image readPng(const fs::path& path) {
@@ -62,8 +66,10 @@ Image readPng(const fs::path& path) {
   const int components = data->GetNumberOfScalarComponents();
   if (image.width <= 0 || components < 3) return image;
   const auto* bytes = static_cast<const unsigned char*>(data->GetScalarPointer());
-  for (int p = 0; p < image.width * image.height; ++p)
-    ++image.pixels[{bytes[p * components], bytes[p * components + 1], bytes[p * components + 2]}];
+  for (int p = 0; p < image.width * image.height; ++p) {
+    image.rgb.push_back({bytes[p * components], bytes[p * components + 1], bytes[p * components + 2]});
+    ++image.pixels[image.rgb.back()];
+  }
   return image;
 }
 
@@ -132,6 +138,51 @@ std::string firefoxMissing() {
   if (runCommand("command -v node").exitCode != 0) return "node (Node.js)";
   if (runCommand("command -v Xvfb").exitCode != 0) return "Xvfb";
   return "";
+}
+
+/// Every bound vertex (the surfaces one after another) at one frame, computed here from model.h5 and sim.h5:
+/// its position Σ N_c(w) (X_c + u_c) over its element (paper eq. 6), and the element stresses averaged
+/// to the nodes and interpolated alike, no lower than 0 (docs/report.md, "The pictures").
+struct BoundVertices {
+  std::vector<std::array<double, 3>> rest, position;
+  std::vector<double> stress;
+};
+
+BoundVertices boundVerticesAt(const solver::SolverModel& model, const std::vector<float>& u,
+                              const std::vector<float>& vonMises, std::size_t frame) {
+  const std::size_t n = model.nodeCount(), e = model.elementCount();
+  std::vector<int> elementsAt(n, 0);
+  for (const auto& nodes : model.elementNodes)
+    for (std::int32_t node : nodes) ++elementsAt[node];
+  std::vector<double> nodeStress(n, 0.0);
+  for (std::size_t el = 0; el < e; ++el)
+    for (std::int32_t node : model.elementNodes[el]) nodeStress[node] += vonMises[frame * e + el] / elementsAt[node];
+  BoundVertices vertices;
+  for (const auto& surface : model.boundSurfaces)
+    for (std::size_t i = 0; i < surface.element.size(); ++i) {
+      const auto& w = surface.weights[i];
+      const auto& corners = model.elementNodes[surface.element[i]];
+      // VTK's corner order: (0,0,0) (1,0,0) (1,1,0) (0,1,0), then the same at z = 1.
+      static const int cx[8] = {0, 1, 1, 0, 0, 1, 1, 0}, cy[8] = {0, 0, 1, 1, 0, 0, 1, 1},
+                       cz[8] = {0, 0, 0, 0, 1, 1, 1, 1};
+      std::array<double, 3> p{0, 0, 0}, p0{0, 0, 0};
+      double stress = 0;
+      for (int c = 0; c < 8; ++c) {
+        // w_i is the weight of the corner at the lower end of axis i (paper eq. 6).
+        const double shape = (cx[c] ? 1 - w[0] : w[0]) * (cy[c] ? 1 - w[1] : w[1]) * (cz[c] ? 1 - w[2] : w[2]);
+        const auto X = model.nodePosition(corners[c]);
+        for (int a = 0; a < 3; ++a) {
+          p0[a] += shape * X[a];
+          p[a] += shape * (X[a] + u[(frame * n + corners[c]) * 3 + a]);
+        }
+        stress += shape * nodeStress[corners[c]];
+      }
+      vertices.rest.push_back(p0);
+      vertices.position.push_back(p);
+      // Extrapolated vertices (weights outside [0, 1]) show no stress below 0.
+      vertices.stress.push_back(std::max(stress, 0.0));
+    }
+  return vertices;
 }
 
 /// The skin block at 1 mm voxels through every stage and the first ms of its contraction (5 frames), once
@@ -226,10 +277,7 @@ TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
     const std::array<int, 3> rgb{int(255 * c[0]), int(255 * c[1]), int(255 * c[2])};
     EXPECT_GE(pixelsNear(cut, rgb), 30) << material << " does not show in cut.png";
   }
-  // Skin: at rest nothing is stressed (one colour, the scale's bottom); at the last frame the
-  // contracting muscle stresses the skin above it (more colours).
-  const Image before = readPng(out / "skin-before.png"), after = readPng(out / "skin-after.png");
-  EXPECT_NE(before.pixels, after.pixels);
+  // The skin pictures' colours: TheSkinPicturesShowEachVertexsStressInTheDocumentedColours.
 
   const std::string html = readText(out / "report.html");
   std::set<std::string> linked;
@@ -245,6 +293,116 @@ TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
   EXPECT_NE(html.find("<th>Nodes</th><td>" + nodeCount + "</td>"), std::string::npos) << html;
   ASSERT_TRUE(inputs.simulation && inputs.simulation->msPerStep);
   EXPECT_NE(html.find(fmt::format("{:.4g} (wall time", *inputs.simulation->msPerStep)), std::string::npos) << html;
+}
+
+/// The documented colour scale (docs/report.md, "The pictures"): ParaView's "Cool to Warm", Moreland's
+/// diverging map (Moreland 2009, "Diverging Color Maps for Scientific Visualization") from his blue
+/// (59, 76, 192) at 0 to his red (180, 4, 38) at `top`, clamped beyond.
+std::array<double, 3> coolToWarm(double value, double top) {
+  vtkNew<vtkColorTransferFunction> map;
+  map->SetColorSpaceToDiverging();
+  map->AddRGBPoint(0.0, 59 / 255.0, 76 / 255.0, 192 / 255.0);
+  map->AddRGBPoint(top, 180 / 255.0, 4 / 255.0, 38 / 255.0);
+  std::array<double, 3> rgb;
+  map->GetColor(std::clamp(value, 0.0, top), rgb.data());
+  return rgb;
+}
+
+// The skin from straight above (--view 0,0,1), so that the block's flat top is a square on the picture,
+// each vertex at a pixel found from the square's corners. Every vertex where the stress is smooth (its
+// neighbours within a tenth of the scale) must show the colour of its stress, computed here from sim.h5, on the
+// scale 0 … the last frame's 99th percentile rounded up to two digits: up to the lighting, which on a flat
+// face is one affine map per channel (a gain and an offset, fitted here over both pictures).
+TEST_F(ReportSkinBlock, TheSkinPicturesShowEachVertexsStressInTheDocumentedColours) {
+  const fs::path out = test::scratchFolder();
+  const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + out.string() + " --width " +
+                                            std::to_string(kWidth) + " --height " + std::to_string(kHeight) +
+                                            " --view 0,0,1 --up 0,1,0"));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const solver::SolverModel model = solver::readModel(work_ / "model.h5");
+  ASSERT_EQ(model.boundSurfaces.size(), 1u);  // skin_top
+  const TableFile sim(work_ / "sim" / "sim.h5", TableFile::Mode::Read);
+  std::vector<std::uint64_t> shape;
+  const auto u = sim.read<float>("frames/displacement", &shape);
+  const auto vonMises = sim.read<float>("frames/vonMises");
+  const std::size_t last = shape[0] - 1;
+  const BoundVertices atRest = boundVerticesAt(model, u, vonMises, 0),
+                      atLast = boundVerticesAt(model, u, vonMises, last);
+  std::vector<double> sorted = atLast.stress;
+  std::sort(sorted.begin(), sorted.end());
+  const double percentile = sorted[std::size_t(0.99 * double(sorted.size() - 1))];
+  const double digit = std::pow(10.0, std::floor(std::log10(percentile)) - 1);
+  const double top = std::ceil(percentile / digit - 1e-9) * digit;
+
+  // The square: the picture's saturated pixels left of the colour bar (not the grey text) in the rest picture.
+  const Image before = readPng(out / "skin-before.png"), after = readPng(out / "skin-after.png");
+  int left = kWidth, right = -1, bottom = kHeight, upper = -1;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < 0.8 * kWidth; ++x) {
+      const auto& c = before.at(x, y);
+      if (*std::max_element(c.begin(), c.end()) - *std::min_element(c.begin(), c.end()) < 60) continue;
+      left = std::min(left, x), right = std::max(right, x), bottom = std::min(bottom, y), upper = std::max(upper, y);
+    }
+  std::array<double, 3> low{1e300, 1e300, 1e300}, high{-1e300, -1e300, -1e300};
+  for (const auto& p : atRest.rest)
+    for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
+  const double pixelsPerMm = (right + 1 - left) / (high[0] - low[0]);
+  ASSERT_GT(pixelsPerMm, 3.0);
+  ASSERT_NEAR((upper + 1 - bottom) / (high[1] - low[1]), pixelsPerMm, 0.02 * pixelsPerMm);  // seen from above
+
+  // How far each vertex's stress is from its neighbours'.
+  const auto& triangles = model.boundSurfaces[0].triangles;
+  std::vector<double> roughness(atLast.stress.size(), 0.0);
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        roughness[t[k]] = std::max(roughness[t[k]], std::abs(atLast.stress[t[k]] - atLast.stress[t[j]]));
+
+  // Per channel: the pixels against the scale's colours, and the least-squares gain and offset between them.
+  std::vector<std::array<double, 3>> expected, seen;
+  std::array<int, 4> quarters{0, 0, 0, 0};
+  for (std::size_t v = 0; v < atLast.stress.size(); ++v) {
+    if (roughness[v] > 0.1 * top) continue;
+    const BoundVertices* frames[2] = {&atRest, &atLast};
+    const Image* pictures[2] = {&before, &after};
+    for (int k = 0; k < 2; ++k) {
+      const auto& p = frames[k]->position[v];
+      const double x = left + (p[0] - low[0]) * pixelsPerMm, y = bottom + (p[1] - low[1]) * pixelsPerMm;
+      if (x < left + 3 || x > right - 3 || y < bottom + 3 || y > upper - 3) continue;
+      // Pixel (i, j) covers [i, i + 1) × [j, j + 1): the colour at the vertex, bilinearly between centres.
+      const int i = int(std::floor(x - 0.5)), j = int(std::floor(y - 0.5));
+      const double fx = x - 0.5 - i, fy = y - 0.5 - j;
+      std::array<double, 3> colour{0, 0, 0};
+      for (int a = 0; a < 3; ++a)
+        colour[a] = (1 - fx) * (1 - fy) * pictures[k]->at(i, j)[a] + fx * (1 - fy) * pictures[k]->at(i + 1, j)[a] +
+                    (1 - fx) * fy * pictures[k]->at(i, j + 1)[a] + fx * fy * pictures[k]->at(i + 1, j + 1)[a];
+      expected.push_back(coolToWarm(frames[k]->stress[v], top));
+      seen.push_back(colour);
+      if (k == 1) ++quarters[std::min(3, int(4 * frames[k]->stress[v] / top))];
+    }
+  }
+  for (int q = 0; q < 4; ++q) EXPECT_GE(quarters[q], 20) << "vertices stressed in quarter " << q << " of the scale";
+  const double count = double(expected.size());
+  for (int c = 0; c < 3; ++c) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      sx += expected[i][c], sy += seen[i][c], sxx += expected[i][c] * expected[i][c];
+      sxy += expected[i][c] * seen[i][c];
+    }
+    const double gain = (count * sxy - sx * sy) / (count * sxx - sx * sx), offset = (sy - gain * sx) / count;
+    // The lights dim and tint the colours but keep their order.
+    EXPECT_GT(gain, 0.5 * 255) << "channel " << c;
+    EXPECT_LT(gain, 1.5 * 255) << "channel " << c;
+    double worst = 0;
+    std::size_t worstAt = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      if (const double off = std::abs(seen[i][c] - gain * expected[i][c] - offset); off > worst)
+        worst = off, worstAt = i;
+    // 12 of 255: the lights vary by 3 over the face (the rest picture), and a vertex's stress by up to a
+    // tenth of the scale between neighbours 3 pixels apart, a few levels over the pixel it is read at.
+    EXPECT_LE(worst, 12.0) << "channel " << c << ": gain " << gain << ", offset " << offset << "; seen "
+                           << seen[worstAt][c] << " for the scale's " << expected[worstAt][c] << " of " << count;
+  }
 }
 
 TEST_F(ReportSkinBlock, WithoutASimulationSkipsTheSkinAndRemovesAnEarlierRunsPictures) {
@@ -324,7 +482,7 @@ TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantis
   const auto u = sim.read<float>("frames/displacement", &shape);
   const auto vonMises = sim.read<float>("frames/vonMises");
   const auto times = sim.read<double>("frames/time");
-  const std::size_t frames = shape[0], n = model.nodeCount(), e = model.elementCount();
+  const std::size_t frames = shape[0];
   ASSERT_GE(frames, 3u);
 
   const nlohmann::json data = callArgument(out / "viewer/a/run.js", "HexfleshViewer.addRun");
@@ -343,10 +501,6 @@ TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantis
   EXPECT_EQ(triangleIndex, triangles.size());
   ASSERT_EQ(rest.size(), 3 * vertices);
 
-  // Node stresses: the mean of the elements around each node.
-  std::vector<int> elementsAt(n, 0);
-  for (const auto& nodes : model.elementNodes)
-    for (std::int32_t node : nodes) ++elementsAt[node];
   double worstPosition = 0, worstStress = 0;
   for (std::size_t f = 0; f < frames; ++f) {
     const fs::path script = out / fmt::format("viewer/a/frame-{:05d}.js", f);
@@ -361,41 +515,18 @@ TEST_F(ReportSkinBlock, TheViewersFramesHoldEveryVertexAndStressWithinTheQuantis
     const auto stresses = valuesOf<std::uint16_t>(text.substr(split + 4, text.size() - 4 - split - 4));
     ASSERT_EQ(positions.size(), 3 * vertices);
     ASSERT_EQ(stresses.size(), vertices);
-    std::vector<double> nodeStress(n, 0.0);
-    for (std::size_t el = 0; el < e; ++el)
-      for (std::int32_t node : model.elementNodes[el]) nodeStress[node] += vonMises[f * e + el] / elementsAt[node];
-    std::size_t v = 0;
-    for (const auto& surface : model.boundSurfaces)
-      for (std::size_t i = 0; i < surface.element.size(); ++i, ++v) {
-        const auto& w = surface.weights[i];
-        const auto& corners = model.elementNodes[surface.element[i]];
-        // VTK's corner order: (0,0,0) (1,0,0) (1,1,0) (0,1,0), then the same at z = 1.
-        static const int cx[8] = {0, 1, 1, 0, 0, 1, 1, 0}, cy[8] = {0, 0, 1, 1, 0, 0, 1, 1},
-                         cz[8] = {0, 0, 0, 0, 1, 1, 1, 1};
-        std::array<double, 3> p{0, 0, 0}, p0{0, 0, 0};
-        double stress = 0;
-        for (int c = 0; c < 8; ++c) {
-          // w_i is the weight of the corner at the lower end of axis i (paper eq. 6).
-          const double shape = (cx[c] ? 1 - w[0] : w[0]) * (cy[c] ? 1 - w[1] : w[1]) * (cz[c] ? 1 - w[2] : w[2]);
-          const auto X = model.nodePosition(corners[c]);
-          for (int a = 0; a < 3; ++a) {
-            p0[a] += shape * X[a];
-            p[a] += shape * (X[a] + u[(f * n + corners[c]) * 3 + a]);
-          }
-          stress += shape * nodeStress[corners[c]];
+    const BoundVertices expected = boundVerticesAt(model, u, vonMises, f);
+    for (std::size_t v = 0; v < vertices; ++v) {
+      for (int a = 0; a < 3; ++a) {
+        const double decoded = lo[a] + positions[3 * v + a] * step[a];
+        worstPosition = std::max(worstPosition, std::abs(decoded - expected.position[v][a]) / (step[a] / 2));
+        if (f == 0) {
+          EXPECT_NEAR(rest[3 * v + a], expected.rest[v][a], 1e-5 * (1 + std::abs(expected.rest[v][a])));
         }
-        for (int a = 0; a < 3; ++a) {
-          const double decoded = lo[a] + positions[3 * v + a] * step[a];
-          worstPosition = std::max(worstPosition, std::abs(decoded - p[a]) / (step[a] / 2));
-          if (f == 0) {
-            EXPECT_NEAR(rest[3 * v + a], p0[a], 1e-5 * (1 + std::abs(p0[a])));
-          }
-        }
-        // Extrapolated vertices (weights outside [0, 1]) show no stress below 0.
-        stress = std::max(stress, 0.0);
-        worstStress =
-            std::max(worstStress, std::abs(stresses[v] * stressMax / 65535 - stress) / (stressMax / 65535 / 2));
       }
+      worstStress = std::max(worstStress,
+                             std::abs(stresses[v] * stressMax / 65535 - expected.stress[v]) / (stressMax / 65535 / 2));
+    }
   }
   // In half steps of the quantisation.
   EXPECT_LE(worstPosition, 1.01);
@@ -430,10 +561,10 @@ TEST_F(ReportSkinBlock, TheViewerPlaysEveryFrameInFirefoxFromFileAndFromAWebServ
   const auto run = runCommand(reportCommand("--work " + work_.string() + " --output " + (out / "report").string() +
                                             " --width 320 --height 240"));
   ASSERT_EQ(run.exitCode, 0) << run.output;
-  const auto browser = runCommand("NODE_PATH=" + std::string(HEXFLESH_SOURCE_DIR) + "/.node/node_modules " +
-                                  HEXFLESH_SOURCE_DIR + "/pipelines/with-display.sh node " + HEXFLESH_SOURCE_DIR +
-                                  "/tests/report/check_viewer_firefox.js " + (out / "report").string() + " " +
-                                  (out / "screenshots").string());
+  const auto browser =
+      runCommand("NODE_PATH=" + std::string(HEXFLESH_SOURCE_DIR) + "/.node/node_modules " + HEXFLESH_SOURCE_DIR +
+                 "/pipelines/with-display.sh node " + HEXFLESH_SOURCE_DIR + "/tests/report/check_viewer_firefox.js " +
+                 (out / "report").string() + " " + (out / "screenshots").string());
   EXPECT_EQ(browser.exitCode, 0) << browser.output << "\nscreenshots kept in " << (out / "screenshots").string();
   EXPECT_NE(browser.output.find("\"version\":\"firefox/"), std::string::npos) << browser.output;
   if (!HasFailure()) fs::remove_all(out / "screenshots");
