@@ -16,6 +16,22 @@ namespace {
 constexpr double kArcRadius = 20.0, kTubeRadius = 1.5, kFirstAngle = 0.2, kLastAngle = 1.6;
 const Eigen::Vector3d kArcCentre(-5.0, -5.0, 3.0);
 
+/// A skin box holding one muscle, voxelised at 0.5 mm with 4 samples per axis: what computeMuscleFibres
+/// reads. The meshes must outlive it.
+struct SkinWithMuscle {
+  SkinWithMuscle(const SurfaceMesh& skin, const SurfaceMesh& muscle)
+      : meshes{&skin, &muscle},
+        setup(planVoxelise(meshes, {{"skin", 0, {0}}, {"muscle", 1, {1}}}, test::cubes(0.5, 4), ChunkSpec{})),
+        scene(meshes),
+        rules({0, 1}),
+        model(voxeliseVolumes(scene, rules, setup)) {}
+  std::vector<const SurfaceMesh*> meshes;
+  VoxeliseSetup setup;
+  RayScene scene;
+  LevelRules rules;
+  VoxelModel model;
+};
+
 /// A closed tube of radius kTubeRadius round the arc of radius kArcRadius about kArcCentre in the
 /// plane z = 3, from kFirstAngle to kLastAngle, with flat end caps.
 SurfaceMesh arcTube() {
@@ -52,12 +68,7 @@ SurfaceMesh arcTube() {
 TEST(ComputeFibres, TubeBentAlongAnArcHasFibresWithinHalfADegreeOfItsTangent) {
   const SurfaceMesh skin = test::makeBox({0, 0, 0}, {20, 20, 6}, "skin"), muscle = arcTube();
   ASSERT_TRUE(analyseTopology(muscle).closed());
-  const GridSpec grid = test::cubes(0.5, 4);
-  const std::vector<const SurfaceMesh*> meshes{&skin, &muscle};
-  const VoxeliseSetup setup = planVoxelise(meshes, {{"skin", 0, {0}}, {"muscle", 1, {1}}}, grid, ChunkSpec{});
-  const RayScene scene(meshes);
-  const LevelRules rules({0, 1});
-  const VoxelModel model = voxeliseVolumes(scene, rules, setup);
+  const SkinWithMuscle voxelised(skin, muscle);
 
   MuscleVolume volume;
   volume.name = "muscle";
@@ -65,8 +76,8 @@ TEST(ComputeFibres, TubeBentAlongAnArcHasFibresWithinHalfADegreeOfItsTangent) {
   volume.nurbs = makeNurbsVolumeFromSurface(fitNurbsMuscleTube(muscle, FitMuscleTubeOptions{}));
   volume.lattice = buildNurbsInverseLattice(volume.nurbs);
   std::vector<FibreStatistics> stats;
-  const std::vector<MuscleFibres> fibres =
-      computeMuscleFibres(scene, rules, setup, model, {volume}, NurbsInverseOptions{}, &stats);
+  const std::vector<MuscleFibres> fibres = computeMuscleFibres(
+      voxelised.scene, voxelised.rules, voxelised.setup, voxelised.model, {volume}, NurbsInverseOptions{}, &stats);
   ASSERT_EQ(fibres.size(), 1u);
   EXPECT_EQ(stats[0].notConverged, 0);
 
@@ -75,7 +86,8 @@ TEST(ComputeFibres, TubeBentAlongAnArcHasFibresWithinHalfADegreeOfItsTangent) {
   std::size_t checked = 0;
   double worst = 0;
   for (std::size_t k = 0; k < fibres[0].element.size(); ++k) {
-    const auto& v = model.voxels.index[std::size_t(model.elements.voxel[std::size_t(fibres[0].element[k])])];
+    const auto& v =
+        voxelised.model.voxels.index[std::size_t(voxelised.model.elements.voxel[std::size_t(fibres[0].element[k])])];
     const Eigen::Vector3d centre = Eigen::Vector3d(v[0] + 0.5, v[1] + 0.5, v[2] + 0.5) * 0.5;
     const double theta = std::atan2(centre.y() - kArcCentre.y(), centre.x() - kArcCentre.x());
     if (fibres[0].source[k] != FibreSource::Converged) {
@@ -124,20 +136,16 @@ TEST(ComputeFibres, ElementsBeyondTheVolumeTakeTheFibreAtItsNearestPointsAsSourc
   // The muscle mesh, a box on voxel faces, reaches 1.5 mm beyond the fan's outer face r = 10.
   const SurfaceMesh skin = test::makeBox({0, -4, 0}, {14, 4, 4}, "skin"),
                     muscle = test::makeBox({5, -2, 1}, {11.5, 2, 3}, "muscle");
-  const GridSpec grid = test::cubes(0.5, 4);
-  const std::vector<const SurfaceMesh*> meshes{&skin, &muscle};
-  const VoxeliseSetup setup = planVoxelise(meshes, {{"skin", 0, {0}}, {"muscle", 1, {1}}}, grid, ChunkSpec{});
-  const RayScene scene(meshes);
-  const LevelRules rules({0, 1});
-  const VoxelModel model = voxeliseVolumes(scene, rules, setup);
+  const SkinWithMuscle voxelised(skin, muscle);
   MuscleVolume volume;
   volume.name = "muscle";
   volume.volume = 1;
   volume.nurbs = fanVolume();
   volume.lattice = buildNurbsInverseLattice(volume.nurbs);
   std::vector<FibreStatistics> stats;
-  const MuscleFibres fibres =
-      computeMuscleFibres(scene, rules, setup, model, {volume}, NurbsInverseOptions{}, &stats).at(0);
+  const MuscleFibres fibres = computeMuscleFibres(voxelised.scene, voxelised.rules, voxelised.setup, voxelised.model,
+                                                  {volume}, NurbsInverseOptions{}, &stats)
+                                  .at(0);
 
   // Reference per element: the sign-free mean of the radial directions at its samples inside the fan
   // (source 0) or, where none is, at its samples beyond it (source 1), computed here from the geometry.
@@ -145,13 +153,14 @@ TEST(ComputeFibres, ElementsBeyondTheVolumeTakeTheFibreAtItsNearestPointsAsSourc
   int beyond = 0;
   double worst[2] = {0, 0};
   for (std::size_t k = 0; k < fibres.element.size(); ++k) {
-    const auto& v = model.voxels.index[std::size_t(model.elements.voxel[std::size_t(fibres.element[k])])];
+    const auto& v =
+        voxelised.model.voxels.index[std::size_t(voxelised.model.elements.voxel[std::size_t(fibres.element[k])])];
     Eigen::Vector3d inside = Eigen::Vector3d::Zero(), outside = Eigen::Vector3d::Zero();
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
         for (int c = 0; c < n; ++c) {
-          const Eigen::Vector3d x(setup.frame.sampleCoordinate(0, v[0], a), setup.frame.sampleCoordinate(1, v[1], b),
-                                  0);
+          const Eigen::Vector3d x(voxelised.setup.frame.sampleCoordinate(0, v[0], a),
+                                  voxelised.setup.frame.sampleCoordinate(1, v[1], b), 0);
           (x.norm() < 10 ? inside : outside) += x.normalized();
         }
     const bool allBeyond = inside.isZero();

@@ -29,36 +29,40 @@ class SolverPhysics : public ::testing::TestWithParam<BackendKind> {
 
 TEST_P(SolverPhysics, AnUndampedBlockKeepsItsTotalEnergyWithinATenthOfAPercentOverTenThousandSteps) {
   // Central differences conserve ½ m v_{n−½}·v_{n+½} + W(u_n) exactly for a linear system, so what is
-  // left is the material's nonlinearity and float rounding. Released from strains of about 1% at the
-  // default step, the block below keeps its total within 2.5e-4 (6.5e-4 at twice the strains, 1.9e-3 at
-  // four times, the ~4% of SolverTest's 1% test): 1e-3 leaves a margin and still fails a kinetic energy
-  // 1% off, or a velocity update that loses a millionth per step.
+  // left is the material's nonlinearity and float rounding. Released from a smooth, non-affine
+  // deformation (bending and twist) with strains of about 1% at the default step, the block below keeps
+  // its total within 2.5e-4; 1e-3 leaves a margin and still fails a kinetic energy 1% off, or a velocity
+  // update that loses a millionth per step. At four times the amplitude the nonlinearity takes it to
+  // 1.9e-3, held to 4e-3.
   BoxModelOptions options;
   options.voxels = {4, 4, 4};
   options.mu = 0.1;
   options.kappa = 1.0;
   const SolverModel model = makeBoxModel(options);
-  std::vector<std::array<double, 3>> u(model.nodeCount());
-  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
-    const auto X = model.nodePosition(n);
-    u[n] = {0.02 * std::sin(0.5 * X[1]) * std::cos(0.3 * X[2]), 0.015 * std::sin(0.4 * X[0] + 0.2 * X[2]),
-            0.0125 * std::cos(0.6 * X[0]) * std::sin(0.3 * X[1])};
+  for (const auto& [amplitude, limit] : {std::pair{1.0, 1e-3}, std::pair{4.0, 4e-3}}) {
+    std::vector<std::array<double, 3>> u(model.nodeCount());
+    for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+      const auto X = model.nodePosition(n);
+      u[n] = {0.02 * amplitude * std::sin(0.5 * X[1]) * std::cos(0.3 * X[2]),
+              0.015 * amplitude * std::sin(0.4 * X[0] + 0.2 * X[2]),
+              0.0125 * amplitude * std::cos(0.6 * X[0]) * std::sin(0.3 * X[1])};
+    }
+    Solver solver(model, Scenario{}, GetParam());  // no damping; the hourglass energy is part of the total
+    solver.setState(u);
+    const Frame first = solver.stepWithFrame();
+    const double initial = first.kineticEnergy + first.strainEnergy + first.hourglassEnergy;
+    ASSERT_GT(first.strainEnergy, 0);
+    double worst = 0, maxKinetic = 0;
+    while (solver.stepIndex() < 10000) {
+      solver.advance(99);
+      const Frame frame = solver.stepWithFrame();
+      const double total = frame.kineticEnergy + frame.strainEnergy + frame.hourglassEnergy;
+      worst = std::max(worst, std::abs(total - initial) / initial);
+      maxKinetic = std::max(maxKinetic, frame.kineticEnergy);
+    }
+    EXPECT_LE(worst, limit) << "amplitude x" << amplitude << ", of the initial " << initial << " mJ";
+    EXPECT_GT(maxKinetic, 0.5 * initial) << "amplitude x" << amplitude;  // the energy went through kinetic
   }
-  Solver solver(model, Scenario{}, GetParam());  // no damping; the hourglass energy is part of the total
-  solver.setState(u);
-  const Frame first = solver.stepWithFrame();
-  const double initial = first.kineticEnergy + first.strainEnergy + first.hourglassEnergy;
-  ASSERT_GT(first.strainEnergy, 0);
-  double worst = 0, maxKinetic = 0;
-  while (solver.stepIndex() < 10000) {
-    solver.advance(99);
-    const Frame frame = solver.stepWithFrame();
-    const double total = frame.kineticEnergy + frame.strainEnergy + frame.hourglassEnergy;
-    worst = std::max(worst, std::abs(total - initial) / initial);
-    maxKinetic = std::max(maxKinetic, frame.kineticEnergy);
-  }
-  EXPECT_LE(worst, 1e-3) << "of the initial " << initial << " mJ";
-  EXPECT_GT(maxKinetic, 0.5 * initial);  // most of the energy went through kinetic and back
 }
 
 TEST_P(SolverPhysics, MassProportionalDampingDecaysAFreeVibrationsAmplitudeAtHalfTheDampingRate) {

@@ -230,37 +230,6 @@ TEST_P(SolverOnBackend, DilatationalWaveSpeedMatchesTheAnalyticSpeed) {
   EXPECT_NEAR(measured, analytic, 0.002 * analytic);
 }
 
-TEST_P(SolverOnBackend, UndampedTotalEnergyDriftsAtMostOnePercentOverTenThousandSteps) {
-  BoxModelOptions options;
-  options.voxels = {4, 4, 4};
-  options.mu = 0.1;
-  options.kappa = 1.0;
-  const SolverModel model = makeBoxModel(options);
-  // A smooth, non-affine initial deformation (bending and twist) released from rest; no constraints.
-  std::vector<std::array<double, 3>> u(model.nodeCount());
-  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
-    const auto X = model.nodePosition(n);
-    u[n] = {0.08 * std::sin(0.5 * X[1]) * std::cos(0.3 * X[2]), 0.06 * std::sin(0.4 * X[0] + 0.2 * X[2]),
-            0.05 * std::cos(0.6 * X[0]) * std::sin(0.3 * X[1])};
-  }
-  Scenario scenario;  // no damping, hourglass control on (its energy is part of the total)
-  Solver solver(model, scenario, GetParam());
-  solver.setState(u);
-  const Frame first = solver.stepWithFrame();
-  const double initial = first.kineticEnergy + first.strainEnergy + first.hourglassEnergy;
-  ASSERT_GT(first.strainEnergy, 0);
-  double worst = 0, maxKinetic = 0;
-  while (solver.stepIndex() < 10000) {
-    solver.advance(499);
-    const Frame frame = solver.stepWithFrame();
-    const double total = frame.kineticEnergy + frame.strainEnergy + frame.hourglassEnergy;
-    worst = std::max(worst, std::abs(total - initial) / initial);
-    maxKinetic = std::max(maxKinetic, frame.kineticEnergy);
-  }
-  EXPECT_LE(worst, 0.01);
-  EXPECT_GT(maxKinetic, 0.1 * initial);  // energy really moved between kinetic and strain
-}
-
 TEST_P(SolverOnBackend, ActiveMuscleBlockFixedAtBothEndsPullsWithActiveStressTimesArea) {
   BoxModelOptions options;
   options.voxels = {6, 2, 3};
