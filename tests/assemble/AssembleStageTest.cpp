@@ -25,6 +25,7 @@
 #include "hexflesh/solver/SolverModel.h"
 #include "hexflesh/tables/BindingTable.h"
 #include "hexflesh/tables/ElementsTable.h"
+#include "solver/SolverTestSupport.h"
 
 namespace hexflesh {
 namespace {
@@ -77,27 +78,14 @@ std::array<double, 3> restPosition(const GridFrame& frame, const std::array<std:
           frame.origin[2] + ijk[2] * frame.voxelSize[2]};
 }
 
-/// The field's trilinear value at `p`, as docs/solver.md defines it (sample (i, j, k) at origin + (i, j, k)
-/// ∘ spacing, k fastest), in double; `p` must lie inside the sampled box.
+/// The field's trilinear value at `p` (solver::testing::fieldValue), which must lie inside the sampled box.
 double interpolate(const solver::SlidingSurfaceGrid& field, const std::array<double, 3>& p) {
-  std::array<int, 3> cell;
-  std::array<double, 3> t;
   for (int a = 0; a < 3; ++a) {
     const double x = (p[a] - field.origin[a]) / field.spacing[a];
     EXPECT_GE(x, 0.0);
     EXPECT_LE(x, field.counts[a] - 1.0);
-    cell[a] = std::clamp(int(std::floor(x)), 0, field.counts[a] - 2);
-    t[a] = x - cell[a];
   }
-  double value = 0;
-  for (int c = 0; c < 8; ++c) {
-    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-    const double weight = (di ? t[0] : 1 - t[0]) * (dj ? t[1] : 1 - t[1]) * (dk ? t[2] : 1 - t[2]);
-    value += weight *
-             field.values[(std::size_t(cell[0] + di) * field.counts[1] + std::size_t(cell[1] + dj)) * field.counts[2] +
-                          std::size_t(cell[2] + dk)];
-  }
-  return value;
+  return solver::testing::fieldValue(field, p);
 }
 
 /// The skin block through every earlier stage once.

@@ -19,6 +19,7 @@
 namespace hexflesh::solver {
 namespace {
 
+using testing::fieldValue;
 using testing::nodesWhere;
 using testing::prepareNodeArrays;
 
@@ -106,30 +107,6 @@ TEST_P(SolverPhysics, MassProportionalDampingDecaysAFreeVibrationsAmplitudeAtHal
       << peakTime.size() << " peaks from " << peakValue.front() << " to " << peakValue.back() << " mm";
 }
 
-/// Trilinear interpolation of a sliding field at `p` in double, extended linearly beyond the box from its
-/// border cells (docs/solver.md, "Sliding surfaces"): the reference the solver's float projection meets.
-double fieldDistance(const SlidingSurfaceGrid& grid, const std::array<double, 3>& p) {
-  std::array<std::int32_t, 3> cell{};
-  std::array<double, 3> t{};
-  for (int axis = 0; axis < 3; ++axis) {
-    const double local = (p[axis] - grid.origin[axis]) / grid.spacing[axis];
-    cell[axis] = std::clamp(std::int32_t(std::floor(local)), 0, grid.counts[axis] - 2);
-    t[axis] = local - cell[axis];
-  }
-  double value = 0;
-  for (int c = 0; c < 8; ++c) {
-    double weight = 1;
-    std::size_t index = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const int up = cornerOffset(c, axis);
-      weight *= up ? t[axis] : 1 - t[axis];
-      index = index * std::size_t(grid.counts[axis]) + std::size_t(cell[axis] + up);
-    }
-    value += weight * grid.values[index];
-  }
-  return value;
-}
-
 TEST_P(SolverPhysics, SlidingNodesAtFaceScaleCoordinatesStayOnTheirFieldInsideAndBeyondItsBox) {
   // A 2 x 2 x 0.5 mm slab of 0.5 mm voxels whose bottom slides on a sphere of radius 20 mm topping out at
   // z = 1550.37 mm, where a float resolves only 1.2e-4 mm, with the field sampled as the assemble stage
@@ -169,7 +146,7 @@ TEST_P(SolverPhysics, SlidingNodesAtFaceScaleCoordinatesStayOnTheirFieldInsideAn
   for (std::int32_t n : bottom) {
     model.nodeKind[n] = NodeKindCode::Sliding;
     model.slidingSurface[n] = 0;
-    model.slidingDistance[n] = fieldDistance(field, model.nodePosition(n));  // as assemble records it
+    model.slidingDistance[n] = fieldValue(field, model.nodePosition(n));  // as assemble records it
   }
   validateModel(model, "slab on a sphere");
   Scenario scenario;
@@ -192,7 +169,7 @@ TEST_P(SolverPhysics, SlidingNodesAtFaceScaleCoordinatesStayOnTheirFieldInsideAn
       const std::array<double, 3> p{X[0] + u[n][0], X[1] + u[n][1], X[2] + u[n][2]};
       const double out = p[0] - (field.origin[0] + (field.counts[0] - 1) * spacing);
       farthestOut = std::max(farthestOut, out);
-      EXPECT_NEAR(fieldDistance(field, p), model.slidingDistance[n], 1e-6)
+      EXPECT_NEAR(fieldValue(field, p), model.slidingDistance[n], 1e-6)
           << "node " << n << ", " << out << " mm beyond the box, round " << round;
       if (out < 0) {
         EXPECT_NEAR(sphere(p[0], p[1], p[2]), sphere(X[0], X[1], X[2]), interpolation)

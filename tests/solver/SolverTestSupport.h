@@ -3,8 +3,10 @@
 // in double precision without the solver's code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -95,6 +97,30 @@ inline std::array<double, 3> forceSum(const Frame& frame, const std::vector<std:
     sum[2] += frame.diagnostics.internalForce[n].z;
   }
   return sum;
+}
+
+/// A sliding field's trilinear value at `p` in double, extended linearly beyond its box from the border
+/// cells (docs/solver.md, "Sliding surfaces"): sample (i, j, k) at origin + (i, j, k) ∘ spacing, k fastest.
+inline double fieldValue(const SlidingSurfaceGrid& grid, const std::array<double, 3>& p) {
+  std::array<std::int32_t, 3> cell{};
+  std::array<double, 3> t{};
+  for (int axis = 0; axis < 3; ++axis) {
+    const double local = (p[axis] - grid.origin[axis]) / grid.spacing[axis];
+    cell[axis] = std::clamp(std::int32_t(std::floor(local)), 0, grid.counts[axis] - 2);
+    t[axis] = local - cell[axis];
+  }
+  double value = 0;
+  for (int c = 0; c < 8; ++c) {
+    double weight = 1;
+    std::size_t index = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int up = (c >> axis) & 1;
+      weight *= up ? t[axis] : 1 - t[axis];
+      index = index * std::size_t(grid.counts[axis]) + std::size_t(cell[axis] + up);
+    }
+    value += weight * grid.values[index];
+  }
+  return value;
 }
 
 /// The backends a test runs on: the CPU always, CUDA when built and a device is present.
