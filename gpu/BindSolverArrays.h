@@ -24,12 +24,13 @@ struct StepStorage {
 /// SolverArrays over one backend's copies.
 /// @param[in] data           the model: counts, element shape and the sliding surfaces' frames
 /// @param[in] model          the model's arrays under SolverData's names (SolverData itself on the CPU)
+/// @param[in] surfaceTables  #surfaces brick tables, one per data.surfaceFrames entry
 /// @param[in] surfaceValues  #surfaces arrays of distance values, one per data.surfaceFrames entry
 /// @param[in] state          the backend's StepStorage
 /// @param[in] blowupNode     where the kernels record the lowest blown-up node
-template <typename Model, typename SurfaceValues, typename State>
-SolverArrays bindSolverArrays(const SolverData& data, const Model& model, const SurfaceValues& surfaceValues,
-                              State& state, std::int32_t* blowupNode) {
+template <typename Model, typename SurfaceTables, typename SurfaceValues, typename State>
+SolverArrays bindSolverArrays(const SolverData& data, const Model& model, const SurfaceTables& surfaceTables,
+                              const SurfaceValues& surfaceValues, State& state, std::int32_t* blowupNode) {
   SolverArrays a;
   a.elementCount = data.elementCount;
   a.nodeCount = data.nodeCount;
@@ -49,6 +50,7 @@ SolverArrays bindSolverArrays(const SolverData& data, const Model& model, const 
   a.slidingAnchor = model.slidingAnchor.data();
   for (std::size_t s = 0; s < data.surfaceFrames.size(); ++s) {
     a.surfaces[s] = data.surfaceFrames[s];
+    a.surfaces[s].brickTable = surfaceTables[s].data();
     a.surfaces[s].values = surfaceValues[s].data();
   }
   a.cornerForces = state.cornerForces.data();

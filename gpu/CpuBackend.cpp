@@ -31,7 +31,7 @@ class CpuBackend final : public Backend {
                std::vector<Vec4>(std::size_t(data.nodeCount)),
                std::vector<Vec4>(std::size_t(data.nodeCount)),
                std::vector<Vec4>(std::size_t(data.nodeCount))},
-        arrays_(bindSolverArrays(data_, data_, data_.surfaceValues, state_, &blowupNode_)) {}
+        arrays_(bindSolverArrays(data_, data_, data_.surfaceBrickTables, data_.surfaceValues, state_, &blowupNode_)) {}
 
   std::string description() const override {
     // A tbb::global_control limit (hexflesh-bench-simulate --threads) is below the arena's concurrency.

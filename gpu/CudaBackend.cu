@@ -133,8 +133,9 @@ class CudaBackend final : public Backend {
     deviceName_ = properties.name;
     for (DeviceBuffer<Vec4>* buffer : {&state_.displacement, &state_.increment, &state_.frameDisplacement})
       HEXFLESH_CUDA_CHECK(cudaMemset(buffer->data(), 0, buffer->size() * sizeof(Vec4)));
+    for (const auto& table : data.surfaceBrickTables) surfaceBrickTables_.emplace_back(table);
     for (const auto& values : data.surfaceValues) surfaceValues_.emplace_back(values);
-    arrays_ = bindSolverArrays(data, model_, surfaceValues_, state_, blowup_.data());
+    arrays_ = bindSolverArrays(data, model_, surfaceBrickTables_, surfaceValues_, state_, blowup_.data());
   }
 
   std::string description() const override { return "cuda (" + deviceName_ + ")"; }
@@ -179,6 +180,7 @@ class CudaBackend final : public Backend {
  private:
   std::string deviceName_;
   DeviceModel model_;
+  std::vector<DeviceBuffer<std::int32_t>> surfaceBrickTables_;
   std::vector<DeviceBuffer<float>> surfaceValues_;
   StepStorage<DeviceBuffer> state_;
   DeviceBuffer<std::int32_t> blowup_;

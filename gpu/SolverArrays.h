@@ -3,7 +3,7 @@
 // into host memory (TBB backend) or device memory (CUDA backend), and the loads of one step by value.
 #include <cstdint>
 
-#include "hexflesh/solver/DistanceGrid.h"
+#include "hexflesh/solver/DistanceField.h"
 #include "hexflesh/solver/ElementKernel.h"
 
 namespace hexflesh::solver {
@@ -73,7 +73,7 @@ struct SolverArrays {
   const float* elasticAnchorRate = nullptr;
   const Vec4* slidingReference = nullptr;        ///< per sliding record: offset in its anchor cell, target distance (w)
   const SlidingAnchor* slidingAnchor = nullptr;  ///< per sliding record: anchor cell and surface index
-  DistanceGridView surfaces[kMaxSlidingSurfaces];
+  DistanceFieldView surfaces[kMaxSlidingSurfaces];
 
   // State, updated in place by the node pass (each node reads and writes only its own entries).
   // The state is u_n and the increment d_n = u_n − u_{n−1} rather than u_n and u_{n−1}: forming

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hexflesh/solver/SlidingFieldTable.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh::solver {
@@ -166,6 +167,15 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
   data.nodeInverseMass.resize(N);
   for (std::int32_t n = 0; n < N; ++n) data.nodeInverseMass[n] = static_cast<float>(1.0 / data.nodeMass[n]);
 
+  std::vector<SlidingFieldTable> tables;
+  for (const SlidingSurfaceField& field : model.slidingSurfaces) {
+    tables.push_back(buildSlidingFieldTable(field));
+    DistanceFieldView frame = fieldView(field, tables.back());
+    frame.brickTable = nullptr;
+    frame.values = nullptr;
+    data.surfaceFrames.push_back(frame);
+    data.surfaceValues.push_back(field.values);
+  }
   data.nodeConstraint.resize(N);
   const bool anchors = !model.elasticAnchorStiffness.empty();
   if (anchors) data.elasticAnchorRate.assign(N, 0.0f);
@@ -177,23 +187,14 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
         data.nodeConstraint[n] = encodeConstraint(kRigidNode, model.rigidGroup[n] + 1);
         break;
       case NodeKindCode::Sliding: {
-        // Anchor at the grid cell that holds the reference position (clamped into the grid), with the
-        // offset from its lowest sample computed in double.
-        const auto position = model.nodePosition(n);
-        const SlidingSurfaceGrid& grid = model.slidingSurfaces[model.slidingSurface[n]];
-        SlidingAnchor anchor;
-        anchor.surface = model.slidingSurface[n];
-        float offset[3];
-        for (int axis = 0; axis < 3; ++axis) {
-          const double local = (position[axis] - grid.origin[axis]) / grid.spacing[axis];
-          anchor.cell[axis] = std::clamp(static_cast<std::int32_t>(std::floor(local)), 0, grid.counts[axis] - 2);
-          offset[axis] =
-              static_cast<float>(position[axis] - (grid.origin[axis] + anchor.cell[axis] * grid.spacing[axis]));
-        }
+        const std::int32_t surface = model.slidingSurface[n];
+        Vec3 offset;
+        SlidingAnchor anchor = slidingAnchorAt(model.slidingSurfaces[std::size_t(surface)],
+                                               tables[std::size_t(surface)], model.nodePosition(n), &offset);
+        anchor.surface = surface;
         data.nodeConstraint[n] =
             encodeConstraint(kSlidingNode, static_cast<std::int32_t>(data.slidingReference.size()), anchored);
-        data.slidingReference.push_back(
-            {offset[0], offset[1], offset[2], static_cast<float>(model.slidingDistance[n])});
+        data.slidingReference.push_back(withW(offset, static_cast<float>(model.slidingDistance[n])));
         data.slidingAnchor.push_back(anchor);
         data.slidingNodes.push_back(n);
         break;
@@ -204,16 +205,7 @@ SolverData buildSolverData(const SolverModel& model, const std::vector<double>& 
         break;
     }
   }
-  for (const SlidingSurfaceGrid& grid : model.slidingSurfaces) {
-    DistanceGridView view;
-    for (int axis = 0; axis < 3; ++axis) {
-      view.origin[axis] = static_cast<float>(grid.origin[axis]);
-      view.spacing[axis] = static_cast<float>(grid.spacing[axis]);
-      view.counts[axis] = grid.counts[axis];
-    }
-    data.surfaceFrames.push_back(view);
-    data.surfaceValues.push_back(grid.values);
-  }
+  for (SlidingFieldTable& table : tables) data.surfaceBrickTables.push_back(std::move(table.brickTable));
   return data;
 }
 

@@ -53,7 +53,10 @@ struct SolverData {
   std::vector<Vec4> slidingReference;  ///< offset of the reference position in its anchor cell, target distance
   std::vector<SlidingAnchor> slidingAnchor;
   std::vector<std::int32_t> slidingNodes;       ///< node id of each sliding record
-  std::vector<DistanceGridView> surfaceFrames;  ///< values pointer left null; see surfaceValues
+  /// per sliding surface: its view with the pointers left null, and the brick table and samples
+  /// that a backend copies and points the view at
+  std::vector<DistanceFieldView> surfaceFrames;
+  std::vector<std::vector<std::int32_t>> surfaceBrickTables;
   std::vector<std::vector<float>> surfaceValues;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/solver/SlidingFieldTable.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/StageManifest.h"
 
@@ -12,7 +13,7 @@ namespace hexflesh::solver {
 namespace {
 
 constexpr const char* kFormatName = "hexflesh-model";
-constexpr std::int64_t kFormatVersion = 2;
+constexpr std::int64_t kFormatVersion = 3;
 
 template <typename T, std::size_t K>
 std::vector<std::array<T, K>> readRows(const TableFile& file, const std::string& name) {
@@ -67,7 +68,6 @@ void validateModel(SolverModel& model, const std::string& source) {
   if (model.loadGroup.empty()) model.loadGroup.assign(nodes, -1);
   if (model.slidingSurface.empty()) model.slidingSurface.assign(nodes, -1);
   if (model.slidingDistance.empty()) model.slidingDistance.assign(nodes, 0.0);
-  if (model.elementIjk.empty()) model.elementIjk.assign(elements, {-1, -1, -1});
   auto requireSize = [&](std::size_t size, std::size_t expected, const char* field) {
     if (size != expected) fail(fmt::format("{} has {} rows, expected {}", field, size, expected));
   };
@@ -78,7 +78,7 @@ void validateModel(SolverModel& model, const std::string& source) {
   requireSize(model.slidingDistance.size(), nodes, "nodes/slidingDistance");
   if (!model.elasticAnchorStiffness.empty())
     requireSize(model.elasticAnchorStiffness.size(), nodes, "elastic anchors (per node)");
-  requireSize(model.elementIjk.size(), elements, "elements/ijk");
+  if (!model.elementIjk.empty()) requireSize(model.elementIjk.size(), elements, "elements/ijk");
   requireSize(model.mu.size(), elements, "elements/mu");
   requireSize(model.kappa.size(), elements, "elements/kappa");
   requireSize(model.density.size(), elements, "elements/density");
@@ -97,6 +97,9 @@ void validateModel(SolverModel& model, const std::string& source) {
   }
   for (std::size_t n = 0; n < nodes; ++n)
     if (!used[n]) fail(fmt::format("node {} belongs to no element", n));
+  // The voxel of an element is the grid index of its corner 0, which model.h5 does not store twice.
+  if (model.elementIjk.empty())
+    for (const auto& corners : model.elementNodes) model.elementIjk.push_back(model.nodeIjk[std::size_t(corners[0])]);
 
   for (const Muscle& muscle : model.muscles)
     if (!(muscle.maxStress >= 0) || !std::isfinite(muscle.maxStress))
@@ -145,14 +148,9 @@ void validateModel(SolverModel& model, const std::string& source) {
       fail(fmt::format("elasticAnchors/stiffness of node {} is {}: must be finite and positive", n, stiffness));
     if (stiffness > 0 && kind == NodeKindCode::Rigid) fail(fmt::format("node {} is rigid and elastically anchored", n));
   }
-  for (const SlidingSurfaceGrid& grid : model.slidingSurfaces) {
-    for (int axis = 0; axis < 3; ++axis) {
-      if (grid.counts[axis] < 2) fail(fmt::format("sliding surface '{}' needs at least 2 samples per axis", grid.name));
-      if (!(grid.spacing[axis] > 0)) fail(fmt::format("sliding surface '{}' has a non-positive spacing", grid.name));
-    }
-    const std::size_t expected = std::size_t(grid.counts[0]) * grid.counts[1] * grid.counts[2];
-    if (grid.values.size() != expected)
-      fail(fmt::format("sliding surface '{}' has {} samples, expected {}", grid.name, grid.values.size(), expected));
+  for (const SlidingSurfaceField& field : model.slidingSurfaces) {
+    const std::string problem = slidingFieldProblem(field);
+    if (!problem.empty()) fail(fmt::format("sliding surface '{}' {}", field.name, problem));
   }
   for (const BoundSurface& surface : model.boundSurfaces) {
     if (surface.weights.size() != surface.element.size())
@@ -247,16 +245,21 @@ SolverModel readModel(const std::filesystem::path& path) {
   if (file.exists("slidingSurfaces/names")) {
     const auto names = file.readStrings("slidingSurfaces/names");
     for (std::size_t s = 0; s < names.size(); ++s) {
-      SlidingSurfaceGrid grid;
-      grid.name = names[s];
-      const std::string dataset = fmt::format("slidingSurfaces/{}/distance", s);
+      SlidingSurfaceField field;
+      field.name = names[s];
+      const std::string group = fmt::format("slidingSurfaces/{}", s), values = group + "/values";
+      field.brickOrigin = readRows<std::int32_t, 3>(file, group + "/brickOrigin");
       std::vector<std::uint64_t> shape;
-      grid.values = file.read<float>(dataset, &shape);
-      if (shape.size() != 3) throw Error(fmt::format("{}: '{}' must be a 3-D grid", source, dataset));
-      for (int axis = 0; axis < 3; ++axis) grid.counts[axis] = static_cast<std::int32_t>(shape[axis]);
-      grid.origin = threeDoubles(file.doubleAttribute(dataset, "origin"), source + ": " + dataset + " origin");
-      grid.spacing = threeDoubles(file.doubleAttribute(dataset, "spacing"), source + ": " + dataset + " spacing");
-      model.slidingSurfaces.push_back(std::move(grid));
+      field.values = file.read<float>(values, &shape);
+      if (shape.size() != 2 || shape[0] != field.brickOrigin.size() || shape[1] != std::uint64_t(kBrickSamples))
+        throw Error(fmt::format("{}: '{}' must hold {} samples for each of the {} rows of '{}/brickOrigin'", source,
+                                values, kBrickSamples, field.brickOrigin.size(), group));
+      field.origin = threeDoubles(file.doubleAttribute(values, "origin"), source + ": " + values + " origin");
+      field.spacing = threeDoubles(file.doubleAttribute(values, "spacing"), source + ": " + values + " spacing");
+      const auto background = file.doubleAttribute(values, "background");
+      if (background.size() != 1) throw Error(source + ": " + values + " background must have 1 value");
+      field.background = static_cast<float>(background[0]);
+      model.slidingSurfaces.push_back(std::move(field));
     }
   }
   if (file.exists("surfaces/names")) {
@@ -322,7 +325,6 @@ void writeModel(TableFile& file, const SolverModel& model) {
   }
 
   writeRows(file, "elements/nodes", model.elementNodes);
-  if (!model.elementIjk.empty()) writeRows(file, "elements/ijk", model.elementIjk);
   writeColumn(file, "elements/mu", model.mu);
   writeColumn(file, "elements/kappa", model.kappa);
   writeColumn(file, "elements/density", model.density);
@@ -355,13 +357,14 @@ void writeModel(TableFile& file, const SolverModel& model) {
   if (!model.slidingSurfaces.empty()) {
     std::vector<std::string> names;
     for (std::size_t s = 0; s < model.slidingSurfaces.size(); ++s) {
-      const SlidingSurfaceGrid& grid = model.slidingSurfaces[s];
-      names.push_back(grid.name);
-      const std::string dataset = fmt::format("slidingSurfaces/{}/distance", s);
-      file.write(dataset, grid.values,
-                 {std::uint64_t(grid.counts[0]), std::uint64_t(grid.counts[1]), std::uint64_t(grid.counts[2])}, true);
-      file.setAttribute(dataset, "origin", std::vector<double>(grid.origin.begin(), grid.origin.end()));
-      file.setAttribute(dataset, "spacing", std::vector<double>(grid.spacing.begin(), grid.spacing.end()));
+      const SlidingSurfaceField& field = model.slidingSurfaces[s];
+      names.push_back(field.name);
+      const std::string group = fmt::format("slidingSurfaces/{}", s), values = group + "/values";
+      writeRows(file, group + "/brickOrigin", field.brickOrigin);
+      file.write(values, field.values, {field.brickOrigin.size(), std::uint64_t(kBrickSamples)}, true);
+      file.setAttribute(values, "origin", std::vector<double>(field.origin.begin(), field.origin.end()));
+      file.setAttribute(values, "spacing", std::vector<double>(field.spacing.begin(), field.spacing.end()));
+      file.setAttribute(values, "background", std::vector<double>{double(field.background)});
     }
     file.writeStrings("slidingSurfaces/names", names);
   }

@@ -31,14 +31,18 @@ struct ElementFibre {
   std::array<double, 3> direction{1, 0, 0};  ///< unit fibre direction, reference configuration
 };
 
-/// A signed-distance field of a sliding surface, densely sampled: sample (i, j, k) sits at
-/// origin + (i, j, k) ∘ spacing, values stored k fastest.
-struct SlidingSurfaceGrid {
+/// A sliding surface's signed-distance field, stored sparsely as bricks of 8³ samples (docs/solver.md,
+/// "slidingSurfaces"): sample (i, j, k) sits at origin + (i, j, k) ∘ spacing; brick b holds the samples
+/// brickOrigin[b] + (x, y, z), x, y, z in [0, 8), at values[b · 512 + (x · 8 + y) · 8 + z]. Every sample
+/// in no brick reads `background`.
+struct SlidingSurfaceField {
   std::string name;
-  std::array<double, 3> origin{0, 0, 0};
-  std::array<double, 3> spacing{1, 1, 1};
-  std::array<std::int32_t, 3> counts{0, 0, 0};
-  std::vector<float> values;  ///< mm, negative inside
+  std::array<double, 3> origin{0, 0, 0};   ///< mm, the position of sample (0, 0, 0)
+  std::array<double, 3> spacing{1, 1, 1};  ///< mm
+  float background = 0;                    ///< mm
+  /// B sample indices, each a multiple of 8 on every axis, in ascending (x, y, z) order
+  std::vector<std::array<std::int32_t, 3>> brickOrigin;
+  std::vector<float> values;  ///< B × 512, mm, negative inside
 };
 
 /// A visual surface bound to the elements (paper eq. 6): vertex v follows element element[v] with
@@ -71,7 +75,7 @@ struct SolverModel {
   std::vector<std::string> loadGroupNames;
   std::vector<std::int32_t> slidingSurface;  ///< N; sliding nodes: surface index, others −1
   std::vector<double> slidingDistance;       ///< N; sliding nodes: signed distance to keep, mm
-  std::vector<SlidingSurfaceGrid> slidingSurfaces;
+  std::vector<SlidingSurfaceField> slidingSurfaces;
   /// N, or empty for none: the spring of an elastic anchor that pulls the node back to its rest
   /// position, N/mm (0 where none holds it); not on rigid nodes
   std::vector<double> elasticAnchorStiffness;

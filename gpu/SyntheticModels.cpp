@@ -3,8 +3,10 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
+#include "hexflesh/solver/DistanceField.h"
 #include "hexflesh/solver/ElementKernel.h"
 
 namespace hexflesh::solver {
@@ -67,21 +69,36 @@ std::int32_t findNode(const SolverModel& model, std::int32_t i, std::int32_t j, 
   return -1;
 }
 
-SlidingSurfaceGrid sampleDistanceField(const std::string& name, const std::array<double, 3>& origin,
-                                       const std::array<double, 3>& spacing, const std::array<std::int32_t, 3>& counts,
-                                       const std::function<double(double, double, double)>& distance) {
-  SlidingSurfaceGrid grid;
-  grid.name = name;
-  grid.origin = origin;
-  grid.spacing = spacing;
-  grid.counts = counts;
-  grid.values.reserve(std::size_t(counts[0]) * counts[1] * counts[2]);
-  for (std::int32_t i = 0; i < counts[0]; ++i)
-    for (std::int32_t j = 0; j < counts[1]; ++j)
-      for (std::int32_t k = 0; k < counts[2]; ++k)
-        grid.values.push_back(static_cast<float>(
-            distance(origin[0] + i * spacing[0], origin[1] + j * spacing[1], origin[2] + k * spacing[2])));
-  return grid;
+SlidingSurfaceField sampleDistanceField(const std::string& name, const std::array<double, 3>& origin,
+                                        const std::array<double, 3>& spacing, const std::array<std::int32_t, 3>& counts,
+                                        const std::function<double(double, double, double)>& distance, double band) {
+  SlidingSurfaceField field;
+  field.name = name;
+  field.origin = origin;
+  field.spacing = spacing;
+  field.background = std::isfinite(band) ? static_cast<float>(band) : 0.0f;
+  std::array<std::int32_t, 3> bricks{};
+  for (int axis = 0; axis < 3; ++axis) bricks[axis] = (counts[axis] + kBrickEdge - 1) / kBrickEdge;
+  std::vector<float> samples(kBrickSamples);
+  for (std::int32_t bx = 0; bx < bricks[0]; ++bx)
+    for (std::int32_t by = 0; by < bricks[1]; ++by)
+      for (std::int32_t bz = 0; bz < bricks[2]; ++bz) {
+        const std::array<std::int32_t, 3> first{bx * kBrickEdge, by * kBrickEdge, bz * kBrickEdge};
+        bool inBand = false;
+        for (int x = 0; x < kBrickEdge; ++x)
+          for (int y = 0; y < kBrickEdge; ++y)
+            for (int z = 0; z < kBrickEdge; ++z) {
+              const double value = distance(origin[0] + (first[0] + x) * spacing[0],
+                                            origin[1] + (first[1] + y) * spacing[1],
+                                            origin[2] + (first[2] + z) * spacing[2]);
+              inBand = inBand || std::abs(value) <= band;
+              samples[(x * kBrickEdge + y) * kBrickEdge + z] = static_cast<float>(value);
+            }
+        if (!inBand) continue;
+        field.brickOrigin.push_back(first);
+        field.values.insert(field.values.end(), samples.begin(), samples.end());
+      }
+  return field;
 }
 
 SolverModel makeSkinBlockModel(const std::array<std::int32_t, 3>& voxels, double voxelSize) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "hexflesh/solver/SolverModel.h"
@@ -30,10 +31,14 @@ SolverModel makeBoxModel(const BoxModelOptions& options);
 /// Index of the node at grid position ijk of a model, or −1.
 std::int32_t findNode(const SolverModel& model, std::int32_t i, std::int32_t j, std::int32_t k);
 
-/// Samples `distance(x, y, z)` (mm) on a dense grid.
-SlidingSurfaceGrid sampleDistanceField(const std::string& name, const std::array<double, 3>& origin,
-                                       const std::array<double, 3>& spacing, const std::array<std::int32_t, 3>& counts,
-                                       const std::function<double(double, double, double)>& distance);
+/// Samples `distance(x, y, z)` (mm) into a sparse field (SlidingSurfaceField): sample (i, j, k) at
+/// origin + (i, j, k) ∘ spacing, over the bricks that cover at least `counts` samples from (0, 0, 0)
+/// (so up to 7 more per axis), keeping only the bricks with some sample within `band` of the surface;
+/// samples outside them read `band` (every brick kept, background 0, when `band` is infinite).
+SlidingSurfaceField sampleDistanceField(const std::string& name, const std::array<double, 3>& origin,
+                                        const std::array<double, 3>& spacing, const std::array<std::int32_t, 3>& counts,
+                                        const std::function<double(double, double, double)>& distance,
+                                        double band = std::numeric_limits<double>::infinity());
 
 /// The skin block: `voxels` (default 120 x 120 x 9 = 129,600) voxels of `voxelSize` mm in three layers
 /// from the bottom (muscle, hypodermis, dermis; paper Table 1, ν = 0.49), one muscle "muscle" filling

@@ -7,13 +7,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexflesh/assemble/SampleSlidingSurface.h"
+#include "hexflesh/assemble/ReadSlidingField.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/inputs/BindInputs.h"
 #include "hexflesh/inputs/BoundaryInputs.h"
 #include "hexflesh/inputs/LayersInputs.h"
 #include "hexflesh/inputs/VoxeliseInputs.h"
-#include "hexflesh/solver/DistanceGrid.h"
+#include "hexflesh/solver/SlidingFieldTable.h"
 #include "hexflesh/tables/BindingTable.h"
 #include "hexflesh/tables/BoundaryTable.h"
 #include "hexflesh/tables/ElementsTable.h"
@@ -84,15 +84,14 @@ void takeLayerMaterials(MaterialsTable table, AssembledModel& model) {
 
 void takeFibres(const FibresTable& table, std::size_t elements, AssembledModel& model) {
   const std::size_t u = table.muscles.size();
-  model.muscleWeights.assign(elements * u, 0.0);
-  model.fibreDirection.assign(elements * 3, 0.0);
+  model.fibreDirection.assign(elements * 3, 0.0f);
   std::vector<solver::ElementFibre>& fibres = model.solver.fibres;
   for (std::size_t m = 0; m < u; ++m) {
     const MuscleFibres& muscle = table.muscles[m].fibres;
     model.solver.muscles.push_back({table.muscles[m].muscle.name, table.muscles[m].muscle.maxActiveStress});
     for (std::size_t k = 0; k < muscle.element.size(); ++k) {
       const std::size_t e = std::size_t(muscle.element[k]);
-      model.muscleWeights[e * u + m] = muscle.weight[k];
+      model.musclePairs.push_back({std::int32_t(e), std::int32_t(m), muscle.weight[k], {}});
       // A pair without a direction (fibres.h5 source 2) can pull along nothing: it stays passive.
       if (muscle.source[k] == FibreSource::None) {
         ++model.fibresWithoutDirection;
@@ -104,30 +103,30 @@ void takeFibres(const FibresTable& table, std::size_t elements, AssembledModel& 
   }
   std::stable_sort(fibres.begin(), fibres.end(),
                    [](const solver::ElementFibre& a, const solver::ElementFibre& b) { return a.element < b.element; });
-  // The display direction is that of the heaviest muscle with a direction; pairs are in element order,
-  // muscles ascending within an element, so the first of equal weights wins.
-  std::vector<double> best(elements, -1.0);
-  for (const solver::ElementFibre& fibre : fibres) {
-    const std::size_t e = std::size_t(fibre.element);
-    if (fibre.weight > best[e]) {
-      best[e] = fibre.weight;
-      std::copy(fibre.direction.begin(), fibre.direction.end(), &model.fibreDirection[e * 3]);
+  std::stable_sort(model.musclePairs.begin(), model.musclePairs.end(),
+                   [](const solver::ElementFibre& a, const solver::ElementFibre& b) { return a.element < b.element; });
+  // The display's dominant muscle and direction are those of the heaviest muscle (the heaviest with a
+  // direction); pairs are in element order, muscles ascending within an element, so the first of
+  // equal weights wins.
+  model.dominantMuscle.assign(elements, -1);
+  model.muscleShare.assign(elements, 0.0f);
+  std::vector<double> heaviest(elements, -1.0);
+  for (const solver::ElementFibre& pair : model.musclePairs) {
+    const std::size_t e = std::size_t(pair.element);
+    model.muscleShare[e] += float(pair.weight);
+    if (pair.weight > heaviest[e]) {
+      heaviest[e] = pair.weight;
+      model.dominantMuscle[e] = pair.muscle;
     }
   }
-}
-
-/// The sliding field's trilinear value at `position` (mm), as the solver interpolates it.
-double fieldDistanceAt(const solver::SlidingSurfaceGrid& grid, const std::array<double, 3>& position) {
-  solver::DistanceGridView view;
-  solver::Vec3 point;
-  for (int axis = 0; axis < 3; ++axis) {
-    view.origin[axis] = static_cast<float>(grid.origin[axis]);
-    view.spacing[axis] = static_cast<float>(grid.spacing[axis]);
-    view.counts[axis] = grid.counts[axis];
-    point[axis] = static_cast<float>(position[axis]);
+  std::fill(heaviest.begin(), heaviest.end(), -1.0);
+  for (const solver::ElementFibre& fibre : fibres) {
+    const std::size_t e = std::size_t(fibre.element);
+    if (fibre.weight > heaviest[e]) {
+      heaviest[e] = fibre.weight;
+      for (int a = 0; a < 3; ++a) model.fibreDirection[e * 3 + a] = float(fibre.direction[a]);
+    }
   }
-  view.values = grid.values.data();
-  return solver::sampleDistance(view, point, nullptr);
 }
 
 void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& table, const AssembleOptions& options,
@@ -169,17 +168,19 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
   const auto& size = s.frame.voxelSize;
   const double edge = std::min({size[0], size[1], size[2]});
   for (std::size_t i = 0; i < slidingPoints.size(); ++i)
-    s.slidingSurfaces.push_back(sampleSlidingSurface(folder / (slidingNames[i] + ".sdf.vdb"), model.keys.boundary,
-                                                     slidingNames[i], slidingPoints[i], options.slidingSpacing * edge,
-                                                     options.slidingMargin * edge));
+    s.slidingSurfaces.push_back(readSlidingField(folder / (slidingNames[i] + ".sdf.vdb"), model.keys.boundary,
+                                                 slidingNames[i], slidingPoints[i], options.slidingMargin * edge));
   // Each sliding node keeps the distance the solver's interpolated field gives at its rest position,
   // not the exact one of boundary.h5: where the field's interpolation errs (near a curved surface's
   // kinks, by up to a fifth of a millimetre on the face-scale skull) the exact value would make the
   // first step pull the node onto another level set, which tears the thin elements around it.
+  std::vector<solver::SlidingFieldTable> tables;
+  for (const solver::SlidingSurfaceField& field : s.slidingSurfaces) tables.push_back(buildSlidingFieldTable(field));
   for (std::size_t n = 0; n < nodes; ++n)
-    if (s.slidingSurface[n] >= 0)
-      s.slidingDistance[n] =
-          fieldDistanceAt(s.slidingSurfaces[std::size_t(s.slidingSurface[n])], model.nodePosition[n]);
+    if (s.slidingSurface[n] >= 0) {
+      const std::size_t surface = std::size_t(s.slidingSurface[n]);
+      s.slidingDistance[n] = restDistance(s.slidingSurfaces[surface], tables[surface], model.nodePosition[n]);
+    }
 }
 
 void takeBindings(const ModelDescription& description, const std::filesystem::path& folder, AssembledModel& model) {
@@ -217,8 +218,6 @@ void takeBindings(const ModelDescription& description, const std::filesystem::pa
 
 void AssembleOptions::check() const {
   if (!(fibresTolerance > 0)) throw Error(fmt::format("--fibres-tolerance must be > 0 (mm), not {}", fibresTolerance));
-  if (!(slidingSpacing > 0 && slidingSpacing <= 1))
-    throw Error(fmt::format("--sliding-spacing must be in (0, 1] voxel edges, not {}", slidingSpacing));
   if (!(slidingMargin >= 1 && slidingMargin <= 4))
     throw Error(fmt::format("--sliding-margin must be in [1, 4] voxel edges, not {}", slidingMargin));
   for (double g : gravity)
@@ -294,9 +293,11 @@ void writeAssembledModel(const std::filesystem::path& path, const AssembledModel
   for (const auto& [name, key] : keys) file.setAttribute("/", name, *key);
   file.setAttribute("/", "parameters", parametersJson);
 
-  const std::uint64_t e = s.elementCount(), n = s.nodeCount(), m = model.materialNames.size(), u = s.muscles.size();
-  file.write("display/nodes/position", model.nodePosition.front().data(), n * 3, {n, 3});
-  file.write("display/nodes/restriction", model.nodeRestriction, {n});
+  // Display data: float32 (what a viewer draws needs no more), deflated, nothing the grid indices
+  // already give (node positions), muscle weights as the sparse pairs they are.
+  const std::uint64_t e = s.elementCount(), n = s.nodeCount(), m = model.materialNames.size();
+  const bool compress = true;
+  file.write("display/nodes/restriction", model.nodeRestriction, {n}, compress);
   file.writeStrings("display/restrictions/names", model.restrictionNames);
   file.writeStrings("display/materials/names", model.materialNames);
   file.write("display/materials/shear_modulus", model.materialMu, {m});
@@ -304,12 +305,25 @@ void writeAssembledModel(const std::filesystem::path& path, const AssembledModel
   file.write("display/materials/density", model.materialDensity, {m});
   file.writeStrings("display/layers/names", model.layerNames);
   file.write("display/layers/material", model.layerMaterial, {model.layerMaterial.size()});
-  file.write("display/elements/material_weights", model.materialWeights, {e, m});
-  file.write("display/elements/dominant_material", model.dominantMaterial, {e});
-  file.write("display/elements/epidermis_type", model.epidermisType, {e});
-  if (u > 0) {
-    file.write("display/elements/muscle_weights", model.muscleWeights, {e, u});
-    file.write("display/elements/fibre_direction", model.fibreDirection, {e, 3});
+  const std::vector<float> materialWeights(model.materialWeights.begin(), model.materialWeights.end());
+  file.write("display/elements/material_weights", materialWeights, {e, m}, compress);
+  file.write("display/elements/dominant_material", model.dominantMaterial, {e}, compress);
+  file.write("display/elements/epidermis_type", model.epidermisType, {e}, compress);
+  if (!s.muscles.empty()) {
+    std::vector<std::int32_t> element, muscle;
+    std::vector<float> weight;
+    for (const solver::ElementFibre& pair : model.musclePairs) {
+      element.push_back(pair.element);
+      muscle.push_back(pair.muscle);
+      weight.push_back(float(pair.weight));
+    }
+    const std::uint64_t pairs = model.musclePairs.size();
+    file.write("display/muscles/element", element, {pairs}, compress);
+    file.write("display/muscles/muscle", muscle, {pairs}, compress);
+    file.write("display/muscles/weight", weight, {pairs}, compress);
+    file.write("display/elements/dominant_muscle", model.dominantMuscle, {e}, compress);
+    file.write("display/elements/muscle_weight", model.muscleShare, {e}, compress);
+    file.write("display/elements/fibre_direction", model.fibreDirection, {e, 3}, compress);
   }
   file.close();
 }

@@ -17,13 +17,10 @@ namespace hexflesh {
 /// The parameters of assembling.
 struct AssembleOptions {
   double fibresTolerance = kDefaultFibresTolerance;  ///< mm, the --tolerance fibres.h5 was made with
-  /// Sliding-surface sample spacing, in smallest voxel edges: half an edge keeps a sliding node within
-  /// 1e-4 mm of a surface of 80 mm radius or more (error spacing² / (8 radius), docs/solver.md) at an
-  /// eighth of the samples of a quarter edge, which the dense box of a curved skull needs.
-  double slidingSpacing = 0.5;
-  /// Margin of the sampled box around the sliding nodes, in smallest voxel edges. The boundary stage's
-  /// band reaches |voxel size| + 4 edges from the surface and its sliding nodes lie within |voxel size|
-  /// of it, so up to 4 edges every sample reads an exact distance.
+  /// Margin around the sliding nodes within which the level set's leaves are kept, in smallest voxel
+  /// edges (whole leaves of 8 edges are kept, so the field reaches at least this far). The boundary
+  /// stage's band reaches |voxel size| + 4 edges from the surface and its sliding nodes lie within
+  /// |voxel size| of it, so up to 4 edges every sample reads an exact distance.
   double slidingMargin = 3;
   std::array<double, 3> gravity{0, 0, -9.81e-3};  ///< mm/ms², the gravity of model.inp's step
 
@@ -52,8 +49,12 @@ struct AssembledModel {
   std::vector<std::string> layerNames;         ///< layers of the `layers:` section
   std::vector<std::int32_t> layerMaterial;     ///< their material columns
   std::vector<std::uint8_t> epidermisType;     ///< E, 0 none, 1, 3 (docs/model-format.md); 0 without layers
-  std::vector<double> muscleWeights;           ///< E × U, 0 where a muscle owns nothing of the element
-  std::vector<double> fibreDirection;          ///< E × 3, the direction of the element's heaviest muscle, else 0
+  /// every (element, muscle) pair of fibres.h5 with its weight, by element, muscles ascending within
+  /// one; also the pairs the solver leaves passive (no direction); `direction` unused
+  std::vector<solver::ElementFibre> musclePairs;
+  std::vector<std::int32_t> dominantMuscle;    ///< E, the element's heaviest muscle (first of ties), −1 for none
+  std::vector<float> muscleShare;              ///< E, the sum of the element's muscle weights
+  std::vector<float> fibreDirection;           ///< E × 3, the direction of the element's heaviest muscle, else 0
   std::vector<std::string> restrictionNames;   ///< boundary.h5's restricting surfaces
   std::vector<std::int32_t> nodeRestriction;   ///< N, the surface restricting each node, or −1
   std::int64_t fibresWithoutDirection = 0;     ///< (element, muscle) pairs left passive: no direction found

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "hexflesh/util/Error.h"
@@ -53,17 +54,40 @@ std::string attribute(const std::string& h5, const std::string& name, const char
                      escaped(name), type, centre, dataItem(h5, d, "        "));
 }
 
+/// Column `column` of a rows × columns table, as an XDMF hyperslab data item.
+std::string columnItem(const std::string& h5, const Dataset& table, std::uint64_t rows, std::uint64_t column,
+                       const char* indent) {
+  return fmt::format(
+      "{0}<DataItem ItemType=\"HyperSlab\" Dimensions=\"{1} 1\" Type=\"HyperSlab\">\n"
+      "{0}  <DataItem Dimensions=\"3 2\" Format=\"XML\">0 {2} 1 1 {1} 1</DataItem>\n"
+      "{3}"
+      "{0}</DataItem>\n",
+      indent, rows, column, dataItem(h5, table, (std::string(indent) + "  ").c_str()));
+}
+
 /// Column `column` of a rows × columns table, as a scalar cell attribute.
 std::string columnAttribute(const std::string& h5, const std::string& name, const Dataset& table, std::uint64_t rows,
                             std::uint64_t column) {
-  return fmt::format(
-      "      <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-      "        <DataItem ItemType=\"HyperSlab\" Dimensions=\"{} 1\" Type=\"HyperSlab\">\n"
-      "          <DataItem Dimensions=\"3 2\" Format=\"XML\">0 {} 1 1 {} 1</DataItem>\n"
-      "{}"
-      "        </DataItem>\n"
-      "      </Attribute>\n",
-      escaped(name), rows, column, rows, dataItem(h5, table, "          "));
+  return fmt::format("      <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Cell\">\n{}      </Attribute>\n",
+                     escaped(name), columnItem(h5, table, rows, column, "        "));
+}
+
+/// The node positions, which model.h5 does not store: per axis a, origin_a + ijk_a · voxelSize_a,
+/// an XDMF function of the columns of /nodes/ijk. The indices are declared Float 8 (HDF5 converts the
+/// stored int32 as it reads): ParaView's XDMF Reader evaluates a function in its operand's type, and
+/// in integers 0.5 · ijk would be truncated.
+std::string nodePositions(const std::string& h5, const solver::SolverModel& s) {
+  const std::uint64_t n = s.nodeCount();
+  const Dataset ijk{"/nodes/ijk", fmt::format("{} 3", n), "Float", 8};
+  std::string items;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double origin = s.frame.origin[axis];
+    items += fmt::format(
+        "        <DataItem ItemType=\"Function\" Function=\"$0 * {} {} {}\" Dimensions=\"{}\">\n{}        </DataItem>\n",
+        s.frame.voxelSize[axis], origin < 0 ? '-' : '+', std::abs(origin), n,
+        columnItem(h5, ijk, n, std::uint64_t(axis), "          "));
+  }
+  return "      <Geometry GeometryType=\"X_Y_Z\">\n" + items + "      </Geometry>\n";
 }
 
 }  // namespace
@@ -80,9 +104,8 @@ void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name
       " -->\n<Xdmf Version=\"3.0\">\n  <Domain>\n    <Grid Name=\"hexflesh model\" GridType=\"Uniform\">\n";
   xml += fmt::format("      <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"{}\">\n", e);
   xml += dataItem(h5, {"/elements/nodes", table(e, 8), "Int", 4}, "        ");
-  xml += "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
-  xml += dataItem(h5, {"/display/nodes/position", table(n, 3), "Float", 8}, "        ");
-  xml += "      </Geometry>\n";
+  xml += "      </Topology>\n";
+  xml += nodePositions(h5, s);
 
   xml += attribute(h5, "mu", "Scalar", "Cell", {"/elements/mu", rows(e), "Float", 8});
   xml += attribute(h5, "kappa", "Scalar", "Cell", {"/elements/kappa", rows(e), "Float", 8});
@@ -90,18 +113,17 @@ void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name
   xml +=
       attribute(h5, "dominant_material", "Scalar", "Cell", {"/display/elements/dominant_material", rows(e), "Int", 4});
   xml += attribute(h5, "epidermis_type", "Scalar", "Cell", {"/display/elements/epidermis_type", rows(e), "UChar", 1});
-  const Dataset materialWeights{"/display/elements/material_weights", table(e, m), "Float", 8};
+  const Dataset materialWeights{"/display/elements/material_weights", table(e, m), "Float", 4};
   for (std::uint64_t c = 0; c < m; ++c)
     xml += columnAttribute(h5, "material_weight:" + model.materialNames[c], materialWeights, e, c);
   for (std::size_t l = 0; l < model.layerNames.size(); ++l)
     xml += columnAttribute(h5, "layer_weight:" + model.layerNames[l], materialWeights, e,
                            std::uint64_t(model.layerMaterial[l]));
   if (u > 0) {
-    const Dataset muscleWeights{"/display/elements/muscle_weights", table(e, u), "Float", 8};
-    for (std::uint64_t k = 0; k < u; ++k)
-      xml += columnAttribute(h5, "muscle_weight:" + s.muscles[k].name, muscleWeights, e, k);
+    xml += attribute(h5, "dominant_muscle", "Scalar", "Cell", {"/display/elements/dominant_muscle", rows(e), "Int", 4});
+    xml += attribute(h5, "muscle_weight", "Scalar", "Cell", {"/display/elements/muscle_weight", rows(e), "Float", 4});
     xml += attribute(h5, "fibre_direction", "Vector", "Cell",
-                     {"/display/elements/fibre_direction", table(e, 3), "Float", 8});
+                     {"/display/elements/fibre_direction", table(e, 3), "Float", 4});
   }
 
   xml += attribute(h5, "node_kind", "Scalar", "Node", {"/nodes/kind", rows(n), "UChar", 1});

@@ -36,7 +36,6 @@ struct AssembleStageOptions : StageOptions {
 
 nlohmann::json parameters(const AssembleOptions& options) {
   return {{"fibres_tolerance_mm", options.fibresTolerance},
-          {"sliding_spacing_voxels", options.slidingSpacing},
           {"sliding_margin_voxels", options.slidingMargin},
           {"gravity_mm_per_ms2", options.gravity}};
 }
@@ -156,9 +155,8 @@ int main(int argc, char** argv) {
   auto& a = options.assemble;
   app.add_option("--fibres-tolerance", a.fibresTolerance, "the --tolerance hexflesh-fibres ran with, mm")
       ->capture_default_str();
-  app.add_option("--sliding-spacing", a.slidingSpacing, "sliding-surface sample spacing, in smallest voxel edges")
-      ->capture_default_str();
-  app.add_option("--sliding-margin", a.slidingMargin, "sampled margin around the sliding nodes, in voxel edges")
+  app.add_option("--sliding-margin", a.slidingMargin,
+                 "margin around the sliding nodes within which their surface's distance field is kept, in voxel edges")
       ->capture_default_str();
   app.add_option("--gravity", a.gravity, "gravity of model.inp's step, mm/ms^2 (x y z)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -219,12 +219,8 @@ ReportInputs readReportInputs(const fs::path& work) {
   if (!modelFile.exists("display/elements/dominant_material"))
     throw Error(fmt::format("{}: no display/ datasets (not written by hexflesh-assemble); run hexflesh-assemble",
                             modelPath.string()));
-  const std::vector<double> positions = modelFile.read<double>("display/nodes/position");
-  if (positions.size() != 3 * n)
-    throw Error(fmt::format("{}: display/nodes/position is not {} × 3", modelPath.string(), n));
   inputs.nodePositions.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    inputs.nodePositions[i] = {positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]};
+  for (std::size_t i = 0; i < n; ++i) inputs.nodePositions[i] = inputs.model.nodePosition(i);
   const std::vector<std::string> materialNames = modelFile.readStrings("display/materials/names");
   const std::vector<std::int32_t> dominant = modelFile.read<std::int32_t>("display/elements/dominant_material");
   if (dominant.size() != e)
@@ -274,7 +270,8 @@ ReportInputs readReportInputs(const fs::path& work) {
                                 epidermis));
       epidermisColumn = static_cast<std::int32_t>(it - materialNames.begin());
     }
-    const std::vector<double> materialWeights = modelFile.read<double>("display/elements/material_weights");
+    const std::vector<float> storedWeights = modelFile.read<float>("display/elements/material_weights");
+    const std::vector<double> materialWeights(storedWeights.begin(), storedWeights.end());
     if (materialWeights.size() != e * materialNames.size())
       throw Error(fmt::format("{}: display/elements/material_weights is not {} × {}", modelPath.string(), e,
                               materialNames.size()));

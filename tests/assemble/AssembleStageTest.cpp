@@ -12,9 +12,13 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
 #include <sstream>
 
 #include "Scratch.h"
@@ -22,7 +26,10 @@
 #include "hexflesh/hdf5/GridFrameFile.h"
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/solver/SlidingFieldTable.h"
+#include "hexflesh/solver/Solver.h"
 #include "hexflesh/solver/SolverModel.h"
+#include "hexflesh/solver/SyntheticModels.h"
 #include "hexflesh/tables/BindingTable.h"
 #include "hexflesh/tables/ElementsTable.h"
 #include "solver/SolverTestSupport.h"
@@ -78,14 +85,92 @@ std::array<double, 3> restPosition(const GridFrame& frame, const std::array<std:
           frame.origin[2] + ijk[2] * frame.voxelSize[2]};
 }
 
-/// The field's trilinear value at `p` (solver::testing::fieldValue), which must lie inside the sampled box.
-double interpolate(const solver::SlidingSurfaceGrid& field, const std::array<double, 3>& p) {
-  for (int a = 0; a < 3; ++a) {
-    const double x = (p[a] - field.origin[a]) / field.spacing[a];
-    EXPECT_GE(x, 0.0);
-    EXPECT_LE(x, field.counts[a] - 1.0);
+/// The field's trilinear value at `p` (solver::testing::fieldValue), whose eight samples must all be
+/// stored (none the background of a missing brick).
+double interpolate(const solver::SlidingSurfaceField& field, const std::array<double, 3>& p) {
+  std::array<std::int32_t, 3> cell{};
+  for (int a = 0; a < 3; ++a) cell[a] = std::int32_t(std::floor((p[a] - field.origin[a]) / field.spacing[a]));
+  for (int c = 0; c < 8; ++c) {
+    const std::array<std::int32_t, 3> sample{cell[0] + (c & 1), cell[1] + ((c >> 1) & 1), cell[2] + ((c >> 2) & 1)};
+    const auto brick = [&](int a) { return sample[a] - ((sample[a] % 8) + 8) % 8; };
+    EXPECT_NE(std::find(field.brickOrigin.begin(), field.brickOrigin.end(),
+                        std::array<std::int32_t, 3>{brick(0), brick(1), brick(2)}),
+              field.brickOrigin.end())
+        << "sample " << sample[0] << " " << sample[1] << " " << sample[2] << " around " << p[0] << " " << p[1] << " "
+        << p[2] << " is in no brick";
   }
   return solver::testing::fieldValue(field, p);
+}
+
+/// The `distance` grid of a boundary stage's level set.
+openvdb::FloatGrid::Ptr readLevelSet(const std::filesystem::path& path) {
+  openvdb::initialize();
+  openvdb::io::File file(path.string());
+  file.open();
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("distance"));
+  file.close();
+  return grid;
+}
+
+/// `model` with the sliding field of model.h5's format version 2: the level set at `vdb` resampled
+/// trilinearly by OpenVDB at half a voxel edge over the sliding nodes' bounds grown by 3 edges, every
+/// sample stored; each sliding node keeping that field's value at its rest position.
+solver::SolverModel withDenseSlidingField(solver::SolverModel model, const std::filesystem::path& vdb) {
+  const openvdb::FloatGrid::Ptr grid = readLevelSet(vdb);
+  const double edge = model.frame.voxelSize[0], spacing = edge / 2, margin = 3 * edge;
+  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t n = 0; n < model.nodeCount(); ++n)
+    if (model.nodeKind[n] == solver::NodeKindCode::Sliding)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], model.nodePosition(n)[a]);
+        hi[a] = std::max(hi[a], model.nodePosition(n)[a]);
+      }
+  std::array<double, 3> origin{};
+  std::array<std::int32_t, 3> counts{};
+  for (int a = 0; a < 3; ++a) {
+    origin[a] = lo[a] - margin;
+    counts[a] = std::max(2, int(std::ceil((hi[a] + margin - origin[a]) / spacing - 1e-9)) + 1);
+  }
+  const openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sampler(*grid);
+  const std::string name = model.slidingSurfaces.at(0).name;
+  model.slidingSurfaces = {solver::sampleDistanceField(name, origin, {spacing, spacing, spacing}, counts,
+                                                       [&](double x, double y, double z) {
+                                                         return double(sampler.wsSample(openvdb::Vec3d(x, y, z)));
+                                                       })};
+  const solver::SlidingFieldTable table = solver::buildSlidingFieldTable(model.slidingSurfaces[0]);
+  for (std::size_t n = 0; n < model.nodeCount(); ++n)
+    if (model.nodeKind[n] == solver::NodeKindCode::Sliding)
+      model.slidingDistance[n] = solver::restDistance(model.slidingSurfaces[0], table, model.nodePosition(n));
+  return model;
+}
+
+/// Runs 1,000 steps of `scenario` on `sparse` and on `dense` (the same model but for its sliding field)
+/// on the CPU and expects every sliding node within 1e-5 mm of where the other puts it, after sliding
+/// at least `minSlide` mm along its surface somewhere.
+void expectSameSlidingPositions(const solver::SolverModel& sparse, const solver::SolverModel& dense,
+                                const solver::Scenario& scenario, double minSlide) {
+  solver::Solver a(sparse, scenario, solver::BackendKind::Cpu), b(dense, scenario, solver::BackendKind::Cpu);
+  a.advance(1000);
+  b.advance(1000);
+  const auto ua = a.displacements(), ub = b.displacements();
+  double largest = 0, slide = 0;
+  std::int64_t sliding = 0;
+  for (std::size_t n = 0; n < sparse.nodeCount(); ++n) {
+    if (sparse.nodeKind[n] != solver::NodeKindCode::Sliding) continue;
+    ++sliding;
+    double gap = 0, moved = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      gap += (double(ua[n][axis]) - ub[n][axis]) * (double(ua[n][axis]) - ub[n][axis]);
+      moved += double(ua[n][axis]) * ua[n][axis];
+    }
+    largest = std::max(largest, std::sqrt(gap));
+    slide = std::max(slide, std::sqrt(moved));
+  }
+  EXPECT_GT(sliding, 500);
+  EXPECT_GT(slide, minSlide) << "the sliding nodes should have moved";
+  EXPECT_LE(largest, 1e-5) << "sliding nodes apart after 1,000 steps; they moved up to " << slide << " mm";
+  std::cout << "[          ] " << sliding << " sliding nodes, moved up to " << slide << " mm, sparse and dense apart by "
+            << largest << " mm\n";
 }
 
 /// The skin block through every earlier stage once.
@@ -164,27 +249,44 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
   }
   EXPECT_EQ(rigid, 121 * 4 * 10 - 4 * 10);  // the four side faces, 10 node layers
   EXPECT_GT(sliding, 100 * 100);            // the bottom face under the skull's top
-  // The skull's top face z = −0.2 is a plane over the whole sampled box, whose distance trilinear
-  // interpolation reproduces (to float precision); the box covers the sliding nodes and 3 voxels more.
-  const solver::SlidingSurfaceGrid& skull = model.slidingSurfaces[0];
-  EXPECT_DOUBLE_EQ(skull.spacing[0], 0.25);
-  EXPECT_LE(skull.origin[2], -1.5 + 1e-12);
-  EXPECT_GE(skull.origin[2] + (skull.counts[2] - 1) * skull.spacing[2], 1.5 - 1e-12);
+  // The field's samples are boundary.h5's level-set voxels (centres at origin + (i + ½) h, h = 0.5 mm),
+  // each the exact distance to the skull's top face z = −0.2, or the band's background where the level
+  // set has no value; samples within 1.5 mm of the sliding nodes' bounds and of the plane all have one.
+  const solver::SlidingSurfaceField& skull = model.slidingSurfaces[0];
+  EXPECT_DOUBLE_EQ(skull.spacing[0], 0.5);
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(skull.origin[a], model.frame.origin[a] + 0.25);
+  EXPECT_FLOAT_EQ(skull.background, float(std::sqrt(3.0) * 0.5 + 4 * 0.5));
+  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (std::size_t n = 0; n < model.nodeCount(); ++n)
-    if (kind[n] == 2) {
-      const auto p = model.nodePosition(n);
+    if (kind[n] == 2)
       for (int a = 0; a < 3; ++a) {
-        EXPECT_GE(p[a], skull.origin[a] + 3 * 0.5 - 1e-9);
-        EXPECT_LE(p[a], skull.origin[a] + (skull.counts[a] - 1) * skull.spacing[a] - 3 * 0.5 + 1e-9);
+        lo[a] = std::min(lo[a], model.nodePosition(n)[a]);
+        hi[a] = std::max(hi[a], model.nodePosition(n)[a]);
       }
-      EXPECT_NEAR(distance[n], p[2] - kSkullTop, 1e-6);  // the mesh's coordinates are read as floats
+  std::int64_t exactSamples = 0;
+  for (std::size_t b = 0; b < skull.brickOrigin.size(); ++b)
+    for (int v = 0; v < 512; ++v) {
+      const std::array<std::int32_t, 3> sample{skull.brickOrigin[b][0] + v / 64, skull.brickOrigin[b][1] + v / 8 % 8,
+                                               skull.brickOrigin[b][2] + v % 8};
+      std::array<double, 3> x{};
+      bool nearNodes = true;
+      for (int a = 0; a < 3; ++a) {
+        x[a] = skull.origin[a] + sample[a] * skull.spacing[a];
+        nearNodes = nearNodes && x[a] >= lo[a] - 1.5 && x[a] <= hi[a] + 1.5;
+      }
+      const float value = skull.values[b * 512 + std::size_t(v)];
+      if (nearNodes && std::abs(x[2] - kSkullTop) < 1.5) {
+        ASSERT_NEAR(value, x[2] - kSkullTop, 1e-5) << "sample " << sample[0] << " " << sample[1] << " " << sample[2];
+        ++exactSamples;
+      } else {  // farther: the distance to another face of the skull slab, or the background
+        ASSERT_LE(std::abs(value), skull.background) << "sample " << sample[0] << " " << sample[1] << " " << sample[2];
+      }
     }
-  for (std::int32_t i = 0; i < skull.counts[0]; i += 37)
-    for (std::int32_t j = 0; j < skull.counts[1]; j += 41)
-      for (std::int32_t k = 0; k < skull.counts[2]; ++k) {
-        const double z = skull.origin[2] + k * skull.spacing[2];
-        ASSERT_NEAR(skull.values[(std::size_t(i) * skull.counts[1] + j) * skull.counts[2] + k], z - kSkullTop, 1e-5);
-      }
+  EXPECT_GT(exactSamples, 100 * 100 * 6);  // six planes of samples under the sliding nodes
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    if (kind[n] != 2) continue;
+    EXPECT_NEAR(distance[n], model.nodePosition(n)[2] - kSkullTop, 1e-6);  // float mesh coordinates
+  }
 
   // Bindings: binding.h5's surfaces exactly.
   const Binding binding = readBinding(work / "binding.h5");
@@ -204,23 +306,27 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
   EXPECT_EQ(model.inputHash, h5.stringAttribute("/", "input_hash"));
   const auto manifest = nlohmann::json::parse(readText(work / "assemble.manifest.json"));
   EXPECT_EQ(manifest["key"], model.inputHash);
-  EXPECT_EQ(h5.read<double>("display/elements/material_weights"), materials.read<double>("elements/material_weights"));
+  const auto weights = materials.read<double>("elements/material_weights");
+  EXPECT_EQ(h5.read<float>("display/elements/material_weights"), std::vector<float>(weights.begin(), weights.end()));
 }
 
 TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
   const auto work = copyOfTables();
   ASSERT_EQ(runCommand(stageCommand("assemble", work)).exitCode, 0);
-  // An XML parser lists every data item: HDF ones as "hdf path dims type precision", hyperslabs as
-  // "slab dims start stride count" followed by their HDF item.
+  // An XML parser lists every data item: functions as "function expression dims", HDF ones as
+  // "hdf path dims type precision", hyperslabs as "slab dims start stride count" followed by their HDF item.
   const std::string script =
       "import sys, xml.etree.ElementTree as E\n"
       "root = E.parse(sys.argv[1]).getroot()\n"
       "grid = root.find('Domain/Grid')\n"
       "print('topology', grid.find('Topology').get('TopologyType'), grid.find('Topology').get('NumberOfElements'))\n"
+      "print('geometry', grid.find('Geometry').get('GeometryType'))\n"
       "for a in grid.iter('Attribute'): print('attribute', a.get('Center'), a.get('AttributeType'), "
       "a.get('Name').replace(' ', '_'))\n"
       "for d in grid.iter('DataItem'):\n"
-      "  if d.get('ItemType') == 'HyperSlab':\n"
+      "  if d.get('ItemType') == 'Function':\n"
+      "    print('function', d.get('Function').replace(' ', ''), d.get('Dimensions'))\n"
+      "  elif d.get('ItemType') == 'HyperSlab':\n"
       "    v = d.find('DataItem').text.split()\n"
       "    print('slab', d.get('Dimensions').replace(' ', 'x'), *v)\n"
       "  elif d.get('Format') == 'HDF':\n"
@@ -231,6 +337,7 @@ TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
   ASSERT_EQ(listing.exitCode, 0) << "python3 with xml.etree is needed to parse model.xdmf: " << listing.output;
 
   const TableFile h5(work / "model.h5", TableFile::Mode::Read);
+  const solver::SolverModel model = solver::readModel(work / "model.h5");
   const auto dims = [](const std::vector<std::uint64_t>& shape) {
     std::string out;
     for (const auto d : shape) out += (out.empty() ? "" : "x") + std::to_string(d);
@@ -238,8 +345,8 @@ TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
   };
   std::istringstream lines(listing.output);
   std::string word;
-  int hdf = 0, slabs = 0, cellAttributes = 0, pointAttributes = 0;
-  std::vector<std::uint64_t> slab;  // start column, columns of the table it selects from
+  int hdf = 0, slabs = 0, functions = 0, cellAttributes = 0, pointAttributes = 0;
+  std::vector<std::uint64_t> slab;  // rows, column of the table it selects from
   std::map<std::string, int> names;
   while (lines >> word) {
     if (word == "topology") {
@@ -247,20 +354,33 @@ TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
       lines >> type >> count;
       EXPECT_EQ(type, "Hexahedron");
       EXPECT_EQ(count, "129600");
+    } else if (word == "geometry") {
+      std::string type;
+      lines >> type;
+      EXPECT_EQ(type, "X_Y_Z");
     } else if (word == "attribute") {
       std::string centre, type, name;
       lines >> centre >> type >> name;
       (centre == "Cell" ? cellAttributes : pointAttributes) += 1;
       EXPECT_EQ(++names[name], 1) << name << " named twice";
+    } else if (word == "function") {
+      // Node positions from the grid indices: axis a is origin_a + ijk_a · voxelSize_a.
+      std::string expression, rows;
+      lines >> expression >> rows;
+      const int axis = functions++;
+      ASSERT_LT(axis, 3);
+      const double origin = model.frame.origin[axis];
+      EXPECT_EQ(expression, fmt::format("$0*{}{}{}", model.frame.voxelSize[axis], origin < 0 ? '-' : '+',
+                                        std::abs(origin)));
+      EXPECT_EQ(rows, std::to_string(model.nodeCount()));
     } else if (word == "slab") {
       std::string shape;
       std::uint64_t v[6];
       lines >> shape >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5];
-      EXPECT_EQ(shape, "129600x1");
+      EXPECT_EQ(shape, std::to_string(v[4]) + "x1");
       EXPECT_EQ(v[0], 0u);
-      EXPECT_EQ(v[4], 129600u);
       EXPECT_EQ(v[5], 1u);
-      slab = {v[1]};
+      slab = {v[4], v[1]};
       ++slabs;
     } else if (word == "hdf") {
       std::string file, path, shape, type, precision;
@@ -268,9 +388,15 @@ TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
       EXPECT_EQ(file, "model.h5");
       ASSERT_TRUE(h5.exists(path)) << path;
       EXPECT_EQ(shape, dims(h5.shape(path))) << path;
-      // The stored type is the declared one: TableFile::read refuses any other.
-      if (type == "Float" && precision == "8")
+      // The stored type is the declared one (TableFile::read refuses any other), but for the grid
+      // indices of the node positions: declared double, so that the functions compute in double.
+      if (path == "/nodes/ijk") {
+        EXPECT_EQ(type + precision, "Float8");
+        EXPECT_NO_THROW(h5.read<std::int32_t>(path)) << path;
+      } else if (type == "Float" && precision == "8")
         EXPECT_NO_THROW(h5.read<double>(path)) << path;
+      else if (type == "Float" && precision == "4")
+        EXPECT_NO_THROW(h5.read<float>(path)) << path;
       else if (type == "Int" && precision == "4")
         EXPECT_NO_THROW(h5.read<std::int32_t>(path)) << path;
       else if (type == "UChar" && precision == "1")
@@ -278,21 +404,100 @@ TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
       else
         ADD_FAILURE() << path << ": unexpected type " << type << " " << precision;
       if (!slab.empty()) {
-        EXPECT_LT(slab[0], h5.shape(path).at(1)) << path;
+        EXPECT_EQ(slab[0], h5.shape(path).at(0)) << path;
+        EXPECT_LT(slab[1], h5.shape(path).at(1)) << path;
         slab.clear();
       }
       ++hdf;
     }
   }
+  EXPECT_EQ(functions, 3);
   EXPECT_EQ(names.count("mu"), 1u);
   EXPECT_EQ(names.count("fibre_direction"), 1u);
   EXPECT_EQ(names.count("layer_weight:dermis"), 1u);
-  EXPECT_EQ(names.count("muscle_weight:muscle"), 1u);
+  EXPECT_EQ(names.count("dominant_muscle"), 1u);
+  EXPECT_EQ(names.count("muscle_weight"), 1u);
   EXPECT_EQ(names.count("node_kind"), 1u);
-  // Table 1's five materials, one layer and one muscle are columns of the weight tables.
-  EXPECT_EQ(slabs, 5 + 1 + 1);
+  // Table 1's five materials and one layer are columns of the material weights, the three axes of the
+  // geometry columns of /nodes/ijk.
+  EXPECT_EQ(slabs, 5 + 1 + 3);
   EXPECT_EQ(pointAttributes, 5);
-  EXPECT_EQ(hdf, 2 + cellAttributes + pointAttributes);
+  EXPECT_EQ(hdf, 1 + 3 + cellAttributes + pointAttributes);
+}
+
+TEST_F(AssembleSkinBlock, SparseFieldMovesSlidingNodesAsTheDenseBoxOfVersionTwoDid) {
+  const auto work = copyOfTables();
+  ASSERT_EQ(runCommand(stageCommand("assemble", work)).exitCode, 0);
+  const solver::SolverModel sparse = solver::readModel(work / "model.h5");
+  solver::Scenario scenario;
+  scenario.activations["muscle"] = {{0.0}, {{1.0, 0.0, 0.0}}};  // the bottom layer contracts along x
+  scenario.gravity = {0.0, 0.0, -9.81e-3};
+  expectSameSlidingPositions(sparse, withDenseSlidingField(sparse, work / "skull.sdf.vdb"), scenario, 0.002);
+}
+
+TEST_F(AssembleSkinBlock, ParaViewsXdmfReaderOpensTheModelWithEveryNodeAtItsGridPosition) {
+  if (runCommand("command -v pvpython").exitCode != 0)
+    GTEST_SKIP() << "pvpython is not installed (Debian's python3-paraview; scripts/install-deps.sh leaves it out "
+                    "because it conflicts with libvtk9-dev, which hexflesh-report builds against)";
+  const auto work = copyOfTables();
+  ASSERT_EQ(runCommand(stageCommand("assemble", work)).exitCode, 0);
+  // ParaView's XDMF Reader writes what it read: counts, array names, every point and cell 0's corners.
+  const std::string script =
+      "import sys\n"
+      "from paraview.simple import XDMFReader\n"
+      "from paraview import servermanager\n"
+      "from vtkmodules.util.numpy_support import vtk_to_numpy\n"
+      "reader = XDMFReader(FileNames=[sys.argv[1]])\n"
+      "reader.UpdatePipeline()\n"
+      "grid = servermanager.Fetch(reader)\n"
+      "print('counts', grid.GetNumberOfCells(), grid.GetNumberOfPoints())\n"
+      "cells, points = grid.GetCellData(), grid.GetPointData()\n"
+      "print('cell', *[cells.GetArrayName(i) for i in range(cells.GetNumberOfArrays())])\n"
+      "print('point', *[points.GetArrayName(i) for i in range(points.GetNumberOfArrays())])\n"
+      "ids = grid.GetCell(0).GetPointIds()\n"
+      "print('corners', *[ids.GetId(i) for i in range(ids.GetNumberOfIds())])\n"
+      "vtk_to_numpy(grid.GetPoints().GetData()).astype('<f8').tofile(sys.argv[2])\n"
+      "vtk_to_numpy(cells.GetArray('dominant_material')).astype('<i4').tofile(sys.argv[3])\n";
+  test::writeText(work / "open.py", script);
+  const auto run = runCommand(fmt::format("pvpython {} {} {} {}", (work / "open.py").string(),
+                                          (work / "model.xdmf").string(), (work / "points.f8").string(),
+                                          (work / "dominant.i4").string()));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const solver::SolverModel model = solver::readModel(work / "model.h5");
+  std::istringstream lines(run.output.substr(run.output.find("counts")));
+  std::string word, line;
+  std::size_t cells = 0, points = 0;
+  lines >> word >> cells >> points;
+  EXPECT_EQ(cells, model.elementCount());
+  EXPECT_EQ(points, model.nodeCount());
+  std::getline(lines, line);
+  std::getline(lines, line);
+  for (const char* name : {"mu", "kappa", "density", "dominant_material", "epidermis_type", "material_weight:dermis",
+                           "layer_weight:dermis", "dominant_muscle", "muscle_weight", "fibre_direction"})
+    EXPECT_NE((line + " ").find(std::string(" ") + name + " "), std::string::npos) << name << " not in" << line;
+  std::getline(lines, line);
+  EXPECT_NE(line.find("sliding_distance"), std::string::npos) << line;
+  lines >> word;
+  EXPECT_EQ(word, "corners");
+  for (int c = 0; c < 8; ++c) {
+    std::int64_t id = -1;
+    lines >> id;
+    EXPECT_EQ(id, model.elementNodes[0][c]) << "corner " << c;
+  }
+  std::ifstream pointFile(work / "points.f8", std::ios::binary);
+  std::vector<double> xyz(3 * model.nodeCount());
+  pointFile.read(reinterpret_cast<char*>(xyz.data()), std::streamsize(xyz.size() * sizeof(double)));
+  ASSERT_TRUE(pointFile) << "ParaView wrote fewer points than the model has";
+  double worst = 0;
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    const auto expected = restPosition(model.frame, model.nodeIjk[n]);
+    for (int a = 0; a < 3; ++a) worst = std::max(worst, std::abs(xyz[3 * n + a] - expected[a]));
+  }
+  EXPECT_LE(worst, 1e-12) << "node positions ParaView computed from the grid indices";
+  std::ifstream dominantFile(work / "dominant.i4", std::ios::binary);
+  std::vector<std::int32_t> dominant(model.elementCount());
+  dominantFile.read(reinterpret_cast<char*>(dominant.data()), std::streamsize(dominant.size() * sizeof(std::int32_t)));
+  EXPECT_EQ(dominant, TableFile(work / "model.h5", TableFile::Mode::Read).read<std::int32_t>("display/elements/dominant_material"));
 }
 
 /// model.inp read back: element → material parameters, and the node sets.
@@ -687,13 +892,15 @@ class AssembleCurvedSkull : public ::testing::Test {
   static double sphereDistance(const std::array<double, 3>& p) { return radius(p) - kSkullRadius; }
   static double radius(const std::array<double, 3>& p) { return (Eigen::Vector3d(p[0], p[1], p[2]) - kCentre).norm(); }
 
-  /// Checks the sampled box of the sliding surface of `model`: `spacing` (mm) between samples, the
-  /// sliding nodes' bounds grown by `margin` (mm) on every side, the fewest samples that reach them; and
-  /// its samples near the skull against the sphere's distance.
-  static void expectSampledBox(const solver::SolverModel& model, double spacing, double margin) {
+  /// Checks the sparse field of the sliding surface of `model` against the level set of `work`'s
+  /// skull.sdf.vdb, read here with OpenVDB: its bricks are exactly the level set's leaves that meet the
+  /// sliding nodes' bounds grown by `margin` (mm), value for value, on its voxels (0.5 mm, centred at
+  /// the grid origin + ½ voxel); and its samples near the skull are the distances to the sphere.
+  static void expectKeptBricks(const solver::SolverModel& model, const std::filesystem::path& work, double margin) {
     ASSERT_EQ(model.slidingSurfaces.size(), 1u);
-    const solver::SlidingSurfaceGrid& field = model.slidingSurfaces[0];
+    const solver::SlidingSurfaceField& field = model.slidingSurfaces[0];
     EXPECT_EQ(field.name, "skull");
+    const double h = 0.5;
     std::array<double, 3> lo, hi;
     lo.fill(std::numeric_limits<double>::infinity());
     hi.fill(-std::numeric_limits<double>::infinity());
@@ -706,31 +913,38 @@ class AssembleCurvedSkull : public ::testing::Test {
         }
       }
     for (int a = 0; a < 3; ++a) {
-      SCOPED_TRACE(a);
-      EXPECT_DOUBLE_EQ(field.spacing[a], spacing);
-      EXPECT_NEAR(field.origin[a], lo[a] - margin, 1e-12);
-      EXPECT_GE(field.origin[a] + (field.counts[a] - 1) * spacing, hi[a] + margin - 1e-9);
-      EXPECT_LT(field.origin[a] + (field.counts[a] - 2) * spacing, hi[a] + margin);
+      EXPECT_DOUBLE_EQ(field.spacing[a], h);
+      EXPECT_DOUBLE_EQ(field.origin[a], model.frame.origin[a] + h / 2);
     }
-    ASSERT_EQ(field.values.size(), std::size_t(field.counts[0]) * field.counts[1] * field.counts[2]);
-    // Within 1.5 mm of the skull every sample lies in the boundary stage's band of exact distances to
-    // the facets, on voxels of h = 0.5 mm. Trilinear interpolation errs by at most h²/8 times the sum of
-    // the second derivatives, 2/r for a sphere's distance, r the least radius of the cell around the
-    // sample; the facets add their sagitta, the float mesh 1e-5 mm.
-    const double h = 0.5;
+    const openvdb::FloatGrid::Ptr grid = readLevelSet(work / "skull.sdf.vdb");
+    std::map<std::array<std::int32_t, 3>, const openvdb::FloatTree::LeafNodeType*> expected;
+    for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+      const openvdb::Coord o = leaf->origin();
+      bool meets = true;
+      for (int a = 0; a < 3; ++a)  // the leaf's voxel centres span [o, o + 7] · h from the field origin
+        meets = meets && field.origin[a] + (o[a] + 7) * h >= lo[a] - margin - h &&
+                field.origin[a] + o[a] * h <= hi[a] + margin + h;
+      if (meets) expected[{o[0], o[1], o[2]}] = leaf.getLeaf();
+    }
+    ASSERT_EQ(field.brickOrigin.size(), expected.size());
+    EXPECT_FLOAT_EQ(field.background, grid->background());
+    std::size_t b = 0;
     std::int64_t near = 0;
-    for (std::int32_t i = 0; i < field.counts[0]; ++i)
-      for (std::int32_t j = 0; j < field.counts[1]; ++j)
-        for (std::int32_t k = 0; k < field.counts[2]; ++k) {
-          const std::array<double, 3> x = {field.origin[0] + i * spacing, field.origin[1] + j * spacing,
-                                           field.origin[2] + k * spacing};
-          if (std::abs(sphereDistance(x)) > 1.5) continue;
-          ++near;
-          const double bound = h * h / 8 * 2 / (radius(x) - h * std::sqrt(3.0)) + sagitta_ + 1e-5;
-          ASSERT_NEAR(field.values[(std::size_t(i) * field.counts[1] + j) * field.counts[2] + k], sphereDistance(x),
-                      bound)
-              << "sample " << i << " " << j << " " << k;
-        }
+    for (const auto& [origin, leaf] : expected) {  // std::map: ascending (x, y, z), the stored order
+      ASSERT_EQ(field.brickOrigin[b], origin) << "brick " << b;
+      for (openvdb::Index v = 0; v < 512; ++v) {
+        ASSERT_EQ(field.values[b * 512 + v], leaf->getValue(v)) << "brick " << b << ", sample " << v;
+        const openvdb::Coord sample = leaf->offsetToGlobalCoord(v);
+        const std::array<double, 3> x{field.origin[0] + sample[0] * h, field.origin[1] + sample[1] * h,
+                                      field.origin[2] + sample[2] * h};
+        // Within 1.5 mm of the skull every voxel has its exact distance to the facets: within their
+        // sagitta of the sphere's, plus the float mesh's 1e-5 mm.
+        if (std::abs(sphereDistance(x)) > 1.5) continue;
+        ++near;
+        ASSERT_NEAR(leaf->getValue(v), sphereDistance(x), sagitta_ + 1e-5) << "sample " << sample;
+      }
+      ++b;
+    }
     EXPECT_GT(near, 1000);
   }
 
@@ -739,7 +953,7 @@ class AssembleCurvedSkull : public ::testing::Test {
   /// largest difference.
   static std::pair<std::int64_t, double> expectFieldDistances(const solver::SolverModel& model,
                                                               const std::vector<double>& exact) {
-    const solver::SlidingSurfaceGrid& field = model.slidingSurfaces.at(0);
+    const solver::SlidingSurfaceField& field = model.slidingSurfaces.at(0);
     std::pair<std::int64_t, double> differ{0, 0.0};
     std::int64_t off = 0;
     std::string first;
@@ -782,7 +996,7 @@ TEST_F(AssembleCurvedSkull, SlidingDistanceIsTheFieldsValueAtTheRestPositionNotT
     ASSERT_NEAR(exact[n], sphereDistance(restPosition(model.frame, model.nodeIjk[n])), sagitta_ + 1e-5) << n;
   }
   EXPECT_GT(sliding, 500);
-  expectSampledBox(model, 0.25, 1.5);
+  expectKeptBricks(model, work, 1.5);
   // On a curved skull the field's trilinear value misses the exact distance (convex: it reads high, by
   // up to about h²/4r): by far more than the float noise that separates it from the stored value.
   const auto [differ, largest] = expectFieldDistances(model, exact);
@@ -790,19 +1004,31 @@ TEST_F(AssembleCurvedSkull, SlidingDistanceIsTheFieldsValueAtTheRestPositionNotT
   EXPECT_GT(largest, 5e-3);
 }
 
-TEST_F(AssembleCurvedSkull, SlidingSpacingAndMarginSetTheSampledBox) {
+TEST_F(AssembleCurvedSkull, SlidingMarginSetsTheKeptBricks) {
+  for (const double margin : {1.0, 4.0}) {
+    SCOPED_TRACE(margin);
+    const auto work = copyOfTables();
+    const auto run = runCommand(stageCommand("assemble", work, fmt::format("--sliding-margin {}", margin), model()));
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    const solver::SolverModel model = solver::readModel(work / "model.h5");
+    // In smallest voxel edges of 0.5 mm.
+    expectKeptBricks(model, work, margin * 0.5);
+    expectFieldDistances(model,
+                         TableFile(work / "boundary.h5", TableFile::Mode::Read).read<double>("nodes/signed_distance"));
+    const auto parameters =
+        nlohmann::json::parse(TableFile(work / "model.h5", TableFile::Mode::Read).stringAttribute("/", "parameters"));
+    EXPECT_EQ(parameters["sliding_margin_voxels"], margin);
+  }
+}
+
+TEST_F(AssembleCurvedSkull, SparseFieldMovesSlidingNodesAsTheDenseBoxOfVersionTwoDid) {
   const auto work = copyOfTables();
-  const auto run = runCommand(stageCommand("assemble", work, "--sliding-spacing 0.8 --sliding-margin 2", model()));
-  ASSERT_EQ(run.exitCode, 0) << run.output;
-  const solver::SolverModel model = solver::readModel(work / "model.h5");
-  // In smallest voxel edges of 0.5 mm: samples 0.4 mm apart, 1 mm beyond the sliding nodes.
-  expectSampledBox(model, 0.4, 1.0);
-  expectFieldDistances(model,
-                       TableFile(work / "boundary.h5", TableFile::Mode::Read).read<double>("nodes/signed_distance"));
-  const auto parameters =
-      nlohmann::json::parse(TableFile(work / "model.h5", TableFile::Mode::Read).stringAttribute("/", "parameters"));
-  EXPECT_EQ(parameters["sliding_spacing_voxels"], 0.8);
-  EXPECT_EQ(parameters["sliding_margin_voxels"], 2.0);
+  ASSERT_EQ(runCommand(stageCommand("assemble", work, "", model())).exitCode, 0);
+  const solver::SolverModel sparse = solver::readModel(work / "model.h5");
+  solver::Scenario scenario;
+  scenario.gravity = {0.05, 0.03, -0.02};  // slides the shell round its skull
+  scenario.damping = 0.5;
+  expectSameSlidingPositions(sparse, withDenseSlidingField(sparse, work / "skull.sdf.vdb"), scenario, 0.02);
 }
 
 TEST_F(AssembleCurvedSkull, GravityIsTheDecksLoadAndZeroGravityLeavesNone) {
@@ -851,7 +1077,7 @@ TEST_F(AssembleCurvedSkull, WithoutLayersMaterialsBlendByVolumeWeightsAndWithout
   const double stiff[3] = {kStiffE / (2 * (1 + kStiffNu)), kStiffE / (3 * (1 - 2 * kStiffNu)), kStiffDensity};
   const TableFile h5(work / "model.h5", TableFile::Mode::Read);
   const auto names = h5.readStrings("display/materials/names");
-  const auto weights = h5.read<double>("display/elements/material_weights");
+  const auto weights = h5.read<float>("display/elements/material_weights");  // float32: for display
   const std::size_t m = names.size();
   const std::size_t softColumn = std::size_t(std::find(names.begin(), names.end(), "soft") - names.begin());
   const std::size_t stiffColumn = std::size_t(std::find(names.begin(), names.end(), "stiff") - names.begin());
@@ -868,7 +1094,7 @@ TEST_F(AssembleCurvedSkull, WithoutLayersMaterialsBlendByVolumeWeightsAndWithout
     ASSERT_NEAR(model.kappa[e], expected[1], 1e-14 * expected[1]) << "element " << e;
     ASSERT_NEAR(model.density[e], expected[2], 1e-14 * expected[2]) << "element " << e;
     for (std::size_t c = 0; c < m; ++c)
-      ASSERT_EQ(weights[e * m + c], c == softColumn ? w[0] : c == stiffColumn ? w[1] : 0.0) << e << " " << names[c];
+      ASSERT_EQ(weights[e * m + c], float(c == softColumn ? w[0] : c == stiffColumn ? w[1] : 0.0)) << e << " " << names[c];
   }
   // The plane z = centre + 0.3 and the spheres cut elements: many blend both materials.
   EXPECT_GT(blended, 100);

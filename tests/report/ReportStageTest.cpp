@@ -258,11 +258,12 @@ TEST_F(ReportSkinBlock, WritesEveryPictureAtItsSizeAndAPageLinkingExactlyThem) {
   const auto names = model.readStrings("display/materials/names");
   const auto dominant = model.read<std::int32_t>("display/elements/dominant_material");
   const auto nodes = model.read<std::int32_t>("elements/nodes");
-  const auto positions = model.read<double>("display/nodes/position");
+  const auto ijk = model.read<std::int32_t>("nodes/ijk");
+  const double originX = model.doubleAttribute("/", "gridOrigin").at(0), sizeX = model.doubleAttribute("/", "voxelSize").at(0);
   std::set<std::string> cutMaterials, modelMaterials;
   for (std::size_t e = 0; e < dominant.size(); ++e) {
     modelMaterials.insert(names[dominant[e]]);
-    const double x0 = positions[3 * nodes[8 * e]];
+    const double x0 = originX + ijk[3 * nodes[8 * e]] * sizeX;  // corner 0's position along x
     if (x0 <= 30.0 && 30.0 < x0 + 1.0) cutMaterials.insert(names[dominant[e]]);
   }
   EXPECT_EQ(cutMaterials, modelMaterials);  // the centre cut crosses every tissue of the block

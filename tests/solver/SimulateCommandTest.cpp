@@ -72,7 +72,7 @@ TEST(SimulateCommand, CommandLineValuesOverrideTheScenarios) {
 TEST(SimulateCommand, WithNeitherDurationNorStepsARunTakesOneStep) {
   const auto folder = folderWithBoxModel();
   test::writeText(folder / "scenario.json", R"({"damping": 1, "frameInterval": 0.5})");
-  for (const std::string scenario : {std::string(), "--scenario " + (folder / "scenario.json").string()}) {
+  for (const std::string& scenario : {std::string(), "--scenario " + (folder / "scenario.json").string()}) {
     simulate(folder, "--backend cpu " + scenario);
     const TableFile sim(folder / "sim" / "sim.h5", TableFile::Mode::Read);
     EXPECT_EQ(number(sim, "steps"), 1) << scenario;

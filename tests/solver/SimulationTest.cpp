@@ -113,7 +113,8 @@ TEST(ModelFile, WriteThenReadKeepsEveryField) {
   ASSERT_EQ(read.slidingSurfaces.size(), model.slidingSurfaces.size());
   for (std::size_t s = 0; s < model.slidingSurfaces.size(); ++s) {
     EXPECT_EQ(read.slidingSurfaces[s].name, model.slidingSurfaces[s].name) << "sliding surface " << s;
-    EXPECT_EQ(read.slidingSurfaces[s].counts, model.slidingSurfaces[s].counts) << "sliding surface " << s;
+    EXPECT_EQ(read.slidingSurfaces[s].brickOrigin, model.slidingSurfaces[s].brickOrigin) << "sliding surface " << s;
+    EXPECT_EQ(read.slidingSurfaces[s].background, model.slidingSurfaces[s].background) << "sliding surface " << s;
     EXPECT_EQ(read.slidingSurfaces[s].origin, model.slidingSurfaces[s].origin) << "sliding surface " << s;
     EXPECT_EQ(read.slidingSurfaces[s].spacing, model.slidingSurfaces[s].spacing) << "sliding surface " << s;
     EXPECT_EQ(read.slidingSurfaces[s].values, model.slidingSurfaces[s].values) << "sliding surface " << s;

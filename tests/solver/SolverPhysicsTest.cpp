@@ -137,12 +137,15 @@ TEST_P(SolverPhysics, SlidingNodesAtFaceScaleCoordinatesStayOnTheirFieldInsideAn
     }
   std::array<double, 3> origin{};
   std::array<std::int32_t, 3> counts{};
+  // Whole bricks of 8 samples from the low side, so that the box ends `margin` beyond the nodes on the
+  // high side, which the slab is dragged out of.
   for (int axis = 0; axis < 3; ++axis) {
-    origin[axis] = low[axis] - margin;
-    counts[axis] = std::int32_t(std::ceil((high[axis] + margin - origin[axis]) / spacing - 1e-9)) + 1;
+    counts[axis] = std::int32_t(std::ceil((high[axis] - low[axis] + 2 * margin) / spacing - 1e-9)) + 1;
+    counts[axis] = (counts[axis] + 7) / 8 * 8;
+    origin[axis] = high[axis] + margin - (counts[axis] - 1) * spacing;
   }
   model.slidingSurfaces.push_back(sampleDistanceField("sphere", origin, {spacing, spacing, spacing}, counts, sphere));
-  const SlidingSurfaceGrid& field = model.slidingSurfaces[0];
+  const SlidingSurfaceField& field = model.slidingSurfaces[0];
   for (std::int32_t n : bottom) {
     model.nodeKind[n] = NodeKindCode::Sliding;
     model.slidingSurface[n] = 0;
@@ -167,7 +170,7 @@ TEST_P(SolverPhysics, SlidingNodesAtFaceScaleCoordinatesStayOnTheirFieldInsideAn
     for (std::int32_t n : bottom) {
       const auto X = model.nodePosition(n);
       const std::array<double, 3> p{X[0] + u[n][0], X[1] + u[n][1], X[2] + u[n][2]};
-      const double out = p[0] - (field.origin[0] + (field.counts[0] - 1) * spacing);
+      const double out = p[0] - (field.origin[0] + (counts[0] - 1) * spacing);
       farthestOut = std::max(farthestOut, out);
       EXPECT_NEAR(fieldValue(field, p), model.slidingDistance[n], 1e-6)
           << "node " << n << ", " << out << " mm beyond the box, round " << round;

@@ -99,26 +99,43 @@ inline std::array<double, 3> forceSum(const Frame& frame, const std::vector<std:
   return sum;
 }
 
-/// A sliding field's trilinear value at `p` in double, extended linearly beyond its box from the border
-/// cells (docs/solver.md, "Sliding surfaces"): sample (i, j, k) at origin + (i, j, k) ∘ spacing, k fastest.
-inline double fieldValue(const SlidingSurfaceGrid& grid, const std::array<double, 3>& p) {
+/// A sliding field's sample (i, j, k) (field indices), found by searching its bricks: `background` in none.
+inline double fieldSampleAt(const SlidingSurfaceField& field, const std::array<std::int32_t, 3>& sample) {
+  const auto floorDiv = [](std::int32_t i) { return i >= 0 ? i / 8 : -((7 - i) / 8); };
+  const std::array<std::int32_t, 3> brick{8 * floorDiv(sample[0]), 8 * floorDiv(sample[1]), 8 * floorDiv(sample[2])};
+  const auto found = std::find(field.brickOrigin.begin(), field.brickOrigin.end(), brick);
+  if (found == field.brickOrigin.end()) return field.background;
+  const std::size_t b = std::size_t(found - field.brickOrigin.begin());
+  return field.values[b * 512 + std::size_t(((sample[0] - brick[0]) * 8 + sample[1] - brick[1]) * 8 + sample[2] - brick[2])];
+}
+
+/// A sliding field's trilinear value at `p` in double, extended linearly beyond the bounding box of its
+/// bricks from the border cells (docs/solver.md, "Sliding surfaces"): sample (i, j, k) at
+/// origin + (i, j, k) ∘ spacing.
+inline double fieldValue(const SlidingSurfaceField& field, const std::array<double, 3>& p) {
+  std::array<std::int32_t, 3> low = field.brickOrigin.front(), high = low;
+  for (const auto& origin : field.brickOrigin)
+    for (int axis = 0; axis < 3; ++axis) {
+      low[axis] = std::min(low[axis], origin[axis]);
+      high[axis] = std::max(high[axis], origin[axis] + 7);
+    }
   std::array<std::int32_t, 3> cell{};
   std::array<double, 3> t{};
   for (int axis = 0; axis < 3; ++axis) {
-    const double local = (p[axis] - grid.origin[axis]) / grid.spacing[axis];
-    cell[axis] = std::clamp(std::int32_t(std::floor(local)), 0, grid.counts[axis] - 2);
+    const double local = (p[axis] - field.origin[axis]) / field.spacing[axis];
+    cell[axis] = std::clamp(std::int32_t(std::floor(local)), low[axis], high[axis] - 1);
     t[axis] = local - cell[axis];
   }
   double value = 0;
   for (int c = 0; c < 8; ++c) {
     double weight = 1;
-    std::size_t index = 0;
+    std::array<std::int32_t, 3> sample{};
     for (int axis = 0; axis < 3; ++axis) {
       const int up = (c >> axis) & 1;
       weight *= up ? t[axis] : 1 - t[axis];
-      index = index * std::size_t(grid.counts[axis]) + std::size_t(cell[axis] + up);
+      sample[axis] = cell[axis] + up;
     }
-    value += weight * grid.values[index];
+    value += weight * fieldSampleAt(field, sample);
   }
   return value;
 }
