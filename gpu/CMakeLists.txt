@@ -5,7 +5,7 @@
 # to a GPU machine without OpenVDB or Embree.
 
 hexflesh_add_library(hexflesh_solver FOLDER solver
-  SOURCES AnimatedSurfaceGlb.cpp Backend.cpp CpuBackend.cpp Scenario.cpp Simulation.cpp SimulationOutput.cpp
+  SOURCES AnimatedSurfaceGlb.cpp Backend.cpp CpuBackend.cpp FrameWriter.cpp Scenario.cpp Simulation.cpp SimulationOutput.cpp
           SlidingFieldTable.cpp Solver.cpp SolverData.cpp SolverModel.cpp SyntheticModels.cpp
   PUBLIC hexflesh_util hexflesh_grid hexflesh_hdf5 TBB::tbb
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)

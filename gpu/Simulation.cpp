@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hexflesh/solver/FrameWriter.h"
 #include "hexflesh/solver/SimulationOutput.h"
 #include "hexflesh/solver/Solver.h"
 #include "hexflesh/util/AtomicOutput.h"
@@ -89,10 +90,12 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
                                         {"steps", double(steps)},
                                         {"frameEverySteps", double(frameEvery)}};
   SimulationOutput writer(options.work, model, output, text, numbers, options.exports);
+  FrameWriter frames(writer, !options.writeFramesInline);
   // The record's key: what the run simulated.
   const std::string runKey =
       text.at("modelFileHash") + " " + (options.scenario.empty() ? "" : text.at("scenarioFileHash"));
   const auto commitOutputs = [&] {
+    frames.finish();
     writer.finish();
     output.commit();
     std::vector<std::string> files;
@@ -124,10 +127,10 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
 
   for (std::int64_t step = 0; step <= steps; ++step) {
     if (step % frameEvery == 0 || step == steps) {
-      const Frame frame = solver.stepWithFrame();
+      Frame frame = solver.stepWithFrame();
       stopOnBlowup(step);
-      writer.writeFrame(frame);
       summary.maxDisplacement = frame.maxDisplacement;
+      frames.push(std::move(frame));
     } else {
       solver.advance(1);
       if ((step + 1) % options.blowupCheckInterval == 0) stopOnBlowup(step);
@@ -140,6 +143,7 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
     }
   }
   solver.backend().synchronize();
+  frames.finish();  // the frames still being written count in the run's time
   summary.wallSeconds = clock.seconds();
   summary.steps = steps;
   summary.frames = writer.frameCount();

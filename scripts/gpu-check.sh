@@ -74,6 +74,12 @@ echo "== end to end: skin block contraction on CUDA"
   --backend cuda --duration 10 --frame-every 0.5 2>&1 | tee "$out/simulate.log"
 ls "$build/skin/sim" "$build/skin/sim/surfaces" | head -8
 
+echo "== what frames cost: skin block on CUDA, without frames, on the writer thread, in line"
+set +e
+bash "$root/bench/simulate/bench_frames.sh" "$simulate" "$build/skin/model.h5" "$build/skin/scenario.json" cuda 10 0.5 \
+  "$build/frames/skin" 2>&1 | tee "$out/frames-skin.log"
+set -e
+
 if command -v ncu > /dev/null; then
   echo "== profile (ncu: skin block, two steps)"
   ncu --kernel-name regex:"elementKernel|nodeKernel" --launch-skip 40 --launch-count 4 \
@@ -103,6 +109,8 @@ for folder in "${models[@]}"; do
   fi
   "$bench" --model "$work/model.h5" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-bench.log"
   "$simulate" --model "$work/model.h5" --work "$work/cuda" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-cuda.log"
+  bash "$root/bench/simulate/bench_frames.sh" "$simulate" "$work/model.h5" "$scenario" cuda scenario 0.5 \
+    "$build/frames/$name" 2>&1 | tee "$out/frames-$name.log" || true
   mkdir -p "$out/$name"
   for surface in "$work/cuda/surfaces"/*/; do
     frames=("$surface"*.obj)
@@ -119,6 +127,7 @@ echo "tests:  ${tests_line:-none passed} ${failed_line}  (exit $tests_status)"
 grep -E "^check " "$out/check.log" || echo "check: did not run (exit $check_status)"
 grep -E "steps of .* ms:" "$out/simulate.log" | sed 's/^hexflesh-simulate: /simulate: /'
 sed -n '/^summary/,$p' "$out/bench.log"
+cat "$out"/frames-*.log 2>/dev/null || true
 for folder in "${models[@]}"; do
   name=$(basename "$folder")
   grep -h "^check" "$out/$name-check.log" || true

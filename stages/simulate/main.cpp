@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
                    "a 12 ms contraction to 12 s)")
         ->needs("--gltf")
         ->check(CLI::PositiveNumber);
+    app.add_flag("--write-frames-inline", options.writeFramesInline,
+                 "write each frame before the next step instead of on a writer thread while the solver steps on "
+                 "(the same files; for comparison and debugging)");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& error) {

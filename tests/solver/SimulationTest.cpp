@@ -13,6 +13,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -580,6 +581,33 @@ double vonMisesOf(const testing::Matrix& s) {
   return std::sqrt(0.5 * ((s[0][0] - s[1][1]) * (s[0][0] - s[1][1]) + (s[1][1] - s[2][2]) * (s[1][1] - s[2][2]) +
                           (s[2][2] - s[0][0]) * (s[2][2] - s[0][0])) +
                    3 * (s[0][1] * s[0][1] + s[1][2] * s[1][2] + s[2][0] * s[2][0]));
+}
+
+// docs/solver.md, "Outputs": frames are written on a writer thread while the solver steps on; the files
+// are byte for byte those of writing each frame before the next step.
+TEST(Simulate, TheWriterThreadWritesTheSameFilesAsWritingEachFrameInLine) {
+  const auto folder = freshFolder("writer");
+  writeModel(folder / "model.h5", richModel());
+  std::ofstream(folder / "scenario.json") << R"({"duration": 0.3, "frameInterval": 0.01, "damping": 1,
+      "gravity": [0, 0, -0.01], "activations": {"muscle": [[0, 0], [0.1, 1]]},
+      "prescribed": {"jaw": [[0, 0, 0, 0], [0.2, 0.01, 0, 0]]}})";
+  std::map<std::string, std::string> files[2];
+  for (const bool inLine : {true, false}) {
+    SimulateOptions options = cpuRunIn(folder);
+    options.work = folder / (inLine ? "inline" : "thread");
+    options.writeFramesInline = inLine;
+    options.exports.gltf = true;
+    EXPECT_GE(runSimulation(options).frames, 25);
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(options.work))
+      if (entry.is_regular_file())
+        files[inLine][entry.path().lexically_relative(options.work).string()] = test::readText(entry.path());
+  }
+  EXPECT_GT(files[0].size(), 25u);  // sim.h5, sim.xdmf, the PC2, glTF and OBJ files, the manifest
+  ASSERT_EQ(files[0].size(), files[1].size());
+  for (const auto& [name, bytes] : files[1]) {
+    ASSERT_EQ(files[0].count(name), 1u) << name;
+    EXPECT_TRUE(files[0][name] == bytes) << name << " differs";
+  }
 }
 
 TEST(Simulate, FrameEnergiesAndVonMisesAreTheHandComputedOnesOfPrescribedDeformations) {

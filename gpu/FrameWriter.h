@@ -1,0 +1,44 @@
+#pragma once
+// A run's frames written on a thread of their own, so that the solver steps on while a frame is
+// formatted and written (docs/solver.md, "Outputs"). The frames go to the same SimulationOutput in the
+// order they came, so the files are the bytes that writing them in line gives.
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "hexflesh/solver/SimulationOutput.h"
+
+namespace hexflesh::solver {
+
+class FrameWriter {
+ public:
+  /// Writes into `output`, which must outlive the writer; at most `queued` frames wait (each holds the
+  /// frame's copies of the model's state and diagnostics). `inThread` false writes each frame in `push`.
+  FrameWriter(SimulationOutput& output, bool inThread, std::size_t queued = 2);
+  /// Stops the thread; frames not yet written are dropped (a run that failed before finish()).
+  ~FrameWriter();
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+
+  /// Hands a frame over; waits while `queued` frames wait. Rethrows the error a frame failed with.
+  void push(Frame frame);
+  /// Waits until every frame handed over is written; rethrows the first error.
+  void finish();
+
+ private:
+  void writeFrames();
+
+  SimulationOutput& output_;
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Frame> frames_;
+  bool writing_ = false, stopping_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+}  // namespace hexflesh::solver
