@@ -38,6 +38,7 @@ option(HEXFLESH_TESTS "Build the tests" ON)
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # TableFile deflates chunks itself, several at once
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TinyGLTF REQUIRED)  # Debian libtinygltf-dev: the simulation's .glb files
 if(NOT HEXFLESH_SOLVER_ONLY)

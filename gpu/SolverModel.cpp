@@ -17,13 +17,12 @@ constexpr std::int64_t kFormatVersion = 3;
 
 template <typename T, std::size_t K>
 std::vector<std::array<T, K>> readRows(const TableFile& file, const std::string& name) {
-  std::vector<std::uint64_t> shape;
-  const std::vector<T> flat = file.read<T>(name, &shape);
+  const std::vector<std::uint64_t> shape = file.shape(name);
   if (shape.size() != 2 || shape[1] != K)
     throw Error(fmt::format("{}: '{}' must have {} columns", file.path().string(), name, K));
+  static_assert(sizeof(std::array<T, K>) == K * sizeof(T), "rows of K values lie back to back");
   std::vector<std::array<T, K>> rows(shape[0]);
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    for (std::size_t k = 0; k < K; ++k) rows[r][k] = flat[r * K + k];
+  file.readInto(name, rows.empty() ? nullptr : rows.front().data(), rows.size() * K);
   return rows;
 }
 

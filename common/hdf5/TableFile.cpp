@@ -2,8 +2,12 @@
 
 #include <fmt/core.h>
 #include <hdf5.h>
+#include <tbb/parallel_for.h>
+#include <zlib.h>
 
 #include <cerrno>
+#include <cstring>
+#include <functional>
 #include <numeric>
 
 #include "hexflesh/util/Error.h"
@@ -47,6 +51,26 @@ hid_t nativeType<std::uint64_t>() {
   return H5T_NATIVE_UINT64;
 }
 
+/// Chunks of about this many bytes: large enough to compress, small enough to read piecewise and to
+/// compress several of a dataset at once.
+constexpr std::size_t kChunkBytes = std::size_t{1} << 18;
+constexpr int kDeflateLevel = 1;
+
+/// One chunk as HDF5's shuffle and deflate filters store it: the bytes of its elements grouped by
+/// their place in the element (the shuffle), then a zlib stream of them (the deflate filter's compress2).
+std::vector<unsigned char> shuffleAndDeflate(const unsigned char* chunk, std::size_t bytes, std::size_t elementSize) {
+  std::vector<unsigned char> shuffled(bytes);
+  const std::size_t elements = bytes / elementSize;
+  for (std::size_t e = 0; e < elements; ++e)
+    for (std::size_t b = 0; b < elementSize; ++b) shuffled[b * elements + e] = chunk[e * elementSize + b];
+  uLongf size = compressBound(uLong(bytes));
+  std::vector<unsigned char> deflated(size);
+  if (compress2(deflated.data(), &size, shuffled.data(), uLong(bytes), kDeflateLevel) != Z_OK)
+    throw Error("zlib could not compress a chunk");
+  deflated.resize(size);
+  return deflated;
+}
+
 /// Closes an HDF5 handle on scope exit.
 class Handle {
  public:
@@ -64,6 +88,32 @@ class Handle {
   hid_t id_;
   herr_t (*closer_)(hid_t);
 };
+
+/// Writes `slices` consecutive chunks of a chunked dataset whose filters are shuffle and deflate: slice
+/// k is the `sliceElements` values of `data` from k · sliceElements on (the last may be short and is
+/// padded with zeros to the whole chunk), stored at chunk offset `offsetOf(k)`. The chunks are
+/// compressed in parallel, then written in order with H5Dwrite_chunk: the same bytes for any thread count.
+void writeDeflatedChunks(hid_t dataset, const void* data, std::size_t elementSize, std::size_t count,
+                         std::size_t sliceElements, const std::function<std::vector<hsize_t>(std::size_t)>& offsetOf,
+                         const std::filesystem::path& path, const std::string& name) {
+  const std::size_t slices = (count + sliceElements - 1) / sliceElements, sliceBytes = sliceElements * elementSize;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::vector<std::vector<unsigned char>> deflated(slices);
+  tbb::parallel_for(std::size_t{0}, slices, [&](std::size_t k) {
+    const std::size_t first = k * sliceBytes, length = std::min(sliceBytes, count * elementSize - first);
+    if (length == sliceBytes) {
+      deflated[k] = shuffleAndDeflate(bytes + first, sliceBytes, elementSize);
+    } else {
+      std::vector<unsigned char> padded(sliceBytes, 0);
+      std::memcpy(padded.data(), bytes + first, length);
+      deflated[k] = shuffleAndDeflate(padded.data(), sliceBytes, elementSize);
+    }
+  });
+  for (std::size_t k = 0; k < slices; ++k)
+    if (H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offsetOf(k).data(), deflated[k].size(), deflated[k].data()) < 0)
+      throw Error(describeWriteFailure(path, 0, fmt::format("dataset '{}' (chunk {})", name, k)));
+}
+
 
 /// HDF5 prints a stack of its own on every failure; our messages say what failed instead. And HDF5's
 /// clean-up at exit is not registered: after a write failed (a full disk), a file whose close failed
@@ -162,21 +212,32 @@ void TableFile::write(const std::string& name, const T* data, std::size_t count,
   std::vector<hsize_t> dims(shape.begin(), shape.end());
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
-  if (compress && count) {
-    std::vector<hsize_t> chunk = dims;
-    // About 256 KiB of rows per chunk: large enough to compress, small enough to read piecewise.
-    const hsize_t rowValues = dims.empty() ? 1 : product(shape) / std::max<hsize_t>(dims[0], 1);
-    chunk[0] =
-        std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 18) / sizeof(T) / std::max<hsize_t>(rowValues, 1)));
+  const bool chunked = compress && count && !dims.empty();
+  std::vector<hsize_t> chunk = dims;
+  const hsize_t rowValues = dims.empty() ? 1 : product(shape) / std::max<hsize_t>(dims[0], 1);
+  if (chunked) {
+    // Chunks of whole rows, about kChunkBytes each.
+    chunk[0] = std::max<hsize_t>(
+        1, std::min<hsize_t>(dims[0], kChunkBytes / sizeof(T) / std::max<hsize_t>(rowValues, 1)));
     H5Pset_chunk(datasetList, static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(datasetList);
-    H5Pset_deflate(datasetList, 4);
+    H5Pset_deflate(datasetList, kDeflateLevel);
   }
   Handle dataset(H5Dcreate2(file_, name.c_str(), nativeType<T>(), space, H5P_DEFAULT, datasetList, H5P_DEFAULT),
                  H5Dclose);
   if (!dataset.valid()) throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (creating it)", name)));
-  if (count && H5Dwrite(dataset, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+  if (chunked) {
+    writeDeflatedChunks(
+        dataset, data, sizeof(T), count, std::size_t(chunk[0] * rowValues),
+        [&](std::size_t k) {
+          std::vector<hsize_t> offset(dims.size(), 0);
+          offset[0] = hsize_t(k) * chunk[0];
+          return offset;
+        },
+        path_, name);
+  } else if (count && H5Dwrite(dataset, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}'", name)));
+  }
 }
 
 std::vector<std::uint64_t> TableFile::shape(const std::string& name) const {
@@ -188,6 +249,19 @@ std::vector<std::uint64_t> TableFile::shape(const std::string& name) const {
   std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
   return {dims.begin(), dims.end()};
+}
+
+template <typename T>
+void TableFile::readInto(const std::string& name, T* out, std::size_t count) const {
+  const std::vector<std::uint64_t> dims = shape(name);
+  if (product(dims) != count)
+    throw Error(fmt::format("{}: dataset '{}' holds {} values, not {}", path_.string(), name, product(dims), count));
+  Handle dataset(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle storedType(H5Dget_type(dataset), H5Tclose);
+  if (H5Tequal(storedType, nativeType<T>()) <= 0)
+    throw Error(fmt::format("{}: dataset '{}' is stored with another element type", path_.string(), name));
+  if (count && H5Dread(dataset, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+    throw Error(fmt::format("{}: cannot read dataset '{}'", path_.string(), name));
 }
 
 template <typename T>
@@ -244,6 +318,12 @@ void TableFile::createAppendable(const std::string& name, const std::vector<std:
     maxDims.push_back(d);
     chunk.push_back(d);
   }
+  // A row of its own chunk (a frame) is cut along its first axis into chunks of about kChunkBytes,
+  // which append compresses side by side.
+  if (chunk[0] == 1 && chunk.size() > 1) {
+    const hsize_t rest = product(std::vector<std::uint64_t>(rowShape.begin() + 1, rowShape.end()));
+    chunk[1] = std::max<hsize_t>(1, std::min<hsize_t>(rowShape[0], kChunkBytes / sizeof(T) / std::max<hsize_t>(rest, 1)));
+  }
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxDims.data()), H5Sclose);
   Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
   H5Pset_chunk(datasetList, static_cast<int>(chunk.size()), chunk.data());
@@ -264,6 +344,22 @@ void TableFile::append(const std::string& name, const T* data, std::uint64_t row
   newDims[0] += rows;
   if (H5Dset_extent(dataset, newDims.data()) < 0)
     throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (extending it)", name)));
+  Handle creation(H5Dget_create_plist(dataset), H5Pclose);
+  std::vector<hsize_t> chunk(dims.size());
+  H5Pget_chunk(creation, int(chunk.size()), chunk.data());
+  if (rows == 1 && chunk.size() > 1 && chunk[0] == 1) {  // a frame: its chunks along the first axis of a row
+    const std::size_t rest = std::size_t(product(std::vector<std::uint64_t>(dims.begin() + 2, dims.end())));
+    writeDeflatedChunks(
+        dataset, data, sizeof(T), std::size_t(dims[1]) * rest, std::size_t(chunk[1]) * rest,
+        [&](std::size_t k) {
+          std::vector<hsize_t> offset(dims.size(), 0);
+          offset[0] = dims[0];
+          offset[1] = hsize_t(k) * chunk[1];
+          return offset;
+        },
+        path_, name);
+    return;
+  }
   Handle fileSpace(H5Dget_space(dataset), H5Sclose);
   H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle memorySpace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
@@ -357,6 +453,7 @@ std::vector<std::int64_t> TableFile::intAttribute(const std::string& object, con
   template void TableFile::write<T>(const std::string&, const T*, std::size_t, const std::vector<std::uint64_t>&,     \
                                     bool);                                                                            \
   template std::vector<T> TableFile::read<T>(const std::string&, std::vector<std::uint64_t>*) const;                  \
+  template void TableFile::readInto<T>(const std::string&, T*, std::size_t) const;                  \
   template void TableFile::createAppendable<T>(const std::string&, const std::vector<std::uint64_t>&, std::uint64_t); \
   template void TableFile::append<T>(const std::string&, const T*, std::uint64_t);
 HEXFLESH_TABLE_TYPE(float)

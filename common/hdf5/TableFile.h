@@ -42,6 +42,10 @@ class TableFile {
   template <typename T>
   std::vector<T> read(const std::string& name, std::vector<std::uint64_t>* shape = nullptr) const;
   std::vector<std::uint64_t> shape(const std::string& name) const;
+  /// Reads a whole dataset of `count` values (the stored type must be T) into `out`, which holds as
+  /// many: for readers that keep the values in a buffer of their own shape (rows of K).
+  template <typename T>
+  void readInto(const std::string& name, T* out, std::size_t count) const;
 
   void writeStrings(const std::string& name, const std::vector<std::string>& values);
   std::vector<std::string> readStrings(const std::string& name) const;

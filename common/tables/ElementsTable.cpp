@@ -201,15 +201,15 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
   const std::size_t occupied = rowCount(file, "voxels/index");
   model.voxels.index = readRows<std::int32_t, 3>(file, "voxels/index", occupied);
   model.voxels.insideSamples = readColumn<std::uint32_t>(file, "voxels/inside_samples", occupied);
-  model.voxels.volumeWeights = file.read<double>("voxels/volume_weights");
+  if (tables != VoxelTables::WithoutVolumeWeights) model.voxels.volumeWeights = file.read<double>("voxels/volume_weights");
   model.voxels.element = readColumn<std::int32_t>(file, "voxels/element", occupied);
   const std::size_t elements = rowCount(file, "elements/voxel");
   model.elements.voxel = readColumn<std::int32_t>(file, "elements/voxel", elements);
   model.elements.owned = readColumn<std::uint8_t>(file, "elements/owned", elements);
-  if (model.voxels.volumeWeights.size() != occupied * model.volumeCount())
+  if (tables != VoxelTables::WithoutVolumeWeights && model.voxels.volumeWeights.size() != occupied * model.volumeCount())
     throw Error(fmt::format("{}: 'voxels/volume_weights' should hold {} x {} weights", path.string(), occupied,
                             model.volumeCount()));
-  if (tables == VoxelTables::All) {
+  if (tables != VoxelTables::WithoutNodes) {
     model.elements.nodes = readRows<std::int32_t, 8>(file, "elements/nodes", elements);
     model.nodeIndex = readRows<std::int32_t, 3>(file, "nodes/index", rowCount(file, "nodes/index"));
   }

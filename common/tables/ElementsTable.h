@@ -15,9 +15,10 @@ inline constexpr TableFormat kElementsFormat{"hexflesh-elements", 1, "voxelise",
 /// provenance.
 void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model, const Provenance& provenance);
 
-/// Which tables readVoxelModel reads: stages that only look at voxels and their weights skip the
-/// elements' nodes and the node table.
-enum class VoxelTables { All, WithoutNodes };
+/// Which tables a reader of elements.h5 takes: all; all but the nodes and the elements' corner nodes
+/// (a stage that works on voxels); or all but the voxels' volume weights (assemble, when materials.h5
+/// gives the materials).
+enum class VoxelTables { All, WithoutNodes, WithoutVolumeWeights };
 
 /// Throws Error naming `path` and the dataset unless `model` is a voxel model as voxelise writes it:
 /// its boxes inside the grid's tiles, every voxel inside its box and in tile order, every index

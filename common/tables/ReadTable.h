@@ -52,13 +52,12 @@ std::vector<T> readColumn(const TableFile& file, const std::string& name, std::s
 /// Dataset `name` as rows of K, which must be `rows` × K.
 template <typename T, std::size_t K>
 std::vector<std::array<T, K>> readRows(const TableFile& file, const std::string& name, std::size_t rows) {
-  std::vector<std::uint64_t> shape;
-  const std::vector<T> flat = file.read<T>(name, &shape);
+  const std::vector<std::uint64_t> shape = file.shape(name);
   if (shape.size() != 2 || shape[0] != rows || shape[1] != K)
     throw Error(fmt::format("{}: '{}' should be {} x {}", file.path().string(), name, rows, K));
+  static_assert(sizeof(std::array<T, K>) == K * sizeof(T), "rows of K values lie back to back");
   std::vector<std::array<T, K>> out(rows);
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t k = 0; k < K; ++k) out[r][k] = flat[r * K + k];
+  file.readInto(name, out.empty() ? nullptr : out.front().data(), rows * K);
   return out;
 }
 

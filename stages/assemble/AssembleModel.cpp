@@ -239,17 +239,16 @@ AssembledModel assembleModel(const ModelDescription& description, const std::fil
                              const AssembleOptions& options, const StageKeys& keys) {
   AssembledModel model;
   model.keys = keys;
-  const VoxelModel voxels = readCurrentVoxelModel(folder, model.keys.voxelise);
+  // The voxels' volume weights only blend the materials of a model without layers.
+  VoxelModel voxels = readCurrentVoxelModel(folder, model.keys.voxelise,
+                                            description.layers ? VoxelTables::WithoutVolumeWeights : VoxelTables::All);
   if (voxels.elements.voxel.empty())
     throw Error(fmt::format("{}: has no elements; nothing to assemble", (folder / "elements.h5").string()));
   solver::SolverModel& s = model.solver;
   s.frame = voxels.frame;
-  s.nodeIjk = voxels.nodeIndex;
-  s.elementNodes = voxels.elements.nodes;
+  s.nodeIjk = voxels.nodeIndex;  // copied: the boundary table is checked against elements.h5's nodes below
+  s.elementNodes = std::move(voxels.elements.nodes);
   const std::size_t elements = voxels.elements.voxel.size(), nodes = voxels.nodeIndex.size();
-  s.elementIjk.resize(elements);
-  for (std::size_t e = 0; e < elements; ++e)
-    s.elementIjk[e] = voxels.voxels.index[std::size_t(voxels.elements.voxel[e])];
   model.nodePosition.resize(nodes);
   for (std::size_t n = 0; n < nodes; ++n)
     for (int a = 0; a < 3; ++a) model.nodePosition[n][a] = s.frame.planeCoordinate(a, s.nodeIjk[n][a]);

@@ -8,6 +8,7 @@
 // them; prints the summary (the paper's Table 2). Does nothing if the outputs are up to date.
 #include <tbb/task_group.h>
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -146,6 +147,11 @@ int runAssemble(const AssembleStageOptions& options) {
 }  // namespace hexflesh
 
 int main(int argc, char** argv) {
+  // Assemble holds a few hundred MB of tables that each live briefly. glibc would map every block over
+  // its dynamic threshold afresh and hand freed memory back at once, and touching fresh pages again
+  // (page faults, zeroing) cost about 0.1 s of 1.3 on the face-scale scene; kept in the heap, they are reused.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   hexflesh::AssembleStageOptions options;
   CLI::App app{
       "The simulation model from the generation stages' tables (model.h5, docs/solver.md), the same model\n"

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iterator>
 #include <thread>
+
+#include <tbb/global_control.h>
 
 #include "hexflesh/util/Error.h"
 
@@ -53,6 +57,50 @@ TEST(TableFile, RoundTripsDatasetsStringsAndAttributes) {
   EXPECT_FLOAT_EQ(file.read<float>("frames/u")[11], 6.0f);
   EXPECT_TRUE(file.exists("elements/ijk"));
   EXPECT_FALSE(file.exists("nodes/ijk"));
+}
+
+// A compressed dataset and appended frames are stored as chunks that TableFile shuffles and deflates
+// itself, several at once, as HDF5's own filters would: any HDF5 reader decodes them, the data reads back
+// exactly, also across a last chunk that the data fills only in part, and the file's bytes do not depend
+// on the thread count.
+TEST(TableFile, DeflatedChunksReadBackAndKeepTheirBytesForAnyThreadCount) {
+  std::vector<float> table(200003 * 3), frame(70001 * 3);
+  for (std::size_t i = 0; i < table.size(); ++i) table[i] = float(std::sin(0.001 * double(i)) * 10.0);
+  for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = float(i % 1000) * 0.125f;
+  const auto write = [&](const std::filesystem::path& path, int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    TableFile file(path, TableFile::Mode::Create);
+    file.write("table", table, {200003, 3}, true);
+    file.createAppendable<float>("frames", {70001, 3}, 1);
+    for (int f = 0; f < 3; ++f) {
+      for (float& value : frame) value += 1.0f;
+      file.append<float>("frames", frame.data(), 1);
+    }
+    file.close();
+    for (float& value : frame) value -= 3.0f;
+  };
+  const auto one = scratch("chunks-1.h5"), two = scratch("chunks-2.h5");
+  write(one, 1);
+  write(two, 2);
+  EXPECT_TRUE(fileBytes(one) == fileBytes(two)) << "the bytes depend on the thread count";
+  EXPECT_LT(std::filesystem::file_size(one), (table.size() + 3 * frame.size()) * sizeof(float) / 2);
+
+  TableFile file(one, TableFile::Mode::Read);
+  EXPECT_EQ(file.read<float>("table"), table);
+  const std::vector<float> frames = file.read<float>("frames");
+  ASSERT_EQ(frames.size(), 3 * frame.size());
+  for (std::size_t f = 0; f < 3; ++f)
+    for (std::size_t i = 0; i < frame.size(); i += 997) ASSERT_EQ(frames[f * frame.size() + i], frame[i] + float(f + 1)) << f << " " << i;
+  EXPECT_EQ(frames.back(), frame.back() + 3.0f);
+
+  // HDF5's own tool sees chunks of about 256 KiB under its shuffle and deflate filters.
+  const auto listing = scratch("chunks.txt");
+  ASSERT_EQ(std::system(("h5ls -v " + one.string() + "/table " + one.string() + "/frames > " + listing.string()).c_str()), 0);
+  const std::string text = fileBytes(listing);
+  EXPECT_NE(text.find("Chunks:    {21845, 3}"), std::string::npos) << text;
+  EXPECT_NE(text.find("Chunks:    {1, 21845, 3}"), std::string::npos) << text;
+  EXPECT_NE(text.find("shuffle"), std::string::npos) << text;
+  EXPECT_NE(text.find("deflate"), std::string::npos) << text;
 }
 
 // HDF5 stamps an object it tracks the times of with time(nullptr), in whole seconds: the second file is
