@@ -70,10 +70,27 @@ HEXFLESH_HOST_DEVICE inline float sampleDistanceNear(const DistanceFieldView& fi
     return fraction <= 0.5f ? a + fraction * (b - a) : b - rest * (b - a);
   };
   const int i = cell[0], j = cell[1], k = cell[2];
-  const float v000 = fieldSample(field, i, j, k), v001 = fieldSample(field, i, j, k + 1);
-  const float v010 = fieldSample(field, i, j + 1, k), v011 = fieldSample(field, i, j + 1, k + 1);
-  const float v100 = fieldSample(field, i + 1, j, k), v101 = fieldSample(field, i + 1, j, k + 1);
-  const float v110 = fieldSample(field, i + 1, j + 1, k), v111 = fieldSample(field, i + 1, j + 1, k + 1);
+  float v000, v001, v010, v011, v100, v101, v110, v111;
+  if ((i & 7) != 7 && (j & 7) != 7 && (k & 7) != 7) {
+    // The cell's eight samples lie in one brick (most cells): one lookup in the table, not eight.
+    const unsigned x = static_cast<unsigned>(i), y = static_cast<unsigned>(j), z = static_cast<unsigned>(k);
+    const std::int32_t brick =
+        field.brickTable[(static_cast<std::int64_t>(x >> 3) * field.brickCounts[1] + (y >> 3)) * field.brickCounts[2] +
+                         (z >> 3)];
+    if (brick < 0) {
+      v000 = v001 = v010 = v011 = v100 = v101 = v110 = v111 = field.background;
+    } else {
+      const float* base = field.values + static_cast<std::int64_t>(brick) * kBrickSamples +
+                          (((x & 7u) << 6) | ((y & 7u) << 3) | (z & 7u));
+      v000 = base[0], v001 = base[1], v010 = base[8], v011 = base[9];
+      v100 = base[64], v101 = base[65], v110 = base[72], v111 = base[73];
+    }
+  } else {
+    v000 = fieldSample(field, i, j, k), v001 = fieldSample(field, i, j, k + 1);
+    v010 = fieldSample(field, i, j + 1, k), v011 = fieldSample(field, i, j + 1, k + 1);
+    v100 = fieldSample(field, i + 1, j, k), v101 = fieldSample(field, i + 1, j, k + 1);
+    v110 = fieldSample(field, i + 1, j + 1, k), v111 = fieldSample(field, i + 1, j + 1, k + 1);
+  }
   // Interpolate along z, then y, then x, keeping the partial differences for the gradient.
   const float v00 = lerp(v000, v001, t[2], complement[2]), v01 = lerp(v010, v011, t[2], complement[2]);
   const float v10 = lerp(v100, v101, t[2], complement[2]), v11 = lerp(v110, v111, t[2], complement[2]);

@@ -102,6 +102,23 @@ double interpolate(const solver::SlidingSurfaceField& field, const std::array<do
   return solver::testing::fieldValue(field, p);
 }
 
+/// The bounds (lowest, highest corner, mm) of `model`'s sliding nodes' rest positions, computed from the
+/// grid frame (restPosition).
+std::pair<std::array<double, 3>, std::array<double, 3>> slidingNodeBounds(const solver::SolverModel& model) {
+  std::array<double, 3> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t n = 0; n < model.nodeCount(); ++n)
+    if (model.nodeKind[n] == solver::NodeKindCode::Sliding) {
+      const auto p = restPosition(model.frame, model.nodeIjk[n]);
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], p[a]);
+        hi[a] = std::max(hi[a], p[a]);
+      }
+    }
+  return {lo, hi};
+}
+
 /// The `distance` grid of a boundary stage's level set.
 openvdb::FloatGrid::Ptr readLevelSet(const std::filesystem::path& path) {
   openvdb::initialize();
@@ -118,13 +135,7 @@ openvdb::FloatGrid::Ptr readLevelSet(const std::filesystem::path& path) {
 solver::SolverModel withDenseSlidingField(solver::SolverModel model, const std::filesystem::path& vdb) {
   const openvdb::FloatGrid::Ptr grid = readLevelSet(vdb);
   const double edge = model.frame.voxelSize[0], spacing = edge / 2, margin = 3 * edge;
-  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (std::size_t n = 0; n < model.nodeCount(); ++n)
-    if (model.nodeKind[n] == solver::NodeKindCode::Sliding)
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], model.nodePosition(n)[a]);
-        hi[a] = std::max(hi[a], model.nodePosition(n)[a]);
-      }
+  const auto [lo, hi] = slidingNodeBounds(model);
   std::array<double, 3> origin{};
   std::array<std::int32_t, 3> counts{};
   for (int a = 0; a < 3; ++a) {
@@ -256,13 +267,7 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
   EXPECT_DOUBLE_EQ(skull.spacing[0], 0.5);
   for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(skull.origin[a], model.frame.origin[a] + 0.25);
   EXPECT_FLOAT_EQ(skull.background, float(std::sqrt(3.0) * 0.5 + 4 * 0.5));
-  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (std::size_t n = 0; n < model.nodeCount(); ++n)
-    if (kind[n] == 2)
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], model.nodePosition(n)[a]);
-        hi[a] = std::max(hi[a], model.nodePosition(n)[a]);
-      }
+  const auto [lo, hi] = slidingNodeBounds(model);
   std::int64_t exactSamples = 0;
   for (std::size_t b = 0; b < skull.brickOrigin.size(); ++b)
     for (int v = 0; v < 512; ++v) {
@@ -901,17 +906,7 @@ class AssembleCurvedSkull : public ::testing::Test {
     const solver::SlidingSurfaceField& field = model.slidingSurfaces[0];
     EXPECT_EQ(field.name, "skull");
     const double h = 0.5;
-    std::array<double, 3> lo, hi;
-    lo.fill(std::numeric_limits<double>::infinity());
-    hi.fill(-std::numeric_limits<double>::infinity());
-    for (std::size_t n = 0; n < model.nodeCount(); ++n)
-      if (model.nodeKind[n] == solver::NodeKindCode::Sliding) {
-        const auto p = restPosition(model.frame, model.nodeIjk[n]);
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::min(lo[a], p[a]);
-          hi[a] = std::max(hi[a], p[a]);
-        }
-      }
+    const auto [lo, hi] = slidingNodeBounds(model);
     for (int a = 0; a < 3; ++a) {
       EXPECT_DOUBLE_EQ(field.spacing[a], h);
       EXPECT_DOUBLE_EQ(field.origin[a], model.frame.origin[a] + h / 2);
