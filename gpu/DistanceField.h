@@ -34,14 +34,23 @@ struct SlidingAnchor {
   std::int32_t surface = 0;
 };
 
+/// The table entry of the brick holding relative sample (x, y, z): a brick index, or −1 for none.
+HEXFLESH_HOST_DEVICE inline std::int32_t brickAt(const DistanceFieldView& field, unsigned x, unsigned y, unsigned z) {
+  return field.brickTable[(static_cast<std::int64_t>(x >> 3) * field.brickCounts[1] + (y >> 3)) * field.brickCounts[2] +
+                          (z >> 3)];
+}
+
+/// Where relative sample (x, y, z) sits in its brick's 512 values.
+HEXFLESH_HOST_DEVICE inline unsigned offsetInBrick(unsigned x, unsigned y, unsigned z) {
+  return ((x & 7u) << 6) | ((y & 7u) << 3) | (z & 7u);
+}
+
 /// The sample at relative index (i, j, k), each within the table's samples (so not negative).
 HEXFLESH_HOST_DEVICE inline float fieldSample(const DistanceFieldView& field, int i, int j, int k) {
   const unsigned x = static_cast<unsigned>(i), y = static_cast<unsigned>(j), z = static_cast<unsigned>(k);
-  const std::int32_t brick =
-      field.brickTable[(static_cast<std::int64_t>(x >> 3) * field.brickCounts[1] + (y >> 3)) * field.brickCounts[2] +
-                       (z >> 3)];
+  const std::int32_t brick = brickAt(field, x, y, z);
   if (brick < 0) return field.background;
-  return field.values[static_cast<std::int64_t>(brick) * kBrickSamples + (((x & 7u) << 6) | ((y & 7u) << 3) | (z & 7u))];
+  return field.values[static_cast<std::int64_t>(brick) * kBrickSamples + offsetInBrick(x, y, z)];
 }
 
 /// Trilinear interpolation of the distance at anchor cell + `offset` (mm) and its exact gradient.
@@ -74,14 +83,11 @@ HEXFLESH_HOST_DEVICE inline float sampleDistanceNear(const DistanceFieldView& fi
   if ((i & 7) != 7 && (j & 7) != 7 && (k & 7) != 7) {
     // The cell's eight samples lie in one brick (most cells): one lookup in the table, not eight.
     const unsigned x = static_cast<unsigned>(i), y = static_cast<unsigned>(j), z = static_cast<unsigned>(k);
-    const std::int32_t brick =
-        field.brickTable[(static_cast<std::int64_t>(x >> 3) * field.brickCounts[1] + (y >> 3)) * field.brickCounts[2] +
-                         (z >> 3)];
+    const std::int32_t brick = brickAt(field, x, y, z);
     if (brick < 0) {
       v000 = v001 = v010 = v011 = v100 = v101 = v110 = v111 = field.background;
     } else {
-      const float* base = field.values + static_cast<std::int64_t>(brick) * kBrickSamples +
-                          (((x & 7u) << 6) | ((y & 7u) << 3) | (z & 7u));
+      const float* base = field.values + static_cast<std::int64_t>(brick) * kBrickSamples + offsetInBrick(x, y, z);
       v000 = base[0], v001 = base[1], v010 = base[8], v011 = base[9];
       v100 = base[64], v101 = base[65], v110 = base[72], v111 = base[73];
     }

@@ -90,7 +90,7 @@ SlidingAnchor slidingAnchorAt(const SlidingSurfaceField& field, const SlidingFie
     const double first = field.origin[axis] + table.firstSample[axis] * field.spacing[axis];
     const double local = (position[axis] - first) / field.spacing[axis];
     const std::int32_t last = table.brickCounts[axis] * kBrickEdge - 2;
-    anchor.cell[axis] = std::clamp(static_cast<std::int32_t>(std::clamp(std::floor(local), -1.0, double(last))), 0, last);
+    anchor.cell[axis] = static_cast<std::int32_t>(std::clamp(std::floor(local), 0.0, double(last)));
     (*offset)[axis] = static_cast<float>(position[axis] - (first + anchor.cell[axis] * field.spacing[axis]));
   }
   return anchor;

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/PlainDecimal.h"
 #include "hexflesh/util/WriteFailure.h"
 
 namespace hexflesh {
@@ -84,7 +85,7 @@ std::string nodePositions(const std::string& h5, const solver::SolverModel& s) {
     const double origin = s.frame.origin[axis];
     items += fmt::format(
         "        <DataItem ItemType=\"Function\" Function=\"$0 * {} {} {}\" Dimensions=\"{}\">\n{}        </DataItem>\n",
-        s.frame.voxelSize[axis], origin < 0 ? '-' : '+', std::abs(origin), n,
+        plainDecimal(s.frame.voxelSize[axis]), origin < 0 ? '-' : '+', plainDecimal(std::abs(origin)), n,
         columnItem(h5, ijk, n, std::uint64_t(axis), "          "));
   }
   return "      <Geometry GeometryType=\"X_Y_Z\">\n" + items + "      </Geometry>\n";

@@ -374,9 +374,13 @@ TEST_F(AssembleSkinBlock, XdmfNamesOnlyDatasetsOfModelH5WithTheirShapes) {
       lines >> expression >> rows;
       const int axis = functions++;
       ASSERT_LT(axis, 3);
-      const double origin = model.frame.origin[axis];
-      EXPECT_EQ(expression, fmt::format("$0*{}{}{}", model.frame.voxelSize[axis], origin < 0 ? '-' : '+',
-                                        std::abs(origin)));
+      // Plain decimals that give back the model's doubles: an exponent need not parse in ParaView.
+      ASSERT_EQ(expression.rfind("$0*", 0), 0u) << expression;
+      const auto sign = expression.find_first_of("+-", 3);
+      ASSERT_NE(sign, std::string::npos) << expression;
+      EXPECT_EQ(expression.find_first_of("eE"), std::string::npos) << expression;
+      EXPECT_EQ(std::stod(expression.substr(3, sign - 3)), model.frame.voxelSize[axis]) << expression;
+      EXPECT_EQ(std::stod(expression.substr(sign)), model.frame.origin[axis]) << expression;
       EXPECT_EQ(rows, std::to_string(model.nodeCount()));
     } else if (word == "slab") {
       std::string shape;
