@@ -22,6 +22,14 @@ struct DiagnosticArrays {
   std::vector<Vec4> displacement;                              ///< N, u_n of the frame, mm
 };
 
+/// The GPU memory a backend holds, in bytes; all zero for the CPU backend, whose arrays are host memory.
+/// A backend allocates everything when it is built, so these are also the run's peaks.
+struct DeviceMemory {
+  std::uint64_t arrays = 0;  ///< what the model and step arrays took (free memory before less after)
+  std::uint64_t inUse = 0;   ///< the device's memory in use once they are allocated, the CUDA context included
+  std::uint64_t total = 0;   ///< the device's memory
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -37,6 +45,7 @@ class Backend {
   /// Lowest blown-up node index so far, or −1; waits for the steps in flight.
   virtual std::int32_t blowupNode() = 0;
   virtual void synchronize() = 0;
+  virtual DeviceMemory deviceMemory() const = 0;
 };
 
 /// True when a CUDA device can be used; `name` receives its name.

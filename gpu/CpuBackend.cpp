@@ -33,6 +33,8 @@ class CpuBackend final : public Backend {
                std::vector<Vec4>(std::size_t(data.nodeCount))},
         arrays_(bindSolverArrays(data_, data_, data_.surfaceBrickTables, data_.surfaceValues, state_, &blowupNode_)) {}
 
+  DeviceMemory deviceMemory() const override { return {}; }
+
   std::string description() const override {
     // A tbb::global_control limit (hexflesh-bench-simulate --threads) is below the arena's concurrency.
     const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);

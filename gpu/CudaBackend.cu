@@ -112,10 +112,18 @@ __global__ void __launch_bounds__(kNodeBlock) nodeKernel(const SolverArrays a, c
   if (n < a.nodeCount) nodePass(a, loads, n);
 }
 
+/// Free and total device memory, bytes.
+std::pair<std::size_t, std::size_t> deviceMemoryInfo() {
+  std::size_t free = 0, total = 0;
+  HEXFLESH_CUDA_CHECK(cudaMemGetInfo(&free, &total));
+  return {free, total};
+}
+
 class CudaBackend final : public Backend {
  public:
   explicit CudaBackend(const SolverData& data)
-      : model_(data),
+      : freeBeforeArrays_(deviceMemoryInfo().first),
+        model_(data),
         state_{DeviceBuffer<Vec4>(std::size_t(data.elementCount) * kCorners),
                DeviceBuffer<float>(std::size_t(data.elementCount)),
                DeviceBuffer<float>(std::size_t(data.elementCount)),
@@ -136,7 +144,13 @@ class CudaBackend final : public Backend {
     for (const auto& table : data.surfaceBrickTables) surfaceBrickTables_.emplace_back(table);
     for (const auto& values : data.surfaceValues) surfaceValues_.emplace_back(values);
     arrays_ = bindSolverArrays(data, model_, surfaceBrickTables_, surfaceValues_, state_, blowup_.data());
+    const auto [free, total] = deviceMemoryInfo();
+    memory_.arrays = freeBeforeArrays_ > free ? freeBeforeArrays_ - free : 0;
+    memory_.inUse = total - free;
+    memory_.total = total;
   }
+
+  DeviceMemory deviceMemory() const override { return memory_; }
 
   std::string description() const override { return "cuda (" + deviceName_ + ")"; }
 
@@ -178,6 +192,8 @@ class CudaBackend final : public Backend {
   void synchronize() override { HEXFLESH_CUDA_CHECK(cudaDeviceSynchronize()); }
 
  private:
+  std::size_t freeBeforeArrays_;  // first: measured before any member allocates
+  DeviceMemory memory_;
   std::string deviceName_;
   DeviceModel model_;
   std::vector<DeviceBuffer<std::int32_t>> surfaceBrickTables_;

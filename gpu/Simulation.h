@@ -37,6 +37,7 @@ struct SimulationSummary {
   double timeStep = 0;         ///< ms
   double maxDisplacement = 0;  ///< mm, of the last frame
   std::string backend;
+  DeviceMemory deviceMemory;  ///< zero on the CPU
 };
 
 /// Runs the simulation. On a NaN or blow-up, the frames so far are kept (outputs committed) and an
