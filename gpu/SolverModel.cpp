@@ -13,7 +13,7 @@ namespace hexflesh::solver {
 namespace {
 
 constexpr const char* kFormatName = "hexflesh-model";
-constexpr std::int64_t kFormatVersion = 3;
+constexpr std::int64_t kFormatVersion = 4;
 
 template <typename T, std::size_t K>
 std::vector<std::array<T, K>> readRows(const TableFile& file, const std::string& name) {
@@ -208,11 +208,11 @@ SolverModel readModel(const std::filesystem::path& path) {
   if (file.exists("fibres/element")) {
     const auto element = file.read<std::int32_t>("fibres/element");
     const auto muscle = readColumn<std::int32_t>(file, "fibres/muscle", element.size());
-    const auto weight = readColumn<double>(file, "fibres/weight", element.size());
-    const auto direction = readRows<double, 3>(file, "fibres/direction");
+    const auto weight = readColumn<float>(file, "fibres/weight", element.size());
+    const auto direction = readRows<float, 3>(file, "fibres/direction");
     if (direction.size() != element.size()) throw Error(source + ": fibres/direction must have one row per fibre");
     for (std::size_t f = 0; f < element.size(); ++f)
-      model.fibres.push_back({element[f], muscle[f], weight[f], direction[f]});
+      model.fibres.push_back({element[f], muscle[f], weight[f], {direction[f][0], direction[f][1], direction[f][2]}});
   }
 
   if (file.exists("nodes/kind")) {
@@ -340,13 +340,15 @@ void writeModel(TableFile& file, const SolverModel& model) {
   }
   if (!model.fibres.empty()) {
     std::vector<std::int32_t> element, muscle;
-    std::vector<double> weight;
-    std::vector<std::array<double, 3>> direction;
+    // float32: the solver computes with float, and these are the largest data of a muscled model.
+    std::vector<float> weight;
+    std::vector<std::array<float, 3>> direction;
     for (const ElementFibre& fibre : model.fibres) {
       element.push_back(fibre.element);
       muscle.push_back(fibre.muscle);
-      weight.push_back(fibre.weight);
-      direction.push_back(fibre.direction);
+      weight.push_back(static_cast<float>(fibre.weight));
+      direction.push_back({static_cast<float>(fibre.direction[0]), static_cast<float>(fibre.direction[1]),
+                           static_cast<float>(fibre.direction[2])});
     }
     writeColumn(file, "fibres/element", element);
     writeColumn(file, "fibres/muscle", muscle);

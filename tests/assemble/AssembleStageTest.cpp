@@ -215,7 +215,8 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
   EXPECT_EQ(model.kappa, materials.read<double>("elements/bulk_modulus"));
   EXPECT_EQ(model.density, materials.read<double>("elements/density"));
 
-  // Every (element, muscle) pair of fibres.h5 with a direction, with its weight and direction.
+  // Every (element, muscle) pair of fibres.h5 with a direction, with its weight and direction rounded to
+  // float32, as model.h5 stores them (docs/solver.md).
   const TableFile fibres(work / "fibres.h5", TableFile::Mode::Read);
   ASSERT_EQ(model.muscles.size(), 1u);
   EXPECT_EQ(model.muscles[0].name, "muscle");
@@ -230,8 +231,8 @@ TEST_F(AssembleSkinBlock, ModelH5CarriesTheStageTablesExactly) {
     ASSERT_LT(f, model.fibres.size());
     EXPECT_EQ(model.fibres[f].element, element[k]);
     EXPECT_EQ(model.fibres[f].muscle, 0);
-    EXPECT_EQ(model.fibres[f].weight, weight[k]);
-    for (int a = 0; a < 3; ++a) EXPECT_EQ(model.fibres[f].direction[a], direction[3 * k + a]);
+    EXPECT_EQ(model.fibres[f].weight, double(float(weight[k])));
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(model.fibres[f].direction[a], double(float(direction[3 * k + a])));
     ++f;
   }
   EXPECT_EQ(f, model.fibres.size());

@@ -104,7 +104,7 @@ TEST(SparseDistanceField, AFieldsBricksAreCheckedNamingTheSurface) {
 
 TEST(ModelFile, ModelsOfEarlierFormatVersionsAreRefusedWithWhatToRun) {
   const auto folder = test::scratchFolder();
-  for (const std::int64_t version : {1, 2}) {
+  for (const std::int64_t version : {1, 2, 3}) {
     const auto path = folder / fmt::format("v{}.h5", version);
     {
       TableFile file(path, TableFile::Mode::Create);
@@ -112,7 +112,7 @@ TEST(ModelFile, ModelsOfEarlierFormatVersionsAreRefusedWithWhatToRun) {
       file.setAttribute("/", "formatVersion", version);
     }
     const std::string message = test::errorMessageOf([&] { readModel(path); });
-    EXPECT_EQ(message, fmt::format("{}: model format version {}, this solver reads version 3; run hexflesh-assemble "
+    EXPECT_EQ(message, fmt::format("{}: model format version {}, this solver reads version 4; run hexflesh-assemble "
                                    "again",
                                    path.string(), version));
   }

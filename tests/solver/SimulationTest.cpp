@@ -100,9 +100,17 @@ TEST(ModelFile, WriteThenReadKeepsEveryField) {
   for (std::size_t f = 0; f < model.fibres.size(); ++f) {
     EXPECT_EQ(read.fibres[f].element, model.fibres[f].element) << "fibre " << f;
     EXPECT_EQ(read.fibres[f].muscle, model.fibres[f].muscle) << "fibre " << f;
-    EXPECT_EQ(read.fibres[f].weight, model.fibres[f].weight) << "fibre " << f;
-    EXPECT_EQ(read.fibres[f].direction, model.fibres[f].direction) << "fibre " << f;
+    // Stored as float32, the precision the solver computes in: each value comes back rounded to float.
+    EXPECT_EQ(read.fibres[f].weight, double(float(model.fibres[f].weight))) << "fibre " << f;
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(read.fibres[f].direction[a], double(float(model.fibres[f].direction[a]))) << "fibre " << f;
   }
+  // So the solver's own arrays are the same whether built from the model or from its file.
+  const SolverData fromModel = buildSolverData(model), fromFile = buildSolverData(read);
+  ASSERT_EQ(fromFile.fibreDirectionWeight.size(), fromModel.fibreDirectionWeight.size());
+  EXPECT_EQ(std::memcmp(fromFile.fibreDirectionWeight.data(), fromModel.fibreDirectionWeight.data(),
+                        fromModel.fibreDirectionWeight.size() * sizeof(Vec4)),
+            0);
   EXPECT_EQ(read.nodeKind, model.nodeKind);
   EXPECT_EQ(read.rigidGroup, model.rigidGroup);
   EXPECT_EQ(read.rigidGroupNames, model.rigidGroupNames);

@@ -241,11 +241,13 @@ TEST(FibresStage, ElementsWithoutADirectionAreCountedInAWarningStoredAsSource2An
       << assemble.output;
   const TableFile solverModel(work / "model.h5", TableFile::Mode::Read);
   const auto pairs = solverModel.read<std::int32_t>("fibres/element");
-  const auto directions = solverModel.read<double>("fibres/direction");
+  const auto directions = solverModel.read<float>("fibres/direction");
   EXPECT_EQ(pairs.size(), 512u);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     EXPECT_FALSE(withoutDirection.count(pairs[p])) << "element " << pairs[p] << " of piece B is active";
-    EXPECT_NEAR(std::hypot(directions[3 * p], directions[3 * p + 1], directions[3 * p + 2]), 1.0, 1e-12);
+    // A unit vector of doubles rounded to float32: its length is 1 within a few float ulps (6e-8 each).
+    EXPECT_NEAR(std::hypot(double(directions[3 * p]), double(directions[3 * p + 1]), double(directions[3 * p + 2])),
+                1.0, 3e-7);
   }
 }
 
