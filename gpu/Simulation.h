@@ -21,7 +21,7 @@ struct SimulateOptions {
   std::optional<double> frameInterval;      ///< ms, overrides the scenario's frameInterval
   std::optional<double> timeStep;           ///< ms, overrides the scenario's timeStep
   bool massScaling = false;                 ///< turns mass scaling on (in addition to the scenario's)
-  SurfaceExports exports;                   ///< glTF files beside the OBJ and PC2 ones
+  SurfaceExports exports;                   ///< OBJ frames and glTF files beside the PC2 ones
   std::int64_t blowupCheckInterval = 100;   ///< steps between checks for NaN / blow-up
   /// Writes each frame before the next step, instead of on a writer thread while the solver steps on
   /// (the same files either way; for comparing the two and for debugging).

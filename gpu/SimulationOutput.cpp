@@ -62,6 +62,16 @@ std::array<double, 3> deformedElementPoint(const SolverModel& model, std::int32_
   return p;
 }
 
+/// An OBJ of `surface` at `positions`, under `comment`.
+void writeSurfaceObj(const std::filesystem::path& path, const std::string& comment, const BoundSurface& surface,
+                     const std::vector<std::array<double, 3>>& positions) {
+  std::ofstream obj(path);
+  obj << "# " << comment << "\n";
+  for (const auto& p : positions) obj << fmt::format("v {:.7g} {:.7g} {:.7g}\n", p[0], p[1], p[2]);
+  for (const auto& t : surface.triangles) obj << fmt::format("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  if (!obj) throw Error(fmt::format("{}: write failed", path.string()));
+}
+
 }  // namespace
 
 std::vector<std::array<double, 3>> deformBoundSurface(const SolverModel& model, const BoundSurface& surface,
@@ -125,17 +135,23 @@ SimulationOutput::SimulationOutput(const std::filesystem::path& workDirectory, c
   table.createAppendable<float>("frames/vonMises", {E}, 1);
 
   xdmfPath_ = output_.add(workDirectory / "sim.xdmf");
+  const std::vector<Vec4> atRest(N, Vec4{});
   for (const BoundSurface& surface : model.boundSurfaces) {
     SurfaceStream stream;
-    stream.folder = workDirectory / "surfaces" / surface.name;
-    std::filesystem::create_directories(stream.folder);
-    const auto cachePath = output_.add(workDirectory / "surfaces" / (surface.name + ".pc2"));
+    const auto surfaces = workDirectory / "surfaces";
+    stream.folder = surfaces / surface.name;
+    std::filesystem::create_directories(exports_.objFrames ? stream.folder : surfaces);
+    const auto cachePath = output_.add(surfaces / (surface.name + ".pc2"));
     stream.pointCache = std::fopen(cachePath.c_str(), "wb");
     if (!stream.pointCache) throw Error(fmt::format("{}: cannot create", cachePath.string()));
     writePointCacheHeader(stream.pointCache, static_cast<std::int32_t>(surface.element.size()), 0, cachePath);
+    const auto rest = deformBoundSurface(model, surface, atRest);
+    writeSurfaceObj(output_.add(surfaces / (surface.name + ".obj")),
+                    fmt::format("hexflesh-simulate: surface {} at rest, the vertices and triangles of {}.pc2",
+                                surface.name, surface.name),
+                    surface, rest);
     if (exports_.gltf)
-      for (const auto& p : deformBoundSurface(model, surface, std::vector<Vec4>(N, Vec4{})))
-        stream.rest.push_back({float(p[0]), float(p[1]), float(p[2])});
+      for (const auto& p : rest) stream.rest.push_back({float(p[0]), float(p[1]), float(p[2])});
     surfaces_.push_back(std::move(stream));
   }
 }
@@ -167,13 +183,11 @@ void SimulationOutput::writeFrame(const Frame& frame) {
   for (std::size_t s = 0; s < model_.boundSurfaces.size(); ++s) {
     const BoundSurface& surface = model_.boundSurfaces[s];
     const auto positions = deformBoundSurface(model_, surface, frame.displacement);
-    const auto objPath = output_.add(surfaces_[s].folder / fmt::format("{}_{:05d}.obj", surface.name, frames_));
-    std::ofstream obj(objPath);
-    obj << fmt::format("# hexflesh-simulate: surface {}, frame {}, step {}, time {} ms\n", surface.name, frames_,
-                       frame.step, frame.time);
-    for (const auto& p : positions) obj << fmt::format("v {:.7g} {:.7g} {:.7g}\n", p[0], p[1], p[2]);
-    for (const auto& t : surface.triangles) obj << fmt::format("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
-    if (!obj) throw Error(fmt::format("{}: write failed", objPath.string()));
+    if (exports_.objFrames)
+      writeSurfaceObj(output_.add(surfaces_[s].folder / fmt::format("{}_{:05d}.obj", surface.name, frames_)),
+                      fmt::format("hexflesh-simulate: surface {}, frame {}, step {}, time {} ms", surface.name,
+                                  frames_, frame.step, frame.time),
+                      surface, positions);
     std::vector<float> samples;
     samples.reserve(positions.size() * 3);
     for (const auto& p : positions)

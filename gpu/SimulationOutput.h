@@ -1,8 +1,9 @@
 #pragma once
 // The outputs of a run in its work directory: sim.h5 (frames, chunked and compressed), sim.xdmf (so
-// ParaView plays sim.h5 as an animation), and for every bound visual surface an OBJ per frame and one
-// PC2 point cache (Blender, Maya, Houdini), and on request a glTF binary with the frames as morph
-// targets (web pages, Unreal, game engines). Layout: docs/solver.md, "Outputs".
+// ParaView plays sim.h5 as an animation), and for every bound visual surface one PC2 point cache
+// (Blender, Maya, Houdini) with the OBJ of the surface at rest that gives it its triangles; on request
+// an OBJ per frame, and a glTF binary with the frames as morph targets (web pages, Unreal, game
+// engines). Layout: docs/solver.md, "Outputs".
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +20,7 @@ namespace hexflesh::solver {
 
 /// The optional outputs of a run.
 struct SurfaceExports {
+  bool objFrames = false;          ///< surfaces/<name>/<name>_NNNNN.obj, every frame as text (the PC2 has the same)
   bool gltf = false;               ///< surfaces/<name>.glb per bound surface (writeAnimatedSurfaceGlb)
   bool gltfStressColours = false;  ///< with vertex colours of the last frame's von Mises stress
   double gltfSecondsPerMs = 1e-3;  ///< the animation's seconds per simulated ms (AnimatedSurface)

@@ -32,11 +32,11 @@ for variant in model model-single-layer; do
   sed -i "s/^  voxel_size: .*/  voxel_size: $voxel/" "$work/model/$variant.yaml"
   echo "== $variant at $voxel mm into $work"
   pipelines/hexflesh run "$work/model/$variant.yaml" --work "$work" --scenario "$work/model/frontalis.json"
-  frames=("$work"/sim/surfaces/skin_outer/skin_outer_*.obj)
+  surfaces="$work/sim/surfaces"
   # Furrows of the forehead, not the voxel mesh's relief: relief shorter than 4 mm is filtered out, a furrow
   # must be at least 1 mm deep, the window spans more than twice the furrows' spacing, and the region is the
   # forehead above the brows (the eyebrow landmark FMA71098 ends at z = 1553.5; docs/wrinkles.md, "The forehead").
-  "$wrinkles" --rest "${frames[0]}" --deformed "${frames[-1]}" --outward 0,-1,0 --up 0,0,1 --window 25 \
+  "$wrinkles" --rest "$surfaces/skin_outer.obj" --deformed "$surfaces/skin_outer.pc2" --frame -1 --outward 0,-1,0 --up 0,0,1 --window 25 \
     --min-wavelength 4 --min-depth 1 --region=-40.5,-250,1554,39.3,-100,1606.8 \
     --output "$work/wrinkles.json" > "$work/logs/wrinkles.log" 2>&1
   cat "$work/summary.md"

@@ -4,16 +4,16 @@
 # 120) from its corpus in tests/fuzz/corpus/<kind>. New inputs go to build-fuzz/corpus/; a crash is written to
 # build-fuzz/crash-* and ends the run with its exit code: copy it into tests/fuzz/corpus/<kind>/ and
 # it becomes a regression test (fuzz.*.ReplayCorpus).
-#   bash scripts/fuzz.sh [SECONDS] [model_description | surface_mesh | nurbs_file | scenario | centre_line]
+#   bash scripts/fuzz.sh [SECONDS] [model_description | surface_mesh | nurbs_file | scenario | centre_line | point_cache]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-120}"
-only="${2:-}"  # model_description, surface_mesh, nurbs_file, scenario or centre_line: fuzz that target alone
+only="${2:-}"  # model_description, surface_mesh, nurbs_file, scenario, centre_line or point_cache: fuzz that target alone
 build="$root/build-fuzz"
 # Each target as name:kind, its corpus being tests/fuzz/corpus/<kind>.
-targets="model_description:model surface_mesh:mesh nurbs_file:nurbs scenario:scenario centre_line:centre-line"
+targets="model_description:model surface_mesh:mesh nurbs_file:nurbs scenario:scenario centre_line:centre-line point_cache:point-cache"
 if [ -n "$only" ] && ! [[ " $targets" == *" $only:"* ]]; then
-  echo "fuzz.sh: unknown target '$only' (model_description, surface_mesh, nurbs_file, scenario or centre_line)" >&2
+  echo "fuzz.sh: unknown target '$only' (model_description, surface_mesh, nurbs_file, scenario, centre_line or point_cache)" >&2
   exit 2
 fi
 bash "$root/scripts/install-deps.sh"

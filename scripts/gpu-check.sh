@@ -108,7 +108,8 @@ for folder in "${models[@]}"; do
     models_status=1
   fi
   "$bench" --model "$work/model.h5" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-bench.log"
-  "$simulate" --model "$work/model.h5" --work "$work/cuda" --scenario "$scenario" --backend cuda 2>&1 | tee "$out/$name-cuda.log"
+  "$simulate" --model "$work/model.h5" --work "$work/cuda" --scenario "$scenario" --backend cuda --obj-frames 2>&1 |
+    tee "$out/$name-cuda.log"
   bash "$root/bench/simulate/bench_frames.sh" "$simulate" "$work/model.h5" "$scenario" cuda scenario 0.5 \
     "$build/frames/$name" 2>&1 | tee "$out/frames-$name.log" || true
   mkdir -p "$out/$name"

@@ -4,9 +4,11 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "hexflesh/mesh/SurfaceMesh.h"
 #include "hexflesh/mesh/WriteBinaryStl.h"
@@ -80,6 +82,22 @@ inline void writeObj(const SurfaceMesh& mesh, const std::string& path) {
   out.precision(17);
   for (const auto& p : mesh.vertices) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+}
+
+/// The vertices of each mesh in `frames` as the bytes of one PC2 point cache, as hexflesh-simulate writes
+/// them (docs/solver.md, "Outputs"): the header with `version`, then float32 xyz per point per frame.
+inline std::string pointCacheBytes(const std::vector<SurfaceMesh>& frames, std::int32_t version = 1) {
+  std::string bytes("POINTCACHE2\0", 12);
+  const auto put = [&](auto value) { bytes.append(reinterpret_cast<const char*>(&value), sizeof(value)); };
+  put(version);
+  put(std::int32_t(frames.empty() ? 0 : frames[0].vertices.size()));
+  put(0.0f);
+  put(1.0f);
+  put(std::int32_t(frames.size()));
+  for (const SurfaceMesh& frame : frames)
+    for (const auto& p : frame.vertices)
+      for (int axis = 0; axis < 3; ++axis) put(float(p[axis]));
+  return bytes;
 }
 
 }  // namespace hexflesh::test

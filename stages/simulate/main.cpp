@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
     double duration = -1, frameEvery = -1, timeStep = -1;
     CLI::App app{
         "Simulates a hexflesh model (model.h5) with the TLED solver on the GPU (CUDA) or the CPU (TBB).\n"
-        "Writes sim.h5, sim.xdmf and, per bound surface, an OBJ sequence and a PC2 point cache into --work.\n"
+        "Writes sim.h5, sim.xdmf and, per bound surface, a PC2 point cache and its surface at rest (OBJ) into\n"
+        "--work; with --obj-frames also an OBJ per frame.\n"
         "Units: mm, ms, g (force N, stress MPa). Formats: docs/solver.md.",
         "hexflesh-simulate"};
     app.add_option("--model", options.model, "model.h5 written by hexflesh-assemble")->required();
@@ -39,6 +40,10 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_flag("--mass-scaling", options.massScaling,
                  "allow a time step above the critical one by scaling element densities (reported)");
+    app.add_flag("--obj-frames", options.exports.objFrames,
+                 "also write every frame of every bound surface as text, surfaces/<name>/<name>_NNNNN.obj (the "
+                 "point cache surfaces/<name>.pc2 holds the same positions; surfaces/<name>.obj is the surface "
+                 "at rest)");
     app.add_flag("--gltf", options.exports.gltf,
                  "also write surfaces/<name>.glb: the surface with one morph target per frame and an animation "
                  "(glTF 2.0, for web pages, Unreal, game engines; docs/solver.md)");

@@ -1,8 +1,8 @@
 // hexflesh-wrinkles: counts and measures the furrows a deformation made on a surface (issue 9, the
 // comparison of the paper's Figures 11-12; the measure is defined in docs/wrinkles.md).
 //
-//   s=work/skin_block/sim/surfaces/skin_top
-//   hexflesh-wrinkles --rest $s/skin_top_00000.obj --deformed $s/skin_top_00040.obj
+//   s=work/skin_block/sim/surfaces
+//   hexflesh-wrinkles --rest $s/skin_top.obj --deformed $s/skin_top.pc2 --frame 40
 //                     --outward 0,-1,0 --up 0,0,1 --output wrinkles.json
 //
 // Prints one line per profile, where the skin's gross vertical motion changes sign, and a verdict, and
@@ -19,6 +19,7 @@
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
+#include "hexflesh/wrinkles/PointCacheFrame.h"
 #include "hexflesh/wrinkles/SurfaceFrame.h"
 #include "hexflesh/wrinkles/WrinkleMeasure.h"
 
@@ -28,7 +29,8 @@ namespace {
 /// The command line, with its defaults (the measure's options carry theirs).
 struct WrinklesCommand {
   std::filesystem::path rest;      ///< the surface at rest (frame 0)
-  std::filesystem::path deformed;  ///< the same surface deformed
+  std::filesystem::path deformed;  ///< the same surface deformed: a mesh, or a PC2 point cache of the rest's vertices
+  std::int64_t frame = -1;         ///< the point cache's frame (−1: the last)
   std::filesystem::path output;    ///< JSON file to write
   std::string outward = "0,-1,0", up = "0,0,1", region;
   WrinkleOptions measure;
@@ -88,11 +90,15 @@ void printVerticalMotion(const WrinkleMeasurement& m) {
       v.profiles, m.vertical.sampledProfiles, *v.medianConvergence, 100 * *v.medianFraction, m.upLow, m.upHigh);
 }
 
-/// A frame of the simulation (OBJ) as written, vertex for vertex; other formats through the mesh loader.
-SurfaceMesh loadFrame(const std::filesystem::path& path, const std::string& name) {
+std::string lowerCaseExtension(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return extension == ".obj" ? readSurfaceFrame(path, name) : loadSurfaceMesh(path, name);
+  return extension;
+}
+
+/// A frame of the simulation (OBJ) as written, vertex for vertex; other formats through the mesh loader.
+SurfaceMesh loadFrame(const std::filesystem::path& path, const std::string& name) {
+  return lowerCaseExtension(path) == ".obj" ? readSurfaceFrame(path, name) : loadSurfaceMesh(path, name);
 }
 
 int runWrinkles(WrinklesCommand& command) {
@@ -110,7 +116,9 @@ int runWrinkles(WrinklesCommand& command) {
           options.minDepth,
           command.region.empty() ? fmt::format("--margin {}", options.margin) : "--region " + command.region);
   const SurfaceMesh rest = loadFrame(command.rest, "rest");
-  const SurfaceMesh deformed = loadFrame(command.deformed, "deformed");
+  const bool pointCache = lowerCaseExtension(command.deformed) == ".pc2";
+  const SurfaceMesh deformed = pointCache ? readPointCacheFrame(command.deformed, command.frame, rest, "deformed")
+                                          : loadFrame(command.deformed, "deformed");
   logInfo("{}: {} vertices, {} triangles", command.rest.string(), rest.vertices.size(), rest.triangles.size());
 
   const WrinkleMeasurement measurement = measureWrinkles(rest, deformed, options);
@@ -118,6 +126,7 @@ int runWrinkles(WrinklesCommand& command) {
                            {"program_version", kVersion},
                            {"rest", command.rest.string()},
                            {"deformed", command.deformed.string()}};
+  if (pointCache) report["deformed_frame"] = command.frame;
   report.update(wrinkleMeasurementJson(measurement, options));
   AtomicOutput output;
   if (command.output.has_parent_path()) std::filesystem::create_directories(command.output.parent_path());
@@ -142,9 +151,15 @@ int main(int argc, char** argv) {
       "Counts and measures the furrows on a deformed surface (docs/wrinkles.md): vertical profiles (along\n"
       "--up) cross horizontal furrows, horizontal ones (across) vertical furrows. The two surfaces must be\n"
       "frames of one surface (same vertices and triangles), e.g. hexflesh-simulate's\n"
-      "sim/surfaces/<name>/<name>_00000.obj (rest) and a later frame. Lengths in mm."};
+      "sim/surfaces/<name>.obj (at rest) and a frame of its point cache sim/surfaces/<name>.pc2. Lengths in mm."};
   app.add_option("--rest", command.rest, "surface at rest (OBJ, STL or PLY)")->required()->check(CLI::ExistingFile);
-  app.add_option("--deformed", command.deformed, "the same surface deformed")->required()->check(CLI::ExistingFile);
+  app.add_option("--deformed", command.deformed,
+                 "the same surface deformed: a mesh (OBJ, STL or PLY), or a PC2 point cache of the rest surface's "
+                 "vertices")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--frame", command.frame, "with a PC2 --deformed: its frame, from 0; negative counts from the end")
+      ->capture_default_str();
   app.add_option("--output", command.output, "JSON file to write")->required();
   app.add_option("--outward", command.outward, "direction the surface faces, 'x,y,z'")->capture_default_str();
   app.add_option("--up", command.up, "direction along the surface that vertical profiles follow, 'x,y,z'")

@@ -231,12 +231,13 @@ struct WrinkleSettings {
 /// The furrows above the brows (docs/wrinkles.md, "The forehead"), as a box in rest coordinates.
 const std::string kFurrowRegion = "-40.5,-250,1554,39.3,-100,1606.8";
 
-/// hexflesh-wrinkles on the skin's rest frame and last frame (24) in `frames`, within `region`, as JSON.
+/// hexflesh-wrinkles on the skin at rest and its point cache's last frame (24) in `frames` (sim/surfaces),
+/// within `region`, as JSON.
 nlohmann::json measureWrinkles(const fs::path& frames, const std::string& region, const WrinkleSettings& settings,
                                const fs::path& output) {
   std::ostringstream command;
-  command << test::executable("wrinkles", "hexflesh-wrinkles") << " --rest " << (frames / "skin_outer_00000.obj")
-          << " --deformed " << (frames / "skin_outer_00024.obj") << " --outward 0,-1,0 --up 0,0,1 --window "
+  command << test::executable("wrinkles", "hexflesh-wrinkles") << " --rest " << (frames / "skin_outer.obj")
+          << " --deformed " << (frames / "skin_outer.pc2") << " --frame 24 --outward 0,-1,0 --up 0,0,1 --window "
           << settings.window << " --min-wavelength " << settings.minWavelength << " --min-depth " << settings.minDepth
           << " --region=" << region << " --output " << output;
   const auto measured = runCommand(command.str());
@@ -267,7 +268,7 @@ ForeheadRun foreheadAtOneMillimetre(const std::string& file, const std::string& 
                                     (work / "model.h5").string() + " --work " + (work / "sim").string() +
                                     " --scenario " + (work / "model/frontalis.json").string() + " --backend cpu");
   EXPECT_EQ(simulated.exitCode, 0) << simulated.output;
-  const fs::path frames = work / "sim/surfaces/skin_outer";
+  const fs::path frames = work / "sim/surfaces";
   // The motion from the brows' middle (the eyebrow landmark FMA71098 spans z 1544.5–1553.5) to the
   // frontalis's top, z = 1607.5.
   return {measureWrinkles(frames, kFurrowRegion, {}, work / "wrinkles.json"),

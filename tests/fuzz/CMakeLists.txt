@@ -1,4 +1,4 @@
-# Fuzz targets of the parsers (model.yaml, mesh files, .nurbs files, simulation scenarios, centre-line files) and of
+# Fuzz targets of the parsers (model.yaml, mesh files, .nurbs files, simulation scenarios, centre-line files, PC2 point caches) and of
 # what every loaded surface is then put through. In every build, each target replays its corpus (seeds and past crashes) as a unit test;
 # with HEXFLESH_FUZZ=ON (clang) they are also built as libFuzzer executables: scripts/fuzz.sh runs them.
 set(HEXFLESH_FUZZ_TARGETS
@@ -6,7 +6,8 @@ set(HEXFLESH_FUZZ_TARGETS
   "fuzz_surface_mesh:FuzzSurfaceMesh.cpp:hexflesh_scene hexflesh_winding:mesh"
   "fuzz_nurbs_file:FuzzNurbsFile.cpp:hexflesh_nurbs:nurbs"
   "fuzz_scenario:FuzzScenario.cpp:hexflesh_solver:scenario"
-  "fuzz_centre_line:FuzzCentreLine.cpp:hexflesh_fit_muscle hexflesh_test_support:centre-line")
+  "fuzz_centre_line:FuzzCentreLine.cpp:hexflesh_fit_muscle hexflesh_test_support:centre-line"
+  "fuzz_point_cache:FuzzPointCache.cpp:hexflesh_wrinkles:point-cache")
 foreach(entry ${HEXFLESH_FUZZ_TARGETS})
   string(REPLACE ":" ";" fields "${entry}")
   list(GET fields 0 name)

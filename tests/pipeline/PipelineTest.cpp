@@ -182,11 +182,13 @@ TEST_F(Pipeline, PathsWithSpacesUnicodeAndQuotesWork) {
   const std::set<std::string> before = listing(folder_);
 
   const std::string command = kDriver + " run " + quoted(modelFolder / "model.yaml") + " --work " + quoted(work) +
-                              " --stages " + quoted(stages) + " --cores 2 --steps 2 --gltf";
+                              " --stages " + quoted(stages) + " --cores 2 --steps 2 --gltf --obj-frames";
   const CommandResult result = runCommand(command);
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_TRUE(fs::exists(work / "sim" / "sim.h5")) << result.output;
   EXPECT_TRUE(fs::exists(work / "sim" / "surfaces" / "skin_top.glb")) << "--gltf wrote no glTF file";
+  EXPECT_TRUE(fs::exists(work / "sim" / "surfaces" / "skin_top" / "skin_top_00000.obj"))
+      << "--obj-frames wrote no OBJ frame";
   // Every stage's log is in the work folder, and holds what the stage printed.
   std::set<std::string> logs;
   for (const auto& entry : fs::directory_iterator(work / "logs")) {

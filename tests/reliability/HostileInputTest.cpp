@@ -164,7 +164,7 @@ TEST(HostileInput, SimulateTakesItsFoldersLockAndRemovesWhatKilledRunsLeftInItsS
   test::runSkinBlockPipeline(work);
   const auto dead = runCommand("sh -c 'echo $$'");
   const auto stale =
-      work / "sim" / "surfaces" / "skin_top" / ("skin_top_00000.obj.tmp-" + std::to_string(std::stol(dead.output)));
+      work / "sim" / "surfaces" / ("skin_top.pc2.tmp-" + std::to_string(std::stol(dead.output)));
   test::writeText(stale, "left by a killed run");
   auto held = std::make_unique<StageLock>(work / "sim", "simulate");
   const pid_t pid = fork();

@@ -484,7 +484,9 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
   std::ofstream(folder / "scenario.json") << R"({"duration": 0.2, "frameInterval": 0.05, "damping": 1,
       "gravity": [0, 0, -0.01], "activations": {"muscle": [[0, 0], [0.1, 1]]},
       "prescribed": {"jaw": [[0, 0, 0, 0], [0.2, 0.01, 0, 0]]}, "loads": {"tip": [[0, 0, 0, 0.0001]]}})";
-  const SimulationSummary summary = runSimulation(cpuRunIn(folder));
+  SimulateOptions options = cpuRunIn(folder);
+  options.exports.objFrames = true;
+  const SimulationSummary summary = runSimulation(options);
   ASSERT_GE(summary.frames, 5);
   const std::size_t frames = static_cast<std::size_t>(summary.frames), N = model.nodeCount();
 
@@ -515,7 +517,7 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
 
   // Every frame of every surface, recomputed from the binding in model.h5 and the mesh and displacements
   // in sim.h5: the PC2 cache holds them as float32 (to the rounding of the float, 4 ulps), the OBJ files
-  // with 7 significant digits.
+  // with 7 significant digits; and the rest OBJ beside the cache, the surface without displacement.
   const TableFile stored(folder / "model.h5", TableFile::Mode::Read);
   const auto surfaces = readStoredSurfaces(stored);
   ASSERT_EQ(surfaces.size(), 2u);
@@ -544,12 +546,16 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
 
     std::size_t cacheMismatches = 0, objMismatches = 0;
     std::string firstMismatch;
-    for (std::size_t f = 0; f < frames; ++f) {
+    const std::vector<float> still(N * 3, 0.0f);
+    for (std::size_t f = 0; f <= frames; ++f) {
+      const bool rest = f == frames;  // after the frames, the rest OBJ
       const auto reference = referenceVertices(surface, nodes, hexahedra, {voxelSize[0], voxelSize[1], voxelSize[2]},
-                                               &displacement[f * N * 3]);
+                                               rest ? still.data() : &displacement[f * N * 3]);
       std::vector<std::array<double, 3>> obj;
       std::size_t faces = 0;
-      std::ifstream objFile(folder / "sim" / "surfaces" / surface.name / fmt::format("{}_{:05d}.obj", surface.name, f));
+      std::ifstream objFile(rest ? folder / "sim" / "surfaces" / (surface.name + ".obj")
+                                 : folder / "sim" / "surfaces" / surface.name /
+                                       fmt::format("{}_{:05d}.obj", surface.name, f));
       for (std::string line; std::getline(objFile, line);) {
         std::array<double, 3> p;
         if (std::sscanf(line.c_str(), "v %lf %lf %lf", &p[0], &p[1], &p[2]) == 3) obj.push_back(p);
@@ -560,9 +566,9 @@ TEST(Simulate, WritesFramesXdmfObjSequenceAndPointCache) {
       for (std::size_t v = 0; v < V; ++v)
         for (int i = 0; i < 3; ++i) {
           const double expected = reference[v][i];
-          const float inCache = cached[(f * V + v) * 3 + i];
-          const bool cacheOk = ::testing::internal::FloatingPoint<float>(inCache).AlmostEquals(
-              ::testing::internal::FloatingPoint<float>(float(expected)));
+          const float inCache = cached[((rest ? 0 : f) * V + v) * 3 + i];
+          const bool cacheOk = rest || ::testing::internal::FloatingPoint<float>(inCache).AlmostEquals(
+                                           ::testing::internal::FloatingPoint<float>(float(expected)));
           const bool objOk = std::abs(obj[v][i] - expected) <= 5e-7 * std::abs(expected) + 1e-12;
           cacheMismatches += !cacheOk;
           objMismatches += !objOk;
@@ -604,6 +610,7 @@ TEST(Simulate, TheWriterThreadWritesTheSameFilesAsWritingEachFrameInLine) {
     SimulateOptions options = cpuRunIn(folder);
     options.work = folder / (inLine ? "inline" : "thread");
     options.writeFramesInline = inLine;
+    options.exports.objFrames = true;
     options.exports.gltf = true;
     EXPECT_GE(runSimulation(options).frames, 25);
     for (const auto& entry : std::filesystem::recursive_directory_iterator(options.work))
@@ -615,6 +622,22 @@ TEST(Simulate, TheWriterThreadWritesTheSameFilesAsWritingEachFrameInLine) {
   for (const auto& [name, bytes] : files[1]) {
     ASSERT_EQ(files[0].count(name), 1u) << name;
     EXPECT_TRUE(files[0][name] == bytes) << name << " differs";
+  }
+}
+
+// docs/solver.md, "Outputs": the point cache and its rest surface always, an OBJ per frame only when asked.
+TEST(Simulate, WritesObjFramesOnlyWhenAsked) {
+  const auto folder = freshFolder("no-obj-frames");
+  const SolverModel model = richModel();
+  ASSERT_FALSE(model.boundSurfaces.empty());
+  writeModel(folder / "model.h5", model);
+  std::ofstream(folder / "scenario.json") << R"({"duration": 0.05, "frameInterval": 0.01})";
+  EXPECT_GE(runSimulation(cpuRunIn(folder)).frames, 5);
+  for (const BoundSurface& surface : model.boundSurfaces) {
+    const auto surfaces = folder / "sim" / "surfaces";
+    EXPECT_TRUE(std::filesystem::is_regular_file(surfaces / (surface.name + ".pc2"))) << surface.name;
+    EXPECT_TRUE(std::filesystem::is_regular_file(surfaces / (surface.name + ".obj"))) << surface.name;
+    EXPECT_FALSE(std::filesystem::exists(surfaces / surface.name)) << surface.name << ": OBJ frames, not asked for";
   }
 }
 

@@ -20,16 +20,18 @@ const std::string kWrinkles = test::executable("wrinkles", "hexflesh-wrinkles");
 
 struct Files {
   std::filesystem::path rest, deformed, small, output;
+  SurfaceMesh restMesh, deformedMesh;  ///< what rest and deformed hold
 };
 
 Files writeSheets(const std::filesystem::path& folder) {
   Files files{folder / "rest.obj", folder / "deformed.obj", folder / "small.obj", folder / "out" / "wrinkles.json"};
-  test::writeObj(test::makeSheet(60, 0.5, test::flatSheet), files.rest.string());
+  files.restMesh = test::makeSheet(60, 0.5, test::flatSheet);
   // Horizontal furrows, and the skin moved up below z = 31.1 and down above it.
-  test::writeObj(test::movedUp(test::makeSheet(60, 0.5, test::flatSheet,
-                                               [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
-                               [](double, double z) { return 0.05 * (31.1 - z); }),
-                 files.deformed.string());
+  files.deformedMesh = test::movedUp(
+      test::makeSheet(60, 0.5, test::flatSheet, [](double, double t) { return 0.1 * std::cos(2 * M_PI * t / 5); }),
+      [](double, double z) { return 0.05 * (31.1 - z); });
+  test::writeObj(files.restMesh, files.rest.string());
+  test::writeObj(files.deformedMesh, files.deformed.string());
   test::writeObj(test::makeSheet(30, 0.5, test::flatSheet), files.small.string());
   return files;
 }
@@ -89,6 +91,41 @@ TEST(WrinklesStage, CountsTheFurrowsOfOneFrameAndWritesThemAsJson) {
   std::ifstream first(files.output), second(again);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(first), {}),
             std::string(std::istreambuf_iterator<char>(second), {}));
+}
+
+// hexflesh-simulate's outputs (docs/solver.md, "Outputs"): the rest OBJ and a frame of the point cache
+// give the measurement of the rest OBJ and that frame as an OBJ, the cache's positions rounded to float.
+TEST(WrinklesStage, MeasuresAFrameOfAPointCacheAsTheSameFrameAsAMesh) {
+  const auto folder = scratchFolder();
+  const Files files = writeSheets(folder);
+  test::writeText(folder / "frames.pc2", test::pointCacheBytes({files.restMesh, files.deformedMesh, files.restMesh}));
+  test::writeObj(test::roundedToFloat(files.deformedMesh), (folder / "deformed-float.obj").string());
+  const std::string common = " --outward 0,-1,0 --up 0,0,1 --profiles 5 --rest " + files.rest.string();
+  const auto fromMesh = runCommand(kWrinkles + common + " --deformed " + (folder / "deformed-float.obj").string() +
+                                   " --output " + (folder / "mesh.json").string());
+  ASSERT_EQ(fromMesh.exitCode, 0) << fromMesh.output;
+  const auto fromCache = runCommand(kWrinkles + common + " --deformed " + (folder / "frames.pc2").string() +
+                                    " --frame 1 --output " + (folder / "cache.json").string());
+  ASSERT_EQ(fromCache.exitCode, 0) << fromCache.output;
+  std::ifstream meshFile(folder / "mesh.json"), cacheFile(folder / "cache.json");
+  nlohmann::json mesh = nlohmann::json::parse(meshFile), cache = nlohmann::json::parse(cacheFile);
+  EXPECT_EQ(cache["deformed_frame"], 1);
+  EXPECT_EQ(cache["verdict"], "horizontal_furrows");
+  for (nlohmann::json* report : {&mesh, &cache}) {
+    report->erase("deformed");
+    report->erase("deformed_frame");
+  }
+  EXPECT_EQ(cache, mesh);
+  // The last frame (the default) is the rest: no furrows; a frame the cache lacks is refused.
+  const auto last = runCommand(kWrinkles + common + " --deformed " + (folder / "frames.pc2").string() +
+                               " --output " + (folder / "last.json").string());
+  EXPECT_NE(last.output.find("verdict: no furrows"), std::string::npos) << last.output;
+  const auto beyond = runCommand(kWrinkles + common + " --deformed " + (folder / "frames.pc2").string() +
+                                 " --frame 3 --output " + (folder / "beyond.json").string());
+  EXPECT_NE(beyond.exitCode, 0);
+  EXPECT_NE(beyond.output.find("frame 3 asked for, the cache holds 3 frames (0 to 2)"), std::string::npos)
+      << beyond.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "beyond.json"));
 }
 
 TEST(WrinklesStage, SaysWhenTheVerticalMotionDoesNotChangeSign) {
