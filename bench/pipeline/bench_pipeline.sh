@@ -2,9 +2,13 @@
 # bench_pipeline.sh: the whole pipeline (pipelines/hexflesh run) as people run it (issue 8).
 #
 #   bench/pipeline/bench_pipeline.sh [--runs 3] [--build build] [--work /tmp/hexflesh-bench-pipeline] [--slurm]
+#                                    [--generation]
 #
 # 1. The skin block locally, unchunked against 4 chunks, the simulation cut to 2 steps so that the
 #    generation's fixed costs are what is compared (median wall of --runs fresh runs each).
+#    With --generation instead: the generation alone (voxelise to assemble, model.h5 the target), on
+#    the skin block and the face-scale scene, unchunked against 4 chunks, with the largest stage's
+#    peak memory (issue 20, item 2).
 # 2. With --slurm (root): the face-scale scene in 8 chunks through pipelines/profiles/slurm on a
 #    one-machine Slurm cluster (pipelines/local-slurm.sh), every job's wall time and peak memory
 #    (Snakemake's benchmark files), the same scene unchunked on one thread for the per-element costs,
@@ -16,13 +20,15 @@ build_dir="$source_dir/build"
 work=/tmp/hexflesh-bench-pipeline
 runs=3
 slurm=0
+generation=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
     --build) build_dir="$(realpath "$2")"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     --slurm) slurm=1; shift ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --generation) generation=1; shift ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_pipeline.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -76,6 +82,53 @@ PY
 # 1. The skin block, locally.
 cp -r "$source_dir/data/small/skin_block" "$work/skin_block"
 skin="$work/skin_block/model.yaml"
+
+write_face_scene() {  # writes the face-scale scene and a scenario beside it into $work/face; prints its model.yaml
+  "$build_dir/bench/pipeline/bench_write_scene" --scene face --output "$work/face"
+  cat > "$work/face/gravity.json" <<'JSON'
+{"comment": "The face-scale scene under gravity (a stand-in loading: the benchmark runs 2 steps).",
+ "duration": 1.0, "frameInterval": 1.0, "damping": 0.5, "gravity": [0, 0, -9.81e-3]}
+JSON
+}
+
+if [ "$generation" = 1 ]; then
+  face="$(write_face_scene)"
+  generation_ms() {  # generation_ms WORK MODEL ARGS...: one fresh run to model.h5, its wall milliseconds
+    local out="$1" model="$2"; shift 2
+    rm -rf "$out"
+    local start=$(date +%s%N)
+    "$source_dir/pipelines/hexflesh" run "$model" "$@" --work "$out" --stages "$stages" -- "$out/model.h5" \
+      > "$out.log" 2>&1 || { echo "pipeline run failed, see $out.log" >&2; tail -20 "$out.log" >&2; exit 1; }
+    echo $(( ($(date +%s%N) - start) / 1000000 ))
+  }
+  peak_mb() {  # peak_mb WORK: the largest peak resident memory any stage of the run reported
+    python3 -c 'import glob, json, sys; print(round(max(json.load(open(p)).get("peak_rss_bytes", 0) for p in glob.glob(sys.argv[1] + "/**/*.report.json", recursive=True)) / 1e6))' "$1"
+  }
+  echo
+  echo "## Generation alone (voxelise to assemble), local, --cores 2, median of $runs"
+  echo
+  echo "| scene | unchunked s | 4 chunks s | overhead | runs (ms) | largest stage peak MB, unchunked / 4 chunks | targets |"
+  echo "|---|---|---|---|---|---|---|"
+  for scene in skin face; do
+    model=$skin; [ "$scene" = face ] && model=$face
+    whole=(); chunked=()
+    for r in $(seq "$runs"); do
+      whole+=("$(generation_ms "$work/gen-$scene-whole" "$model" --cores 2)")
+      chunked+=("$(generation_ms "$work/gen-$scene-4" "$model" --cores 2 --chunks 4)")
+    done
+    whole_ms=$(echo "${whole[*]}" | median)
+    chunked_ms=$(echo "${chunked[*]}" | median)
+    targets="overhead ≤ 15% $(awk "BEGIN {print ($chunked_ms <= 1.15 * $whole_ms) ? \"✓\" : \"✗\"}")"
+    [ "$scene" = face ] && targets="$targets; unchunked ≤ 5 s $(awk "BEGIN {print ($whole_ms <= 5000) ? \"✓\" : \"✗\"}"), ≤ 600 MB"
+    echo "| $scene | $(awk "BEGIN {printf \"%.2f\", $whole_ms / 1000}") | $(awk "BEGIN {printf \"%.2f\", $chunked_ms / 1000}") | $(awk "BEGIN {printf \"%+.0f%%\", 100 * ($chunked_ms / $whole_ms - 1)}") | ${whole[*]} / ${chunked[*]} | $(peak_mb "$work/gen-$scene-whole") / $(peak_mb "$work/gen-$scene-4") | $targets |"
+  done
+  for run in gen-face-whole gen-face-4; do
+    echo
+    echo "Jobs of the last $run run:"
+    jobs_table "$work/$run"
+  done
+  exit 0
+fi
 whole=(); chunked=()
 for r in $(seq "$runs"); do
   whole+=("$(run_ms "$work/skin-whole" "$skin" --steps 2 --cores 2)")
@@ -104,11 +157,7 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 
 # 2. The face-scale scene: unchunked on one thread, then 8 chunks through the local Slurm cluster.
-face="$("$build_dir/bench/pipeline/bench_write_scene" --scene face --output "$work/face")"
-cat > "$work/face/gravity.json" <<'JSON'
-{"comment": "The face-scale scene under gravity (a stand-in loading: the benchmark runs 2 steps).",
- "duration": 1.0, "frameInterval": 1.0, "damping": 0.5, "gravity": [0, 0, -9.81e-3]}
-JSON
+face="$(write_face_scene)"
 face_whole_ms=$(run_ms "$work/face-whole" "$face" --steps 2 --cores 1 --threads 1)
 source "$source_dir/pipelines/local-slurm.sh"
 trap 'local_slurm_stop "$work/cluster"' EXIT
@@ -179,9 +228,11 @@ print("Per chunked stage, one-thread cost = fixed + rate x elements, fitted thro
 print("8 chunks' mean: " + "; ".join(f"{s} {a:.2f} s + {b * 1e6:.2f} s/M elements, {am:.0f} MB + {bm * 1e6:.0f} MB/M"
                                   for s, (a, b, am, bm) in fits.items()))
 print("Merges, bind and assemble run once on one node; their measured times are scaled by the element ratio.")
-print("Each of the 6 job levels on the critical path adds Slurm's job start: the local cluster's median")
-print(f"queue wait ({statistics.median(waits):.0f} s) plus Snakemake's start in the job (about 2 s).\n")
-print("| nodes | chunks | elements per chunk | voxelise chunk s | layers + fibres + boundary chunk s | merges s | bind s | assemble s | Slurm starts s | projected wall | chunk peak MB | assemble peak MB |")
+print("The critical path follows the DAG: a chunk's stages are one group job; merge-voxelise follows them; the")
+print("other three merges and bind (each needing merge-voxelise) run side by side, so the longest of them counts;")
+print("then assemble. Each of these 4 job levels adds Slurm's job start: the local cluster's median queue wait")
+print(f"({statistics.median(waits):.0f} s) plus Snakemake's start in the job (about 2 s).\n")
+print("| nodes | chunks | elements per chunk | voxelise chunk s | layers + fibres + boundary chunk s | merge-voxelise s | longest other merge or bind s | assemble s | Slurm starts s | projected wall | chunk peak MB | assemble peak MB |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for nodes in (16, 64):
     e = target / nodes
@@ -189,11 +240,11 @@ for nodes in (16, 64):
     memory = max(am + bm * e for (_, _, am, bm) in fits.values())
     # One chunk per node; a node runs its chunk's layers, fibres and boundary jobs one after another.
     later = cost["layers"] + cost["fibres"] + cost["boundary"]
-    merges = scale * sum(serial[j][0] for j in serial if j.startswith("merge"))
-    bind = scale * serial["bind"][0]
+    merge_voxelise = scale * serial["merge-voxelise"][0]
+    beside = scale * max(serial[j][0] for j in ("merge-layers", "merge-fibres", "merge-boundary", "bind"))
     assemble = scale * serial["assemble"][0]
-    starts = 6 * (statistics.median(waits) + 2.0)
-    wall = cost["voxelise"] + later + merges + bind + assemble + starts
-    print(f"| {nodes} | {nodes} | {e:,.0f} | {cost['voxelise']:.1f} | {later:.1f} | {merges:.1f} | {bind:.1f} | "
+    starts = 4 * (statistics.median(waits) + 2.0)
+    wall = cost["voxelise"] + later + merge_voxelise + beside + assemble + starts
+    print(f"| {nodes} | {nodes} | {e:,.0f} | {cost['voxelise']:.1f} | {later:.1f} | {merge_voxelise:.1f} | {beside:.1f} | "
           f"{assemble:.1f} | {starts:.0f} | {wall:.0f} s ({wall / 60:.1f} min) | {memory:.0f} | {scale * serial['assemble'][1]:.0f} |")
 PY
