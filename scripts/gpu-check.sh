@@ -13,10 +13,12 @@
 #
 # Usage: scripts/gpu-check.sh [deps-root] [model folder ...]. Logs go to build-gpu/out, and with $OUT set
 # (the device machine's return folder) into one $OUT/gpu-check.tar.gz, since only a few files come back.
-# Each model folder holds a model.h5 (or model.h5.xz, as carried: the forehead's model is larger than
-# the carry limit uncompressed) and one scenario *.json; it is simulated on CUDA, 200 steps of it are
-# checked against the CPU backend, and the first and last frames of its bound surfaces come back in
-# $OUT/<folder name>/.
+# Each model folder holds a model.h5 (or model.h5.xz, as carried: the 0.25 mm forehead's 63.7 MB are
+# more than the carry limit leaves beside the tree; `h5repack -f NONE model.h5 raw.h5 && xz -6 raw.h5`
+# makes 40.5 MB of it, since deflated chunks do not compress further) and one scenario *.json; it is
+# simulated on CUDA, 200 steps of it are checked against the CPU backend, and the first and last frames
+# of its bound surfaces come back in $OUT/<folder name>/. Carry only the folders the call names:
+#   carry [".gpu-deps/root", ".gpu-deps/models/forehead025"]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 deps=$(cd "${1:-$root/.gpu-deps/root}" && pwd)
