@@ -18,7 +18,7 @@ inline constexpr int kBrickSamples = kBrickEdge * kBrickEdge * kBrickEdge;
 /// brickTable[(x · counts[1] + y) · counts[2] + z] is −1 (no brick: the sample reads `background`)
 /// or b, the sample being values[b · 512 + ((i mod 8) · 8 + j mod 8) · 8 + k mod 8].
 struct DistanceFieldView {
-  Vec3 spacing;                           ///< mm between samples
+  Vec3 spacing;                             ///< mm between samples
   std::int32_t brickCounts[3] = {0, 0, 0};  ///< table bricks per axis
   const std::int32_t* brickTable = nullptr;
   const float* values = nullptr;

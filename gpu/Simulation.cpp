@@ -157,9 +157,10 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
       1e3 * summary.wallSeconds / (steps + 1), summary.backend, summary.frames, options.work.string(),
       summary.maxDisplacement);
   if (const DeviceMemory& memory = summary.deviceMemory; memory.total > 0)
-    logInfo("GPU memory: {:.0f} MB of model and step arrays; {:.0f} MB of the device's {:.0f} MB in use (the CUDA "
-            "context included)",
-            memory.arrays / 1e6, memory.inUse / 1e6, memory.total / 1e6);
+    logInfo(
+        "GPU memory: {:.0f} MB of model and step arrays; {:.0f} MB of the device's {:.0f} MB in use (the CUDA "
+        "context included)",
+        memory.arrays / 1e6, memory.inUse / 1e6, memory.total / 1e6);
   return summary;
 }
 

@@ -185,8 +185,8 @@ void SimulationOutput::writeFrame(const Frame& frame) {
     const auto positions = deformBoundSurface(model_, surface, frame.displacement);
     if (exports_.objFrames)
       writeSurfaceObj(output_.add(surfaces_[s].folder / fmt::format("{}_{:05d}.obj", surface.name, frames_)),
-                      fmt::format("hexflesh-simulate: surface {}, frame {}, step {}, time {} ms", surface.name,
-                                  frames_, frame.step, frame.time),
+                      fmt::format("hexflesh-simulate: surface {}, frame {}, step {}, time {} ms", surface.name, frames_,
+                                  frame.step, frame.time),
                       surface, positions);
     std::vector<float> samples;
     samples.reserve(positions.size() * 3);

@@ -44,7 +44,8 @@ std::string slidingFieldProblem(const SlidingSurfaceField& field) {
     return fmt::format("has bricks spread over a box of {} bricks, more than the {} the solver takes", table,
                        kMaxFieldTableBricks);
   for (std::size_t v = 0; v < field.values.size(); ++v)
-    if (!std::isfinite(field.values[v])) return fmt::format("has a value that is not finite in brick {}", v / kBrickSamples);
+    if (!std::isfinite(field.values[v]))
+      return fmt::format("has a value that is not finite in brick {}", v / kBrickSamples);
   return "";
 }
 
@@ -59,7 +60,8 @@ SlidingFieldTable buildSlidingFieldTable(const SlidingSurfaceField& field) {
       table.firstSample[axis] = std::min(table.firstSample[axis], origin[axis]);
       last[axis] = std::max(last[axis], origin[axis]);
     }
-  for (int axis = 0; axis < 3; ++axis) table.brickCounts[axis] = (last[axis] - table.firstSample[axis]) / kBrickEdge + 1;
+  for (int axis = 0; axis < 3; ++axis)
+    table.brickCounts[axis] = (last[axis] - table.firstSample[axis]) / kBrickEdge + 1;
   table.brickTable.assign(std::size_t(table.brickCounts[0]) * table.brickCounts[1] * table.brickCounts[2], -1);
   for (std::size_t b = 0; b < field.brickOrigin.size(); ++b) {
     std::size_t entry = 0;

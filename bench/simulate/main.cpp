@@ -247,7 +247,8 @@ int main(int argc, char** argv) {
         if (!onCpu && copyBandwidth > 0) line += fmt::format("  = {:.0f}% of copy", 100.0 * bandwidth / copyBandwidth);
         line += fmt::format("  ({:.1f} MB/step)", bytes / 1e6);
         if (const DeviceMemory memory = solver.backend().deviceMemory(); memory.total > 0)
-          line += fmt::format("  GPU memory {:.0f} MB arrays, {:.0f} MB in use", memory.arrays / 1e6, memory.inUse / 1e6);
+          line +=
+              fmt::format("  GPU memory {:.0f} MB arrays, {:.0f} MB in use", memory.arrays / 1e6, memory.inUse / 1e6);
         fmt::print("{}\n", line);
         std::fflush(stdout);
         lines.push_back(line);

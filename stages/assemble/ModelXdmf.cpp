@@ -84,7 +84,8 @@ std::string nodePositions(const std::string& h5, const solver::SolverModel& s) {
   for (int axis = 0; axis < 3; ++axis) {
     const double origin = s.frame.origin[axis];
     items += fmt::format(
-        "        <DataItem ItemType=\"Function\" Function=\"$0 * {} {} {}\" Dimensions=\"{}\">\n{}        </DataItem>\n",
+        "        <DataItem ItemType=\"Function\" Function=\"$0 * {} {} {}\" Dimensions=\"{}\">\n{}        "
+        "</DataItem>\n",
         plainDecimal(s.frame.voxelSize[axis]), origin < 0 ? '-' : '+', plainDecimal(std::abs(origin)), n,
         columnItem(h5, ijk, n, std::uint64_t(axis), "          "));
   }

@@ -31,6 +31,7 @@ struct WrinklesCommand {
   std::filesystem::path rest;      ///< the surface at rest (frame 0)
   std::filesystem::path deformed;  ///< the same surface deformed: a mesh, or a PC2 point cache of the rest's vertices
   std::int64_t frame = -1;         ///< the point cache's frame (−1: the last)
+  bool frameGiven = false;         ///< --frame was on the command line
   std::filesystem::path output;    ///< JSON file to write
   std::string outward = "0,-1,0", up = "0,0,1", region;
   WrinkleOptions measure;
@@ -117,6 +118,9 @@ int runWrinkles(WrinklesCommand& command) {
           command.region.empty() ? fmt::format("--margin {}", options.margin) : "--region " + command.region);
   const SurfaceMesh rest = loadFrame(command.rest, "rest");
   const bool pointCache = lowerCaseExtension(command.deformed) == ".pc2";
+  if (command.frameGiven && !pointCache)
+    throw Error(fmt::format("--frame {} picks a frame of a PC2 point cache, but --deformed {} is a mesh", command.frame,
+                            command.deformed.string()));
   const SurfaceMesh deformed = pointCache ? readPointCacheFrame(command.deformed, command.frame, rest, "deformed")
                                           : loadFrame(command.deformed, "deformed");
   logInfo("{}: {} vertices, {} triangles", command.rest.string(), rest.vertices.size(), rest.triangles.size());
@@ -158,8 +162,9 @@ int main(int argc, char** argv) {
                  "vertices")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--frame", command.frame, "with a PC2 --deformed: its frame, from 0; negative counts from the end")
-      ->capture_default_str();
+  const CLI::Option* frame =
+      app.add_option("--frame", command.frame, "with a PC2 --deformed: its frame, from 0; negative counts from the end")
+          ->capture_default_str();
   app.add_option("--output", command.output, "JSON file to write")->required();
   app.add_option("--outward", command.outward, "direction the surface faces, 'x,y,z'")->capture_default_str();
   app.add_option("--up", command.up, "direction along the surface that vertical profiles follow, 'x,y,z'")
@@ -180,5 +185,6 @@ int main(int argc, char** argv) {
                  "box 'xmin,ymin,zmin,xmax,ymax,zmax' (rest coordinates, mm) the samples must lie in; "
                  "default: the surface's extent less --margin");
   CLI11_PARSE(app, argc, argv);
+  command.frameGiven = frame->count() > 0;
   return hexflesh::runMain("hexflesh-wrinkles", [&] { return hexflesh::runWrinkles(command); });
 }

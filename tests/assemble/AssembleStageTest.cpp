@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <fmt/core.h>
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -16,9 +19,6 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <openvdb/io/File.h>
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/Interpolation.h>
 #include <sstream>
 
 #include "Scratch.h"
@@ -144,10 +144,9 @@ solver::SolverModel withDenseSlidingField(solver::SolverModel model, const std::
   }
   const openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sampler(*grid);
   const std::string name = model.slidingSurfaces.at(0).name;
-  model.slidingSurfaces = {solver::sampleDistanceField(name, origin, {spacing, spacing, spacing}, counts,
-                                                       [&](double x, double y, double z) {
-                                                         return double(sampler.wsSample(openvdb::Vec3d(x, y, z)));
-                                                       })};
+  model.slidingSurfaces = {solver::sampleDistanceField(
+      name, origin, {spacing, spacing, spacing}, counts,
+      [&](double x, double y, double z) { return double(sampler.wsSample(openvdb::Vec3d(x, y, z))); })};
   const solver::SlidingFieldTable table = solver::buildSlidingFieldTable(model.slidingSurfaces[0]);
   for (std::size_t n = 0; n < model.nodeCount(); ++n)
     if (model.nodeKind[n] == solver::NodeKindCode::Sliding)
@@ -180,8 +179,8 @@ void expectSameSlidingPositions(const solver::SolverModel& sparse, const solver:
   EXPECT_GT(sliding, 500);
   EXPECT_GT(slide, minSlide) << "the sliding nodes should have moved";
   EXPECT_LE(largest, 1e-5) << "sliding nodes apart after 1,000 steps; they moved up to " << slide << " mm";
-  std::cout << "[          ] " << sliding << " sliding nodes, moved up to " << slide << " mm, sparse and dense apart by "
-            << largest << " mm\n";
+  std::cout << "[          ] " << sliding << " sliding nodes, moved up to " << slide
+            << " mm, sparse and dense apart by " << largest << " mm\n";
 }
 
 /// The skin block through every earlier stage once.
@@ -469,9 +468,9 @@ TEST_F(AssembleSkinBlock, ParaViewsXdmfReaderOpensTheModelWithEveryNodeAtItsGrid
       "vtk_to_numpy(grid.GetPoints().GetData()).astype('<f8').tofile(sys.argv[2])\n"
       "vtk_to_numpy(cells.GetArray('dominant_material')).astype('<i4').tofile(sys.argv[3])\n";
   test::writeText(work / "open.py", script);
-  const auto run = runCommand(fmt::format("pvpython {} {} {} {}", (work / "open.py").string(),
-                                          (work / "model.xdmf").string(), (work / "points.f8").string(),
-                                          (work / "dominant.i4").string()));
+  const auto run =
+      runCommand(fmt::format("pvpython {} {} {} {}", (work / "open.py").string(), (work / "model.xdmf").string(),
+                             (work / "points.f8").string(), (work / "dominant.i4").string()));
   ASSERT_EQ(run.exitCode, 0) << run.output;
   const solver::SolverModel model = solver::readModel(work / "model.h5");
   std::istringstream lines(run.output.substr(run.output.find("counts")));
@@ -507,7 +506,9 @@ TEST_F(AssembleSkinBlock, ParaViewsXdmfReaderOpensTheModelWithEveryNodeAtItsGrid
   std::ifstream dominantFile(work / "dominant.i4", std::ios::binary);
   std::vector<std::int32_t> dominant(model.elementCount());
   dominantFile.read(reinterpret_cast<char*>(dominant.data()), std::streamsize(dominant.size() * sizeof(std::int32_t)));
-  EXPECT_EQ(dominant, TableFile(work / "model.h5", TableFile::Mode::Read).read<std::int32_t>("display/elements/dominant_material"));
+  EXPECT_EQ(
+      dominant,
+      TableFile(work / "model.h5", TableFile::Mode::Read).read<std::int32_t>("display/elements/dominant_material"));
 }
 
 /// model.inp read back: element → material parameters, and the node sets.
@@ -1094,7 +1095,10 @@ TEST_F(AssembleCurvedSkull, WithoutLayersMaterialsBlendByVolumeWeightsAndWithout
     ASSERT_NEAR(model.kappa[e], expected[1], 1e-14 * expected[1]) << "element " << e;
     ASSERT_NEAR(model.density[e], expected[2], 1e-14 * expected[2]) << "element " << e;
     for (std::size_t c = 0; c < m; ++c)
-      ASSERT_EQ(weights[e * m + c], float(c == softColumn ? w[0] : c == stiffColumn ? w[1] : 0.0)) << e << " " << names[c];
+      ASSERT_EQ(weights[e * m + c], float(c == softColumn    ? w[0]
+                                          : c == stiffColumn ? w[1]
+                                                             : 0.0))
+          << e << " " << names[c];
   }
   // The plane z = centre + 0.3 and the spheres cut elements: many blend both materials.
   EXPECT_GT(blended, 100);

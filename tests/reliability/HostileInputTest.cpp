@@ -163,8 +163,7 @@ TEST(HostileInput, SimulateTakesItsFoldersLockAndRemovesWhatKilledRunsLeftInItsS
   const auto work = test::scratchFolder();
   test::runSkinBlockPipeline(work);
   const auto dead = runCommand("sh -c 'echo $$'");
-  const auto stale =
-      work / "sim" / "surfaces" / ("skin_top.pc2.tmp-" + std::to_string(std::stol(dead.output)));
+  const auto stale = work / "sim" / "surfaces" / ("skin_top.pc2.tmp-" + std::to_string(std::stol(dead.output)));
   test::writeText(stale, "left by a killed run");
   auto held = std::make_unique<StageLock>(work / "sim", "simulate");
   const pid_t pid = fork();

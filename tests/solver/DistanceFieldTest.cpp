@@ -20,12 +20,12 @@ namespace {
 /// A curved field, d = |x − c| − 3, whose bricks reach from sample (−16, −8, 0) on, those farther than
 /// 1 mm from the sphere left out.
 SlidingSurfaceField sphereField() {
-  SlidingSurfaceField field =
-      sampleDistanceField("sphere", {-4.1, -2.05, -0.3}, {0.25, 0.25, 0.25}, {40, 33, 29},
-                          [](double x, double y, double z) {
-                            return std::sqrt((x - 1) * (x - 1) + (y - 2) * (y - 2) + (z - 3) * (z - 3)) - 3;
-                          },
-                          1.0);
+  SlidingSurfaceField field = sampleDistanceField(
+      "sphere", {-4.1, -2.05, -0.3}, {0.25, 0.25, 0.25}, {40, 33, 29},
+      [](double x, double y, double z) {
+        return std::sqrt((x - 1) * (x - 1) + (y - 2) * (y - 2) + (z - 3) * (z - 3)) - 3;
+      },
+      1.0);
   // Shift the samples' indices (not their positions) so that the bricks start at negative indices.
   for (auto& origin : field.brickOrigin) {
     origin[0] -= 16;

@@ -81,15 +81,17 @@ TEST(PointCacheFrame, RefusesMalformedCachesNamingTheFile) {
   for (std::size_t c = 0; c < cases.size(); ++c) {
     const auto path = folder / ("case" + std::to_string(c) + ".pc2");
     test::writeText(path, cases[c].bytes);
-    const std::string message = test::errorMessageOf([&] { readPointCacheFrame(path, cases[c].frame, rest, "deformed"); });
+    const std::string message =
+        test::errorMessageOf([&] { readPointCacheFrame(path, cases[c].frame, rest, "deformed"); });
     EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
     EXPECT_NE(message.find(cases[c].message), std::string::npos) << "case " << c << ": " << message;
   }
   // The frame before the damaged one still reads.
   const auto damaged = folder / "case9.pc2";
   EXPECT_NO_THROW(readPointCacheFrame(damaged, 0, rest, "deformed"));
-  EXPECT_NE(test::errorMessageOf([&] { readPointCacheFrame(folder / "none.pc2", 0, rest, "deformed"); })
-                .find("cannot open the point cache of surface 'deformed'"),
+  EXPECT_NE(test::errorMessageOf([&] {
+              readPointCacheFrame(folder / "none.pc2", 0, rest, "deformed");
+            }).find("cannot open the point cache of surface 'deformed'"),
             std::string::npos);
 }
 

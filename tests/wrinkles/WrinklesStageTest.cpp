@@ -24,7 +24,8 @@ struct Files {
 };
 
 Files writeSheets(const std::filesystem::path& folder) {
-  Files files{folder / "rest.obj", folder / "deformed.obj", folder / "small.obj", folder / "out" / "wrinkles.json"};
+  Files files{
+      folder / "rest.obj", folder / "deformed.obj", folder / "small.obj", folder / "out" / "wrinkles.json", {}, {}};
   files.restMesh = test::makeSheet(60, 0.5, test::flatSheet);
   // Horizontal furrows, and the skin moved up below z = 31.1 and down above it.
   files.deformedMesh = test::movedUp(
@@ -117,8 +118,8 @@ TEST(WrinklesStage, MeasuresAFrameOfAPointCacheAsTheSameFrameAsAMesh) {
   }
   EXPECT_EQ(cache, mesh);
   // The last frame (the default) is the rest: no furrows; a frame the cache lacks is refused.
-  const auto last = runCommand(kWrinkles + common + " --deformed " + (folder / "frames.pc2").string() +
-                               " --output " + (folder / "last.json").string());
+  const auto last = runCommand(kWrinkles + common + " --deformed " + (folder / "frames.pc2").string() + " --output " +
+                               (folder / "last.json").string());
   EXPECT_NE(last.output.find("verdict: no furrows"), std::string::npos) << last.output;
   const auto beyond = runCommand(kWrinkles + common + " --deformed " + (folder / "frames.pc2").string() +
                                  " --frame 3 --output " + (folder / "beyond.json").string());
@@ -161,6 +162,7 @@ TEST(WrinklesStage, RefusesBadInputsNamingTheFileOrOption) {
       {" --deformed " + files.deformed.string() + " --region 10,-1,10,5,1,50", "--region"},
       {" --deformed " + files.deformed.string() + " --min-depth 0", "--min-depth"},
       {" --deformed " + files.deformed.string() + " --margin 40", "--margin 40"},
+      {" --deformed " + files.deformed.string() + " --frame 2", "--frame 2 picks a frame of a PC2 point cache"},
   };
   for (const Case& c : cases) {
     const auto result = runCommand(base + c.arguments);
