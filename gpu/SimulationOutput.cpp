@@ -8,28 +8,22 @@
 
 #include "hexflesh/solver/AnimatedSurfaceGlb.h"
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/PointCacheHeader.h"
 
 namespace hexflesh::solver {
 namespace {
-
-constexpr char kPointCacheSignature[12] = {'P', 'O', 'I', 'N', 'T', 'C', 'A', 'C', 'H', 'E', '2', '\0'};
 
 void writeBytes(std::FILE* file, const void* data, std::size_t size, const std::filesystem::path& path) {
   if (std::fwrite(data, 1, size, file) != size)
     throw Error(fmt::format("{}: write failed (disk full?)", path.string()));
 }
 
-/// PC2 header: signature, version 1, point count, start frame, sample rate, sample count.
 void writePointCacheHeader(std::FILE* file, std::int32_t points, std::int32_t samples,
                            const std::filesystem::path& path) {
-  const std::int32_t version = 1;
-  const float startFrame = 0.0f, sampleRate = 1.0f;
-  writeBytes(file, kPointCacheSignature, sizeof(kPointCacheSignature), path);
-  writeBytes(file, &version, sizeof(version), path);
-  writeBytes(file, &points, sizeof(points), path);
-  writeBytes(file, &startFrame, sizeof(startFrame), path);
-  writeBytes(file, &sampleRate, sizeof(sampleRate), path);
-  writeBytes(file, &samples, sizeof(samples), path);
+  PointCacheHeader header;
+  header.points = points;
+  header.samples = samples;
+  writeBytes(file, &header, sizeof(header), path);
 }
 
 /// A diverging cool-to-warm map (Moreland's, at three stops, linear RGB) of `value` over [0, top].

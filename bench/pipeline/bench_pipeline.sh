@@ -41,11 +41,11 @@ cpu="$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
 echo "pipeline benchmark; $cpu, $(nproc) cores, $(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1048576 )) GiB, $(date -u '+%Y-%m-%d %H:%M UTC')"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 
-run_ms() {  # run_ms WORK ARGS...: one fresh pipeline run, prints its wall milliseconds
-  local out="$1"; shift
+run_ms() {  # run_ms WORK MODEL ARGS... [-- TARGET]: one fresh pipeline run, prints its wall milliseconds
+  local out="$1" model="$2"; shift 2
   rm -rf "$out"
   local start=$(date +%s%N)
-  "$source_dir/pipelines/hexflesh" run "$@" --work "$out" --stages "$stages" > "$out.log" 2>&1 ||
+  "$source_dir/pipelines/hexflesh" run "$model" --work "$out" --stages "$stages" "$@" > "$out.log" 2>&1 ||
     { echo "pipeline run failed, see $out.log" >&2; tail -20 "$out.log" >&2; exit 1; }
   echo $(( ($(date +%s%N) - start) / 1000000 ))
 }
@@ -93,14 +93,6 @@ JSON
 
 if [ "$generation" = 1 ]; then
   face="$(write_face_scene)"
-  generation_ms() {  # generation_ms WORK MODEL ARGS...: one fresh run to model.h5, its wall milliseconds
-    local out="$1" model="$2"; shift 2
-    rm -rf "$out"
-    local start=$(date +%s%N)
-    "$source_dir/pipelines/hexflesh" run "$model" "$@" --work "$out" --stages "$stages" -- "$out/model.h5" \
-      > "$out.log" 2>&1 || { echo "pipeline run failed, see $out.log" >&2; tail -20 "$out.log" >&2; exit 1; }
-    echo $(( ($(date +%s%N) - start) / 1000000 ))
-  }
   peak_mb() {  # peak_mb WORK: the largest peak resident memory any stage of the run reported
     python3 -c 'import glob, json, sys; print(round(max(json.load(open(p)).get("peak_rss_bytes", 0) for p in glob.glob(sys.argv[1] + "/**/*.report.json", recursive=True)) / 1e6))' "$1"
   }
@@ -113,8 +105,8 @@ if [ "$generation" = 1 ]; then
     model=$skin; [ "$scene" = face ] && model=$face
     whole=(); chunked=()
     for r in $(seq "$runs"); do
-      whole+=("$(generation_ms "$work/gen-$scene-whole" "$model" --cores 2)")
-      chunked+=("$(generation_ms "$work/gen-$scene-4" "$model" --cores 2 --chunks 4)")
+      whole+=("$(run_ms "$work/gen-$scene-whole" "$model" --cores 2 -- "$work/gen-$scene-whole/model.h5")")
+      chunked+=("$(run_ms "$work/gen-$scene-4" "$model" --cores 2 --chunks 4 -- "$work/gen-$scene-4/model.h5")")
     done
     whole_ms=$(echo "${whole[*]}" | median)
     chunked_ms=$(echo "${chunked[*]}" | median)

@@ -1,4 +1,4 @@
-# hexflesh_util: Logging, errors, hashing, base64, plain decimals, bounded text input, atomic outputs, stage manifests and locks, write failures and the main() wrapper: what every executable uses.
+# hexflesh_util: Logging, errors, hashing, base64, plain decimals, the PC2 header, bounded text input, atomic outputs, stage manifests and locks, write failures and the main() wrapper: what every executable uses.
 hexflesh_add_library(hexflesh_util FOLDER util
   SOURCES AtomicOutput.cpp Base64.cpp Hash.cpp Log.cpp PlainDecimal.cpp ReadTextFile.cpp RunMain.cpp StageLock.cpp StageManifest.cpp WriteFailure.cpp
   PUBLIC fmt::fmt-header-only Threads::Threads

@@ -3,26 +3,13 @@
 #include <fmt/core.h>
 
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <vector>
 
 #include "hexflesh/util/Error.h"
+#include "hexflesh/util/PointCacheHeader.h"
 
 namespace hexflesh {
-namespace {
-
-constexpr char kSignature[12] = {'P', 'O', 'I', 'N', 'T', 'C', 'A', 'C', 'H', 'E', '2', '\0'};
-constexpr std::uint64_t kHeaderBytes = 32;  // signature, version, points, start frame, sample rate, samples
-
-std::int32_t int32At(const char* bytes) {
-  std::int32_t value;
-  std::memcpy(&value, bytes, sizeof(value));
-  return value;
-}
-
-}  // namespace
-
 SurfaceMesh readPointCacheFrame(const std::filesystem::path& path, std::int64_t frame, const SurfaceMesh& topology,
                                 const std::string& name) {
   std::ifstream input(path, std::ios::binary);
@@ -35,14 +22,14 @@ SurfaceMesh readPointCacheFrame(std::istream& input, const std::string& where, s
   input.seekg(0, std::ios::end);
   const auto fileBytes = static_cast<std::uint64_t>(std::streamoff(input.tellg()));
   input.seekg(0);
-  char header[kHeaderBytes];
-  if (fileBytes < kHeaderBytes || !input.read(header, kHeaderBytes))
+  PointCacheHeader header;
+  constexpr std::uint64_t kHeaderBytes = sizeof(header);
+  if (fileBytes < kHeaderBytes || !input.read(reinterpret_cast<char*>(&header), kHeaderBytes))
     throw Error(fmt::format("{}: {} bytes, shorter than a PC2 header ({} bytes)", where, fileBytes, kHeaderBytes));
-  if (std::memcmp(header, kSignature, sizeof(kSignature)) != 0)
-    throw Error(fmt::format("{}: not a PC2 point cache (no POINTCACHE2 signature)", where));
-  if (const std::int32_t version = int32At(header + 12); version != 1)
-    throw Error(fmt::format("{}: PC2 version {}, only version 1 is read", where, version));
-  const std::int32_t points = int32At(header + 16), samples = int32At(header + 28);
+  if (!header.hasSignature()) throw Error(fmt::format("{}: not a PC2 point cache (no POINTCACHE2 signature)", where));
+  if (header.version != 1)
+    throw Error(fmt::format("{}: PC2 version {}, only version 1 is read", where, header.version));
+  const std::int32_t points = header.points, samples = header.samples;
   if (points < 0 || std::uint64_t(points) != topology.vertices.size())
     throw Error(fmt::format("{}: {} points per frame, but surface '{}' ({}) has {} vertices", where, points, name,
                             topology.file.string(), topology.vertices.size()));

@@ -116,11 +116,11 @@ int runWrinkles(WrinklesCommand& command) {
           command.outward, command.up, options.profiles, options.spacing, options.window, options.minWavelength,
           options.minDepth,
           command.region.empty() ? fmt::format("--margin {}", options.margin) : "--region " + command.region);
-  const SurfaceMesh rest = loadFrame(command.rest, "rest");
   const bool pointCache = lowerCaseExtension(command.deformed) == ".pc2";
   if (command.frameGiven && !pointCache)
     throw Error(fmt::format("--frame {} picks a frame of a PC2 point cache, but --deformed {} is a mesh", command.frame,
                             command.deformed.string()));
+  const SurfaceMesh rest = loadFrame(command.rest, "rest");
   const SurfaceMesh deformed = pointCache ? readPointCacheFrame(command.deformed, command.frame, rest, "deformed")
                                           : loadFrame(command.deformed, "deformed");
   logInfo("{}: {} vertices, {} triangles", command.rest.string(), rest.vertices.size(), rest.triangles.size());
