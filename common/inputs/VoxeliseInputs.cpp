@@ -25,19 +25,12 @@ std::vector<std::string> boundingSurfaces(const ModelDescription& model) {
   return names;
 }
 
-}  // namespace
-
-std::vector<const SurfaceMesh*> VoxeliseInputs::meshPointers() const {
-  std::vector<const SurfaceMesh*> pointers;
-  for (const auto& mesh : meshes) pointers.push_back(&mesh);
-  return pointers;
-}
-
-VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model) {
-  const std::vector<std::string> names = boundingSurfaces(model);
+/// The meshes of `names`, loaded in parallel, with their defects if `checkDefects`.
+VoxeliseInputs loadBoundingMeshes(const ModelDescription& model, const std::vector<std::string>& names,
+                                  bool checkDefects) {
   VoxeliseInputs inputs;
   inputs.meshes.resize(names.size());
-  inputs.defects.resize(names.size());
+  if (checkDefects) inputs.defects.resize(names.size());
   const auto firstVolume = [&](const std::string& surface) {
     for (const auto& volume : model.volumes)
       if (std::count(volume.surfaces.begin(), volume.surfaces.end(), surface)) return volume.name;
@@ -49,14 +42,40 @@ VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model) {
     } catch (const Error& error) {
       throw Error(fmt::format("volume '{}': {}", firstVolume(names[s]), error.what()));
     }
-    inputs.defects[s] = findMeshDefects(inputs.meshes[s]);
+    if (checkDefects) inputs.defects[s] = findMeshDefects(inputs.meshes[s]);
   });
-  inputs.meshByWinding.assign(names.size(), false);
-  std::vector<std::string> parityVolume(names.size());
+  return inputs;
+}
+
+/// The model's volumes with their surfaces as indices into `names`.
+std::vector<VolumeBounds> volumeBounds(const ModelDescription& model, const std::vector<std::string>& names) {
+  std::vector<VolumeBounds> volumes;
   for (const auto& volume : model.volumes) {
     VolumeBounds bounds{volume.name, volume.level, {}};
     for (const auto& surface : volume.surfaces)
       bounds.surfaces.push_back(int(std::find(names.begin(), names.end(), surface) - names.begin()));
+    volumes.push_back(std::move(bounds));
+  }
+  return volumes;
+}
+
+}  // namespace
+
+std::vector<const SurfaceMesh*> VoxeliseInputs::meshPointers() const {
+  std::vector<const SurfaceMesh*> pointers;
+  for (const auto& mesh : meshes) pointers.push_back(&mesh);
+  return pointers;
+}
+
+VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model) {
+  const std::vector<std::string> names = boundingSurfaces(model);
+  VoxeliseInputs inputs = loadBoundingMeshes(model, names, /*checkDefects=*/true);
+  const std::vector<VolumeBounds> volumes = volumeBounds(model, names);
+  inputs.meshByWinding.assign(names.size(), false);
+  std::vector<std::string> parityVolume(names.size());
+  for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+    const VolumeSpec& volume = model.volumes[v];
+    const VolumeBounds& bounds = volumes[v];
     std::vector<std::string> unclean;
     for (int s : bounds.surfaces)
       if (!inputs.defects[std::size_t(s)].clean()) unclean.push_back(names[std::size_t(s)]);
@@ -82,27 +101,51 @@ VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model) {
       reason = fmt::format("auto: surface '{}' is not clean", unclean.front());
     }
     for (int s : bounds.surfaces) {
-      if (test == InsideTest::Winding) inputs.meshByWinding[std::size_t(s)] = true;
-      else parityVolume[std::size_t(s)] = volume.name;
+      if (test == InsideTest::Winding)
+        inputs.meshByWinding[std::size_t(s)] = true;
+      else
+        parityVolume[std::size_t(s)] = volume.name;
     }
     inputs.volumeInside.push_back(test);
     inputs.insideReason.push_back(reason);
-    inputs.volumes.push_back(std::move(bounds));
   }
+  inputs.volumes = volumes;
   // A surface is crossed once per line for every volume it bounds: one test decides it for all.
   for (std::size_t v = 0; v < model.volumes.size(); ++v) {
     if (inputs.volumeInside[v] != InsideTest::Parity) continue;
     for (int s : inputs.volumes[v].surfaces) {
       if (!inputs.meshByWinding[std::size_t(s)]) continue;
       if (model.volumes[v].inside == InsideTest::Parity)
-        throw Error(fmt::format("{}: surface '{}' bounds volume '{}' (inside: parity) and a volume whose inside is "
-                                "decided by winding numbers; give both the same inside test",
-                                inputs.meshes[std::size_t(s)].file.string(), names[std::size_t(s)],
-                                model.volumes[v].name));
+        throw Error(
+            fmt::format("{}: surface '{}' bounds volume '{}' (inside: parity) and a volume whose inside is "
+                        "decided by winding numbers; give both the same inside test",
+                        inputs.meshes[std::size_t(s)].file.string(), names[std::size_t(s)], model.volumes[v].name));
       inputs.volumeInside[v] = InsideTest::Winding;
-      inputs.insideReason[v] = fmt::format("auto: surface '{}' is decided by winding numbers for another volume",
-                                           names[std::size_t(s)]);
+      inputs.insideReason[v] =
+          fmt::format("auto: surface '{}' is decided by winding numbers for another volume", names[std::size_t(s)]);
     }
+  }
+  return inputs;
+}
+
+VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model, const VoxelModel& voxelised) {
+  if (voxelised.volumeNames.size() != model.volumes.size() || voxelised.volumeByWinding.size() != model.volumes.size())
+    throw Error(fmt::format("elements.h5 holds {} volumes and the model {}: run hexflesh-voxelise again",
+                            voxelised.volumeNames.size(), model.volumes.size()));
+  for (std::size_t v = 0; v < model.volumes.size(); ++v)
+    if (voxelised.volumeNames[v] != model.volumes[v].name)
+      throw Error(fmt::format("elements.h5's volume {} is '{}', the model's '{}': run hexflesh-voxelise again", v,
+                              voxelised.volumeNames[v], model.volumes[v].name));
+  const std::vector<std::string> names = boundingSurfaces(model);
+  VoxeliseInputs inputs = loadBoundingMeshes(model, names, /*checkDefects=*/false);
+  inputs.volumes = volumeBounds(model, names);
+  inputs.meshByWinding.assign(names.size(), false);
+  for (std::size_t v = 0; v < model.volumes.size(); ++v) {
+    const bool byWinding = voxelised.volumeByWinding[v] != 0;
+    inputs.volumeInside.push_back(byWinding ? InsideTest::Winding : InsideTest::Parity);
+    inputs.insideReason.push_back("as hexflesh-voxelise decided (elements.h5)");
+    for (int s : inputs.volumes[v].surfaces)
+      if (byWinding) inputs.meshByWinding[std::size_t(s)] = true;
   }
   return inputs;
 }

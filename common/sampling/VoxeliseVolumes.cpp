@@ -167,6 +167,11 @@ VoxelModel voxeliseVolumes(const RayScene& scene, const LevelRules& rules, const
   for (std::size_t c = 0; c < columns.size(); ++c) parts[c] = std::move(columns[c].voxels);
   VoxelModel model =
       assembleVoxelModel(frame, setup.minInsideFraction, setup.volumeNames, setup.box, setup.owned, std::move(parts));
+  model.volumeByWinding.assign(setup.volumeNames.size(), 0);
+  for (std::size_t s = 0; s < setup.surfaceVolumes.size(); ++s)
+    if (setup.windings && setup.windings->decides(s))
+      for (VolumeMask rest = setup.surfaceVolumes[s]; rest; rest &= rest - 1)
+        model.volumeByWinding[std::size_t(__builtin_ctzll(rest))] = 1;
 
   if (stats) {
     stats->rayAxis = axes.a;

@@ -44,6 +44,7 @@ void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model,
   file.setAttribute("grid", "owned_lo", boxAttribute(model.owned.lo));
   file.setAttribute("grid", "owned_hi", boxAttribute(model.owned.hi));
   file.writeStrings("volumes/names", model.volumeNames);
+  file.write("volumes/by_winding", model.volumeByWinding, {model.volumeCount()});
 
   const std::uint64_t occupied = model.voxels.index.size(), volumes = model.volumeCount();
   writeRows(file, "voxels/index", model.voxels.index);
@@ -116,6 +117,9 @@ void validateVoxelModel(const VoxelModel& model, const std::filesystem::path& pa
       fail("grid", "has a frame whose origin or voxel size is not a finite positive length");
     if (frame.voxels[a] < 1) fail("grid", fmt::format("has {} voxels along axis {}", frame.voxels[a], a));
   }
+  for (const std::uint8_t byWinding : model.volumeByWinding)
+    if (byWinding > 1)
+      fail("volumes/by_winding", fmt::format("holds {}, neither 0 (parity) nor 1 (winding)", byWinding));
   if (frame.samplesPerAxis < 1 || frame.samplesPerAxis > kMaxSamplesPerAxis)
     fail("grid", fmt::format("has {} samples per axis", frame.samplesPerAxis));
   if (!(model.minInsideFraction >= 0 && model.minInsideFraction < 1))
@@ -197,16 +201,19 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
   model.box = {boxCorner(file, "box_lo"), boxCorner(file, "box_hi")};
   model.owned = {boxCorner(file, "owned_lo"), boxCorner(file, "owned_hi")};
   model.volumeNames = file.readStrings("volumes/names");
+  model.volumeByWinding = readColumn<std::uint8_t>(file, "volumes/by_winding", model.volumeCount());
 
   const std::size_t occupied = rowCount(file, "voxels/index");
   model.voxels.index = readRows<std::int32_t, 3>(file, "voxels/index", occupied);
   model.voxels.insideSamples = readColumn<std::uint32_t>(file, "voxels/inside_samples", occupied);
-  if (tables != VoxelTables::WithoutVolumeWeights) model.voxels.volumeWeights = file.read<double>("voxels/volume_weights");
+  if (tables != VoxelTables::WithoutVolumeWeights)
+    model.voxels.volumeWeights = file.read<double>("voxels/volume_weights");
   model.voxels.element = readColumn<std::int32_t>(file, "voxels/element", occupied);
   const std::size_t elements = rowCount(file, "elements/voxel");
   model.elements.voxel = readColumn<std::int32_t>(file, "elements/voxel", elements);
   model.elements.owned = readColumn<std::uint8_t>(file, "elements/owned", elements);
-  if (tables != VoxelTables::WithoutVolumeWeights && model.voxels.volumeWeights.size() != occupied * model.volumeCount())
+  if (tables != VoxelTables::WithoutVolumeWeights &&
+      model.voxels.volumeWeights.size() != occupied * model.volumeCount())
     throw Error(fmt::format("{}: 'voxels/volume_weights' should hold {} x {} weights", path.string(), occupied,
                             model.volumeCount()));
   if (tables != VoxelTables::WithoutNodes) {

@@ -8,7 +8,7 @@
 namespace hexflesh {
 
 /// elements.h5's format; hexflesh-voxelise writes it.
-inline constexpr TableFormat kElementsFormat{"hexflesh-elements", 1, "voxelise", "elements.h5"};
+inline constexpr TableFormat kElementsFormat{"hexflesh-elements", 2, "voxelise", "elements.h5"};
 
 /// Writes the voxelise stage's tables, elements.h5 (layout in docs/formats.md): the grid frame, the
 /// volumes, the occupied voxels, the elements with their nodes, the node grid indices, and the

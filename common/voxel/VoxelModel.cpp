@@ -176,8 +176,9 @@ VoxelModel mergeVoxelModels(const std::vector<VoxelModel>& chunks) {
   for (std::size_t c = 0; c < chunks.size(); ++c) {
     const VoxelModel& chunk = chunks[c];
     if (!sameFrame(chunk.frame, first.frame) || chunk.volumeNames != first.volumeNames ||
-        chunk.minInsideFraction != first.minInsideFraction)
-      throw Error(fmt::format("chunk {} was made with another grid, volumes or threshold than chunk 0", c));
+        chunk.volumeByWinding != first.volumeByWinding || chunk.minInsideFraction != first.minInsideFraction)
+      throw Error(
+          fmt::format("chunk {} was made with another grid, volumes, inside tests or threshold than chunk 0", c));
     for (std::int32_t ti = chunk.owned.lo[0]; ti < chunk.owned.hi[0]; ++ti)
       for (std::int32_t tj = chunk.owned.lo[1]; tj < chunk.owned.hi[1]; ++tj)
         for (std::int32_t tk = chunk.owned.lo[2]; tk < chunk.owned.hi[2]; ++tk) {
@@ -197,7 +198,10 @@ VoxelModel mergeVoxelModels(const std::vector<VoxelModel>& chunks) {
   }
   const auto missing = std::count(covered.begin(), covered.end(), 0);
   if (missing) throw Error(fmt::format("{} tile(s) of the grid are owned by no chunk", missing));
-  return assembleVoxelModel(first.frame, first.minInsideFraction, first.volumeNames, whole, whole, std::move(parts));
+  VoxelModel merged =
+      assembleVoxelModel(first.frame, first.minInsideFraction, first.volumeNames, whole, whole, std::move(parts));
+  merged.volumeByWinding = first.volumeByWinding;
+  return merged;
 }
 
 }  // namespace hexflesh

@@ -21,6 +21,9 @@ struct VoxelModel {
   GridFrame frame;
   double minInsideFraction = 0.5;
   std::vector<std::string> volumeNames;
+  /// Per volume, 1 where voxelise decided its inside by winding numbers, 0 by ray parity: the later
+  /// stages that walk the same sample lines take this decision instead of checking the meshes again.
+  std::vector<std::uint8_t> volumeByWinding;
   TileBox box;    ///< the tiles computed: the chunk and its halo, or the whole grid
   TileBox owned;  ///< the tiles this run is responsible for (the chunk without halo)
 

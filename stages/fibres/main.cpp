@@ -114,7 +114,7 @@ int runFibres(const FibresOptions& options) {
     }
     muscles.push_back(std::move(muscle));
   }
-  const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description); });
+  const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description, model); });
   buildHarmonicFields(description, inputs, muscles, run);
   const RayScene scene(inputs.meshPointers());
   VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk, options.limits);

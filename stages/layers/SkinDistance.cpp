@@ -91,7 +91,7 @@ class DistanceBand {
   struct Block {
     openvdb::Coord origin;  ///< block coordinate (voxel coordinate / 8)
     std::int32_t setCount = 0;
-    std::int32_t lastRoundCount = 0;  ///< voxels set in the latest round
+    std::vector<std::uint16_t> fresh;  ///< offsets of the voxels set in the latest round, ascending
     float value[kBlockVoxels];
     std::int32_t triangle[kBlockVoxels];
     std::uint8_t round[kBlockVoxels];  ///< 0: not in the band (yet); r: joined in round r
@@ -245,8 +245,9 @@ class DistanceBand {
                     block.round[v] = 1;
                   }
             }
-            block.setCount = block.lastRoundCount = std::int32_t(
-                std::count_if(std::begin(block.round), std::end(block.round), [](std::uint8_t r) { return r != 0; }));
+            for (int v = 0; v < kBlockVoxels; ++v)
+              if (block.round[v]) block.fresh.push_back(std::uint16_t(v));
+            block.setCount = std::int32_t(block.fresh.size());
           }
         });
   }
@@ -256,7 +257,7 @@ class DistanceBand {
     // Blocks next to voxels set in the last round must exist before the parallel pass.
     std::vector<std::pair<std::uint64_t, openvdb::Coord>> keys;
     for (const Block& block : blocks_) {
-      if (!block.lastRoundCount) continue;
+      if (block.fresh.empty()) continue;
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
@@ -269,78 +270,66 @@ class DistanceBand {
                keys.end());
     addBlocks(keys);
 
-    const std::uint8_t previous = std::uint8_t(round - 1);
     std::vector<std::vector<Candidate>> joined(blocks_.size());
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, blocks_.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-          // The block and a one-voxel rim of its neighbours: rounds and closest triangles.
-          constexpr int kPadded = kBlockSide + 2;
-          std::uint8_t rounds[kPadded][kPadded][kPadded];
-          std::int32_t closest[kPadded][kPadded][kPadded];
           for (std::size_t b = range.begin(); b != range.end(); ++b) {
             const Block& block = blocks_[b];
-            std::int32_t neighbours[3][3][3];
+            if (block.setCount == kBlockVoxels) continue;
+            // The block and its 26 neighbours, [dx + 1][dy + 1][dz + 1]; null where there is none.
+            const Block* neighbours[3][3][3];
             bool near = false;
             for (int dx = -1; dx <= 1; ++dx)
               for (int dy = -1; dy <= 1; ++dy)
                 for (int dz = -1; dz <= 1; ++dz) {
                   const std::int32_t n = blockIndex(block.origin.offsetBy(dx, dy, dz));
-                  neighbours[dx + 1][dy + 1][dz + 1] = n;
-                  near = near || (n >= 0 && blocks_[std::size_t(n)].lastRoundCount > 0);
+                  const Block* other = n >= 0 ? &blocks_[std::size_t(n)] : nullptr;
+                  neighbours[dx + 1][dy + 1][dz + 1] = other;
+                  near = near || (other && !other->fresh.empty());
                 }
-            if (!near || block.setCount == kBlockVoxels) continue;
-            // Copy the rounds and triangles of the block and its rim; note the voxels of the last round.
-            int freshCount = 0;
-            std::array<std::int8_t, 3> fresh[kPadded * kPadded * kPadded];
-            for (int x = 0; x < kPadded; ++x)
-              for (int y = 0; y < kPadded; ++y)
-                for (int z = 0; z < kPadded; ++z) {
-                  const int gx = x - 1, gy = y - 1, gz = z - 1;  // voxel offset from the block's first voxel
-                  const int bx = gx < 0            ? 0
-                                 : gx < kBlockSide ? 1
-                                                   : 2,
-                            by = gy < 0            ? 0
-                                 : gy < kBlockSide ? 1
-                                                   : 2,
-                            bz = gz < 0            ? 0
-                                 : gz < kBlockSide ? 1
-                                                   : 2;
-                  const std::int32_t n = neighbours[bx][by][bz];
-                  if (n < 0) {
-                    rounds[x][y][z] = 0;
-                    continue;
-                  }
-                  const Block& other = blocks_[std::size_t(n)];
-                  const int v = ((gx & 7) << 6) | ((gy & 7) << 3) | (gz & 7);
-                  const std::uint8_t r = other.round[v];
-                  rounds[x][y][z] = r;
-                  if (!r) continue;
-                  closest[x][y][z] = other.triangle[v];
-                  if (r == previous) fresh[freshCount++] = {std::int8_t(x), std::int8_t(y), std::int8_t(z)};
-                }
-            // The voxels of the block next to a voxel of the last round, in offset order.
+            if (!near) continue;
+            // The voxels of the block next to a voxel of the last round, found from the fresh voxels of
+            // the block and of its neighbours' facing rims.
             bool marked[kBlockSide][kBlockSide][kBlockSide] = {};
-            for (int f = 0; f < freshCount; ++f)
-              for (int x = std::max(1, fresh[f][0] - 1); x <= std::min(kBlockSide, fresh[f][0] + 1); ++x)
-                for (int y = std::max(1, fresh[f][1] - 1); y <= std::min(kBlockSide, fresh[f][1] + 1); ++y)
-                  for (int z = std::max(1, fresh[f][2] - 1); z <= std::min(kBlockSide, fresh[f][2] + 1); ++z)
-                    marked[x - 1][y - 1][z - 1] = true;
+            for (int dx = -1; dx <= 1; ++dx)
+              for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                  const Block* other = neighbours[dx + 1][dy + 1][dz + 1];
+                  if (!other) continue;
+                  for (const std::uint16_t v : other->fresh) {
+                    // The fresh voxel's offset from this block's first voxel.
+                    const int fx = dx * kBlockSide + (v >> 6), fy = dy * kBlockSide + ((v >> 3) & 7),
+                              fz = dz * kBlockSide + (v & 7);
+                    if (fx < -1 || fx > kBlockSide || fy < -1 || fy > kBlockSide || fz < -1 || fz > kBlockSide)
+                      continue;
+                    for (int x = std::max(0, fx - 1); x <= std::min(kBlockSide - 1, fx + 1); ++x)
+                      for (int y = std::max(0, fy - 1); y <= std::min(kBlockSide - 1, fy + 1); ++y)
+                        for (int z = std::max(0, fz - 1); z <= std::min(kBlockSide - 1, fz + 1); ++z)
+                          marked[x][y][z] = true;
+                  }
+                }
             const openvdb::Coord first(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8);
             std::int32_t candidates[26];
-            for (int x = 1; x <= kBlockSide; ++x)
-              for (int y = 1; y <= kBlockSide; ++y)
-                for (int z = 1; z <= kBlockSide; ++z) {
-                  if (!marked[x - 1][y - 1][z - 1] || rounds[x][y][z]) continue;
+            for (int x = 0; x < kBlockSide; ++x)
+              for (int y = 0; y < kBlockSide; ++y)
+                for (int z = 0; z < kBlockSide; ++z) {
+                  if (!marked[x][y][z] || block.round[(x << 6) | (y << 3) | z]) continue;
+                  // The closest triangles of the voxel's neighbours already in the band.
                   int count = 0;
                   for (int dx = -1; dx <= 1; ++dx)
                     for (int dy = -1; dy <= 1; ++dy)
                       for (int dz = -1; dz <= 1; ++dz) {
-                        if (!rounds[x + dx][y + dy][z + dz]) continue;
-                        const std::int32_t t = closest[x + dx][y + dy][z + dz];
+                        const int gx = x + dx, gy = y + dy, gz = z + dz;
+                        const Block* other = neighbours[(gx + kBlockSide) / kBlockSide][(gy + kBlockSide) / kBlockSide]
+                                                       [(gz + kBlockSide) / kBlockSide];
+                        if (!other) continue;
+                        const int v = ((gx & 7) << 6) | ((gy & 7) << 3) | (gz & 7);
+                        if (!other->round[v]) continue;
+                        const std::int32_t t = other->triangle[v];
                         if (std::find(candidates, candidates + count, t) == candidates + count) candidates[count++] = t;
                       }
                   std::sort(candidates, candidates + count);  // ties go to the lowest triangle index
-                  const openvdb::Coord voxel = first.offsetBy(x - 1, y - 1, z - 1);
+                  const openvdb::Coord voxel = first.offsetBy(x, y, z);
                   const Eigen::Vector3d point = centre(voxel);
                   double best = std::numeric_limits<double>::infinity();
                   std::int32_t bestTriangle = -1;
@@ -362,13 +351,14 @@ class DistanceBand {
     bool any = false;
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       Block& block = blocks_[b];
-      block.lastRoundCount = std::int32_t(joined[b].size());
-      block.setCount += block.lastRoundCount;
-      any = any || block.lastRoundCount > 0;
+      block.fresh.clear();
+      block.setCount += std::int32_t(joined[b].size());
+      any = any || !joined[b].empty();
       for (const Candidate& c : joined[b]) {
         block.value[c.offset] = c.value;
         block.triangle[c.offset] = c.triangle;
         block.round[c.offset] = round;
+        block.fresh.push_back(std::uint16_t(c.offset));
       }
     }
     return any;

@@ -39,7 +39,7 @@ int runLayers(const StageOptions& options) {
   const VoxelModel model = run.time(
       "read_elements", [&] { return readCurrentVoxelModel(run.folder(), voxeliseKey, VoxelTables::WithoutNodes); });
 
-  const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description); });
+  const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description, model); });
   const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });
   VoxeliseSetup setup = run.time("prepare", [&] {
     return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk, options.limits);

@@ -2,9 +2,12 @@
 // cache, bad inputs and the warning for a layer deeper than the tissue.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "Scratch.h"
+#include "TestMeshes.h"
 #include "hexflesh/hdf5/TableFile.h"
 #include "hexflesh/tables/ElementsTable.h"
 
@@ -192,6 +195,36 @@ TEST(LayersStage, ALayerDeeperThanTheTissueIsAWarningNamingIt) {
   const Materials m = readMaterials(folder / "work/materials.h5");
   const std::size_t tendon = m.column("tendon");
   for (std::size_t e = 0; e < m.type.size(); ++e) ASSERT_EQ(m.weights[e * m.names.size() + tendon], 0.0);
+}
+
+// The stage walks voxelise's sample lines again, with the inside tests voxelise recorded in
+// elements.h5 rather than its own check of the meshes. A sphere with a hole goes by winding numbers;
+// walked by ray parity instead, the lines through the hole would count other samples inside. The
+// reference is voxelise's own count: every sample of an element inside the one volume is a carrier sample.
+TEST(LayersStage, WalksTheLinesWithTheInsideTestsVoxeliseRecorded) {
+  const auto folder = scratchFolder();
+  SurfaceMesh sphere = test::makeSphere({0, 0, 0}, 5.0, 4);
+  sphere.triangles.erase(sphere.triangles.begin() + 17);
+  test::writeObj(sphere, (folder / "holed.obj").string());
+  const auto model = folder / "model.yaml";
+  test::writeText(model,
+                  "units: {length: mm, time: ms, mass: g}\nsurfaces:\n  skin: holed.obj\n"
+                  "volumes:\n  - {name: skin, level: 0, surfaces: [skin], material: hypodermis}\n"
+                  "grid: {voxel_size: 0.5, samples_per_axis: 4}\n"
+                  "layers:\n  volume: skin\n  outer_surface: skin\n  layers:\n"
+                  "    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n");
+  ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model.string())).exitCode, 0);
+  const auto run = runCommand(stageCommand("layers", folder / "work", "", model.string()));
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+
+  const VoxelModel voxels = readVoxelModel(folder / "work/elements.h5", nullptr, VoxelTables::WithoutNodes);
+  ASSERT_EQ(voxels.volumeByWinding, std::vector<std::uint8_t>{1});
+  std::int64_t inside = 0;
+  for (const std::int32_t row : voxels.elements.voxel) inside += voxels.voxels.insideSamples[std::size_t(row)];
+  std::ifstream reportFile(folder / "work/layers.report.json");
+  const auto report = nlohmann::json::parse(reportFile);
+  EXPECT_GT(inside, 100000);
+  EXPECT_EQ(report["counts"]["carrier_samples"].get<std::int64_t>(), inside);
 }
 
 }  // namespace

@@ -353,6 +353,8 @@ TEST(VoxeliseStage, AnOpenSurfaceGoesByWindingNumbersAndTheMeshReportSaysWhy) {
   // voxel (0.125 mm³) at most where w dips near it.
   const VoxelModel holed = readVoxelModel(folder / "holed" / "elements.h5");
   const VoxelModel whole = readVoxelModel(folder / "closed" / "elements.h5");
+  EXPECT_EQ(holed.volumeByWinding, std::vector<std::uint8_t>{1});  // recorded for the later stages
+  EXPECT_EQ(whole.volumeByWinding, std::vector<std::uint8_t>{0});
   EXPECT_LE(std::abs(double(holed.elements.voxel.size()) - double(whole.elements.voxel.size())), 1.0);
   EXPECT_GT(whole.elements.voxel.size(), 3000u);
 }
