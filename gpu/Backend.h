@@ -30,6 +30,18 @@ struct DeviceMemory {
   std::uint64_t total = 0;   ///< the device's memory
 };
 
+/// The diagnostics of one frame on their way to host memory.
+class PendingDiagnostics {
+ public:
+  virtual ~PendingDiagnostics() = default;
+  /// Waits until they have arrived and moves them into `out`. May run on another thread than the steps.
+  virtual void receive(DiagnosticArrays& out) = 0;
+};
+
+/// How many frames' diagnostics may be on their way at once: the frame writer's queue and the frame
+/// the solver is starting.
+inline constexpr std::size_t kDiagnosticsInFlight = 3;
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -40,8 +52,11 @@ class Backend {
   /// Advances the state to u_{n+1}, d_{n+1}. Returns without waiting on the GPU.
   virtual void step(const StepLoads& loads) = 0;
   virtual void getState(std::vector<Vec4>* displacement, std::vector<Vec4>* increment) = 0;
-  /// The diagnostics of the last step run with loads.diagnostics set.
-  virtual void getDiagnostics(DiagnosticArrays& out) = 0;
+  /// Starts bringing the diagnostics of the last step run with loads.diagnostics set to the host and
+  /// returns without waiting for them (CUDA: an asynchronous copy into page-locked memory, on a stream of
+  /// its own, while the next steps run). While kDiagnosticsInFlight are on their way and neither
+  /// received nor dropped, it waits.
+  virtual std::unique_ptr<PendingDiagnostics> startDiagnostics() = 0;
   /// Lowest blown-up node index so far, or −1; waits for the steps in flight.
   virtual std::int32_t blowupNode() = 0;
   virtual void synchronize() = 0;

@@ -18,6 +18,11 @@
 namespace hexflesh::solver {
 namespace {
 
+struct CopiedDiagnostics final : PendingDiagnostics {
+  DiagnosticArrays arrays;
+  void receive(DiagnosticArrays& out) override { out = std::move(arrays); }
+};
+
 class CpuBackend final : public Backend {
  public:
   explicit CpuBackend(const SolverData& data)
@@ -64,13 +69,12 @@ class CpuBackend final : public Backend {
     if (displacement) *displacement = state_.displacement;
     if (increment) *increment = state_.increment;
   }
-  void getDiagnostics(DiagnosticArrays& out) override {
-    out.strainEnergy = state_.strainEnergy;
-    out.hourglassEnergy = state_.hourglassEnergy;
-    out.vonMises = state_.vonMises;
-    out.kineticEnergy = state_.kineticEnergy;
-    out.internalForce = state_.internalForce;
-    out.displacement = state_.frameDisplacement;
+  std::unique_ptr<PendingDiagnostics> startDiagnostics() override {
+    // Host arrays: the copy is made now, since the next diagnostic step overwrites them.
+    auto copy = std::make_unique<CopiedDiagnostics>();
+    copy->arrays = {state_.strainEnergy,  state_.hourglassEnergy, state_.vonMises,
+                    state_.kineticEnergy, state_.internalForce,   state_.frameDisplacement};
+    return copy;
   }
   std::int32_t blowupNode() override { return blowupNode_ == INT32_MAX ? -1 : blowupNode_; }
   void synchronize() override {}

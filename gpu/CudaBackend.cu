@@ -1,11 +1,15 @@
 // The CUDA backend: one thread per element (pass 1) and one per node (pass 2), each calling the same
 // HEXFLESH_HOST_DEVICE functions as the TBB backend. The model's arrays are copied to the device once;
 // a step passes its loads by value as a kernel parameter, so steps need no host-to-device copies and
-// launch back to back without waiting.
+// launch back to back without waiting. A frame's diagnostics go to page-locked host memory on a copy
+// stream of their own, so the steps after it run while they travel.
 #include <cuda_runtime.h>
 
 #include <algorithm>
 #include <climits>
+#include <condition_variable>
+#include <cstring>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -69,6 +73,46 @@ class DeviceBuffer {
   }
   T* data_ = nullptr;
   std::size_t count_ = 0;
+};
+
+/// Page-locked host memory for `count` values of T, the target of asynchronous copies.
+template <typename T>
+class PinnedBuffer {
+ public:
+  explicit PinnedBuffer(std::size_t count) : count_(count) {
+    HEXFLESH_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&data_), std::max<std::size_t>(count, 1) * sizeof(T)));
+  }
+  ~PinnedBuffer() { cudaFreeHost(data_); }
+  PinnedBuffer(const PinnedBuffer&) = delete;
+  PinnedBuffer& operator=(const PinnedBuffer&) = delete;
+  /// Queues the copy of `device` (count_ values) into this buffer on `stream`.
+  void copyFrom(const DeviceBuffer<T>& device, cudaStream_t stream) {
+    if (count_)
+      HEXFLESH_CUDA_CHECK(cudaMemcpyAsync(data_, device.data(), count_ * sizeof(T), cudaMemcpyDeviceToHost, stream));
+  }
+  void copyTo(std::vector<T>& host) const { host.assign(data_, data_ + count_); }
+
+ private:
+  T* data_ = nullptr;
+  std::size_t count_;
+};
+
+/// One frame's diagnostics in page-locked memory, and the event that marks their copy done.
+struct PinnedDiagnostics {
+  PinnedDiagnostics(std::size_t elements, std::size_t nodes)
+      : strainEnergy(elements),
+        hourglassEnergy(elements),
+        vonMises(elements),
+        kineticEnergy(nodes),
+        internalForce(nodes),
+        displacement(nodes) {
+    HEXFLESH_CUDA_CHECK(cudaEventCreateWithFlags(&copied, cudaEventDisableTiming));
+  }
+  ~PinnedDiagnostics() { cudaEventDestroy(copied); }
+  PinnedBuffer<float> strainEnergy, hourglassEnergy, vonMises, kineticEnergy;
+  PinnedBuffer<Vec4> internalForce, displacement;
+  cudaEvent_t copied = nullptr;
+  bool inUse = false;
 };
 
 /// The model's arrays on the device, under SolverData's names (bindSolverArrays reads them by name).
@@ -163,6 +207,8 @@ class CudaBackend final : public Backend {
     const SolverArrays& a = arrays_;
     const int elementBlocks = (a.elementCount + kElementBlock - 1) / kElementBlock;
     const int nodeBlocks = (a.nodeCount + kNodeBlock - 1) / kNodeBlock;
+    // A diagnostic step overwrites the diagnostic arrays: the copies of the last frame must be done.
+    if (loads.diagnostics && copiesQueued_) HEXFLESH_CUDA_CHECK(cudaStreamWaitEvent(0, copiesDone_, 0));
     elementKernel<<<elementBlocks, kElementBlock>>>(a, loads);
     checkLaunch("elementKernel");
     nodeKernel<<<nodeBlocks, kNodeBlock>>>(a, loads);
@@ -174,13 +220,21 @@ class CudaBackend final : public Backend {
     if (increment) state_.increment.download(*increment);
   }
 
-  void getDiagnostics(DiagnosticArrays& out) override {
-    state_.strainEnergy.download(out.strainEnergy);
-    state_.hourglassEnergy.download(out.hourglassEnergy);
-    state_.vonMises.download(out.vonMises);
-    state_.kineticEnergy.download(out.kineticEnergy);
-    state_.internalForce.download(out.internalForce);
-    state_.frameDisplacement.download(out.displacement);
+  std::unique_ptr<PendingDiagnostics> startDiagnostics() override {
+    PinnedDiagnostics& slot = claimPinnedSlot();
+    // The copies wait on the GPU for the diagnostic step just launched, not on the host.
+    HEXFLESH_CUDA_CHECK(cudaEventRecord(stepped_, 0));
+    HEXFLESH_CUDA_CHECK(cudaStreamWaitEvent(copyStream_, stepped_, 0));
+    slot.strainEnergy.copyFrom(state_.strainEnergy, copyStream_);
+    slot.hourglassEnergy.copyFrom(state_.hourglassEnergy, copyStream_);
+    slot.vonMises.copyFrom(state_.vonMises, copyStream_);
+    slot.kineticEnergy.copyFrom(state_.kineticEnergy, copyStream_);
+    slot.internalForce.copyFrom(state_.internalForce, copyStream_);
+    slot.displacement.copyFrom(state_.frameDisplacement, copyStream_);
+    HEXFLESH_CUDA_CHECK(cudaEventRecord(slot.copied, copyStream_));
+    HEXFLESH_CUDA_CHECK(cudaEventRecord(copiesDone_, copyStream_));
+    copiesQueued_ = true;
+    return std::make_unique<PendingCopy>(*this, slot);
   }
 
   std::int32_t blowupNode() override {
@@ -191,7 +245,75 @@ class CudaBackend final : public Backend {
 
   void synchronize() override { HEXFLESH_CUDA_CHECK(cudaDeviceSynchronize()); }
 
+  ~CudaBackend() override {
+    cudaStreamSynchronize(copyStream_);
+    pinned_.clear();
+    cudaEventDestroy(copiesDone_);
+    cudaEventDestroy(stepped_);
+    cudaStreamDestroy(copyStream_);
+  }
+
  private:
+  /// A frame's copy in flight: receive() waits for its event, then copies the values out of the
+  /// page-locked slot and gives the slot back.
+  class PendingCopy final : public PendingDiagnostics {
+   public:
+    PendingCopy(CudaBackend& backend, PinnedDiagnostics& slot) : backend_(backend), slot_(&slot) {}
+    ~PendingCopy() override {
+      if (slot_) backend_.releasePinnedSlot(*slot_);
+    }
+    void receive(DiagnosticArrays& out) override {
+      HEXFLESH_CUDA_CHECK(cudaEventSynchronize(slot_->copied));
+      slot_->strainEnergy.copyTo(out.strainEnergy);
+      slot_->hourglassEnergy.copyTo(out.hourglassEnergy);
+      slot_->vonMises.copyTo(out.vonMises);
+      slot_->kineticEnergy.copyTo(out.kineticEnergy);
+      slot_->internalForce.copyTo(out.internalForce);
+      slot_->displacement.copyTo(out.displacement);
+      backend_.releasePinnedSlot(*slot_);
+      slot_ = nullptr;
+    }
+
+   private:
+    CudaBackend& backend_;
+    PinnedDiagnostics* slot_;
+  };
+
+  /// A free page-locked slot, allocated on first use; waits while kDiagnosticsInFlight are taken.
+  PinnedDiagnostics& claimPinnedSlot() {
+    std::unique_lock<std::mutex> lock(pinnedMutex_);
+    if (pinned_.empty())
+      for (std::size_t k = 0; k < kDiagnosticsInFlight; ++k)
+        pinned_.push_back(std::make_unique<PinnedDiagnostics>(state_.strainEnergy.size(), state_.kineticEnergy.size()));
+    PinnedDiagnostics* available = nullptr;
+    pinnedReleased_.wait(lock, [&] {
+      for (auto& slot : pinned_)
+        if (!slot->inUse) return (available = slot.get()) != nullptr;
+      return false;
+    });
+    available->inUse = true;
+    return *available;
+  }
+  void releasePinnedSlot(PinnedDiagnostics& slot) {
+    {
+      std::lock_guard<std::mutex> lock(pinnedMutex_);
+      slot.inUse = false;
+    }
+    pinnedReleased_.notify_all();
+  }
+
+  static cudaStream_t makeCopyStream() {
+    cudaStream_t stream = nullptr;
+    // Non-blocking: the legacy default stream, where the steps run, does not wait for it.
+    HEXFLESH_CUDA_CHECK(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking));
+    return stream;
+  }
+  static cudaEvent_t makeEvent() {
+    cudaEvent_t event = nullptr;
+    HEXFLESH_CUDA_CHECK(cudaEventCreateWithFlags(&event, cudaEventDisableTiming));
+    return event;
+  }
+
   std::size_t freeBeforeArrays_;  // first: measured before any member allocates
   DeviceMemory memory_;
   std::string deviceName_;
@@ -201,6 +323,13 @@ class CudaBackend final : public Backend {
   StepStorage<DeviceBuffer> state_;
   DeviceBuffer<std::int32_t> blowup_;
   SolverArrays arrays_;
+  cudaStream_t copyStream_ = makeCopyStream();
+  cudaEvent_t stepped_ = makeEvent();     ///< recorded after a diagnostic step, on the default stream
+  cudaEvent_t copiesDone_ = makeEvent();  ///< recorded after the latest frame's copies, on the copy stream
+  bool copiesQueued_ = false;
+  std::mutex pinnedMutex_;
+  std::condition_variable pinnedReleased_;
+  std::vector<std::unique_ptr<PinnedDiagnostics>> pinned_;
 };
 
 }  // namespace

@@ -22,7 +22,7 @@ FrameWriter::~FrameWriter() {
 
 void FrameWriter::push(Frame frame) {
   if (!thread_.joinable()) {
-    output_.writeFrame(frame);
+    write(frame);
     return;
   }
   std::unique_lock<std::mutex> lock(mutex_);
@@ -39,6 +39,19 @@ void FrameWriter::finish() {
   if (error_) std::rethrow_exception(error_);
 }
 
+void FrameWriter::write(Frame& frame) {
+  if (frame.pending) {
+    // The last frame's arrays take this one's values: no fresh pages to fault in for every frame.
+    frame.diagnostics = std::move(recycled_);
+    frame.displacement = std::move(recycledDisplacement_);
+  }
+  frame.complete();
+  output_.writeFrame(frame);
+  lastMaxDisplacement_ = frame.maxDisplacement;
+  recycled_ = std::move(frame.diagnostics);
+  recycledDisplacement_ = std::move(frame.displacement);
+}
+
 void FrameWriter::writeFrames() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
@@ -50,7 +63,7 @@ void FrameWriter::writeFrames() {
     lock.unlock();
     std::exception_ptr failure;
     try {
-      output_.writeFrame(frame);
+      write(frame);
     } catch (...) {
       failure = std::current_exception();
     }

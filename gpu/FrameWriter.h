@@ -17,19 +17,23 @@ class FrameWriter {
  public:
   /// Writes into `output`, which must outlive the writer; at most `queued` frames wait (each holds the
   /// frame's copies of the model's state and diagnostics). `inThread` false writes each frame in `push`.
-  FrameWriter(SimulationOutput& output, bool inThread, std::size_t queued = 2);
+  FrameWriter(SimulationOutput& output, bool inThread, std::size_t queued = kDiagnosticsInFlight - 1);
   /// Stops the thread; frames not yet written are dropped (a run that failed before finish()).
   ~FrameWriter();
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;
 
-  /// Hands a frame over; waits while `queued` frames wait. Rethrows the error a frame failed with.
+  /// Hands a frame over; waits while `queued` frames wait. Rethrows the error a frame failed with. A
+  /// frame whose diagnostics are pending is completed (Frame::complete) where it is written.
   void push(Frame frame);
   /// Waits until every frame handed over is written; rethrows the first error.
   void finish();
+  /// The largest displacement of the last frame written, mm (after finish()).
+  double lastMaxDisplacement() const { return lastMaxDisplacement_; }
 
  private:
   void writeFrames();
+  void write(Frame& frame);
 
   SimulationOutput& output_;
   std::size_t capacity_;
@@ -37,6 +41,9 @@ class FrameWriter {
   std::condition_variable changed_;
   std::deque<Frame> frames_;
   bool writing_ = false, stopping_ = false;
+  double lastMaxDisplacement_ = 0;
+  DiagnosticArrays recycled_;  ///< a written frame's arrays, filled again by the next
+  std::vector<Vec4> recycledDisplacement_;
   std::exception_ptr error_;
   std::thread thread_;
 };

@@ -128,9 +128,8 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
 
   for (std::int64_t step = 0; step <= steps; ++step) {
     if (step % frameEvery == 0 || step == steps) {
-      Frame frame = solver.stepWithFrame();
+      Frame frame = solver.stepWithPendingFrame();
       stopOnBlowup(step);
-      summary.maxDisplacement = frame.maxDisplacement;
       frames.push(std::move(frame));
     } else {
       solver.advance(1);
@@ -146,6 +145,7 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
   solver.backend().synchronize();
   frames.finish();  // the frames still being written count in the run's time
   summary.wallSeconds = clock.seconds();
+  summary.maxDisplacement = frames.lastMaxDisplacement();
   summary.steps = steps;
   summary.frames = writer.frameCount();
   summary.simulatedTime = steps * dt;

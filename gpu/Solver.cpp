@@ -162,21 +162,32 @@ void Solver::advance(std::int64_t count) {
   }
 }
 
-Frame Solver::stepWithFrame() {
+Frame Solver::stepWithPendingFrame() {
   Frame frame;
   frame.step = step_;
   frame.time = time();
   backend_->step(loadsForStep(step_, true));
   ++step_;
-  backend_->getDiagnostics(frame.diagnostics);
-  frame.displacement = frame.diagnostics.displacement;
-  for (float value : frame.diagnostics.strainEnergy) frame.strainEnergy += value;
-  for (float value : frame.diagnostics.hourglassEnergy) frame.hourglassEnergy += value;
-  for (float value : frame.diagnostics.kineticEnergy) frame.kineticEnergy += value;
-  for (const Vec4& u : frame.displacement)
-    frame.maxDisplacement =
-        std::max(frame.maxDisplacement, std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z));
+  frame.pending = backend_->startDiagnostics();
   return frame;
+}
+
+Frame Solver::stepWithFrame() {
+  Frame frame = stepWithPendingFrame();
+  frame.complete();
+  return frame;
+}
+
+void Frame::complete() {
+  if (!pending) return;
+  pending->receive(diagnostics);
+  pending.reset();
+  displacement.swap(diagnostics.displacement);
+  for (float value : diagnostics.strainEnergy) strainEnergy += value;
+  for (float value : diagnostics.hourglassEnergy) hourglassEnergy += value;
+  for (float value : diagnostics.kineticEnergy) kineticEnergy += value;
+  for (const Vec4& u : displacement)
+    maxDisplacement = std::max(maxDisplacement, std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z));
 }
 
 std::vector<std::array<double, 3>> Solver::displacements() {

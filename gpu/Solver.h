@@ -35,6 +35,13 @@ struct Frame {
   DiagnosticArrays diagnostics;
   double kineticEnergy = 0, strainEnergy = 0, hourglassEnergy = 0;  ///< mJ
   double maxDisplacement = 0;                                       ///< mm
+  /// The diagnostics while still on their way from the backend (Solver::stepWithPendingFrame).
+  std::unique_ptr<PendingDiagnostics> pending;
+
+  /// Receives the pending diagnostics into `diagnostics` (into the capacity its arrays already have),
+  /// swaps their displacement into `displacement`, then sums the energies and finds the largest
+  /// displacement; does nothing once they are in.
+  void complete();
 };
 
 class Solver {
@@ -61,6 +68,9 @@ class Solver {
   void advance(std::int64_t count);
   /// Runs one step with diagnostics and returns the frame of the state it started from.
   Frame stepWithFrame();
+  /// The same, but returns while the frame's diagnostics are still on their way to the host (at most
+  /// kDiagnosticsInFlight at once): Frame::complete() waits for them, on the thread that writes the frame.
+  Frame stepWithPendingFrame();
   /// Lowest blown-up node so far, or −1 (waits for the steps in flight).
   std::int32_t blowupNode() { return backend_->blowupNode(); }
 
