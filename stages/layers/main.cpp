@@ -7,9 +7,12 @@
 // up to date.
 #include <CLI/CLI.hpp>
 
+#include <tbb/task_group.h>
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/inputs/LayersInputs.h"
@@ -39,31 +42,51 @@ int runLayers(const StageOptions& options) {
   const VoxelModel model = run.time(
       "read_elements", [&] { return readCurrentVoxelModel(run.folder(), voxeliseKey, VoxelTables::WithoutNodes); });
 
-  const VoxeliseInputs inputs = run.time("prepare", [&] { return loadVoxeliseInputs(description, model); });
-  const RayScene scene = run.time("prepare", [&] { return RayScene(inputs.meshPointers()); });
-  VoxeliseSetup setup = run.time("prepare", [&] {
-    return planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk, options.limits);
-  });
-  const SurfaceWindings windings = run.time("prepare", [&] { return buildSurfaceWindings(inputs); });
-  setup.windings = &windings;
-  std::vector<int> levels;
-  for (const auto& volume : inputs.volumes) levels.push_back(volume.level);
   const SurfaceMesh outer = run.time(
       "prepare", [&] { return loadSurfaceMesh(description.surface(spec.outerSurface).file, spec.outerSurface); });
 
   // The distance grid: voxels of the smallest element edge, centred on the element centres when the
   // elements are cubes; its band reaches past the deepest layer by 1.25 cell diagonals, so that every
-  // sample shallower than the deepest layer interpolates values inside the band.
-  const GridFrame& frame = setup.frame;
+  // sample shallower than the deepest layer interpolates values inside the band. It needs only the
+  // outer surface and the grid, so it grows while the ray scene and the winding numbers are built.
+  const GridFrame& frame = model.frame;
   const double spacing = std::min({frame.voxelSize[0], frame.voxelSize[1], frame.voxelSize[2]});
   const double band = layers.deepestLayerEnd() + 1.25 * std::sqrt(3.0) * spacing;
-  const SkinDistance distance = run.time("distance", [&] { return SkinDistance(outer, frame.origin, spacing, band); });
-
-  const auto intersected = run.time("intersect", [&] { return intersectedVoxels(outer, frame, setup.box); });
+  std::optional<SkinDistance> distance;
+  std::optional<VoxeliseInputs> inputs;
+  std::optional<RayScene> scene;
+  std::optional<SurfaceWindings> windings;
+  VoxeliseSetup setup;
+  std::vector<std::array<std::int32_t, 3>> intersected;
+  double distanceSeconds = 0, prepareSeconds = 0, intersectSeconds = 0;
+  tbb::task_group overlapped;
+  overlapped.run([&] {
+    const Stopwatch clock;
+    distance.emplace(outer, frame.origin, spacing, band);
+    distanceSeconds = clock.seconds();
+  });
+  overlapped.run_and_wait([&] {
+    const Stopwatch clock;
+    inputs.emplace(loadVoxeliseInputs(description, model));
+    scene.emplace(inputs->meshPointers());
+    setup = planVoxelise(inputs->meshPointers(), inputs->volumes, description.grid, chunk, options.limits);
+    windings.emplace(buildSurfaceWindings(*inputs));
+    setup.windings = &*windings;
+    prepareSeconds = clock.seconds();
+    const Stopwatch intersectClock;
+    intersected = intersectedVoxels(outer, setup.frame, setup.box);
+    intersectSeconds = intersectClock.seconds();
+  });
+  overlapped.wait();
+  run.recordSeconds("distance", distanceSeconds);
+  run.recordSeconds("prepare", prepareSeconds);
+  run.recordSeconds("intersect", intersectSeconds);
+  std::vector<int> levels;
+  for (const auto& volume : inputs->volumes) levels.push_back(volume.level);
 
   LayerStatistics stats;
   const LayerMaterials materials = run.time("layers", [&] {
-    return computeLayerMaterials(scene, LevelRules(levels), setup, model, layers, distance, intersected, &stats);
+    return computeLayerMaterials(*scene, LevelRules(levels), setup, model, layers, *distance, intersected, &stats);
   });
 
   nlohmann::json layerReport = nlohmann::json::array();
@@ -82,15 +105,15 @@ int runLayers(const StageOptions& options) {
   }
 
   writeLayerMaterials(run.output("materials.h5"), model, layers, materials, run.provenance());
-  distance.write(run.output("skin.sdf.vdb"), run.key());
+  distance->write(run.output("skin.sdf.vdb"), run.key());
 
   run.finish({{"carrier_volume", spec.volume},
               {"outer_surface", spec.outerSurface},
               {"outer_triangles", outer.triangles.size()},
               {"distance_grid",
                {{"spacing_mm", spacing},
-                {"band_mm", distance.bandWidth()},
-                {"active_voxels", distance.grid().activeVoxelCount()}}},
+                {"band_mm", distance->bandWidth()},
+                {"active_voxels", distance->grid().activeVoxelCount()}}},
               {"layers", layerReport},
               {"counts",
                {{"elements", model.elements.voxel.size()},
