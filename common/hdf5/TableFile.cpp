@@ -54,6 +54,9 @@ hid_t nativeType<std::uint64_t>() {
 /// Chunks of about this many bytes: large enough to compress, small enough to read piecewise and to
 /// compress several of a dataset at once.
 constexpr std::size_t kChunkBytes = std::size_t{1} << 18;
+/// A frame is written while the solver steps on: its chunks are smaller, so that more threads deflate
+/// one frame side by side (deflate's window is 32 KiB, so they compress about as well).
+constexpr std::size_t kFrameChunkBytes = std::size_t{1} << 16;
 constexpr int kDeflateLevel = 1;
 
 /// One chunk as HDF5's shuffle and deflate filters store it: the bytes of its elements grouped by
@@ -113,7 +116,6 @@ void writeDeflatedChunks(hid_t dataset, const void* data, std::size_t elementSiz
     if (H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offsetOf(k).data(), deflated[k].size(), deflated[k].data()) < 0)
       throw Error(describeWriteFailure(path, 0, fmt::format("dataset '{}' (chunk {})", name, k)));
 }
-
 
 /// HDF5 prints a stack of its own on every failure; our messages say what failed instead. And HDF5's
 /// clean-up at exit is not registered: after a write failed (a full disk), a file whose close failed
@@ -217,8 +219,8 @@ void TableFile::write(const std::string& name, const T* data, std::size_t count,
   const hsize_t rowValues = dims.empty() ? 1 : product(shape) / std::max<hsize_t>(dims[0], 1);
   if (chunked) {
     // Chunks of whole rows, about kChunkBytes each.
-    chunk[0] = std::max<hsize_t>(
-        1, std::min<hsize_t>(dims[0], kChunkBytes / sizeof(T) / std::max<hsize_t>(rowValues, 1)));
+    chunk[0] =
+        std::max<hsize_t>(1, std::min<hsize_t>(dims[0], kChunkBytes / sizeof(T) / std::max<hsize_t>(rowValues, 1)));
     H5Pset_chunk(datasetList, static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(datasetList);
     H5Pset_deflate(datasetList, kDeflateLevel);
@@ -318,11 +320,12 @@ void TableFile::createAppendable(const std::string& name, const std::vector<std:
     maxDims.push_back(d);
     chunk.push_back(d);
   }
-  // A row of its own chunk (a frame) is cut along its first axis into chunks of about kChunkBytes,
-  // which append compresses side by side.
+  // A row of its own chunk (a frame) is cut along its first axis into chunks of about
+  // kFrameChunkBytes, which append compresses side by side.
   if (chunk[0] == 1 && chunk.size() > 1) {
     const hsize_t rest = product(std::vector<std::uint64_t>(rowShape.begin() + 1, rowShape.end()));
-    chunk[1] = std::max<hsize_t>(1, std::min<hsize_t>(rowShape[0], kChunkBytes / sizeof(T) / std::max<hsize_t>(rest, 1)));
+    chunk[1] =
+        std::max<hsize_t>(1, std::min<hsize_t>(rowShape[0], kFrameChunkBytes / sizeof(T) / std::max<hsize_t>(rest, 1)));
   }
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxDims.data()), H5Sclose);
   Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
@@ -453,7 +456,7 @@ std::vector<std::int64_t> TableFile::intAttribute(const std::string& object, con
   template void TableFile::write<T>(const std::string&, const T*, std::size_t, const std::vector<std::uint64_t>&,     \
                                     bool);                                                                            \
   template std::vector<T> TableFile::read<T>(const std::string&, std::vector<std::uint64_t>*) const;                  \
-  template void TableFile::readInto<T>(const std::string&, T*, std::size_t) const;                  \
+  template void TableFile::readInto<T>(const std::string&, T*, std::size_t) const;                                    \
   template void TableFile::createAppendable<T>(const std::string&, const std::vector<std::uint64_t>&, std::uint64_t); \
   template void TableFile::append<T>(const std::string&, const T*, std::uint64_t);
 HEXFLESH_TABLE_TYPE(float)

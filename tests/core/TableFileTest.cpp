@@ -93,12 +93,13 @@ TEST(TableFile, DeflatedChunksReadBackAndKeepTheirBytesForAnyThreadCount) {
     for (std::size_t i = 0; i < frame.size(); i += 997) ASSERT_EQ(frames[f * frame.size() + i], frame[i] + float(f + 1)) << f << " " << i;
   EXPECT_EQ(frames.back(), frame.back() + 3.0f);
 
-  // HDF5's own tool sees chunks of about 256 KiB under its shuffle and deflate filters.
+  // HDF5's own tool sees chunks of about 256 KiB (a table) and 64 KiB (a frame, which is written while
+  // the solver steps on) under its shuffle and deflate filters.
   const auto listing = scratch("chunks.txt");
   ASSERT_EQ(std::system(("h5ls -v " + one.string() + "/table " + one.string() + "/frames > " + listing.string()).c_str()), 0);
   const std::string text = fileBytes(listing);
   EXPECT_NE(text.find("Chunks:    {21845, 3}"), std::string::npos) << text;
-  EXPECT_NE(text.find("Chunks:    {1, 21845, 3}"), std::string::npos) << text;
+  EXPECT_NE(text.find("Chunks:    {1, 5461, 3}"), std::string::npos) << text;
   EXPECT_NE(text.find("shuffle"), std::string::npos) << text;
   EXPECT_NE(text.find("deflate"), std::string::npos) << text;
 }
