@@ -64,11 +64,17 @@ int offsetInBlock(const openvdb::Coord& voxel) {
 class DistanceBand {
  public:
   DistanceBand(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing, double insideWidth,
-               double outsideWidth)
-      : surface_(surface), origin_(origin), spacing_(spacing), insideWidth_(insideWidth), outsideWidth_(outsideWidth) {
+               double outsideWidth, int growthRounds, const SkinDistance::Region& keep)
+      : surface_(surface),
+        origin_(origin),
+        spacing_(spacing),
+        insideWidth_(insideWidth),
+        outsideWidth_(outsideWidth),
+        keep_(keep),
+        grown_(widened(keep, growthRounds)) {
     indexTriangleRings();
     seed();
-    for (std::uint8_t round = 2; round < 255 && grow(round); ++round) {
+    for (int round = 2; round <= growthRounds + 1 && grow(std::uint8_t(round)); ++round) {
     }
   }
 
@@ -81,7 +87,8 @@ class DistanceBand {
       if (!block.setCount) continue;
       auto* leaf = tree.touchLeaf(openvdb::Coord(block.origin[0] * 8, block.origin[1] * 8, block.origin[2] * 8));
       for (int v = 0; v < kBlockVoxels; ++v)
-        if (block.round[v]) leaf->setValueOn(openvdb::Index(v), block.value[v]);
+        if (block.round[v] && contains(keep_, leaf->offsetToGlobalCoord(openvdb::Index(v))))
+          leaf->setValueOn(openvdb::Index(v), block.value[v]);
     }
     tree.prune();
     return grid;
@@ -101,6 +108,22 @@ class DistanceBand {
     float value;
     std::int32_t triangle;
   };
+
+  static bool contains(const SkinDistance::Region& region, const openvdb::Coord& voxel) {
+    for (int a = 0; a < 3; ++a)
+      if (voxel[a] < region.lo[std::size_t(a)] || voxel[a] > region.hi[std::size_t(a)]) return false;
+    return true;
+  }
+  /// `region` grown by `voxels` on every side, without overflowing where it is unbounded.
+  static SkinDistance::Region widened(const SkinDistance::Region& region, int voxels) {
+    SkinDistance::Region wide = region;
+    const std::int64_t low = std::numeric_limits<std::int32_t>::min(), high = std::numeric_limits<std::int32_t>::max();
+    for (std::size_t a = 0; a < 3; ++a) {
+      wide.lo[a] = std::int32_t(std::max<std::int64_t>(low, std::int64_t(region.lo[a]) - voxels));
+      wide.hi[a] = std::int32_t(std::min<std::int64_t>(high, std::int64_t(region.hi[a]) + voxels));
+    }
+    return wide;
+  }
 
   Eigen::Vector3d centre(const openvdb::Coord& voxel) const {
     return {origin_[0] + (voxel[0] + 0.5) * spacing_, origin_[1] + (voxel[1] + 0.5) * spacing_,
@@ -199,7 +222,12 @@ class DistanceBand {
         lo[a] = std::int32_t(std::ceil((low[a] - origin_[a]) / spacing_ - 0.5 - 1.0));
         hi[a] = std::int32_t(std::floor((high[a] - origin_[a]) / spacing_ - 0.5 + 1.0));
       }
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::max(lo[a], grown_.lo[std::size_t(a)]);
+        hi[a] = std::min(hi[a], grown_.hi[std::size_t(a)]);
+      }
       reach[t] = {lo, hi};
+      if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) continue;
       const openvdb::Coord blo = blockOf(lo), bhi = blockOf(hi);
       for (std::int32_t x = blo[0]; x <= bhi[0]; ++x)
         for (std::int32_t y = blo[1]; y <= bhi[1]; ++y)
@@ -330,6 +358,7 @@ class DistanceBand {
                       }
                   std::sort(candidates, candidates + count);  // ties go to the lowest triangle index
                   const openvdb::Coord voxel = first.offsetBy(x, y, z);
+                  if (!contains(grown_, voxel)) continue;
                   const Eigen::Vector3d point = centre(voxel);
                   double best = std::numeric_limits<double>::infinity();
                   std::int32_t bestTriangle = -1;
@@ -367,6 +396,8 @@ class DistanceBand {
   const SurfaceMesh& surface_;
   std::array<double, 3> origin_;
   double spacing_, insideWidth_, outsideWidth_;
+  SkinDistance::Region keep_;   ///< the voxels the grid keeps
+  SkinDistance::Region grown_;  ///< the voxels the band grows in: keep_ and the growth's reach about it
   std::vector<std::int32_t> ringStart_, rings_;  // the triangles around each triangle
   std::deque<Block> blocks_;                     // a deque: adding blocks keeps references to the others valid
   std::unordered_map<std::uint64_t, std::int32_t> index_;
@@ -374,14 +405,29 @@ class DistanceBand {
 
 }  // namespace
 
+SkinDistance::Region SkinDistance::Region::everywhere() {
+  constexpr std::int32_t low = std::numeric_limits<std::int32_t>::min(),
+                         high = std::numeric_limits<std::int32_t>::max();
+  return {{low, low, low}, {high, high, high}};
+}
+
+int SkinDistance::maxGrowthRounds(double spacing, double bandWidth, double outsideWidth) {
+  return int(std::ceil(std::max(bandWidth, outsideWidth) / spacing)) + 4;
+}
+
 SkinDistance::SkinDistance(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing,
-                           double bandWidth, double outsideWidth)
+                           double bandWidth, double outsideWidth, const Region& region)
     : origin_(origin), spacing_(spacing), bandWidth_(bandWidth) {
   if (!(spacing > 0) || !(bandWidth > 0))
     throw Error(fmt::format("surface '{}': distance grid spacing and band width must be positive", surface.name));
   initialiseOpenVdb();
   bandWidth_ = std::ceil(bandWidth / spacing) * spacing;
-  const DistanceBand band(surface, origin, spacing, bandWidth_, outsideWidth > 0 ? outsideWidth : 2.0 * spacing);
+  const double outside = outsideWidth > 0 ? outsideWidth : 2.0 * spacing;
+  const int rounds = maxGrowthRounds(spacing, bandWidth_, outside);
+  if (rounds > 253)
+    throw Error(fmt::format("surface '{}': a distance band {} voxels wide is more than this grid grows", surface.name,
+                            rounds - 4));
+  const DistanceBand band(surface, origin, spacing, bandWidth_, outside, rounds, region);
   grid_ = band.toGrid(float(bandWidth_));
   // Index space: distance voxel (i, j, k) is centred at origin + (i + ½) · spacing.
   auto transform = openvdb::math::Transform::createLinearTransform(spacing);

@@ -2,6 +2,8 @@
 #include <openvdb/openvdb.h>
 #include <Eigen/Core>
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -24,16 +26,32 @@ namespace hexflesh {
 /// `outsideWidth` out of it, where only interpolation cells of points next to the surface need it.
 /// The surface may be open (e.g. only the top face of a block). Values beyond the band are
 /// ±bandWidth; the same grid for any thread count.
+///
+/// The band grows at most maxGrowthRounds() rounds, so a voxel's value depends only on the voxels
+/// within that many voxels of it: a chunk computes the band in the voxels it needs (`region`) widened
+/// by that reach, keeps `region` alone, and holds there exactly the values of the whole band.
 class SkinDistance {
  public:
+  /// Distance voxels (i, j, k) with lo ≤ (i, j, k) ≤ hi per axis.
+  struct Region {
+    std::array<std::int32_t, 3> lo, hi;
+    /// Every voxel.
+    static Region everywhere();
+  };
+
   /// @param[in] surface    the outer surface, triangles counter-clockwise seen from outside
   /// @param[in] origin     a point that is a corner of the distance voxels, mm
   /// @param[in] spacing    distance voxel edge, mm, > 0
   /// @param[in] bandWidth  depth of the band on the tissue side, mm, > 0 (rounded up to whole
   ///                       voxels): depths up to it are resolved
   /// @param[in] outsideWidth  reach of the band on the other side, mm; 0: two voxel edges
+  /// @param[in] region     the voxels to keep (a chunk's); the others are beyond the band
   SkinDistance(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing, double bandWidth,
-               double outsideWidth = 0);
+               double outsideWidth = 0, const Region& region = Region::everywhere());
+
+  /// The rounds of growth after the seeds: the band's widest side in voxels, and four more, which the
+  /// band of every shipped and test surface stays within.
+  static int maxGrowthRounds(double spacing, double bandWidth, double outsideWidth);
 
   /// Reads depths for one thread: an accessor and the eight values of the last cell it read, so that
   /// consecutive samples along a line read the grid once per cell.

@@ -30,6 +30,23 @@
 namespace hexflesh {
 namespace {
 
+/// The distance voxels a chunk's depths interpolate: those whose cells meet its box (chunk and halo),
+/// and a voxel more on every side; unbounded where the box reaches the edge of the grid, since the band
+/// reaches past it there.
+SkinDistance::Region chunkRegion(const VoxelModel& model, double spacing) {
+  const GridFrame& frame = model.frame;
+  const std::array<std::int32_t, 3> tiles = frame.tileCounts();
+  SkinDistance::Region region = SkinDistance::Region::everywhere();
+  for (int a = 0; a < 3; ++a) {
+    const double low = frame.planeCoordinate(a, model.box.firstVoxel(a)) - frame.origin[std::size_t(a)];
+    const double high = frame.planeCoordinate(a, model.box.endVoxel(a, frame)) - frame.origin[std::size_t(a)];
+    if (model.box.lo[a] > 0) region.lo[std::size_t(a)] = std::int32_t(std::floor(low / spacing - 0.5)) - 2;
+    if (model.box.hi[a] < tiles[std::size_t(a)])
+      region.hi[std::size_t(a)] = std::int32_t(std::ceil(high / spacing - 0.5)) + 2;
+  }
+  return region;
+}
+
 int runLayers(const StageOptions& options) {
   StageRun run("layers", options);
   const ChunkSpec& chunk = run.chunk();
@@ -60,9 +77,10 @@ int runLayers(const StageOptions& options) {
   std::vector<std::array<std::int32_t, 3>> intersected;
   double distanceSeconds = 0, prepareSeconds = 0, intersectSeconds = 0;
   tbb::task_group overlapped;
+  const SkinDistance::Region region = chunk.whole() ? SkinDistance::Region::everywhere() : chunkRegion(model, spacing);
   overlapped.run([&] {
     const Stopwatch clock;
-    distance.emplace(outer, frame.origin, spacing, band);
+    distance.emplace(outer, frame.origin, spacing, band, 0.0, region);
     distanceSeconds = clock.seconds();
   });
   overlapped.run_and_wait([&] {

@@ -87,6 +87,51 @@ TEST(SkinDistance, TheBandHoldsExactDistancesAndEveryVoxelWithinIt) {
   EXPECT_GT(checked, 600);
 }
 
+// Chunks: a band kept in eight regions that split the sphere's grid at one voxel holds, region by
+// region, exactly the values and the voxels of the whole band (the merge of chunks is the whole
+// grid), and nothing outside its region. So does a box 1.75 mm deep, which holds no voxel next to
+// the surface: its voxels join the band only through voxels several rounds outside it.
+TEST(SkinDistance, RegionsHoldExactlyTheWholeBandsValues) {
+  const double radius = 5, h = 0.5, band = 2.0;
+  const SurfaceMesh sphere = test::makeSphere({0, 0, 0}, radius, 4, "skin");
+  const std::array<double, 3> origin{-6, -6, -6};
+  const SkinDistance whole(sphere, origin, h, band);
+  const auto wholeValues = whole.grid().getConstAccessor();
+  const openvdb::CoordBBox bounds = whole.grid().evalActiveVoxelBoundingBox();
+  const std::array<std::int32_t, 3> split{13, 10, 15};  // off the centre voxel (12) on every axis
+  std::vector<SkinDistance::Region> regions;
+  for (int corner = 0; corner < 8; ++corner) {
+    SkinDistance::Region region = SkinDistance::Region::everywhere();
+    for (std::size_t a = 0; a < 3; ++a)
+      ((corner >> a) & 1 ? region.lo[a] : region.hi[a]) = (corner >> a) & 1 ? split[a] : split[a] - 1;
+    regions.push_back(region);
+  }
+  // Four voxels 1.75 mm deep (centres (±0.25, ±0.25, −3.25) mm): no voxel within one voxel of them
+  // lies within the seeds' reach of the surface.
+  regions.push_back({{11, 11, 5}, {12, 12, 5}});
+  std::int64_t compared = 0, deep = 0;
+  for (std::size_t corner = 0; corner < regions.size(); ++corner) {
+    const SkinDistance::Region& region = regions[corner];
+    const SkinDistance part(sphere, origin, h, band, 0.0, region);
+    auto partValues = part.grid().getConstAccessor();
+    for (auto voxel = bounds.begin(); voxel; ++voxel) {
+      const openvdb::Coord c = *voxel;
+      bool inside = true;
+      for (int a = 0; a < 3; ++a)
+        inside = inside && c[a] >= region.lo[std::size_t(a)] && c[a] <= region.hi[std::size_t(a)];
+      float expected = 0, value = 0;
+      const bool expectedActive = wholeValues.probeValue(c, expected) && inside;
+      const bool active = partValues.probeValue(c, value);
+      ASSERT_EQ(active, expectedActive) << "voxel " << c << " of region " << corner;
+      if (!active) continue;
+      ASSERT_EQ(value, expected) << "voxel " << c << " of region " << corner;
+      ++(corner < 8 ? compared : deep);
+    }
+  }
+  EXPECT_EQ(compared, std::int64_t(whole.grid().activeVoxelCount()));
+  EXPECT_EQ(deep, 4);
+}
+
 // A plane's signed distance is linear, so trilinear interpolation is exact up to float storage,
 // also within a cell of the surface (where |d| has its kink).
 TEST(SkinDistance, PlaneDepthsAreExactAlsoNextToTheSurface) {
