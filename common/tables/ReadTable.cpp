@@ -16,11 +16,13 @@ void requireTableFormat(const TableFile& file, const TableFormat& format) {
     throw Error(fmt::format("{}: not the {} that hexflesh-{} writes (root attribute 'format' is not '{}')",
                             file.path().string(), format.file, format.stage, format.name));
   if (!file.hasAttribute("/", "format_version") || file.intAttribute("/", "format_version").at(0) != format.version)
-    throw Error(fmt::format("{}: format version {} is not {}", file.path().string(),
-                            file.hasAttribute("/", "format_version")
-                                ? std::to_string(file.intAttribute("/", "format_version").at(0))
-                                : std::string("(none)"),
-                            format.version));
+    throw Error(fmt::format(
+        "{}: format version {} is not {}: another version of hexflesh wrote it; run hexflesh-{} "
+        "again (--force)",
+        file.path().string(),
+        file.hasAttribute("/", "format_version") ? std::to_string(file.intAttribute("/", "format_version").at(0))
+                                                 : std::string("(none)"),
+        format.version, format.stage));
 }
 
 TableFile openCurrentTable(const std::filesystem::path& folder, const TableFormat& format, const std::string& key) {

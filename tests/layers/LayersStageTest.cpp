@@ -1,6 +1,9 @@
 // The layers stage executable end to end: the skin block's layers, threads and chunks, the stage
 // cache, bad inputs and the warning for a layer deeper than the tissue.
 #include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <fmt/core.h>
 
 #include <fstream>
 #include <map>
@@ -225,6 +228,29 @@ TEST(LayersStage, WalksTheLinesWithTheInsideTestsVoxeliseRecorded) {
   const auto report = nlohmann::json::parse(reportFile);
   EXPECT_GT(inside, 100000);
   EXPECT_EQ(report["counts"]["carrier_samples"].get<std::int64_t>(), inside);
+}
+
+// elements.h5 of the format before this one (made here by changing the attribute and recording the
+// file again, as a work folder of an older hexflesh holds it) is refused with what to run.
+TEST(LayersStage, AnElementsTableOfAnotherFormatIsRefusedWithWhatToRun) {
+  const auto work = scratchFolder();
+  ASSERT_EQ(runCommand(stageCommand("voxelise", work)).exitCode, 0);
+  const hid_t file = H5Fopen((work / "elements.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
+  ASSERT_GE(attribute, 0);
+  const std::int64_t older = kElementsFormat.version - 1;
+  ASSERT_GE(H5Awrite(attribute, H5T_NATIVE_INT64, &older), 0);
+  H5Aclose(attribute);
+  ASSERT_GE(H5Fclose(file), 0);
+  test::recordOutputsAgain(work, "voxelise");
+  const auto run = runCommand(stageCommand("layers", work));
+  EXPECT_EQ(run.exitCode, 1) << run.output;
+  EXPECT_NE(run.output.find(fmt::format("elements.h5: format version {} is not {}", older, kElementsFormat.version)),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("run hexflesh-voxelise again"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(work / "materials.h5"));
 }
 
 }  // namespace
