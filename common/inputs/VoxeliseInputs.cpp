@@ -7,7 +7,6 @@
 #include <algorithm>
 
 #include "hexflesh/Version.h"
-#include "hexflesh/tables/ElementsTable.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
 
@@ -158,8 +157,7 @@ SurfaceWindings buildSurfaceWindings(const VoxeliseInputs& inputs) {
 std::string hashVoxeliseInputs(const ModelDescription& model, const ChunkSpec& chunk,
                                std::vector<std::pair<std::filesystem::path, std::string>>* meshHashes) {
   Hasher hasher;
-  // The table's format too: a work folder whose elements.h5 is of another format voxelises again.
-  hasher.text("voxelise").text(kVersion).text(kElementsFormat.name).number(std::int64_t{kElementsFormat.version});
+  hasher.text("voxelise").text(kVersion);
   for (int a = 0; a < 3; ++a) hasher.number(model.grid.voxelSize[a]);
   hasher.number(std::int64_t{model.grid.samplesPerAxis}).number(model.grid.minInsideFraction);
   hasher.number(std::int64_t{model.grid.origin.has_value()});
