@@ -37,6 +37,7 @@ option(HEXFLESH_TESTS "Build the tests" ON)
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)  # Debian libhwy-dev: the CPU backend's SIMD element pass
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)  # TableFile deflates chunks itself, several at once
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -6,9 +6,12 @@
 
 hexflesh_add_library(hexflesh_solver FOLDER solver
   SOURCES AnimatedSurfaceGlb.cpp Backend.cpp CpuBackend.cpp FrameWriter.cpp Scenario.cpp Simulation.cpp SimulationOutput.cpp
-          SlidingFieldTable.cpp Solver.cpp SolverData.cpp SolverModel.cpp SyntheticModels.cpp
+          SimdPasses.cpp SlidingFieldTable.cpp Solver.cpp SolverData.cpp SolverModel.cpp SyntheticModels.cpp
   PUBLIC hexflesh_util hexflesh_grid hexflesh_hdf5 TBB::tbb
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF hwy::hwy)
+# The SIMD element pass is compiled for AVX2 and AVX-512 (Highway's per-function targets, which bring FMA):
+# no contraction of a × b + c, so that each lane rounds as the scalar pass and the GPU do.
+set_source_files_properties(SimdPasses.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 if(HEXFLESH_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)

@@ -1,6 +1,7 @@
 // The TBB backend: elementPass and nodePass over blocked ranges. Every element writes only its own
 // corner slots and every node only its own displacement, so the result does not depend on the thread
-// count or the scheduling.
+// count or the scheduling. Both passes run in SIMD batches (SimdPasses.h) on the widest instruction set
+// the CPU has, or the one HEXFLESH_SIMD names; the state is bitwise the same on each.
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -13,6 +14,7 @@
 
 #include "hexflesh/solver/Backend.h"
 #include "hexflesh/solver/BindSolverArrays.h"
+#include "hexflesh/solver/SimdPasses.h"
 #include "hexflesh/solver/StepKernels.h"
 
 namespace hexflesh::solver {
@@ -36,7 +38,9 @@ class CpuBackend final : public Backend {
                std::vector<Vec4>(std::size_t(data.nodeCount)),
                std::vector<Vec4>(std::size_t(data.nodeCount)),
                std::vector<Vec4>(std::size_t(data.nodeCount))},
-        arrays_(bindSolverArrays(data_, data_, data_.surfaceBrickTables, data_.surfaceValues, state_, &blowupNode_)) {}
+        arrays_(bindSolverArrays(data_, data_, data_.surfaceBrickTables, data_.surfaceValues, state_, &blowupNode_)),
+        simd_(simdPathFromEnvironment()),
+        lanes_(simdLanes(simd_)) {}
 
   DeviceMemory deviceMemory() const override { return {}; }
 
@@ -45,7 +49,8 @@ class CpuBackend final : public Backend {
     const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
     const auto threads =
         std::min<std::size_t>(limit, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
-    return fmt::format("cpu (TBB, {} threads)", threads);
+    return simd_ == SimdPath::Scalar ? fmt::format("cpu (TBB, {} threads)", threads)
+                                     : fmt::format("cpu (TBB, {} threads, {})", threads, simdPathName(simd_));
   }
 
   void setState(const std::vector<Vec4>& displacement, const std::vector<Vec4>& increment) override {
@@ -55,14 +60,17 @@ class CpuBackend final : public Backend {
 
   void step(const StepLoads& loads) override {
     const SolverArrays& a = arrays_;
-    tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, a.elementCount, 512),
-                      [&](const tbb::blocked_range<std::int32_t>& range) {
-                        for (std::int32_t e = range.begin(); e != range.end(); ++e) elementPass(a, loads, e);
-                      });
-    tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, a.nodeCount, 1024),
-                      [&](const tbb::blocked_range<std::int32_t>& range) {
-                        for (std::int32_t n = range.begin(); n != range.end(); ++n) nodePass(a, loads, n);
-                      });
+    // Batches of lanes_ (one for the scalar passes and on diagnostic steps); a batch past the last
+    // element or node is cut short and runs one at a time.
+    const std::int32_t lanes = loads.diagnostics ? 1 : lanes_;
+    inBatches(
+        a.elementCount, lanes, kElementsPerTask,
+        [&](std::int32_t first, std::int32_t batches) { simdElementPass(simd_, a, loads, first, batches); },
+        [&](std::int32_t e) { elementPass(a, loads, e); });
+    inBatches(
+        a.nodeCount, lanes, kNodesPerTask,
+        [&](std::int32_t first, std::int32_t batches) { simdNodePass(simd_, a, loads, first, batches); },
+        [&](std::int32_t n) { nodePass(a, loads, n); });
   }
 
   void getState(std::vector<Vec4>* displacement, std::vector<Vec4>* increment) override {
@@ -83,10 +91,32 @@ class CpuBackend final : public Backend {
   template <typename T>
   using HostArray = std::vector<T>;
 
+  static constexpr std::int32_t kElementsPerTask = 512, kNodesPerTask = 1024;
+
+  /// Items [0, count) spread over the threads, in batches of `lanes`: whole batches go to `batched`
+  /// (first item, batch count), the items of a last, partial batch, or all with one lane, to `single`.
+  template <typename Batched, typename Single>
+  static void inBatches(std::int32_t count, std::int32_t lanes, std::int32_t perTask, Batched batched, Single single) {
+    const std::int32_t batches = (count + lanes - 1) / lanes;
+    tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, batches, std::max(1, perTask / lanes)),
+                      [&](const tbb::blocked_range<std::int32_t>& range) {
+                        std::int32_t whole = range.end();
+                        if (std::int64_t(whole) * lanes > count) --whole;
+                        std::int32_t item = range.begin() * lanes;
+                        if (lanes > 1 && whole > range.begin()) {
+                          batched(item, whole - range.begin());
+                          item = whole * lanes;
+                        }
+                        for (; item < std::min(range.end() * lanes, count); ++item) single(item);
+                      });
+  }
+
   const SolverData& data_;
   std::int32_t blowupNode_ = INT32_MAX;
   StepStorage<HostArray> state_;
   SolverArrays arrays_;
+  SimdPath simd_;
+  std::int32_t lanes_;
 };
 
 }  // namespace

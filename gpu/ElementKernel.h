@@ -54,10 +54,12 @@ struct ElementShape {
 };
 
 /// One fibre of one muscle in an element, with its stress for the current step.
-struct FibreStress {
-  Vec3 direction;    ///< unit fibre direction in the reference configuration
-  float stress = 0;  ///< weight × activation(t) × maximum active stress, MPa
+template <typename Real>
+struct FibreStressOf {
+  Vector3<Real> direction;  ///< unit fibre direction in the reference configuration
+  Real stress = 0;          ///< weight × activation(t) × maximum active stress, MPa
 };
+using FibreStress = FibreStressOf<float>;
 
 /// Per-element quantities computed on frame steps only.
 struct ElementDiagnostics {
@@ -76,67 +78,81 @@ struct ElementDiagnostics {
 /// resists them is the shear modulus; NiftySim's λ + 2μ scaling makes nearly incompressible tissue
 /// (κ ≈ 50μ at ν = 0.49) about ten times too stiff in bending, stiff enough that a stiff film one
 /// element thick never wrinkles (docs/solver.md, "Hourglass control").
-HEXFLESH_HOST_DEVICE inline float hourglassStiffness(const ElementShape& shape, float mu, float coefficient) {
+template <typename Real>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Real hourglassStiffness(const ElementShape& shape, const Real& mu,
+                                                                   float coefficient) {
   return coefficient * mu * shape.volume * shape.gradientNormSquared * (1.0f / 18.0f);
 }
 
-/// Internal nodal forces of one element (the forces the element exerts are −force).
+/// What an element's diagnostics need of its state besides the forces.
+template <typename Real>
+struct ElementStressState {
+  Matrix3<Real> F, P;  ///< deformation gradient and first Piola–Kirchhoff stress
+  Real J, jMinusOne, jPowMinusTwoThirds, traceE;
+  Real hourglassStiffness, hourglassSquares;  ///< k and Σ_α |q_α|²
+};
+
+/// Internal nodal forces of one element, or of several at once (the forces the element exerts are −force).
+/// Real is float, with Corner the Lane4 of one element, or a SIMD vector with one lane per element and
+/// its corner type (SimdPasses.cpp): the same IEEE operations in the same order either way.
 /// @param[in]  shape       the shared element shape
 /// @param[in]  u           8 corner displacements (mm), VTK corner order
 /// @param[in]  mu, kappa   shear and bulk modulus, MPa
 /// @param[in]  hourglassCoefficient  dimensionless, 1 by default (exact pure bending, see hourglassStiffness)
-/// @param[in]  fibreCount  number of fibres; fibreAt(i) returns FibreStress i
+/// @param[in]  fibreCount  number of fibres; fibreAt(i) returns FibreStressOf<Real> i (stress 0 in the
+///                         lanes of elements with fewer fibres)
 /// @param[out] force       8 internal nodal force vectors, N
-/// @param[out] diagnostics if not null, energies and stresses of the element
-template <typename FibreAt>
-HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape, const Lane4 (&u)[kCorners], float mu,
-                                                      float kappa, float hourglassCoefficient, int fibreCount,
-                                                      FibreAt fibreAt, Lane4 (&force)[kCorners],
-                                                      ElementDiagnostics* diagnostics) {
+/// @param[out] state       if not null, what computeElementDiagnostics needs
+template <typename Real, typename Corner, typename FibreAt>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE void computeElementForcesOf(const ElementShape& shape,
+                                                                       const Corner (&u)[kCorners], const Real& mu,
+                                                                       const Real& kappa, float hourglassCoefficient,
+                                                                       int fibreCount, FibreAt fibreAt,
+                                                                       Corner (&force)[kCorners],
+                                                                       ElementStressState<Real>* state) {
+  const Real zero(0.0f);
   // Displacement gradient H = Σ u_c ⊗ ∇N_c; F = I + H. Working from H (not F) keeps small strains
   // accurate in single precision: E, dev(E) and J − 1 are formed without cancelling against 1.
   // Column j of H is g_j Σ_c s_cj u_c: signed sums of whole corner vectors, then one scale.
-  Lane4 column[3] = {makeLanes(0, 0, 0), makeLanes(0, 0, 0), makeLanes(0, 0, 0)};
+  Corner column[3] = {makeLanes(zero, zero, zero), makeLanes(zero, zero, zero), makeLanes(zero, zero, zero)};
   HEXFLESH_UNROLL
   for (int c = 0; c < kCorners; ++c) HEXFLESH_UNROLL
   for (int j = 0; j < 3; ++j) column[j] = cornerSign(c, j) > 0 ? column[j] + u[c] : column[j] - u[c];
-  Mat3 H;
+  Matrix3<Real> H;
   HEXFLESH_UNROLL
   for (int i = 0; i < 3; ++i) HEXFLESH_UNROLL
   for (int j = 0; j < 3; ++j) H.m[i][j] = column[j][i] * shape.gradientScale[j];
-  Mat3 F = H;
-  F.m[0][0] += 1.0f;
-  F.m[1][1] += 1.0f;
-  F.m[2][2] += 1.0f;
+  Matrix3<Real> F = H;
+  for (int i = 0; i < 3; ++i) F.m[i][i] = F.m[i][i] + 1.0f;
 
   // Green–Lagrange strain E = (H + Hᵀ + HᵀH) / 2 and C = I + 2E.
-  const Mat3 HtH = multiplyTransposedLeft(H, H);
-  Mat3 E;
+  const Matrix3<Real> HtH = multiplyTransposedLeft(H, H);
+  Matrix3<Real> E;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) E.m[i][j] = 0.5f * (H.m[i][j] + H.m[j][i] + HtH.m[i][j]);
-  Mat3 C;
+  Matrix3<Real> C;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) C.m[i][j] = (i == j ? 1.0f : 0.0f) + 2.0f * E.m[i][j];
 
   // J − 1 = tr H + ½((tr H)² − tr(H²)) + det H, exact for J = det(I + H).
-  const float trH = trace(H);
-  float trH2 = 0;
+  const Real trH = trace(H);
+  Real trH2 = zero;
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) trH2 += H.m[i][k] * H.m[k][i];
-  const float jMinusOne = trH + 0.5f * (trH * trH - trH2) + determinant(H);
-  const float J = 1.0f + jMinusOne;
-  const float jPowMinusTwoThirds = inverseCubeRootSquared(J);
+    for (int k = 0; k < 3; ++k) trH2 = trH2 + H.m[i][k] * H.m[k][i];
+  const Real jMinusOne = trH + 0.5f * (trH * trH - trH2) + determinant(H);
+  const Real J = 1.0f + jMinusOne;
+  const Real jPowMinusTwoThirds = inverseCubeRootSquared(J);
 
   // S = μ J^(-2/3) (I − I₁/3 C⁻¹) + κ J (J − 1) C⁻¹ = C⁻¹ [2μ J^(-2/3) dev(E) + κ J (J − 1) I],
   // using I − I₁/3 C⁻¹ = C⁻¹ (C − I₁/3 I) = 2 C⁻¹ dev(E).
-  const Mat3 Cinv = inverseSymmetric(C, J * J);
-  const float trE = trace(E);
-  Mat3 inner;
+  const Matrix3<Real> Cinv = inverseSymmetric(C, Real(J * J));
+  const Real trE = trace(E);
+  Matrix3<Real> inner;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      inner.m[i][j] = 2.0f * mu * jPowMinusTwoThirds * (E.m[i][j] - (i == j ? trE / 3.0f : 0.0f)) +
-                      (i == j ? kappa * J * jMinusOne : 0.0f);
-  Mat3 S = multiply(Cinv, inner);
+      inner.m[i][j] = 2.0f * mu * jPowMinusTwoThirds * (E.m[i][j] - (i == j ? trE / 3.0f : zero)) +
+                      (i == j ? kappa * J * jMinusOne : zero);
+  Matrix3<Real> S = multiply(Cinv, inner);
   // Symmetrise: the product of two symmetric matrices is symmetric only up to rounding.
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j) S.m[i][j] = S.m[j][i] = 0.5f * (S.m[i][j] + S.m[j][i]);
@@ -144,19 +160,20 @@ HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape,
   // Active stress T along each fibre, as a Cauchy stress T f⊗f on the deformed fibre f = F a / |F a|:
   // S_active = J T / λ² a⊗a with λ² = aᵀ C a.
   for (int k = 0; k < fibreCount; ++k) {
-    const FibreStress fibre = fibreAt(k);
-    if (fibre.stress == 0.0f) continue;
-    const Vec3 a = fibre.direction;
-    const float stretchSquared = dot(a, multiply(C, a));
-    const float scale = J * fibre.stress / stretchSquared;
+    const FibreStressOf<Real> fibre = fibreAt(k);
+    const auto active = fibre.stress != 0.0f;
+    if (!anyLane(active)) continue;
+    const Vector3<Real>& a = fibre.direction;
+    const Real stretchSquared = dot(a, multiply(C, a));
+    const Real scale = J * fibre.stress / stretchSquared;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) S.m[i][j] += scale * a[i] * a[j];
+      for (int j = 0; j < 3; ++j) S.m[i][j] = selectLanes(active, S.m[i][j] + scale * a[i] * a[j], S.m[i][j]);
   }
 
   // One-point nodal forces: f_c = V · P ∇N_c with P = F S (first Piola–Kirchhoff).
   // f_c = Σ_j s_cj w_j with w_j = V g_j (column j of P).
-  const Mat3 P = multiply(F, S);
-  Lane4 weighted[3];
+  const Matrix3<Real> P = multiply(F, S);
+  Corner weighted[3];
   HEXFLESH_UNROLL
   for (int j = 0; j < 3; ++j) {
     const float scale = shape.volume * shape.gradientScale[j];
@@ -164,7 +181,7 @@ HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape,
   }
   HEXFLESH_UNROLL
   for (int c = 0; c < kCorners; ++c) {
-    Lane4 sum = makeLanes(0, 0, 0);
+    Corner sum = makeLanes(zero, zero, zero);
     HEXFLESH_UNROLL
     for (int j = 0; j < 3; ++j) sum = cornerSign(c, j) > 0 ? sum + weighted[j] : sum - weighted[j];
     force[c] = sum;
@@ -172,51 +189,82 @@ HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape,
 
   // Hourglass forces: q_α = Σ_d Γ_αd u_d, f_c += k Σ_α Γ_αc q_α. Γ annihilates every linear field, so
   // rigid motions and uniform strains give no hourglass force.
-  const float k = hourglassStiffness(shape, mu, hourglassCoefficient);
-  float hourglassEnergy = 0;
+  const Real k = hourglassStiffness(shape, mu, hourglassCoefficient);
+  Real hourglassSquares = zero;
   HEXFLESH_UNROLL
   for (int a = 0; a < kHourglassModes; ++a) {
-    Lane4 q = makeLanes(0, 0, 0);
+    Corner q = makeLanes(zero, zero, zero);
     HEXFLESH_UNROLL
     for (int d = 0; d < kCorners; ++d) q = hourglassSign(a, d) > 0 ? q + u[d] : q - u[d];
-    hourglassEnergy += q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-    const Lane4 kq = k * q;
+    if (state) hourglassSquares = hourglassSquares + (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    const Corner kq = k * q;
     HEXFLESH_UNROLL
     for (int c = 0; c < kCorners; ++c) force[c] = hourglassSign(a, c) > 0 ? force[c] + kq : force[c] - kq;
   }
 
-  if (diagnostics) {
-    diagnostics->hourglassEnergy = 0.5f * k * hourglassEnergy;
-    diagnostics->jacobian = J;
-    // W = μ/2 (Ī₁ − 3) + κ/2 (J − 1)², Ī₁ − 3 = J^(-2/3) (2 tr E − 3 (J^(2/3) − 1)).
-    const float jPowTwoThirdsMinusOne = expm1f((2.0f / 3.0f) * log1pf(jMinusOne));
-    const float isochoric = jPowMinusTwoThirds * (2.0f * trE - 3.0f * jPowTwoThirdsMinusOne);
-    diagnostics->strainEnergy = shape.volume * (0.5f * mu * isochoric + 0.5f * kappa * jMinusOne * jMinusOne);
-    // Cauchy stress σ = F S Fᵀ / J.
-    const Mat3 sigma = multiplyTransposedRight(P, F);
-    const float invJ = 1.0f / J;
-    const float sxx = sigma.m[0][0] * invJ, syy = sigma.m[1][1] * invJ, szz = sigma.m[2][2] * invJ;
-    const float sxy = 0.5f * (sigma.m[0][1] + sigma.m[1][0]) * invJ;
-    const float syz = 0.5f * (sigma.m[1][2] + sigma.m[2][1]) * invJ;
-    const float szx = 0.5f * (sigma.m[2][0] + sigma.m[0][2]) * invJ;
-    diagnostics->cauchy[0] = sxx;
-    diagnostics->cauchy[1] = syy;
-    diagnostics->cauchy[2] = szz;
-    diagnostics->cauchy[3] = sxy;
-    diagnostics->cauchy[4] = syz;
-    diagnostics->cauchy[5] = szx;
-    const float vm2 = 0.5f * ((sxx - syy) * (sxx - syy) + (syy - szz) * (syy - szz) + (szz - sxx) * (szz - sxx)) +
-                      3.0f * (sxy * sxy + syz * syz + szx * szx);
-    diagnostics->vonMises = sqrtf(vm2 > 0.0f ? vm2 : 0.0f);
+  if (state) {
+    state->F = F;
+    state->P = P;
+    state->J = J;
+    state->jMinusOne = jMinusOne;
+    state->jPowMinusTwoThirds = jPowMinusTwoThirds;
+    state->traceE = trE;
+    state->hourglassStiffness = k;
+    state->hourglassSquares = hourglassSquares;
   }
+}
+
+/// Energies and stresses of one element from its state (frame steps only: expm1f, log1pf and sqrtf).
+HEXFLESH_HOST_DEVICE inline ElementDiagnostics computeElementDiagnostics(const ElementShape& shape, float mu,
+                                                                         float kappa,
+                                                                         const ElementStressState<float>& state) {
+  ElementDiagnostics diagnostics;
+  diagnostics.hourglassEnergy = 0.5f * state.hourglassStiffness * state.hourglassSquares;
+  diagnostics.jacobian = state.J;
+  // W = μ/2 (Ī₁ − 3) + κ/2 (J − 1)², Ī₁ − 3 = J^(-2/3) (2 tr E − 3 (J^(2/3) − 1)).
+  const float jMinusOne = state.jMinusOne;
+  const float jPowTwoThirdsMinusOne = expm1f((2.0f / 3.0f) * log1pf(jMinusOne));
+  const float isochoric = state.jPowMinusTwoThirds * (2.0f * state.traceE - 3.0f * jPowTwoThirdsMinusOne);
+  diagnostics.strainEnergy = shape.volume * (0.5f * mu * isochoric + 0.5f * kappa * jMinusOne * jMinusOne);
+  // Cauchy stress σ = F S Fᵀ / J.
+  const Mat3 sigma = multiplyTransposedRight(state.P, state.F);
+  const float invJ = 1.0f / state.J;
+  const float sxx = sigma.m[0][0] * invJ, syy = sigma.m[1][1] * invJ, szz = sigma.m[2][2] * invJ;
+  const float sxy = 0.5f * (sigma.m[0][1] + sigma.m[1][0]) * invJ;
+  const float syz = 0.5f * (sigma.m[1][2] + sigma.m[2][1]) * invJ;
+  const float szx = 0.5f * (sigma.m[2][0] + sigma.m[0][2]) * invJ;
+  diagnostics.cauchy[0] = sxx;
+  diagnostics.cauchy[1] = syy;
+  diagnostics.cauchy[2] = szz;
+  diagnostics.cauchy[3] = sxy;
+  diagnostics.cauchy[4] = syz;
+  diagnostics.cauchy[5] = szx;
+  const float vm2 = 0.5f * ((sxx - syy) * (sxx - syy) + (syy - szz) * (syy - szz) + (szz - sxx) * (szz - sxx)) +
+                    3.0f * (sxy * sxy + syz * syz + szx * szx);
+  diagnostics.vonMises = sqrtf(vm2 > 0.0f ? vm2 : 0.0f);
+  return diagnostics;
+}
+
+/// computeElementForcesOf for one element, with its diagnostics if `diagnostics` is not null.
+template <typename FibreAt>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE void computeElementForces(const ElementShape& shape,
+                                                                     const Lane4 (&u)[kCorners], float mu, float kappa,
+                                                                     float hourglassCoefficient, int fibreCount,
+                                                                     FibreAt fibreAt, Lane4 (&force)[kCorners],
+                                                                     ElementDiagnostics* diagnostics) {
+  ElementStressState<float> state;
+  computeElementForcesOf(shape, u, mu, kappa, hourglassCoefficient, fibreCount, fibreAt, force,
+                         diagnostics ? &state : nullptr);
+  if (diagnostics) *diagnostics = computeElementDiagnostics(shape, mu, kappa, state);
 }
 
 /// computeElementForces on 3-vectors (tests and host tools).
 template <typename FibreAt>
-HEXFLESH_HOST_DEVICE inline void computeElementForces(const ElementShape& shape, const Vec3 (&u)[kCorners], float mu,
-                                                      float kappa, float hourglassCoefficient, int fibreCount,
-                                                      FibreAt fibreAt, Vec3 (&force)[kCorners],
-                                                      ElementDiagnostics* diagnostics) {
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE void computeElementForces(const ElementShape& shape,
+                                                                     const Vec3 (&u)[kCorners], float mu, float kappa,
+                                                                     float hourglassCoefficient, int fibreCount,
+                                                                     FibreAt fibreAt, Vec3 (&force)[kCorners],
+                                                                     ElementDiagnostics* diagnostics) {
   Lane4 lanes[kCorners], forces[kCorners];
   for (int c = 0; c < kCorners; ++c) lanes[c] = makeLanes(u[c][0], u[c][1], u[c][2]);
   computeElementForces(shape, lanes, mu, kappa, hourglassCoefficient, fibreCount, fibreAt, forces, diagnostics);

@@ -1,6 +1,8 @@
 #pragma once
 // 3-vectors and 3x3 matrices for the element and node kernels. Plain aggregates of float, so they live
-// in registers on the GPU and compile to the same arithmetic on the CPU.
+// in registers on the GPU and compile to the same arithmetic on the CPU. The matrix functions are
+// templates over the number type: float, or a SIMD vector of several elements' floats
+// (SimdPasses.cpp), so that one source gives every backend the same operations in the same order.
 #include <cmath>
 #include <cstdint>
 
@@ -20,21 +22,47 @@ namespace hexflesh::solver {
 
 /// Components in an array so loops over axes index them directly (no branches; registers on the GPU
 /// once the loops are unrolled).
-struct Vec3 {
-  float v[3] = {0, 0, 0};
-  HEXFLESH_HOST_DEVICE Vec3() = default;
-  HEXFLESH_HOST_DEVICE Vec3(float x, float y, float z) : v{x, y, z} {}
-  HEXFLESH_HOST_DEVICE float& operator[](int i) { return v[i]; }
-  HEXFLESH_HOST_DEVICE float operator[](int i) const { return v[i]; }
-  HEXFLESH_HOST_DEVICE float x() const { return v[0]; }
-  HEXFLESH_HOST_DEVICE float y() const { return v[1]; }
-  HEXFLESH_HOST_DEVICE float z() const { return v[2]; }
+template <typename T>
+struct Vector3 {
+  T v[3];
+  // Zero, as every vector starts; written out (not a default member initialiser) so that the SIMD
+  // pass's instantiations inline it too.
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3() : v{T(0.0f), T(0.0f), T(0.0f)} {}
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3(T x, T y, T z) : v{x, y, z} {}
+  /// The same values in another number type (a float vector broadcast to SIMD lanes).
+  template <typename U>
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE explicit Vector3(const Vector3<U>& other)
+      : v{T(other[0]), T(other[1]), T(other[2])} {}
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T& operator[](int i) { return v[i]; }
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE const T& operator[](int i) const { return v[i]; }
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T x() const { return v[0]; }
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T y() const { return v[1]; }
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T z() const { return v[2]; }
 };
+using Vec3 = Vector3<float>;
 
-HEXFLESH_HOST_DEVICE inline Vec3 operator+(Vec3 a, Vec3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-HEXFLESH_HOST_DEVICE inline Vec3 operator-(Vec3 a, Vec3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-HEXFLESH_HOST_DEVICE inline Vec3 operator*(float s, Vec3 a) { return {s * a[0], s * a[1], s * a[2]}; }
-HEXFLESH_HOST_DEVICE inline float dot(Vec3 a, Vec3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3<T> operator+(const Vector3<T>& a, const Vector3<T>& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3<T> operator-(const Vector3<T>& a, const Vector3<T>& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+/// The scale's type follows the vector's (a float scales a vector of SIMD lanes too).
+template <typename T>
+struct ScaleOf {
+  using type = T;
+};
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3<T> operator*(const typename ScaleOf<T>::type& s,
+                                                                const Vector3<T>& a) {
+  return {s * a[0], s * a[1], s * a[2]};
+}
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T dot(const Vector3<T>& a, const Vector3<T>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 /// Four floats operated on lane by lane: the x, y, z (and an unused w) of a corner's displacement or
 /// force. On the host a GCC vector (one SSE register, four lanes per instruction), on the GPU and
@@ -59,10 +87,22 @@ typedef float Lane4 __attribute__((vector_size(16)));
 #endif
 HEXFLESH_HOST_DEVICE inline Lane4 makeLanes(float x, float y, float z) { return Lane4{x, y, z, 0.0f}; }
 
+/// Acting on some elements only: for one element the condition is a bool and these are a plain branch;
+/// the SIMD pass's mask type has its own (SimdPasses.cpp).
+HEXFLESH_HOST_DEVICE inline bool anyLane(bool active) { return active; }
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T selectLanes(bool active, const T& yes, const T& no) {
+  return active ? yes : no;
+}
+
 /// Row-major 3x3 matrix: m[row][column].
-struct Mat3 {
-  float m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+template <typename T>
+struct Matrix3 {
+  T m[3][3];
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Matrix3()
+      : m{{T(0.0f), T(0.0f), T(0.0f)}, {T(0.0f), T(0.0f), T(0.0f)}, {T(0.0f), T(0.0f), T(0.0f)}} {}
 };
+using Mat3 = Matrix3<float>;
 
 HEXFLESH_HOST_DEVICE inline Mat3 identity3() {
   Mat3 r;
@@ -70,38 +110,47 @@ HEXFLESH_HOST_DEVICE inline Mat3 identity3() {
   return r;
 }
 
-HEXFLESH_HOST_DEVICE inline Mat3 multiply(const Mat3& a, const Mat3& b) {
-  Mat3 r;
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Matrix3<T> multiply(const Matrix3<T>& a, const Matrix3<T>& b) {
+  Matrix3<T> r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j] + a.m[i][2] * b.m[2][j];
   return r;
 }
 
 /// aᵀ b
-HEXFLESH_HOST_DEVICE inline Mat3 multiplyTransposedLeft(const Mat3& a, const Mat3& b) {
-  Mat3 r;
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Matrix3<T> multiplyTransposedLeft(const Matrix3<T>& a, const Matrix3<T>& b) {
+  Matrix3<T> r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[0][i] * b.m[0][j] + a.m[1][i] * b.m[1][j] + a.m[2][i] * b.m[2][j];
   return r;
 }
 
 /// a bᵀ
-HEXFLESH_HOST_DEVICE inline Mat3 multiplyTransposedRight(const Mat3& a, const Mat3& b) {
-  Mat3 r;
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Matrix3<T> multiplyTransposedRight(const Matrix3<T>& a,
+                                                                              const Matrix3<T>& b) {
+  Matrix3<T> r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[i][0] * b.m[j][0] + a.m[i][1] * b.m[j][1] + a.m[i][2] * b.m[j][2];
   return r;
 }
 
-HEXFLESH_HOST_DEVICE inline Vec3 multiply(const Mat3& a, Vec3 v) {
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3<T> multiply(const Matrix3<T>& a, const Vector3<T>& v) {
   return {a.m[0][0] * v[0] + a.m[0][1] * v[1] + a.m[0][2] * v[2],
           a.m[1][0] * v[0] + a.m[1][1] * v[1] + a.m[1][2] * v[2],
           a.m[2][0] * v[0] + a.m[2][1] * v[1] + a.m[2][2] * v[2]};
 }
 
-HEXFLESH_HOST_DEVICE inline float trace(const Mat3& a) { return a.m[0][0] + a.m[1][1] + a.m[2][2]; }
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T trace(const Matrix3<T>& a) {
+  return a.m[0][0] + a.m[1][1] + a.m[2][2];
+}
 
-HEXFLESH_HOST_DEVICE inline float determinant(const Mat3& a) {
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T determinant(const Matrix3<T>& a) {
   return a.m[0][0] * (a.m[1][1] * a.m[2][2] - a.m[1][2] * a.m[2][1]) -
          a.m[0][1] * (a.m[1][0] * a.m[2][2] - a.m[1][2] * a.m[2][0]) +
          a.m[0][2] * (a.m[1][0] * a.m[2][1] - a.m[1][1] * a.m[2][0]);
@@ -112,25 +161,32 @@ HEXFLESH_HOST_DEVICE inline float determinant(const Mat3& a) {
 /// the basic operations round identically everywhere (the CUDA backend is built without FMA), so this
 /// keeps the two backends' states bitwise equal. y = J^(−1/3) by Newton on y⁻³ = J, y ← y (4 − J y³)/3,
 /// from a first guess read off the float's exponent bits (within 4%): four steps reach float precision.
-HEXFLESH_HOST_DEVICE inline float inverseCubeRootSquared(float J) {
+/// (The SIMD pass forms the same guess lane by lane.)
+HEXFLESH_HOST_DEVICE inline float inverseCubeRootGuess(float J) {
 #if defined(__CUDA_ARCH__)
-  float y = __int_as_float(0x54a2fa8c - __float_as_int(J) / 3);
+  return __int_as_float(0x54a2fa8c - __float_as_int(J) / 3);
 #else
   std::int32_t bits;
   __builtin_memcpy(&bits, &J, sizeof(bits));
   bits = 0x54a2fa8c - bits / 3;
   float y;
   __builtin_memcpy(&y, &bits, sizeof(y));
+  return y;
 #endif
+}
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE T inverseCubeRootSquared(const T& J) {
+  T y = inverseCubeRootGuess(J);
   HEXFLESH_UNROLL
   for (int iteration = 0; iteration < 4; ++iteration) y = y * (4.0f - J * (y * y * y)) * (1.0f / 3.0f);
   return y * y;
 }
 
 /// Inverse of a symmetric matrix with determinant `det` (the right Cauchy–Green tensor here).
-HEXFLESH_HOST_DEVICE inline Mat3 inverseSymmetric(const Mat3& a, float det) {
-  const float s = 1.0f / det;
-  Mat3 r;
+template <typename T>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Matrix3<T> inverseSymmetric(const Matrix3<T>& a, const T& det) {
+  const T s = 1.0f / det;
+  Matrix3<T> r;
   r.m[0][0] = s * (a.m[1][1] * a.m[2][2] - a.m[1][2] * a.m[1][2]);
   r.m[1][1] = s * (a.m[0][0] * a.m[2][2] - a.m[0][2] * a.m[0][2]);
   r.m[2][2] = s * (a.m[0][0] * a.m[1][1] - a.m[0][1] * a.m[0][1]);

@@ -6,7 +6,8 @@
 // in the element's own slots (no two elements write the same memory).
 // Pass 2 (nodes): gather the node's corner slots in a fixed order (the node→element map), so the sum is
 // the same on every run; then the central-difference update with mass-proportional damping, gravity
-// and loads, the elastic anchors' springs, and the constraints. A node reads and writes only its own state, so the update is in place.
+// and loads, the elastic anchors' springs, and the constraints. A node reads and writes only its own state, so the
+// update is in place.
 #include <cstdint>
 
 #include "hexflesh/solver/SolverArrays.h"
@@ -38,6 +39,28 @@ HEXFLESH_HOST_DEVICE inline void elementPass(const SolverArrays& a, const StepLo
   }
 }
 
+/// A free node's acceleration: gravity less the internal force, plus its load group's force where
+/// `loaded`, less its elastic anchor's pull back to the rest position (f = −k u_n) where `anchored`.
+/// Written once for nodePass (one node, bool conditions) and the SIMD node pass (a lane per node).
+template <typename Real, typename Condition>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3<Real> nodeAcceleration(
+    const StepLoads& loads, const Real& inverseMass, const Vector3<Real>& internal, const Condition& loaded,
+    const Vector3<Real>& loadForce, const Condition& anchored, const Real& anchorRate, const Vector3<Real>& current) {
+  Vector3<Real> acceleration = Vector3<Real>(loads.gravity) - inverseMass * internal;
+  acceleration = selectLanes(loaded, acceleration + inverseMass * loadForce, acceleration);
+  return selectLanes(anchored, acceleration - anchorRate * current, acceleration);
+}
+
+/// M ü + α M u̇ = f_ext − f_int by central differences, in increments:
+/// d_{n+1} = ((1 − αΔt/2) d_n + Δt² (f_ext − f_int)/m) / (1 + αΔt/2).
+template <typename Real>
+HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3<Real> dampedIncrement(const StepLoads& loads,
+                                                                         const Vector3<Real>& increment,
+                                                                         const Vector3<Real>& acceleration) {
+  const float c = loads.dampingTerm;
+  return (1.0f / (1.0f + c)) * ((1.0f - c) * increment + loads.timeStepSquared * acceleration);
+}
+
 /// Records `node` as blown up (the lowest such index wins, so the report does not depend on timing).
 HEXFLESH_HOST_DEVICE inline void reportBlowup(std::int32_t* slot, std::int32_t node) {
 #if defined(__CUDA_ARCH__)
@@ -48,6 +71,16 @@ HEXFLESH_HOST_DEVICE inline void reportBlowup(std::int32_t* slot, std::int32_t n
   while (node < seen && !__atomic_compare_exchange_n(slot, &seen, node, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
   }
 #endif
+}
+
+/// A sliding node's increment: the free one, `increment`, corrected so that the node lands back on the
+/// level set of its surface that sliding record `record` keeps.
+HEXFLESH_HOST_DEVICE inline Vec3 slidingIncrement(const SolverArrays& a, const StepLoads& loads, std::int32_t record,
+                                                  const Vec3& current, const Vec3& increment) {
+  const Vec4 reference = a.slidingReference[record];
+  const SlidingAnchor anchor = a.slidingAnchor[record];
+  return increment + slidingCorrection(a.surfaces[anchor.surface], anchor, xyz(reference), current + increment,
+                                       reference.w, loads.slidingTolerance);
 }
 
 HEXFLESH_HOST_DEVICE inline void nodePass(const SolverArrays& a, const StepLoads& loads, std::int32_t n) {
@@ -67,20 +100,12 @@ HEXFLESH_HOST_DEVICE inline void nodePass(const SolverArrays& a, const StepLoads
     next = loads.groupDisplacement[index];  // exactly the prescribed value
     nextIncrement = next - current;
   } else {
-    // M ü + α M u̇ = f_ext − f_int by central differences, in increments:
-    // d_{n+1} = ((1 − αΔt/2) d_n + Δt² (f_ext − f_int)/m) / (1 + αΔt/2), u_{n+1} = u_n + d_{n+1}.
-    Vec3 acceleration = loads.gravity - inverseMass * internal;
-    if (kind == kLoadedNode) acceleration = acceleration + inverseMass * loads.loadForce[index];
-    // The anchor's spring pulls the node back to its rest position: f = −k u_n.
-    if (constraint & kElasticAnchorBit) acceleration = acceleration - a.elasticAnchorRate[n] * current;
-    const float c = loads.dampingTerm;
-    nextIncrement = (1.0f / (1.0f + c)) * ((1.0f - c) * increment + loads.timeStepSquared * acceleration);
-    if (kind == kSlidingNode) {
-      const Vec4 reference = a.slidingReference[index];
-      const SlidingAnchor anchor = a.slidingAnchor[index];
-      nextIncrement = nextIncrement + slidingCorrection(a.surfaces[anchor.surface], anchor, xyz(reference),
-                                                        current + nextIncrement, reference.w, loads.slidingTolerance);
-    }
+    const bool loaded = kind == kLoadedNode, anchored = (constraint & kElasticAnchorBit) != 0;
+    const Vec3 acceleration =
+        nodeAcceleration(loads, inverseMass, internal, loaded, loaded ? loads.loadForce[index] : Vec3(), anchored,
+                         anchored ? a.elasticAnchorRate[n] : 0.0f, current);
+    nextIncrement = dampedIncrement(loads, increment, acceleration);
+    if (kind == kSlidingNode) nextIncrement = slidingIncrement(a, loads, index, current, nextIncrement);
     next = current + nextIncrement;
   }
   a.displacement[n] = withW(next, 0.0f);

@@ -5,11 +5,14 @@
 # short table last.
 #
 # What the build needs beyond such a machine (HDF5, fmt, Eigen, GoogleTest, nlohmann-json and CLI11 are
-# usually there): TBB, the xxHash header and tinygltf, as Debian packages unpacked into one folder,
+# usually there): TBB, the xxHash header, tinygltf and Highway, as Debian packages unpacked into one folder,
 # default .gpu-deps/root (ignored by git; carry it along with the tree):
 #   mkdir -p .gpu-deps/debs && cd .gpu-deps/debs &&
-#   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev libtinygltf-dev libtinygltf2d libstb0 &&
+#   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev libtinygltf-dev libtinygltf2d libstb0 libhwy-dev libhwy1 &&
 #   for f in *.deb; do dpkg -x "$f" ../root; done
+#
+# The CPU backend is timed too: scalar and SIMD passes on 1, 2 and all the host's threads, each against
+# the host's copy bandwidth on as many threads.
 #
 # Usage: scripts/gpu-check.sh [deps-root] [model folder ...]. Logs go to build-gpu/out, and with $OUT set
 # (the device machine's return folder) into one $OUT/gpu-check.tar.gz, since only a few files come back.
@@ -43,9 +46,10 @@ echo "== build"
 export LD_LIBRARY_PATH="$deps/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 tbb_dir=$(dirname "$(find "$deps" -name TBBConfig.cmake | head -1)")
 tinygltf_dir=$(dirname "$(find "$deps" -name TinyGLTFConfig.cmake | head -1)")
+hwy_dir=$(dirname "$(find "$deps" -name hwy-config.cmake | head -1)")
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DHEXFLESH_SOLVER_ONLY=ON -DHEXFLESH_TESTS=ON -DHEXFLESH_CUDA=ON \
-  -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" -DTinyGLTF_DIR="$tinygltf_dir" \
+  -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" -DTinyGLTF_DIR="$tinygltf_dir" -Dhwy_DIR="$hwy_dir" \
   -DCMAKE_CXX_FLAGS="-isystem $deps/usr/include" -DCMAKE_CUDA_FLAGS="-isystem $deps/usr/include" \
   > "$out/configure.log" 2>&1 || { tail -40 "$out/configure.log"; exit 1; }
 cmake --build "$build" --target test_solver test_simulate_stage hexflesh-simulate hexflesh-bench-simulate > "$out/build.log" 2>&1 ||
@@ -124,12 +128,20 @@ done
 echo "== benchmark"
 "$bench" --threads "$cpu_threads" 2>&1 | tee "$out/bench.log"
 
+echo "== the CPU backend, scalar and SIMD, on 1, 2 and all threads against the host's copy (skin block)"
+for threads in 1 2 "$(nproc)"; do
+  "$bench" --scene skin --backend cpu --simd scalar,auto --threads "$threads" > "$out/cpu-$threads.log" 2>&1 || true
+  grep -E "^host copy" "$out/cpu-$threads.log" || true
+  sed -n '/^summary/,$p' "$out/cpu-$threads.log" | tail -n +2
+done | tee "$out/cpu-threads.log"
+
 echo
 echo "== summary ($(date -u +%Y-%m-%d), $(nvidia-smi --query-gpu=name --format=csv,noheader | head -1), CPU backend on $cpu_threads threads)"
 echo "tests:  ${tests_line:-none passed} ${failed_line}  (exit $tests_status)"
 grep -E "^check " "$out/check.log" || echo "check: did not run (exit $check_status)"
 grep -E "steps of .* ms:" "$out/simulate.log" | sed 's/^hexflesh-simulate: /simulate: /'
 sed -n '/^summary/,$p' "$out/bench.log"
+cat "$out/cpu-threads.log"
 cat "$out"/frames-*.log 2>/dev/null || true
 for folder in "${models[@]}"; do
   name=$(basename "$folder")

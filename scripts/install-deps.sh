@@ -9,7 +9,7 @@ packages=(
   libopenvdb-dev libnanovdb-dev libboost-iostreams-dev libblosc-dev zlib1g-dev
   libembree-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  libxxhash-dev libgtest-dev libgmock-dev libtinygltf-dev
+  libxxhash-dev libgtest-dev libgmock-dev libtinygltf-dev libhwy-dev
   calculix-ccx
   snakemake slurm-wlm munge
   libvtk9-dev xvfb xauth libgl1-mesa-dri

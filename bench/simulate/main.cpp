@@ -1,9 +1,11 @@
-// hexflesh-bench-simulate: time per TLED step on synthetic scenes, next to the device's measured copy
-// bandwidth, and the CUDA-against-CPU check.
+// hexflesh-bench-simulate: time per TLED step on synthetic scenes, next to the measured copy bandwidth
+// of the device and of the host's threads (the memory limit each backend works against), and the
+// CUDA-against-CPU check.
 //
 // Sample runs:
 //   hexflesh-bench-simulate                       # skin block and face-scale scene, every backend built
 //   hexflesh-bench-simulate --scene skin --backend cpu
+//   hexflesh-bench-simulate --scene skin --backend cpu --simd scalar,avx2,avx512 --threads 2
 //   hexflesh-bench-simulate --check-backends      # CUDA vs CPU after 1,000 steps of the skin block
 //   hexflesh-bench-simulate --write-model work/skin  # the skin block as model.h5 + scenario.json
 //   hexflesh-bench-simulate --model work/forehead/model.h5 --scenario frontalis.json  # a model of the pipeline
@@ -12,12 +14,16 @@
 // "face" a face-scale block of 160 x 160 x 20 voxels = 512,000 elements (paper: 503,530), same layers.
 #include <fmt/core.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -27,6 +33,7 @@
 #include <cuda_runtime.h>
 #endif
 
+#include "hexflesh/solver/SimdPasses.h"
 #include "hexflesh/solver/Solver.h"
 #include "hexflesh/solver/SyntheticModels.h"
 #include "hexflesh/util/Error.h"
@@ -83,6 +90,33 @@ Timing timeSteps(Solver& solver, int warmup, int batches, int batchSteps) {
   if (solver.blowupNode() >= 0) throw Error("the benchmark scene blew up; the timings would mean nothing");
   std::sort(perStep.begin(), perStep.end());
   return {perStep[perStep.size() / 2], perStep.front()};
+}
+
+/// The host's copy bandwidth in GB/s (bytes read + written, as STREAM's copy counts them) over the
+/// threads the TBB backend gets: one 512 MiB buffer into another in blocks spread over those threads,
+/// the median of 10 after 2 unmeasured (the pages are touched before).
+double measureHostCopyBandwidth() {
+  const std::size_t bytes = std::size_t(512) << 20, block = std::size_t(1) << 20;
+  std::vector<char> source(bytes, 1), target(bytes, 0);
+  const auto copy = [&] {
+    tbb::parallel_for(std::size_t{0}, bytes / block,
+                      [&](std::size_t b) { std::memcpy(target.data() + b * block, source.data() + b * block, block); });
+  };
+  std::vector<double> rates;
+  for (int i = 0; i < 12; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    copy();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (i >= 2) rates.push_back(2.0 * double(bytes) / seconds / 1e9);
+  }
+  std::sort(rates.begin(), rates.end());
+  return rates[rates.size() / 2];
+}
+
+/// The TBB backend's threads: the arena's, or fewer under a tbb::global_control limit (--threads).
+std::size_t cpuThreads() {
+  const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return std::min<std::size_t>(limit, std::size_t(tbb::this_task_arena::max_concurrency()));
 }
 
 /// Device-to-device copy bandwidth in GB/s (bytes read + written), median of 20 copies of 1 GiB.
@@ -167,6 +201,7 @@ int main(int argc, char** argv) {
     bool check = false;
     double tolerance = 0;  // the backends do the same float operations in the same order (docs/solver.md)
     int threads = 0;
+    std::string simd;  // as HEXFLESH_SIMD says
     CLI::App app{"Benchmarks the TLED step (ms/step, effective bandwidth vs a device-to-device copy)",
                  "hexflesh-bench-simulate"};
     app.add_option("--scene", scenes, "skin, face, or skin,face");
@@ -180,6 +215,9 @@ int main(int argc, char** argv) {
                    "max relative displacement difference of the check (default 0: bitwise equal)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--threads", threads, "CPU threads for the TBB backend (0: all)")->check(CLI::NonNegativeNumber);
+    app.add_option("--simd", simd,
+                   "the CPU backend's passes: a list of auto (the widest this CPU runs), scalar, avx2, avx512, to "
+                   "time each (sets HEXFLESH_SIMD; default: as HEXFLESH_SIMD says)");
     app.add_option("--model", modelFile,
                    "time this model.h5 (written by hexflesh-assemble) instead of the synthetic scenes")
         ->check(CLI::ExistingFile);
@@ -214,10 +252,24 @@ int main(int argc, char** argv) {
       if (backends.find("cpu") != std::string::npos) kinds.push_back(BackendKind::Cpu);
       if (backends.find("cuda") != std::string::npos) kinds.push_back(BackendKind::Cuda);
     }
+    // The CPU runs: one per SIMD path asked for, each forced by HEXFLESH_SIMD as a user forces it.
+    std::vector<std::string> simdPaths;
+    if (simd.empty()) simdPaths.push_back("");
+    for (std::string rest = simd; !rest.empty();) {
+      const auto comma = rest.find(',');
+      simdPaths.push_back(rest.substr(0, comma));
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+      parseSimdPath(simdPaths.back().c_str());  // refuses an unknown or unsupported path before any run
+    }
+    const bool cpuRuns = std::find(kinds.begin(), kinds.end(), BackendKind::Cpu) != kinds.end();
     const double copyBandwidth = haveGpu ? measureCopyBandwidth() : 0;
+    const double hostCopyBandwidth = cpuRuns ? measureHostCopyBandwidth() : 0;
     fmt::print("machine: host {}, CPU {} ({} hardware threads), GPU {}\n", hostName(), cpuName(),
                sysconf(_SC_NPROCESSORS_ONLN), haveGpu ? gpuName : "none");
     if (haveGpu) fmt::print("device-to-device copy: {:.0f} GB/s (read + write, median of 20 x 1 GiB)\n", copyBandwidth);
+    if (cpuRuns)
+      fmt::print("host copy on {} threads: {:.1f} GB/s (read + write, STREAM-like, median of 10 x 512 MiB)\n",
+                 cpuThreads(), hostCopyBandwidth);
 
     std::vector<std::string> lines;
     if (!scenarioFile.empty() && modelFile.empty())
@@ -231,7 +283,14 @@ int main(int argc, char** argv) {
       const Scenario scenario = modelFile.empty()      ? contractionScenario(1.0)
                                 : scenarioFile.empty() ? parseScenario("{}", "no scenario")
                                                        : readScenario(scenarioFile);
-      for (BackendKind kind : kinds) {
+      std::vector<std::pair<BackendKind, std::string>> runs;
+      for (BackendKind kind : kinds)
+        if (kind == BackendKind::Cpu)
+          for (const std::string& path : simdPaths) runs.emplace_back(kind, path);
+        else
+          runs.emplace_back(kind, "");
+      for (const auto& [kind, path] : runs) {
+        if (!path.empty()) setenv("HEXFLESH_SIMD", path.c_str(), 1);
         Solver solver(model, scenario, kind);
         // Fewer steps on the CPU: it is 100x slower and the median settles quickly.
         const bool onCpu = kind == BackendKind::Cpu;
@@ -244,7 +303,8 @@ int main(int argc, char** argv) {
             fmt::format("{:<5} {:>8} elements {:>8} nodes  {:<34} {:9.4f} ms/step (min {:.4f})  {:7.1f} GB/s modelled",
                         scene, model.elementCount(), model.nodeCount(), solver.backendDescription(), timing.medianMs,
                         timing.minMs, bandwidth);
-        if (!onCpu && copyBandwidth > 0) line += fmt::format("  = {:.0f}% of copy", 100.0 * bandwidth / copyBandwidth);
+        const double limit = onCpu ? hostCopyBandwidth : copyBandwidth;
+        if (limit > 0) line += fmt::format("  = {:.0f}% of copy", 100.0 * bandwidth / limit);
         line += fmt::format("  ({:.1f} MB/step)", bytes / 1e6);
         if (const DeviceMemory memory = solver.backend().deviceMemory(); memory.total > 0)
           line +=
@@ -255,8 +315,8 @@ int main(int argc, char** argv) {
       }
     }
     fmt::print(
-        "\nsummary (median ms/step; targets: skin H100 <= 0.05, skin CPU 2 cores <= 15, face H100 <= 0.15 and >= 50% "
-        "of copy)\n");
+        "\nsummary (median ms/step; targets: skin H100 <= 0.05, skin CPU 2 cores <= 15 and >= 50% of the host's copy, "
+        "face H100 <= 0.15 and >= 50% of copy)\n");
     for (const auto& line : lines) fmt::print("{}\n", line);
     return 0;
   });

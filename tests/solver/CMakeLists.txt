@@ -1,6 +1,6 @@
 hexflesh_add_test(test_solver LABEL unit
   SOURCES ElementKernelTest.cpp SolverTest.cpp FilmBucklingTest.cpp SimulationTest.cpp GltfExportTest.cpp
-          SolverPhysicsTest.cpp DistanceFieldTest.cpp
+          SolverPhysicsTest.cpp DistanceFieldTest.cpp SimdPathTest.cpp
   LIBS hexflesh_solver TinyGLTF::TinyGLTF)
 
 # The hexflesh-simulate executable end to end: its command line over the scenario.

@@ -41,15 +41,8 @@ TEST_P(SolverPhysics, AnUndampedBlockKeepsItsTotalEnergyWithinATenthOfAPercentOv
   options.kappa = 1.0;
   const SolverModel model = makeBoxModel(options);
   for (const auto& [amplitude, limit] : {std::pair{1.0, 1e-3}, std::pair{4.0, 4e-3}}) {
-    std::vector<std::array<double, 3>> u(model.nodeCount());
-    for (std::size_t n = 0; n < model.nodeCount(); ++n) {
-      const auto X = model.nodePosition(n);
-      u[n] = {0.02 * amplitude * std::sin(0.5 * X[1]) * std::cos(0.3 * X[2]),
-              0.015 * amplitude * std::sin(0.4 * X[0] + 0.2 * X[2]),
-              0.0125 * amplitude * std::cos(0.6 * X[0]) * std::sin(0.3 * X[1])};
-    }
     Solver solver(model, Scenario{}, GetParam());  // no damping; the hourglass energy is part of the total
-    solver.setState(u);
+    solver.setState(testing::bentAndTwisted(model, amplitude));
     const Frame first = solver.stepWithFrame();
     const double initial = first.kineticEnergy + first.strainEnergy + first.hourglassEnergy;
     ASSERT_GT(first.strainEnergy, 0);

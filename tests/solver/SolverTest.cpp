@@ -18,37 +18,13 @@ namespace {
 using testing::forceSum;
 using testing::nodesWhere;
 using testing::prepareNodeArrays;
+using testing::shearedBox;
+using testing::stretchedBox;
 
 class SolverOnBackend : public ::testing::TestWithParam<BackendKind> {
  protected:
   void SetUp() override { HEXFLESH_SKIP_WITHOUT_DEVICE(GetParam()); }
 };
-
-/// A box whose two x-end faces slide on the planes x = 0 and x = stretch · L: the first step pulls the
-/// far face out to the stretched length, and damping relaxes the block to uniaxial stress.
-SolverModel stretchedBox(std::int32_t n, double mu, double kappa, double stretch) {
-  BoxModelOptions options;
-  options.voxels = {n, n, n};
-  options.mu = mu;
-  options.kappa = kappa;
-  SolverModel model = makeBoxModel(options);
-  prepareNodeArrays(model);
-  const double L = n;
-  model.slidingSurfaces.push_back(sampleDistanceField("near", {-2, -2, -2}, {1, 1, 1}, {n + 6, n + 5, n + 5},
-                                                      [](double x, double, double) { return x; }));
-  model.slidingSurfaces.push_back(sampleDistanceField("far", {-2, -2, -2}, {1, 1, 1}, {n + 6, n + 5, n + 5},
-                                                      [&](double x, double, double) { return x - stretch * L; }));
-  for (std::size_t node = 0; node < model.nodeCount(); ++node) {
-    const auto& ijk = model.nodeIjk[node];
-    if (ijk[0] == 0 || ijk[0] == n) {
-      model.nodeKind[node] = NodeKindCode::Sliding;
-      model.slidingSurface[node] = ijk[0] == 0 ? 0 : 1;
-      model.slidingDistance[node] = 0.0;
-    }
-  }
-  validateModel(model, "stretched box");
-  return model;
-}
 
 TEST_P(SolverOnBackend, UniaxialStretchMatchesTheAnalyticNeoHookeanStressAndForce) {
   const double mu = 0.1, kappa = 1.0, stretch = 1.15;
@@ -82,29 +58,8 @@ TEST_P(SolverOnBackend, UniaxialStretchMatchesTheAnalyticNeoHookeanStressAndForc
 TEST_P(SolverOnBackend, SimpleShearMatchesTheAnalyticStressAndForce) {
   const double mu = 0.1, kappa = 1.0, shear = 0.2;
   for (std::int32_t n : {1, 4}) {
-    BoxModelOptions options;
-    options.voxels = {n, n, n};
-    options.mu = mu;
-    options.kappa = kappa;
-    SolverModel model = makeBoxModel(options);
-    prepareNodeArrays(model);
     Scenario scenario;
-    scenario.damping = 8.0;
-    // Every boundary node is driven to u = γ Y e_x; one rigid group per node layer Y = j.
-    for (std::int32_t j = 0; j <= n; ++j) {
-      model.rigidGroupNames.push_back(fmt::format("layer{}", j));
-      scenario.prescribed[model.rigidGroupNames.back()] =
-          PiecewiseLinearCurve{{0.0, 1.0}, {{0, 0, 0}, {shear * j, 0, 0}}};
-    }
-    for (std::size_t node = 0; node < model.nodeCount(); ++node) {
-      const auto& ijk = model.nodeIjk[node];
-      const bool boundary = ijk[0] == 0 || ijk[0] == n || ijk[1] == 0 || ijk[1] == n || ijk[2] == 0 || ijk[2] == n;
-      if (boundary) {
-        model.nodeKind[node] = NodeKindCode::Rigid;
-        model.rigidGroup[node] = ijk[1];
-      }
-    }
-    validateModel(model, "sheared box");
+    const SolverModel model = shearedBox(n, mu, kappa, shear, scenario);
     Solver solver(model, scenario, GetParam());
     solver.advance(static_cast<std::int64_t>(4.0 / solver.timeStep()));
     const Frame frame = solver.stepWithFrame();

@@ -7,11 +7,15 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hexflesh/solver/Backend.h"
+#include "hexflesh/solver/SimdPasses.h"
 #include "hexflesh/solver/Solver.h"
 #include "hexflesh/solver/SyntheticModels.h"
 
@@ -88,6 +92,71 @@ inline void prepareNodeArrays(SolverModel& model) {
   if (model.slidingDistance.empty()) model.slidingDistance.assign(N, 0.0);
 }
 
+/// A box whose two x-end faces slide on the planes x = 0 and x = stretch · L: the first step pulls the
+/// far face out to the stretched length, and damping relaxes the block to uniaxial stress.
+inline SolverModel stretchedBox(std::int32_t n, double mu, double kappa, double stretch) {
+  BoxModelOptions options;
+  options.voxels = {n, n, n};
+  options.mu = mu;
+  options.kappa = kappa;
+  SolverModel model = makeBoxModel(options);
+  prepareNodeArrays(model);
+  const double L = n;
+  model.slidingSurfaces.push_back(sampleDistanceField("near", {-2, -2, -2}, {1, 1, 1}, {n + 6, n + 5, n + 5},
+                                                      [](double x, double, double) { return x; }));
+  model.slidingSurfaces.push_back(sampleDistanceField("far", {-2, -2, -2}, {1, 1, 1}, {n + 6, n + 5, n + 5},
+                                                      [&](double x, double, double) { return x - stretch * L; }));
+  for (std::size_t node = 0; node < model.nodeCount(); ++node) {
+    const auto& ijk = model.nodeIjk[node];
+    if (ijk[0] == 0 || ijk[0] == n) {
+      model.nodeKind[node] = NodeKindCode::Sliding;
+      model.slidingSurface[node] = ijk[0] == 0 ? 0 : 1;
+      model.slidingDistance[node] = 0.0;
+    }
+  }
+  validateModel(model, "stretched box");
+  return model;
+}
+
+/// A box sheared by γ: every boundary node is driven to u = γ Y e_x over 1 ms, one rigid group per node
+/// layer Y = j (`scenario` receives the curves, and a damping of 8/ms).
+inline SolverModel shearedBox(std::int32_t n, double mu, double kappa, double shear, Scenario& scenario) {
+  BoxModelOptions options;
+  options.voxels = {n, n, n};
+  options.mu = mu;
+  options.kappa = kappa;
+  SolverModel model = makeBoxModel(options);
+  prepareNodeArrays(model);
+  scenario.damping = 8.0;
+  for (std::int32_t j = 0; j <= n; ++j) {
+    model.rigidGroupNames.push_back("layer" + std::to_string(j));
+    scenario.prescribed[model.rigidGroupNames.back()] =
+        PiecewiseLinearCurve{{0.0, 1.0}, {{0, 0, 0}, {shear * j, 0, 0}}};
+  }
+  for (std::size_t node = 0; node < model.nodeCount(); ++node) {
+    const auto& ijk = model.nodeIjk[node];
+    const bool boundary = ijk[0] == 0 || ijk[0] == n || ijk[1] == 0 || ijk[1] == n || ijk[2] == 0 || ijk[2] == n;
+    if (boundary) {
+      model.nodeKind[node] = NodeKindCode::Rigid;
+      model.rigidGroup[node] = ijk[1];
+    }
+  }
+  validateModel(model, "sheared box");
+  return model;
+}
+
+/// A smooth, non-affine displacement of every node (bending and twist), strains of about `amplitude` %.
+inline std::vector<std::array<double, 3>> bentAndTwisted(const SolverModel& model, double amplitude) {
+  std::vector<std::array<double, 3>> u(model.nodeCount());
+  for (std::size_t n = 0; n < model.nodeCount(); ++n) {
+    const auto X = model.nodePosition(n);
+    u[n] = {0.02 * amplitude * std::sin(0.5 * X[1]) * std::cos(0.3 * X[2]),
+            0.015 * amplitude * std::sin(0.4 * X[0] + 0.2 * X[2]),
+            0.0125 * amplitude * std::cos(0.6 * X[0]) * std::sin(0.3 * X[1])};
+  }
+  return u;
+}
+
 /// Sum of the gathered internal forces of `nodes` in a frame, N.
 inline std::array<double, 3> forceSum(const Frame& frame, const std::vector<std::int32_t>& nodes) {
   std::array<double, 3> sum{0, 0, 0};
@@ -106,7 +175,8 @@ inline double fieldSampleAt(const SlidingSurfaceField& field, const std::array<s
   const auto found = std::find(field.brickOrigin.begin(), field.brickOrigin.end(), brick);
   if (found == field.brickOrigin.end()) return field.background;
   const std::size_t b = std::size_t(found - field.brickOrigin.begin());
-  return field.values[b * 512 + std::size_t(((sample[0] - brick[0]) * 8 + sample[1] - brick[1]) * 8 + sample[2] - brick[2])];
+  return field
+      .values[b * 512 + std::size_t(((sample[0] - brick[0]) * 8 + sample[1] - brick[1]) * 8 + sample[2] - brick[2])];
 }
 
 /// A sliding field's trilinear value at `p` in double, extended linearly beyond the bounding box of its
@@ -138,6 +208,74 @@ inline double fieldValue(const SlidingSurfaceField& field, const std::array<doub
     value += weight * fieldSampleAt(field, sample);
   }
   return value;
+}
+
+/// Sets HEXFLESH_SIMD (which the CPU backend reads when it is built) for the object's life.
+class ScopedSimdPath {
+ public:
+  explicit ScopedSimdPath(const char* value) {
+    if (const char* old = std::getenv("HEXFLESH_SIMD")) previous_ = old;
+    if (value)
+      setenv("HEXFLESH_SIMD", value, 1);
+    else
+      unsetenv("HEXFLESH_SIMD");
+  }
+  ~ScopedSimdPath() {
+    if (previous_)
+      setenv("HEXFLESH_SIMD", previous_->c_str(), 1);
+    else
+      unsetenv("HEXFLESH_SIMD");
+  }
+  ScopedSimdPath(const ScopedSimdPath&) = delete;
+  ScopedSimdPath& operator=(const ScopedSimdPath&) = delete;
+
+ private:
+  std::optional<std::string> previous_;
+};
+
+/// The SIMD paths of the element pass this CPU runs, widest first; the scalar one last.
+inline std::vector<SimdPath> supportedSimdPaths() {
+  std::vector<SimdPath> paths;
+  for (const SimdPath path : {SimdPath::Avx512, SimdPath::Avx2, SimdPath::Scalar})
+    if (simdPathSupported(path)) paths.push_back(path);
+  return paths;
+}
+
+/// Runs `steps` steps of `model` (from `initial`, if given) on the CPU backend once on each SIMD path,
+/// each forced by HEXFLESH_SIMD, and expects every path's displacements bitwise the scalar path's (the
+/// bits of each value, so that −0 and +0 differ too). The model must have more elements than a few
+/// batches of the widest path, or the batches would not be tested; the state must have moved.
+inline void expectSimdPathsBitwiseEqual(const std::string& what, const SolverModel& model, const Scenario& scenario,
+                                        std::int64_t steps, const std::vector<std::array<double, 3>>& initial = {}) {
+  ASSERT_GE(model.elementCount(), 4u * 16u) << what << ": too few elements for a SIMD batch";
+  const auto run = [&](SimdPath path) {
+    const ScopedSimdPath forced(simdPathName(path));
+    Solver solver(model, scenario, BackendKind::Cpu);
+    EXPECT_EQ(solver.backendDescription().find(simdPathName(path)) != std::string::npos, path != SimdPath::Scalar)
+        << solver.backendDescription();
+    if (!initial.empty()) solver.setState(initial);
+    solver.advance(steps);
+    return solver.displacements();
+  };
+  const auto scalar = run(SimdPath::Scalar);
+  double largest = 0;
+  for (const auto& u : scalar) largest = std::max({largest, std::abs(u[0]), std::abs(u[1]), std::abs(u[2])});
+  ASSERT_GT(largest, 0.0) << what << ": nothing moved";
+  ASSERT_TRUE(std::isfinite(largest)) << what;
+  for (const SimdPath path : supportedSimdPaths()) {
+    if (path == SimdPath::Scalar) continue;
+    const auto simd = run(path);
+    ASSERT_EQ(simd.size(), scalar.size());
+    std::size_t differing = 0, first = scalar.size();
+    for (std::size_t n = 0; n < scalar.size(); ++n)
+      if (std::memcmp(simd[n].data(), scalar[n].data(), sizeof(simd[n])) != 0) {
+        ++differing;
+        first = std::min(first, n);
+      }
+    EXPECT_EQ(differing, 0u) << what << " on " << simdPathName(path) << ": " << differing << " of " << scalar.size()
+                             << " nodes differ from the scalar path, the first " << first << " after " << steps
+                             << " steps";
+  }
 }
 
 /// The backends a test runs on: the CPU always, CUDA when built and a device is present.
