@@ -27,6 +27,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #if defined(HEXFLESH_WITH_CUDA)
@@ -90,6 +91,64 @@ Timing timeSteps(Solver& solver, int warmup, int batches, int batchSteps) {
   if (solver.blowupNode() >= 0) throw Error("the benchmark scene blew up; the timings would mean nothing");
   std::sort(perStep.begin(), perStep.end());
   return {perStep[perStep.size() / 2], perStep.front()};
+}
+
+/// Morton code of a point's offsets within its 8³ tile (3 bits per axis, interleaved).
+int mortonWithinTile(const std::array<std::int32_t, 3>& p) {
+  int code = 0;
+  for (int bit = 0; bit < 3; ++bit)
+    for (int axis = 0; axis < 3; ++axis) code |= ((p[axis] & 7) >> bit & 1) << (3 * bit + (2 - axis));
+  return code;
+}
+
+/// The order of points (elements' voxels or nodes) by tile, as stored, then by Morton code inside each tile.
+std::vector<std::int32_t> mortonOrder(const std::vector<std::array<std::int32_t, 3>>& points) {
+  std::vector<std::int32_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::int32_t(i);
+  const auto key = [&](std::int32_t i) {
+    const auto& p = points[std::size_t(i)];
+    return std::tuple(p[0] >> 3, p[1] >> 3, p[2] >> 3, mortonWithinTile(p));
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key(a) < key(b); });
+  return order;
+}
+
+/// `model` with its elements and nodes in Morton order inside each tile (--order morton): the same
+/// model, numbered otherwise, to time against the tile order the pipeline writes.
+SolverModel reorderedWithinTiles(const SolverModel& model) {
+  const std::vector<std::int32_t> elements = mortonOrder(model.elementIjk), nodes = mortonOrder(model.nodeIjk);
+  std::vector<std::int32_t> newNode(nodes.size()), newElement(elements.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) newNode[std::size_t(nodes[i])] = std::int32_t(i);
+  for (std::size_t i = 0; i < elements.size(); ++i) newElement[std::size_t(elements[i])] = std::int32_t(i);
+  SolverModel out = model;
+  const auto permute = [](auto& values, const auto& source, const std::vector<std::int32_t>& order) {
+    if (source.empty()) return;
+    for (std::size_t i = 0; i < order.size(); ++i) values[i] = source[std::size_t(order[i])];
+  };
+  permute(out.nodeIjk, model.nodeIjk, nodes);
+  permute(out.nodeKind, model.nodeKind, nodes);
+  permute(out.rigidGroup, model.rigidGroup, nodes);
+  permute(out.loadGroup, model.loadGroup, nodes);
+  permute(out.slidingSurface, model.slidingSurface, nodes);
+  permute(out.slidingDistance, model.slidingDistance, nodes);
+  permute(out.elasticAnchorStiffness, model.elasticAnchorStiffness, nodes);
+  permute(out.elementIjk, model.elementIjk, elements);
+  permute(out.mu, model.mu, elements);
+  permute(out.kappa, model.kappa, elements);
+  permute(out.density, model.density, elements);
+  for (std::size_t i = 0; i < elements.size(); ++i)
+    for (int c = 0; c < 8; ++c)
+      out.elementNodes[i][std::size_t(c)] =
+          newNode[std::size_t(model.elementNodes[std::size_t(elements[i])][std::size_t(c)])];
+  for (ElementFibre& fibre : out.fibres) fibre.element = newElement[std::size_t(fibre.element)];
+  std::stable_sort(out.fibres.begin(), out.fibres.end(),
+                   [](const ElementFibre& a, const ElementFibre& b) { return a.element < b.element; });
+  for (BoundSurface& surface : out.boundSurfaces) {
+    for (std::int32_t& e : surface.element) e = newElement[std::size_t(e)];
+    surface.blend = {};
+  }
+  validateModel(out, "the model in Morton order");
+  return out;
 }
 
 /// The host's copy bandwidth in GB/s (bytes read + written, as STREAM's copy counts them) over the
@@ -202,6 +261,7 @@ int main(int argc, char** argv) {
     double tolerance = 0;  // the backends do the same float operations in the same order (docs/solver.md)
     int threads = 0;
     std::string simd;  // as HEXFLESH_SIMD says
+    std::string order = "tile";
     CLI::App app{"Benchmarks the TLED step (ms/step, effective bandwidth vs a device-to-device copy)",
                  "hexflesh-bench-simulate"};
     app.add_option("--scene", scenes, "skin, face, or skin,face");
@@ -223,6 +283,10 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     app.add_option("--scenario", scenarioFile, "the loading for --model (default: none, the model at rest)")
         ->check(CLI::ExistingFile);
+    app.add_option("--order", order,
+                   "tile: the elements and nodes as stored (tile order); morton: reordered by Morton code inside "
+                   "each tile, to compare")
+        ->check(CLI::IsMember({"tile", "morton"}));
     app.add_option("--write-model", writeModelTo,
                    "write the skin block model.h5 and scenario.json into this folder and exit");
     try {
@@ -279,7 +343,8 @@ int main(int argc, char** argv) {
       const auto comma = modelFile.empty() ? scenes.find(',') : std::string::npos;
       scene = scenes.substr(0, comma);
       scenes = comma == std::string::npos ? "" : scenes.substr(comma + 1);
-      const SolverModel model = modelFile.empty() ? makeSkinBlockModel(sceneVoxels(scene)) : readModel(modelFile);
+      SolverModel model = modelFile.empty() ? makeSkinBlockModel(sceneVoxels(scene)) : readModel(modelFile);
+      if (order == "morton") model = reorderedWithinTiles(model);
       const Scenario scenario = modelFile.empty()      ? contractionScenario(1.0)
                                 : scenarioFile.empty() ? parseScenario("{}", "no scenario")
                                                        : readScenario(scenarioFile);

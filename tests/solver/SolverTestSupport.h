@@ -92,15 +92,21 @@ inline void prepareNodeArrays(SolverModel& model) {
   if (model.slidingDistance.empty()) model.slidingDistance.assign(N, 0.0);
 }
 
-/// A box whose two x-end faces slide on the planes x = 0 and x = stretch · L: the first step pulls the
-/// far face out to the stretched length, and damping relaxes the block to uniaxial stress.
-inline SolverModel stretchedBox(std::int32_t n, double mu, double kappa, double stretch) {
+/// A cube of n³ unit voxels of one material, its node arrays ready for hand edits.
+inline SolverModel cube(std::int32_t n, double mu, double kappa) {
   BoxModelOptions options;
   options.voxels = {n, n, n};
   options.mu = mu;
   options.kappa = kappa;
   SolverModel model = makeBoxModel(options);
   prepareNodeArrays(model);
+  return model;
+}
+
+/// A box whose two x-end faces slide on the planes x = 0 and x = stretch · L: the first step pulls the
+/// far face out to the stretched length, and damping relaxes the block to uniaxial stress.
+inline SolverModel stretchedBox(std::int32_t n, double mu, double kappa, double stretch) {
+  SolverModel model = cube(n, mu, kappa);
   const double L = n;
   model.slidingSurfaces.push_back(sampleDistanceField("near", {-2, -2, -2}, {1, 1, 1}, {n + 6, n + 5, n + 5},
                                                       [](double x, double, double) { return x; }));
@@ -121,12 +127,7 @@ inline SolverModel stretchedBox(std::int32_t n, double mu, double kappa, double 
 /// A box sheared by γ: every boundary node is driven to u = γ Y e_x over 1 ms, one rigid group per node
 /// layer Y = j (`scenario` receives the curves, and a damping of 8/ms).
 inline SolverModel shearedBox(std::int32_t n, double mu, double kappa, double shear, Scenario& scenario) {
-  BoxModelOptions options;
-  options.voxels = {n, n, n};
-  options.mu = mu;
-  options.kappa = kappa;
-  SolverModel model = makeBoxModel(options);
-  prepareNodeArrays(model);
+  SolverModel model = cube(n, mu, kappa);
   scenario.damping = 8.0;
   for (std::int32_t j = 0; j <= n; ++j) {
     model.rigidGroupNames.push_back("layer" + std::to_string(j));
