@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <climits>
 #include <condition_variable>
-#include <cstring>
 #include <mutex>
 #include <string>
 #include <utility>

@@ -144,8 +144,8 @@ VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model, const VoxelMode
     const bool byWinding = voxelised.volumeByWinding[v] != 0;
     inputs.volumeInside.push_back(byWinding ? InsideTest::Winding : InsideTest::Parity);
     inputs.insideReason.push_back("as hexflesh-voxelise decided (elements.h5)");
-    for (int s : inputs.volumes[v].surfaces)
-      if (byWinding) inputs.meshByWinding[std::size_t(s)] = true;
+    if (byWinding)
+      for (int s : inputs.volumes[v].surfaces) inputs.meshByWinding[std::size_t(s)] = true;
   }
   return inputs;
 }

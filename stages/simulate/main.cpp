@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
         "Simulates a hexflesh model (model.h5) with the TLED solver on the GPU (CUDA) or the CPU (TBB).\n"
         "Writes sim.h5, sim.xdmf and, per bound surface, a PC2 point cache and its surface at rest (OBJ) into\n"
         "--work; with --obj-frames also an OBJ per frame.\n"
-        "Units: mm, ms, g (force N, stress MPa). Formats: docs/solver.md.",
+        "Units: mm, ms, g (force N, stress MPa). Formats: docs/solver.md.\n"
+        "On the CPU the passes run in SIMD batches on the widest of AVX-512 and AVX2 the CPU has; the\n"
+        "environment variable HEXFLESH_SIMD=avx512, avx2 or scalar forces one (the results are bitwise the same).",
         "hexflesh-simulate"};
     app.add_option("--model", options.model, "model.h5 written by hexflesh-assemble")->required();
     app.add_option("--work", options.work, "folder for the outputs (created if missing)")->required();

@@ -184,14 +184,20 @@ TEST(LayersStage, BadLayersAreErrorsNamingFileLineAndKey) {
   }
 }
 
+/// Runs hexflesh-voxelise, then hexflesh-layers on `model` into `work`; the layers run's result.
+test::CommandResult voxeliseThenLayers(const std::filesystem::path& work, const std::filesystem::path& model) {
+  const auto voxelise = runCommand(stageCommand("voxelise", work, "", model.string()));
+  EXPECT_EQ(voxelise.exitCode, 0) << voxelise.output;
+  return runCommand(stageCommand("layers", work, "", model.string()));
+}
+
 TEST(LayersStage, ALayerDeeperThanTheTissueIsAWarningNamingIt) {
   const auto folder = scratchFolder();
   const auto model = writeModel(folder,
                                 "layers:\n  volume: skin\n  outer_surface: skin_top\n  layers:\n"
                                 "    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n"
                                 "    - {name: fascia, material: tendon, start_depth: 6.0, thickness: 1.0}\n");
-  ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model.string())).exitCode, 0);
-  const auto run = runCommand(stageCommand("layers", folder / "work", "", model.string()));
+  const auto run = voxeliseThenLayers(folder / "work", model);
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("warning: layer 'fascia'"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("layer 'dermis'"), std::string::npos) << run.output;
@@ -216,8 +222,7 @@ TEST(LayersStage, WalksTheLinesWithTheInsideTestsVoxeliseRecorded) {
                   "grid: {voxel_size: 0.5, samples_per_axis: 4}\n"
                   "layers:\n  volume: skin\n  outer_surface: skin\n  layers:\n"
                   "    - {name: dermis, material: dermis, start_depth: 0.02, thickness: 1.8}\n");
-  ASSERT_EQ(runCommand(stageCommand("voxelise", folder / "work", "", model.string())).exitCode, 0);
-  const auto run = runCommand(stageCommand("layers", folder / "work", "", model.string()));
+  const auto run = voxeliseThenLayers(folder / "work", model);
   ASSERT_EQ(run.exitCode, 0) << run.output;
 
   const VoxelModel voxels = readVoxelModel(folder / "work/elements.h5", nullptr, VoxelTables::WithoutNodes);

@@ -1,4 +1,4 @@
-// The CPU backend's SIMD element pass (SimdPasses.h) against its scalar pass, bit for bit: on the
+// The CPU backend's SIMD passes (SimdPasses.h) against its scalar passes, bit for bit: on the
 // scenes of the analytic solver tests (stretch, shear, bending, film wrinkling), on the skin block after
 // 1,000 steps and on a model with muscles of 0 to 3 fibres per element, sliding, rigid, loaded and
 // anchored nodes; each path forced by HEXFLESH_SIMD, as a user forces it.
@@ -44,8 +44,11 @@ TEST(SimdPaths, HexfleshSimdChoosesThePathAndRefusesWhatItDoesNotKnow) {
           << error.what();
     }
   }
-  for (const SimdPath path : {SimdPath::Avx512, SimdPath::Avx2})
-    if (!simdPathSupported(path)) EXPECT_THROW(parseSimdPath(simdPathName(path)), Error) << simdPathName(path);
+  for (const SimdPath path : {SimdPath::Avx512, SimdPath::Avx2}) {
+    if (!simdPathSupported(path)) {
+      EXPECT_THROW(parseSimdPath(simdPathName(path)), Error) << simdPathName(path);
+    }
+  }
 }
 
 TEST(SimdPaths, TheAnalyticTestsScenesRunBitwiseAsOnTheScalarPath) {

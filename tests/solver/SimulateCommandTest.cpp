@@ -92,5 +92,25 @@ TEST(SimulateCommand, BackendAutoIsTheDefaultAndTakesCudaExactlyWhenADeviceIsPre
   }
 }
 
+TEST(SimulateCommand, AnUnknownSimdPathIsRefusedByNameBeforeAnythingIsWritten) {
+  const auto folder = folderWithBoxModel();
+  const auto result = test::runCommand(fmt::format("HEXFLESH_SIMD=sse9 {} --model {} --work {} --backend cpu --steps 2",
+                                                   test::executable("simulate", "hexflesh-simulate"),
+                                                   (folder / "model.h5").string(), (folder / "sim").string()));
+  EXPECT_EQ(result.exitCode, 1) << result.output;
+  EXPECT_NE(result.output.find("HEXFLESH_SIMD=sse9: expected auto, avx512, avx2 or scalar"), std::string::npos)
+      << result.output;
+  // (The stage's lock may have made the folder; nothing is left in it.)
+  EXPECT_TRUE(!std::filesystem::exists(folder / "sim") || std::filesystem::is_empty(folder / "sim"))
+      << "the run wrote into --work";
+  // Forced to the scalar passes it runs, and says so in sim.h5's backend.
+  const auto scalar = test::runCommand(fmt::format(
+      "HEXFLESH_SIMD=scalar {} --model {} --work {} --backend cpu --steps 2",
+      test::executable("simulate", "hexflesh-simulate"), (folder / "model.h5").string(), (folder / "sim").string()));
+  ASSERT_EQ(scalar.exitCode, 0) << scalar.output;
+  const TableFile sim(folder / "sim" / "sim.h5", TableFile::Mode::Read);
+  EXPECT_EQ(sim.stringAttribute("/", "backend").find("avx"), std::string::npos) << sim.stringAttribute("/", "backend");
+}
+
 }  // namespace
 }  // namespace hexflesh::solver
