@@ -28,7 +28,7 @@ struct Vector3 {
   // Zero, as every vector starts; written out (not a default member initialiser) so that the SIMD
   // pass's instantiations inline it too.
   HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3() : v{T(0.0f), T(0.0f), T(0.0f)} {}
-  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3(T x, T y, T z) : v{x, y, z} {}
+  HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE Vector3(const T& x, const T& y, const T& z) : v{x, y, z} {}
   /// The same values in another number type (a float vector broadcast to SIMD lanes).
   template <typename U>
   HEXFLESH_HOST_DEVICE HEXFLESH_FORCE_INLINE explicit Vector3(const Vector3<U>& other)
