@@ -193,9 +193,10 @@ void nodePassBatches(const SolverArrays& a, const StepLoads& loads, std::int32_t
     const auto rigid = hn::Eq(kind, hn::Set(di, kRigidNode)), loaded = hn::Eq(kind, hn::Set(di, kLoadedNode));
     const auto anchored = hn::Ne(hn::And(constraint, hn::Set(di, kElasticAnchorBit)), hn::Zero(di));
     const LaneMask isAnchored{hn::RebindMask(d, anchored)};
-    const Lanes anchorRate = a.elasticAnchorRate
-                                 ? Lanes(hn::IfThenElseZero(isAnchored.m, hn::LoadU(d, a.elasticAnchorRate + n)))
-                                 : Lanes(0.0f);
+    // The rates exist only in a model with anchors, and only then is a node's anchor bit set.
+    const Lanes anchorRate = hn::AllFalse(di, anchored)
+                                 ? Lanes(0.0f)
+                                 : Lanes(hn::IfThenElseZero(isAnchored.m, hn::LoadU(d, a.elasticAnchorRate + n)));
     const Vector3<Lanes> acceleration = nodeAcceleration(
         loads, inverseMass, internal, LaneMask{hn::RebindMask(d, loaded)},
         gatherVec3(loads.loadForce, hn::IfThenElseZero(loaded, index)), isAnchored, anchorRate, current);
