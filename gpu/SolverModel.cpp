@@ -181,6 +181,12 @@ SolverModel readModel(const std::filesystem::path& path) {
   if (version != kFormatVersion)
     throw Error(fmt::format("{}: model format version {}, this solver reads version {}; run hexflesh-assemble again",
                             source, version, kFormatVersion));
+  // A model joined from chunks reads its rows from their parts (docs/assemble.md, "Chunks").
+  if (const auto missing = file.missingVirtualSources(); !missing.empty())
+    throw Error(
+        fmt::format("{}: its rows lie in {}, which is missing ({} part(s) missing); keep the chunk folders "
+                    "beside it, or run hexflesh-assemble --chunk K/N and --join N again",
+                    source, missing.front(), missing.size()));
   SolverModel model;
   model.frame.origin = threeDoubles(file.doubleAttribute("/", "gridOrigin"), source + ": attribute gridOrigin");
   model.frame.voxelSize = threeDoubles(file.doubleAttribute("/", "voxelSize"), source + ": attribute voxelSize");
@@ -287,14 +293,52 @@ void writeModel(const std::filesystem::path& path, const SolverModel& model) {
   file.close();
 }
 
-void writeModel(TableFile& file, const SolverModel& model) {
+void writeModelHeader(TableFile& file, const GridFrame& frame, const std::string& inputHash) {
   file.setAttribute("/", "format", std::string(kFormatName));
   file.setAttribute("/", "formatVersion", kFormatVersion);
-  file.setAttribute("/", "gridOrigin", std::vector<double>(model.frame.origin.begin(), model.frame.origin.end()));
-  file.setAttribute("/", "voxelSize", std::vector<double>(model.frame.voxelSize.begin(), model.frame.voxelSize.end()));
-  file.setAttribute("/", "voxels", std::vector<std::int64_t>(model.frame.voxels.begin(), model.frame.voxels.end()));
-  file.setAttribute("/", "samplesPerAxis", std::int64_t{model.frame.samplesPerAxis});
-  if (!model.inputHash.empty()) file.setAttribute("/", "inputHash", model.inputHash);
+  file.setAttribute("/", "gridOrigin", std::vector<double>(frame.origin.begin(), frame.origin.end()));
+  file.setAttribute("/", "voxelSize", std::vector<double>(frame.voxelSize.begin(), frame.voxelSize.end()));
+  file.setAttribute("/", "voxels", std::vector<std::int64_t>(frame.voxels.begin(), frame.voxels.end()));
+  file.setAttribute("/", "samplesPerAxis", std::int64_t{frame.samplesPerAxis});
+  if (!inputHash.empty()) file.setAttribute("/", "inputHash", inputHash);
+}
+
+void writeSlidingSurfaces(TableFile& file, const std::vector<SlidingSurfaceField>& surfaces) {
+  if (surfaces.empty()) return;
+  std::vector<std::string> names;
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    const SlidingSurfaceField& field = surfaces[s];
+    names.push_back(field.name);
+    const std::string group = fmt::format("slidingSurfaces/{}", s), values = group + "/values";
+    writeRows(file, group + "/brickOrigin", field.brickOrigin);
+    file.write(values, field.values, {field.brickOrigin.size(), std::uint64_t(kBrickSamples)}, true);
+    file.setAttribute(values, "origin", std::vector<double>(field.origin.begin(), field.origin.end()));
+    file.setAttribute(values, "spacing", std::vector<double>(field.spacing.begin(), field.spacing.end()));
+    file.setAttribute(values, "background", std::vector<double>{double(field.background)});
+  }
+  file.writeStrings("slidingSurfaces/names", names);
+}
+
+void writeBoundSurfaces(TableFile& file, const std::vector<BoundSurface>& surfaces) {
+  if (surfaces.empty()) return;
+  std::vector<std::string> names;
+  for (std::size_t b = 0; b < surfaces.size(); ++b) {
+    const BoundSurface& surface = surfaces[b];
+    names.push_back(surface.name);
+    const std::string group = fmt::format("surfaces/{}", b);
+    writeColumn(file, group + "/element", surface.element);
+    writeRows(file, group + "/weights", surface.weights);
+    writeRows(file, group + "/triangles", surface.triangles);
+    if (!surface.blend.empty()) {
+      writeRows(file, group + "/blend_elements", surface.blend.elements);
+      writeRows(file, group + "/blend_weights", surface.blend.weights);
+    }
+  }
+  file.writeStrings("surfaces/names", names);
+}
+
+void writeModel(TableFile& file, const SolverModel& model) {
+  writeModelHeader(file, model.frame, model.inputHash);
 
   writeRows(file, "nodes/ijk", model.nodeIjk);
   if (!model.nodeKind.empty()) {
@@ -355,36 +399,8 @@ void writeModel(TableFile& file, const SolverModel& model) {
     writeColumn(file, "fibres/weight", weight);
     writeRows(file, "fibres/direction", direction);
   }
-  if (!model.slidingSurfaces.empty()) {
-    std::vector<std::string> names;
-    for (std::size_t s = 0; s < model.slidingSurfaces.size(); ++s) {
-      const SlidingSurfaceField& field = model.slidingSurfaces[s];
-      names.push_back(field.name);
-      const std::string group = fmt::format("slidingSurfaces/{}", s), values = group + "/values";
-      writeRows(file, group + "/brickOrigin", field.brickOrigin);
-      file.write(values, field.values, {field.brickOrigin.size(), std::uint64_t(kBrickSamples)}, true);
-      file.setAttribute(values, "origin", std::vector<double>(field.origin.begin(), field.origin.end()));
-      file.setAttribute(values, "spacing", std::vector<double>(field.spacing.begin(), field.spacing.end()));
-      file.setAttribute(values, "background", std::vector<double>{double(field.background)});
-    }
-    file.writeStrings("slidingSurfaces/names", names);
-  }
-  if (!model.boundSurfaces.empty()) {
-    std::vector<std::string> names;
-    for (std::size_t b = 0; b < model.boundSurfaces.size(); ++b) {
-      const BoundSurface& surface = model.boundSurfaces[b];
-      names.push_back(surface.name);
-      const std::string group = fmt::format("surfaces/{}", b);
-      writeColumn(file, group + "/element", surface.element);
-      writeRows(file, group + "/weights", surface.weights);
-      writeRows(file, group + "/triangles", surface.triangles);
-      if (!surface.blend.empty()) {
-        writeRows(file, group + "/blend_elements", surface.blend.elements);
-        writeRows(file, group + "/blend_weights", surface.blend.weights);
-      }
-    }
-    file.writeStrings("surfaces/names", names);
-  }
+  writeSlidingSurfaces(file, model.slidingSurfaces);
+  writeBoundSurfaces(file, model.boundSurfaces);
 }
 
 std::array<double, 3> boundVertexRestPosition(const SolverModel& model, const BoundSurface& surface, std::size_t v) {

@@ -105,6 +105,12 @@ void writeModel(const std::filesystem::path& path, const SolverModel& model);
 /// attributes to (readModel ignores what it does not know) before closing it.
 void writeModel(TableFile& file, const SolverModel& model);
 
+/// The parts of writeModel, for a model written from parts (assemble --join): the root attributes
+/// (format, version, grid frame, input hash); the sliding surfaces' fields; the bound surfaces.
+void writeModelHeader(TableFile& file, const GridFrame& frame, const std::string& inputHash);
+void writeSlidingSurfaces(TableFile& file, const std::vector<SlidingSurfaceField>& surfaces);
+void writeBoundSurfaces(TableFile& file, const std::vector<BoundSurface>& surfaces);
+
 /// Position of bound vertex `v` of `surface` in the undeformed model.
 std::array<double, 3> boundVertexRestPosition(const SolverModel& model, const BoundSurface& surface, std::size_t v);
 

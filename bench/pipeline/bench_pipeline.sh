@@ -207,6 +207,14 @@ for stage in ["voxelise", "layers", "fibres", "boundary"]:
     fits[stage] = (t1 - rate * E, rate, m1 - mem_rate * E, mem_rate)
 serial = {job: seconds_and_mb(os.path.join(chunked, "benchmarks", f"{job}.tsv"))
           for job in ["merge-voxelise", "merge-layers", "merge-fibres", "merge-boundary", "bind", "assemble"]}
+# Each chunk's model part: one-thread cost = fixed + rate x the part's elements, fitted over the 8 parts.
+part_elements = [json.load(open(os.path.join(chunked, f"chunk-{k}-of-{chunks}", "assemble.report.json")))["counts"]
+                 ["part_elements"] for k in range(chunks)]
+part_seconds = [seconds_and_mb(os.path.join(chunked, "benchmarks", f"assemble-chunk-{k}-of-{chunks}.tsv"))
+                for k in range(chunks)]
+part_rate = statistics.linear_regression(part_elements, [t for t, _ in part_seconds])
+join_report = json.load(open(os.path.join(chunked, "assemble.report.json")))
+join_phases = join_report["seconds"]
 waits = []
 for line in open(jobcomp):
     fields = dict(item.split("=", 1) for item in line.split() if "=" in item)
@@ -215,28 +223,33 @@ for line in open(jobcomp):
         waits.append((start - datetime.datetime.strptime(fields["SubmitTime"], "%Y-%m-%dT%H:%M:%S")).total_seconds())
 target = 5_000_000
 scale = target / E
+start_s = statistics.median(waits) + 2.0
 print(f"\n## Projection: a {target:,}-element face ({scale:.1f} x the face-scale scene's {E:,} elements)\n")
 print("Per chunked stage, one-thread cost = fixed + rate x elements, fitted through the unchunked run and the")
 print("8 chunks' mean: " + "; ".join(f"{s} {a:.2f} s + {b * 1e6:.2f} s/M elements, {am:.0f} MB + {bm * 1e6:.0f} MB/M"
                                   for s, (a, b, am, bm) in fits.items()))
-print("Merges, bind and assemble run once on one node; their measured times are scaled by the element ratio.")
-print("The critical path follows the DAG: a chunk's stages are one group job; merge-voxelise follows them; the")
-print("other three merges and bind (each needing merge-voxelise) run side by side, so the longest of them counts;")
-print("then assemble. Each of these 4 job levels adds Slurm's job start: the local cluster's median queue wait")
-print(f"({statistics.median(waits):.0f} s) plus Snakemake's start in the job (about 2 s).\n")
-print("| nodes | chunks | elements per chunk | voxelise chunk s | layers + fibres + boundary chunk s | merge-voxelise s | longest other merge or bind s | assemble s | Slurm starts s | projected wall | chunk peak MB | assemble peak MB |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print(f"Each chunk's model part: {part_rate.intercept:.2f} s + {part_rate.slope * 1e6:.2f} s/M elements (fitted over the 8 parts).")
+print("The join (assemble --join) and merge-voxelise and bind run once; their measured times are scaled by the")
+print("element ratio (the join's mapping grows with the runs, its read-back and model.inp with the elements).")
+print("Join phases measured: " + ", ".join(f"{k} {v:.2f} s" for k, v in join_phases.items()))
+print("The critical path follows the DAG: a chunk's stages are one group job; then side by side each chunk's")
+print("model part, and merge-voxelise followed by bind; then the join. The layers, fibres and boundary merges")
+print("are off it (they make the merged tables beside model.h5). Every job level adds Slurm's job start: the")
+print(f"local cluster's median queue wait ({statistics.median(waits):.0f} s) plus Snakemake's start in the job (about 2 s).\n")
+print("| nodes | chunks | elements per chunk | voxelise chunk s | layers + fibres + boundary chunk s | model part s | merge-voxelise + bind s | join s | Slurm starts s | projected wall | chunk peak MB |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for nodes in (16, 64):
     e = target / nodes
     cost = {s: a + b * e for s, (a, b, _, _) in fits.items()}
     memory = max(am + bm * e for (_, _, am, bm) in fits.values())
     # One chunk per node; a node runs its chunk's layers, fibres and boundary jobs one after another.
     later = cost["layers"] + cost["fibres"] + cost["boundary"]
-    merge_voxelise = scale * serial["merge-voxelise"][0]
-    beside = scale * max(serial[j][0] for j in ("merge-layers", "merge-fibres", "merge-boundary", "bind"))
-    assemble = scale * serial["assemble"][0]
-    starts = 4 * (statistics.median(waits) + 2.0)
-    wall = cost["voxelise"] + later + merge_voxelise + beside + assemble + starts
-    print(f"| {nodes} | {nodes} | {e:,.0f} | {cost['voxelise']:.1f} | {later:.1f} | {merge_voxelise:.1f} | {beside:.1f} | "
-          f"{assemble:.1f} | {starts:.0f} | {wall:.0f} s ({wall / 60:.1f} min) | {memory:.0f} | {scale * serial['assemble'][1]:.0f} |")
+    part = part_rate.intercept + part_rate.slope * e
+    voxelise_then_bind = scale * (serial["merge-voxelise"][0] + serial["bind"][0])
+    join = scale * serial["assemble"][0]
+    branch_part, branch_bind = part + start_s, voxelise_then_bind + 2 * start_s
+    starts = 2 * start_s + (start_s if branch_part >= branch_bind else 2 * start_s)
+    wall = cost["voxelise"] + later + max(branch_part, branch_bind) + join + 2 * start_s
+    print(f"| {nodes} | {nodes} | {e:,.0f} | {cost['voxelise']:.1f} | {later:.1f} | {part:.1f} | {voxelise_then_bind:.1f} | "
+          f"{join:.1f} | {starts:.0f} | {wall:.0f} s ({wall / 60:.1f} min) | {memory:.0f} |")
 PY

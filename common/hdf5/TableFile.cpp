@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <numeric>
+#include <set>
 
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/WriteFailure.h"
@@ -278,6 +279,90 @@ std::vector<T> TableFile::read(const std::string& name, std::vector<std::uint64_
     throw Error(fmt::format("{}: cannot read dataset '{}'", path_.string(), name));
   if (shapeOut) *shapeOut = dims;
   return data;
+}
+
+void TableFile::writeVirtualRows(const std::string& name, std::uint64_t rows, const TableFile& like,
+                                 const std::vector<VirtualRows>& sources) {
+  Handle model(H5Dopen2(like.file_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!model.valid()) throw Error(fmt::format("{}: no dataset '{}'", like.path_.string(), name));
+  Handle type(H5Dget_type(model), H5Tclose);
+  std::vector<std::uint64_t> rowShape = like.shape(name);
+  if (rowShape.empty()) throw Error(fmt::format("{}: dataset '{}' has no rows", like.path_.string(), name));
+  createGroup(parentOf(name));
+  std::vector<hsize_t> dims(rowShape.begin(), rowShape.end());
+  dims[0] = rows;
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
+  bool mapped = false;
+  for (const VirtualRows& source : sources) {
+    if (source.rows == 0) continue;
+    if (source.row + source.rows > rows || source.sourceRow + source.rows > source.sourceRows)
+      throw Error(fmt::format("{}: virtual dataset '{}': rows {}+{} of {} ({}) do not fit", path_.string(), name,
+                              source.sourceRow, source.rows, source.file, source.dataset));
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = source.row;
+    count[0] = source.rows;
+    Handle target(H5Scopy(space), H5Sclose);
+    H5Sselect_hyperslab(target, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    std::vector<hsize_t> sourceDims = dims;
+    sourceDims[0] = source.sourceRows;
+    Handle sourceSpace(H5Screate_simple(static_cast<int>(dims.size()), sourceDims.data(), nullptr), H5Sclose);
+    start[0] = source.sourceRow;
+    H5Sselect_hyperslab(sourceSpace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    if (H5Pset_virtual(datasetList, target, source.file.c_str(), source.dataset.c_str(), sourceSpace) < 0)
+      throw Error(fmt::format("{}: virtual dataset '{}': cannot map rows of {} ({})", path_.string(), name, source.file,
+                              source.dataset));
+    mapped = true;
+  }
+  Handle dataset(
+      H5Dcreate2(file_, name.c_str(), type, space, H5P_DEFAULT, mapped ? hid_t(datasetList) : H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose);
+  if (!dataset.valid()) throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (creating it)", name)));
+}
+
+void TableFile::copyFrom(const TableFile& source, const std::string& name) {
+  createGroup(parentOf(name));
+  if (H5Ocopy(source.file_, name.c_str(), file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+    throw Error(describeWriteFailure(path_, 0, fmt::format("'{}' (copying it from {})", name, source.path_.string())));
+}
+
+std::vector<std::string> TableFile::datasetNames() const {
+  std::vector<std::string> names;
+  const auto visit = [](hid_t group, const char* name, const H5L_info_t*, void* data) -> herr_t {
+    Handle object(H5Oopen(group, name, H5P_DEFAULT), H5Oclose);
+    if (object.valid() && H5Iget_type(object) == H5I_DATASET)
+      static_cast<std::vector<std::string>*>(data)->push_back(name);
+    return 0;
+  };
+  if (H5Lvisit(file_, H5_INDEX_NAME, H5_ITER_INC, visit, &names) < 0)
+    throw Error(fmt::format("{}: cannot list its datasets", path_.string()));
+  return names;
+}
+
+std::vector<std::string> TableFile::missingVirtualSources() const {
+  std::set<std::string> sources;
+  for (const std::string& name : datasetNames()) {
+    Handle dataset(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
+    Handle list(H5Dget_create_plist(dataset), H5Pclose);
+    if (!list.valid() || H5Pget_layout(list) != H5D_VIRTUAL) continue;
+    std::size_t count = 0;
+    H5Pget_virtual_count(list, &count);
+    for (std::size_t m = 0; m < count; ++m) {
+      const ssize_t length = H5Pget_virtual_filename(list, m, nullptr, 0);
+      if (length <= 0) continue;
+      std::string source(std::size_t(length) + 1, '\0');
+      H5Pget_virtual_filename(list, m, source.data(), source.size());
+      source.resize(std::size_t(length));
+      sources.insert(source);
+    }
+  }
+  std::vector<std::string> missing;
+  for (const std::string& source : sources) {
+    const std::filesystem::path named(source);
+    if (source != "." && !std::filesystem::exists(named.is_absolute() ? named : path_.parent_path() / named))
+      missing.push_back(source);
+  }
+  return missing;
 }
 
 void TableFile::writeStrings(const std::string& name, const std::vector<std::string>& values) {

@@ -58,6 +58,27 @@ class TableFile {
   template <typename T>
   void append(const std::string& name, const T* data, std::uint64_t rows);
 
+  /// Rows [sourceRow, sourceRow + rows) of dataset `dataset` in the file `file` (a path relative to the
+  /// folder of the file that maps them, or absolute), which holds `sourceRows` rows, placed at rows
+  /// [row, row + rows) of a virtual dataset.
+  struct VirtualRows {
+    std::string file, dataset;
+    std::uint64_t sourceRows = 0, sourceRow = 0, row = 0, rows = 0;
+  };
+  /// Creates `name` as an HDF5 virtual dataset of `rows` rows, each typed and shaped like a row of the
+  /// dataset `name` of `like`, whose rows the library reads from `sources` when it is read (rows no source
+  /// maps read 0). Nothing is copied: writing costs the mapping alone.
+  void writeVirtualRows(const std::string& name, std::uint64_t rows, const TableFile& like,
+                        const std::vector<VirtualRows>& sources);
+  /// Copies the object `name` of `source` (a dataset, or a group with everything in it, attributes
+  /// included) to the same name here.
+  void copyFrom(const TableFile& source, const std::string& name);
+  /// The names of every dataset of the file ("elements/mu"), in HDF5's name order.
+  std::vector<std::string> datasetNames() const;
+  /// The source files of the file's virtual datasets that do not exist (as they are named, relative
+  /// to this file's folder), each once: HDF5 reads the rows of a missing source as zeros.
+  std::vector<std::string> missingVirtualSources() const;
+
   /// Attributes on an object ("/" for the file). Setting an existing attribute replaces it.
   void setAttribute(const std::string& object, const std::string& name, const std::string& value);
   void setAttribute(const std::string& object, const std::string& name, const std::vector<double>& value);

@@ -20,7 +20,7 @@ std::vector<SurfaceMesh> loadVisualSurfaces(const ModelDescription& model) {
 std::string hashBindInputs(const ModelDescription& model) {
   Hasher hasher;
   hasher.text("bind").text(kVersion).text(hashVoxeliseInputs(model, ChunkSpec{}));
-  for (const auto& name : model.visualSurfaces) hasher.text(name).text(hashFile(model.surface(name).file));
+  for (const auto& name : model.visualSurfaces) hasher.text(name).text(hashInputFile(model.surface(name).file));
   // Only a non-default mode enters the key, so element binding keeps the key it always had.
   if (model.binding == BindingMode::Blended) hasher.text("binding: blended");
   return hasher.hex();

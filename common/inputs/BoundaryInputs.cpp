@@ -42,10 +42,11 @@ BoundaryInputs loadBoundaryInputs(const ModelDescription& model) {
     } else if (region.inside == InsideTest::Parity) {
       const MeshTopology topology = analyseTopology(mesh);
       if (!topology.closed())
-        throw Error(fmt::format("{}: rigid region '{}' asks for inside: parity, but its surface '{}' is not closed ({} "
-                                "boundary edges in {} holes, {} non-manifold edges); use inside: winding (or auto)",
-                                mesh.file.string(), region.name, region.surface, topology.boundaryEdges,
-                                topology.holes, topology.nonManifoldEdges));
+        throw Error(
+            fmt::format("{}: rigid region '{}' asks for inside: parity, but its surface '{}' is not closed ({} "
+                        "boundary edges in {} holes, {} non-manifold edges); use inside: winding (or auto)",
+                        mesh.file.string(), region.name, region.surface, topology.boundaryEdges, topology.holes,
+                        topology.nonManifoldEdges));
     } else {
       byWinding[n - restrictions] = !findMeshDefects(mesh).clean();
     }
@@ -63,13 +64,13 @@ std::string hashBoundaryInputs(const ModelDescription& model, const ChunkSpec& c
         .number(std::int64_t(r.kind))
         .number(std::int64_t(r.placement))
         .number(r.maxAngleDegrees)
-        .text(hashFile(model.surface(r.surface).file));
+        .text(hashInputFile(model.surface(r.surface).file));
   for (const auto& g : spec.rigidRegions) {
     hasher.text(g.name).number(std::int64_t(g.shape));
     for (int a = 0; a < 3; ++a) hasher.number(g.boxMin[a]).number(g.boxMax[a]);
     hasher.text(g.surface);
     if (g.inside != InsideTest::Auto) hasher.text("inside").text(insideTestName(g.inside));
-    if (g.shape == RigidRegionSpec::Shape::InsideSurface) hasher.text(hashFile(model.surface(g.surface).file));
+    if (g.shape == RigidRegionSpec::Shape::InsideSurface) hasher.text(hashInputFile(model.surface(g.surface).file));
   }
   // Only a model with anchors hashes them, so that the keys of models without them stay as they were.
   for (const auto& anchor : spec.elasticAnchors) {

@@ -23,7 +23,7 @@ std::string hashFibresInputs(const ModelDescription& model, const ChunkSpec& chu
       // (already in the voxelise key).
       hasher.text("harmonic").text(muscle.origin).text(muscle.insertion);
       for (const std::string* region : {&muscle.origin, &muscle.insertion})
-        if (const auto file = attachmentRegionFile(*region)) hasher.text(hashFile(*file));
+        if (const auto file = attachmentRegionFile(*region)) hasher.text(hashInputFile(*file));
       continue;
     }
     if (muscle.nurbs.empty())
@@ -31,7 +31,7 @@ std::string hashFibresInputs(const ModelDescription& model, const ChunkSpec& chu
           fmt::format("{}: volumes[{}].muscle.nurbs: muscle '{}' has no NURBS file; make one with "
                       "hexflesh-fit-muscle, or give it `fibres: harmonic` with an origin and an insertion",
                       model.file.string(), v, volume.name));
-    hasher.text(hashFile(muscle.nurbs));
+    hasher.text(hashInputFile(muscle.nurbs));
   }
   return hasher.hex();
 }

@@ -12,7 +12,7 @@ std::string hashLayersInputs(const ModelDescription& model, const ChunkSpec& chu
   const LayersSpec& spec = *model.layers;
   Hasher hasher;
   hasher.text("layers").text(kVersion).text(hashVoxeliseInputs(model, chunk)).text(spec.volume).text(spec.outerSurface);
-  hasher.text(hashFile(model.surface(spec.outerSurface).file));
+  hasher.text(hashInputFile(model.surface(spec.outerSurface).file));
   for (const auto& material : layers.materials)
     hasher.text(material.name).number(material.youngsModulus).number(material.poissonRatio).number(material.density);
   for (const int m : layers.volumeMaterial) hasher.number(std::int64_t{m});

@@ -172,7 +172,7 @@ std::string hashVoxeliseInputs(const ModelDescription& model, const ChunkSpec& c
   }
   for (const auto& name : boundingSurfaces(model)) {
     const std::filesystem::path& file = model.surface(name).file;
-    const std::string content = hashFile(file);
+    const std::string content = hashInputFile(file);
     hasher.text(name).text(content);
     if (meshHashes) meshHashes->emplace_back(file, content);
   }

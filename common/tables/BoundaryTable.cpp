@@ -25,6 +25,14 @@ void writeBoundaryNodes(const std::filesystem::path& path, const VoxelModel& mod
   file.writeStrings("restrictions/names", names);
   file.write("restrictions/kind", kind, {kind.size()});
   file.write("restrictions/placement", placement, {placement.size()});
+  // Whether a restriction holds any sliding node decides the solver's list of sliding surfaces; each
+  // chunk's count lets a chunk's model part know that list without the other chunks' nodes.
+  std::vector<std::int64_t> sliding(spec.restrictions.size(), 0);
+  for (std::size_t n = 0; n < nodes.kind.size(); ++n)
+    if (nodes.owned[n] && nodes.kind[n] == NodeKind::Sliding && nodes.restriction[n] >= 0 &&
+        std::size_t(nodes.restriction[n]) < sliding.size())
+      ++sliding[std::size_t(nodes.restriction[n])];
+  file.write("restrictions/sliding_nodes", sliding, {sliding.size()});
   std::vector<std::string> regions;
   for (const auto& g : spec.rigidRegions) regions.push_back(g.name);
   file.createGroup("rigid_regions");
@@ -110,6 +118,17 @@ BoundaryTable readCurrentBoundary(const std::filesystem::path& folder, const std
   BoundaryTable table = readBoundaryTable(file);
   requireSameIndices(file, "nodes/index", table.nodeIndex, elements.nodeIndex, "node");
   return table;
+}
+
+std::vector<std::int64_t> readCurrentSlidingNodeCounts(const std::filesystem::path& folder,
+                                                       const std::string& boundaryKey, std::size_t restrictions) {
+  const TableFile file = openCurrentTable(folder, kBoundaryFormat, boundaryKey);
+  std::vector<std::int64_t> counts = readColumn<std::int64_t>(file, "restrictions/sliding_nodes", restrictions);
+  for (const std::int64_t count : counts)
+    if (count < 0)
+      throw Error(fmt::format("{}: restrictions/sliding_nodes holds {}; run hexflesh-boundary again",
+                              file.path().string(), count));
+  return counts;
 }
 
 }  // namespace hexflesh

@@ -60,4 +60,10 @@ BoundaryTable readBoundaryTable(const TableFile& file);
 BoundaryTable readCurrentBoundary(const std::filesystem::path& folder, const std::string& boundaryKey,
                                   const VoxelModel& elements);
 
+/// `/restrictions/sliding_nodes` of `folder`/boundary.h5 (made from the inputs whose boundary key is
+/// `boundaryKey`, with `restrictions` restricting surfaces): per restricting surface, how many of the run's
+/// owned nodes slide on it. A chunk learns from every chunk's counts which surfaces hold sliding nodes.
+std::vector<std::int64_t> readCurrentSlidingNodeCounts(const std::filesystem::path& folder,
+                                                       const std::string& boundaryKey, std::size_t restrictions);
+
 }  // namespace hexflesh

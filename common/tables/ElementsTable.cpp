@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hexflesh/hdf5/GridFrameFile.h"
@@ -9,6 +10,7 @@
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/StageManifest.h"
+#include "hexflesh/voxel/TileNumbering.h"
 
 namespace hexflesh {
 namespace {
@@ -63,6 +65,15 @@ void writeVoxelModel(const std::filesystem::path& path, const VoxelModel& model,
   writeRows(file, "elements/nodes", model.elements.nodes);
   file.write("elements/owned", model.elements.owned, {elements});
   writeRows(file, "nodes/index", model.nodeIndex);
+  // What each owned tile holds, so that chunks can number their rows as the whole grid would
+  // (TileNumbering) without reading each other's tables.
+  const TileCounts counts = countOwnedTiles(model);
+  const auto extent = [](const TileBox& box) {
+    return std::vector<std::uint64_t>{std::uint64_t(box.hi[0] - box.lo[0]), std::uint64_t(box.hi[1] - box.lo[1]),
+                                      std::uint64_t(box.hi[2] - box.lo[2])};
+  };
+  file.write("tiles/elements", counts.elements, extent(counts.elementTiles));
+  file.write("tiles/nodes", counts.nodes, extent(counts.nodeTiles));
   file.close();
 }
 
@@ -241,6 +252,41 @@ VoxelModel readCurrentVoxelModel(const std::filesystem::path& folder, const std:
   VoxelModel model = readVoxelModel(file, &provenance, tables);
   requireInputs(file, provenance, voxeliseKey);
   return model;
+}
+
+TileCounts readCurrentTileCounts(const std::filesystem::path& folder, const std::string& voxeliseKey,
+                                 GridFrame& frame) {
+  const TableFile file(existingElementsFile(folder), TableFile::Mode::Read);
+  requireTableFormat(file, kElementsFormat);
+  requireInputs(file.path(), readProvenance(file), voxeliseKey);
+  frame = readGridFrame(file, "grid");
+  TileCounts counts;
+  counts.elementTiles = TileBox{boxCorner(file, "owned_lo"), boxCorner(file, "owned_hi")};
+  counts.nodeTiles = ownedNodeTiles(frame, counts.elementTiles);
+  const TileBox grid = wholeGrid(frame);
+  for (int a = 0; a < 3; ++a)
+    if (counts.elementTiles.lo[a] < grid.lo[a] || counts.elementTiles.hi[a] > grid.hi[a] || counts.elementTiles.empty())
+      throw Error(
+          fmt::format("{}: its owned box lies outside the grid's tiles; the table is damaged: run "
+                      "hexflesh-voxelise again (--force)",
+                      file.path().string()));
+  const auto readCounts = [&](const char* name, const TileBox& box) {
+    std::vector<std::uint64_t> shape;
+    std::vector<std::int32_t> values = file.read<std::int32_t>(name, &shape);
+    const std::vector<std::uint64_t> expected{std::uint64_t(box.hi[0] - box.lo[0]),
+                                              std::uint64_t(box.hi[1] - box.lo[1]),
+                                              std::uint64_t(box.hi[2] - box.lo[2])};
+    if (shape != expected || std::any_of(values.begin(), values.end(),
+                                         [](std::int32_t v) { return v < 0 || v > kTileSize * kTileSize * kTileSize; }))
+      throw Error(
+          fmt::format("{}: '{}' should hold a count in [0, 512] for each of the {} x {} x {} owned tiles; the "
+                      "table is damaged: run hexflesh-voxelise again (--force)",
+                      file.path().string(), name, expected[0], expected[1], expected[2]));
+    return values;
+  };
+  counts.elements = readCounts("tiles/elements", counts.elementTiles);
+  counts.nodes = readCounts("tiles/nodes", counts.nodeTiles);
+  return counts;
 }
 
 std::vector<std::int32_t> readCurrentElementIndex(const std::filesystem::path& folder, const std::string& voxeliseKey,

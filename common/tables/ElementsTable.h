@@ -3,6 +3,7 @@
 
 #include "hexflesh/hdf5/Provenance.h"
 #include "hexflesh/tables/ReadTable.h"
+#include "hexflesh/voxel/TileNumbering.h"
 #include "hexflesh/voxel/VoxelModel.h"
 
 namespace hexflesh {
@@ -38,6 +39,11 @@ VoxelModel readVoxelModel(const std::filesystem::path& path, Provenance* provena
 /// run hexflesh-voxelise when it is missing or was made from other inputs.
 VoxelModel readCurrentVoxelModel(const std::filesystem::path& folder, const std::string& voxeliseKey,
                                  VoxelTables tables = VoxelTables::All);
+
+/// Only the grid frame and the per-tile counts of the owned tiles (`/tiles`) of `folder`/elements.h5, with the
+/// checks of readCurrentVoxelModel: what a chunk needs of the other chunks' tables to number its rows
+/// (TileNumbering).
+TileCounts readCurrentTileCounts(const std::filesystem::path& folder, const std::string& voxeliseKey, GridFrame& frame);
 
 /// Only the grid frame and the elements' voxel grid indices (`/elements/index`, #E × 3, row e for
 /// element id e) of `folder`/elements.h5, with the checks of readCurrentVoxelModel: for a stage that

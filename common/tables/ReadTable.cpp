@@ -34,7 +34,8 @@ TableFile openCurrentTable(const std::filesystem::path& folder, const TableForma
   TableFile file(path, TableFile::Mode::Read);
   requireTableFormat(file, format);
   const Provenance provenance = readProvenance(file);
-  if (!provenance.chunk.empty())
+  // A chunk's table holds its chunk's key, which only a reader of that chunk (assemble --chunk) asks for.
+  if (!provenance.chunk.empty() && provenance.inputHash != key)
     throw Error(
         fmt::format("{}: made for chunk {} only; whole-model stages read whole-model tables (merge the "
                     "chunks first)",

@@ -5,6 +5,9 @@
 #include <xxhash.h>
 
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 #include "hexflesh/util/Error.h"
 
@@ -40,6 +43,26 @@ std::string hashFile(const std::filesystem::path& path) {
   }
   if (in.bad()) throw Error(fmt::format("{}: read error", path.string()));
   return hasher.hex();
+}
+
+std::string hashInputFile(const std::filesystem::path& path) {
+  static std::mutex mutex;
+  static std::map<std::tuple<std::string, std::uintmax_t, std::filesystem::file_time_type::rep>, std::string> known;
+  std::error_code sizeError, timeError;
+  const std::uintmax_t size = std::filesystem::file_size(path, sizeError);
+  const auto time = std::filesystem::last_write_time(path, timeError);
+  if (sizeError || timeError) return hashFile(path);  // let the read name what is wrong
+  const auto key = std::make_tuple(std::filesystem::absolute(path).lexically_normal().string(), size,
+                                   time.time_since_epoch().count());
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = known.find(key);
+    if (found != known.end()) return found->second;
+  }
+  std::string hash = hashFile(path);
+  const std::lock_guard<std::mutex> lock(mutex);
+  known.emplace(key, hash);
+  return hash;
 }
 
 }  // namespace hexflesh

@@ -29,5 +29,9 @@ class Hasher {
 
 /// Hash of a file's bytes, 32 hex digits. Throws Error naming the file if it cannot be read.
 std::string hashFile(const std::filesystem::path& path);
+/// hashFile for the inputs a cache key names (meshes, NURBS files): remembered for the process while the
+/// file's size and modification time stay the same, since the keys of N chunks each hash the same
+/// inputs. Outputs, whose checks must see a change made within a clock tick, take hashFile.
+std::string hashInputFile(const std::filesystem::path& path);
 
 }  // namespace hexflesh

@@ -130,23 +130,22 @@ void takeFibres(const FibresTable& table, std::size_t elements, AssembledModel& 
 }
 
 void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& table, const AssembleOptions& options,
-                  AssembledModel& model) {
+                  const std::vector<std::int32_t>* chunkSliding, AssembledModel& model) {
   solver::SolverModel& s = model.solver;
   const std::size_t nodes = s.nodeCount();
   s.rigidGroupNames = table.rigidRegionNames;
   model.restrictionNames = table.restrictionNames;
   model.nodeRestriction = table.nodes.restriction;
-  // The solver's sliding surfaces are the sliding restrictions that hold some node, in file order.
-  std::vector<std::int32_t> slidingIndex(table.restrictionNames.size(), -1);
-  std::vector<std::vector<std::array<double, 3>>> slidingPoints;
+  std::vector<std::int64_t> slidingCount(table.restrictionNames.size(), 0);
   for (std::size_t n = 0; n < nodes; ++n)
-    if (table.nodes.kind[n] == NodeKind::Sliding) {
-      std::int32_t& index = slidingIndex[std::size_t(table.nodes.restriction[n])];
-      if (index < 0) {
-        index = std::int32_t(slidingPoints.size());
-        slidingPoints.emplace_back();
-      }
-    }
+    if (table.nodes.kind[n] == NodeKind::Sliding) ++slidingCount[std::size_t(table.nodes.restriction[n])];
+  // A chunk's part numbers the surfaces as the whole model does, by every chunk's nodes.
+  const std::vector<std::int32_t> slidingIndex = chunkSliding ? *chunkSliding : slidingSurfaceIndices(slidingCount);
+  if (slidingIndex.size() != slidingCount.size())
+    throw Error(fmt::format("{}: {} restricting surfaces, the chunks' counts {}", (folder / "boundary.h5").string(),
+                            slidingCount.size(), slidingIndex.size()));
+  std::vector<std::vector<std::array<double, 3>>> slidingPoints(std::size_t(
+      std::count_if(slidingIndex.begin(), slidingIndex.end(), [](std::int32_t index) { return index >= 0; })));
   std::vector<std::string> slidingNames(slidingPoints.size());
   for (std::size_t r = 0; r < slidingIndex.size(); ++r)
     if (slidingIndex[r] >= 0) slidingNames[std::size_t(slidingIndex[r])] = table.restrictionNames[r];
@@ -159,6 +158,10 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
     if (table.nodes.kind[n] == NodeKind::Rigid) s.rigidGroup[n] = table.nodes.rigidRegion[n];
     if (table.nodes.kind[n] == NodeKind::Sliding) {
       const std::int32_t surface = slidingIndex[std::size_t(table.nodes.restriction[n])];
+      if (surface < 0)
+        throw Error(fmt::format("{}: node {} slides on '{}', which the chunks' boundary.h5 count no sliding node on",
+                                (folder / "boundary.h5").string(), n,
+                                table.restrictionNames[std::size_t(table.nodes.restriction[n])]));
       s.slidingSurface[n] = surface;
       s.slidingDistance[n] = table.nodes.signedDistance[n];
       slidingPoints[std::size_t(surface)].push_back(model.nodePosition[n]);
@@ -167,15 +170,23 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
   if (!table.anchorNames.empty()) s.elasticAnchorStiffness = table.nodes.anchorStiffness;
   const auto& size = s.frame.voxelSize;
   const double edge = std::min({size[0], size[1], size[2]});
-  for (std::size_t i = 0; i < slidingPoints.size(); ++i)
+  for (std::size_t i = 0; i < slidingPoints.size(); ++i) {
+    if (slidingPoints[i].empty()) {
+      // Only a chunk's part meets a surface none of its nodes slide on; it needs no field of it.
+      s.slidingSurfaces.push_back({});
+      s.slidingSurfaces.back().name = slidingNames[i];
+      continue;
+    }
     s.slidingSurfaces.push_back(readSlidingField(folder / (slidingNames[i] + ".sdf.vdb"), model.keys.boundary,
                                                  slidingNames[i], slidingPoints[i], options.slidingMargin * edge));
+  }
   // Each sliding node keeps the distance the solver's interpolated field gives at its rest position,
   // not the exact one of boundary.h5: where the field's interpolation errs (near a curved surface's
   // kinks, by up to a fifth of a millimetre on the face-scale skull) the exact value would make the
   // first step pull the node onto another level set, which tears the thin elements around it.
   std::vector<solver::SlidingFieldTable> tables;
-  for (const solver::SlidingSurfaceField& field : s.slidingSurfaces) tables.push_back(buildSlidingFieldTable(field));
+  for (const solver::SlidingSurfaceField& field : s.slidingSurfaces)
+    tables.push_back(field.brickOrigin.empty() ? solver::SlidingFieldTable{} : buildSlidingFieldTable(field));
   for (std::size_t n = 0; n < nodes; ++n)
     if (s.slidingSurface[n] >= 0) {
       const std::size_t surface = std::size_t(s.slidingSurface[n]);
@@ -184,11 +195,19 @@ void takeBoundary(const std::filesystem::path& folder, const BoundaryTable& tabl
 }
 
 void takeBindings(const ModelDescription& description, const std::filesystem::path& folder, AssembledModel& model) {
-  const Binding binding = readCurrentBinding(folder, model.keys.bind);
+  model.solver.boundSurfaces =
+      readBoundSurfaces(description, folder, model.keys.bind, model.solver.frame, model.solver.elementCount());
+}
+
+}  // namespace
+
+std::vector<solver::BoundSurface> readBoundSurfaces(const ModelDescription& description,
+                                                    const std::filesystem::path& folder, const std::string& bindKey,
+                                                    const GridFrame& frame, std::size_t elementCount) {
+  const Binding binding = readCurrentBinding(folder, bindKey);
   const std::string file = (folder / "binding.h5").string();
   const auto& f = binding.frame;
-  const auto& own = model.solver.frame;
-  if (f.origin != own.origin || f.voxelSize != own.voxelSize || f.voxels != own.voxels)
+  if (f.origin != frame.origin || f.voxelSize != frame.voxelSize || f.voxels != frame.voxels)
     throw Error(fmt::format("{}: its grid frame differs from elements.h5's; run hexflesh-bind again", file));
   std::vector<std::string> names;
   for (const BoundSurface& surface : binding.surfaces) names.push_back(surface.mesh.name);
@@ -198,7 +217,8 @@ void takeBindings(const ModelDescription& description, const std::filesystem::pa
                     "again",
                     file, fmt::format("{}", fmt::join(names, ", ")),
                     fmt::format("{}", fmt::join(description.visualSurfaces, ", "))));
-  const std::int32_t elements = std::int32_t(model.solver.elementCount());
+  const std::int32_t elements = std::int32_t(elementCount);
+  std::vector<solver::BoundSurface> surfaces;
   for (const BoundSurface& surface : binding.surfaces) {
     for (std::size_t v = 0; v < surface.element.size(); ++v)
       if (surface.element[v] < 0 || surface.element[v] >= elements)
@@ -209,12 +229,10 @@ void takeBindings(const ModelDescription& description, const std::filesystem::pa
       if (!problem.empty())
         throw Error(fmt::format("{}: surface '{}': {}; run hexflesh-bind again", file, surface.mesh.name, problem));
     }
-    model.solver.boundSurfaces.push_back(
-        {surface.mesh.name, surface.element, surface.weights, surface.mesh.triangles, surface.blend});
+    surfaces.push_back({surface.mesh.name, surface.element, surface.weights, surface.mesh.triangles, surface.blend});
   }
+  return surfaces;
 }
-
-}  // namespace
 
 void AssembleOptions::check() const {
   if (!(fibresTolerance > 0)) throw Error(fmt::format("--fibres-tolerance must be > 0 (mm), not {}", fibresTolerance));
@@ -224,24 +242,33 @@ void AssembleOptions::check() const {
     if (!std::isfinite(g)) throw Error("--gravity must be finite");
 }
 
-StageKeys currentStageKeys(const ModelDescription& description, const AssembleOptions& options) {
+StageKeys currentStageKeys(const ModelDescription& description, const AssembleOptions& options,
+                           const ChunkSpec& chunk) {
   StageKeys keys;
-  const ChunkSpec whole;
-  keys.voxelise = hashVoxeliseInputs(description, whole);
-  if (description.layers) keys.layers = hashLayersInputs(description, whole);
-  if (hasMuscles(description)) keys.fibres = hashFibresInputs(description, whole, options.fibresTolerance);
-  if (description.boundary) keys.boundary = hashBoundaryInputs(description, whole);
+  keys.voxelise = hashVoxeliseInputs(description, chunk);
+  if (description.layers) keys.layers = hashLayersInputs(description, chunk);
+  if (hasMuscles(description)) keys.fibres = hashFibresInputs(description, chunk, options.fibresTolerance);
+  if (description.boundary) keys.boundary = hashBoundaryInputs(description, chunk);
   keys.bind = hashBindInputs(description);
   return keys;
 }
 
-AssembledModel assembleModel(const ModelDescription& description, const std::filesystem::path& folder,
-                             const AssembleOptions& options, const StageKeys& keys) {
+std::vector<std::int32_t> slidingSurfaceIndices(const std::vector<std::int64_t>& slidingNodes) {
+  std::vector<std::int32_t> index(slidingNodes.size(), -1);
+  std::int32_t next = 0;
+  for (std::size_t r = 0; r < slidingNodes.size(); ++r)
+    if (slidingNodes[r] > 0) index[r] = next++;
+  return index;
+}
+
+namespace {
+
+/// assembleModel and assembleChunkModel: `chunkSliding` is null for the whole model.
+AssembledModel buildModel(const ModelDescription& description, const std::filesystem::path& folder,
+                          const AssembleOptions& options, const StageKeys& keys, VoxelModel voxels,
+                          const std::vector<std::int32_t>* chunkSliding) {
   AssembledModel model;
   model.keys = keys;
-  // The voxels' volume weights only blend the materials of a model without layers.
-  VoxelModel voxels = readCurrentVoxelModel(folder, model.keys.voxelise,
-                                            description.layers ? VoxelTables::WithoutVolumeWeights : VoxelTables::All);
   if (voxels.elements.voxel.empty())
     throw Error(fmt::format("{}: has no elements; nothing to assemble", (folder / "elements.h5").string()));
   solver::SolverModel& s = model.solver;
@@ -270,12 +297,32 @@ AssembledModel assembleModel(const ModelDescription& description, const std::fil
                model.fibresWithoutDirection);
 
   if (description.boundary)
-    takeBoundary(folder, readCurrentBoundary(folder, model.keys.boundary, voxels), options, model);
+    takeBoundary(folder, readCurrentBoundary(folder, model.keys.boundary, voxels), options, chunkSliding, model);
   else
     model.nodeRestriction.assign(nodes, -1);
+  if (chunkSliding) return model;  // the joined model is validated whole (joinModelParts)
   takeBindings(description, folder, model);
   solver::validateModel(s, (folder / "model.h5").string());
   return model;
+}
+
+}  // namespace
+
+VoxelTables assembledVoxelTables(const ModelDescription& description) {
+  // The voxels' volume weights only blend the materials of a model without layers.
+  return description.layers ? VoxelTables::WithoutVolumeWeights : VoxelTables::All;
+}
+
+AssembledModel assembleModel(const ModelDescription& description, const std::filesystem::path& folder,
+                             const AssembleOptions& options, const StageKeys& keys) {
+  return buildModel(description, folder, options, keys,
+                    readCurrentVoxelModel(folder, keys.voxelise, assembledVoxelTables(description)), nullptr);
+}
+
+AssembledModel assembleChunkModel(const ModelDescription& description, const std::filesystem::path& folder,
+                                  const AssembleOptions& options, const StageKeys& keys, const VoxelModel& voxels,
+                                  const std::vector<std::int32_t>& slidingSurfaceOfRestriction) {
+  return buildModel(description, folder, options, keys, voxels, &slidingSurfaceOfRestriction);
 }
 
 void writeAssembledModel(const std::filesystem::path& path, const AssembledModel& model, const Provenance& provenance,
@@ -283,14 +330,25 @@ void writeAssembledModel(const std::filesystem::path& path, const AssembledModel
   TableFile file(path, TableFile::Mode::Create);
   const solver::SolverModel& s = model.solver;
   solver::writeModel(file, s);
+  writeModelProvenance(file, model.keys, provenance, parametersJson);
+  writeDisplayData(file, model);
+  file.close();
+}
+
+void writeModelProvenance(TableFile& file, const StageKeys& stageKeys, const Provenance& provenance,
+                          const std::string& parametersJson) {
   writeProvenance(file, provenance);
-  const std::pair<const char*, const std::string*> keys[] = {{"voxelise_input_hash", &model.keys.voxelise},
-                                                             {"layers_input_hash", &model.keys.layers},
-                                                             {"fibres_input_hash", &model.keys.fibres},
-                                                             {"boundary_input_hash", &model.keys.boundary},
-                                                             {"bind_input_hash", &model.keys.bind}};
+  const std::pair<const char*, const std::string*> keys[] = {{"voxelise_input_hash", &stageKeys.voxelise},
+                                                             {"layers_input_hash", &stageKeys.layers},
+                                                             {"fibres_input_hash", &stageKeys.fibres},
+                                                             {"boundary_input_hash", &stageKeys.boundary},
+                                                             {"bind_input_hash", &stageKeys.bind}};
   for (const auto& [name, key] : keys) file.setAttribute("/", name, *key);
   file.setAttribute("/", "parameters", parametersJson);
+}
+
+void writeDisplayData(TableFile& file, const AssembledModel& model) {
+  const solver::SolverModel& s = model.solver;
 
   // Display data: float32 (what a viewer draws needs no more), deflated, nothing the grid indices
   // already give (node positions), muscle weights as the sparse pairs they are.
@@ -324,7 +382,6 @@ void writeAssembledModel(const std::filesystem::path& path, const AssembledModel
     file.write("display/elements/muscle_weight", model.muscleShare, {e}, compress);
     file.write("display/elements/fibre_direction", model.fibreDirection, {e, 3}, compress);
   }
-  file.close();
 }
 
 }  // namespace hexflesh

@@ -22,7 +22,22 @@ namespace hexflesh {
 /// Throws Error naming the file if it cannot be read, has no `distance` grid, was made from other inputs,
 /// is not on an axis-aligned uniform grid, or has no leaf within the bounds.
 solver::SlidingSurfaceField readSlidingField(const std::filesystem::path& path, const std::string& boundaryKey,
-                                             const std::string& name,
-                                             const std::vector<std::array<double, 3>>& points, double margin);
+                                             const std::string& name, const std::vector<std::array<double, 3>>& points,
+                                             double margin);
+
+/// The bounds of positions: lowest and highest coordinate per axis (the first point's for none).
+struct PointBounds {
+  std::array<double, 3> lo{}, hi{};
+  static PointBounds of(const std::vector<std::array<double, 3>>& points);
+};
+
+/// The field of one sliding surface of the model joined from chunks (assemble --join): the chunks' level
+/// sets (`chunkFiles`, each chunk's `<surface>.sdf.vdb`, named in messages by `labels`) merged leaf by
+/// leaf as hexflesh-merge merges them (mergeFloatGridFiles), then readSlidingField's selection with
+/// `bounds`, the union of the chunks' sliding nodes' bounds: the field one assemble of the whole grid
+/// reads.
+solver::SlidingSurfaceField mergedSlidingField(const std::vector<std::filesystem::path>& chunkFiles,
+                                               const std::vector<std::string>& labels, const std::string& boundaryKey,
+                                               const std::string& name, const PointBounds& bounds, double margin);
 
 }  // namespace hexflesh

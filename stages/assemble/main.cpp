@@ -6,21 +6,29 @@
 // the work folder, each checked against the stage key recomputed from model.yaml, and writes model.h5
 // (docs/solver.md), model.xdmf, model.inp, assemble.report.json, summary.json and summary.md beside
 // them; prints the summary (the paper's Table 2). Does nothing if the outputs are up to date.
+#include <malloc.h>
 #include <tbb/task_group.h>
 #include <CLI/CLI.hpp>
-#include <malloc.h>
 
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/assemble/AssembleModel.h"
+#include "hexflesh/assemble/JoinModelParts.h"
 #include "hexflesh/assemble/ModelInp.h"
+#include "hexflesh/assemble/ModelPart.h"
 #include "hexflesh/assemble/ModelXdmf.h"
+#include "hexflesh/inputs/BoundaryInputs.h"
+#include "hexflesh/inputs/VoxeliseInputs.h"
 #include "hexflesh/solver/SolverData.h"
+#include "hexflesh/stage/StageCache.h"
 #include "hexflesh/stage/StageOptions.h"
 #include "hexflesh/stage/StageRun.h"
 #include "hexflesh/stage/StageSummary.h"
+#include "hexflesh/tables/BoundaryTable.h"
 #include "hexflesh/util/AtomicOutput.h"
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Hash.h"
@@ -33,6 +41,7 @@ namespace {
 
 struct AssembleStageOptions : StageOptions {
   AssembleOptions assemble;
+  int join = 0;  ///< --join N: join the N chunks' model parts
 };
 
 nlohmann::json parameters(const AssembleOptions& options) {
@@ -41,46 +50,63 @@ nlohmann::json parameters(const AssembleOptions& options) {
           {"gravity_mm_per_ms2", options.gravity}};
 }
 
-int runAssemble(const AssembleStageOptions& options) {
-  if (!options.chunk.empty())
-    throw Error("--chunk: assemble builds the whole model; merge the chunks' tables first and run it without --chunk");
-  options.assemble.check();
-  StageRun run("assemble", options);
-  const ModelDescription description = loadModelDescription(options.model);
-  const nlohmann::json params = parameters(options.assemble);
-
-  const StageKeys keys = currentStageKeys(description, options.assemble);
+/// The key of model.h5: the same whether it is assembled whole or joined from chunks, since both hold
+/// the same data.
+std::string assembleKey(const StageKeys& keys, const nlohmann::json& params) {
   Hasher hasher;
   hasher.text("assemble").text(kVersion).text(params.dump());
   for (const std::string* key : {&keys.voxelise, &keys.layers, &keys.fibres, &keys.boundary, &keys.bind})
     hasher.text(*key);
-  if (run.skip(hasher.hex())) return 0;
-  const std::filesystem::path& folder = run.folder();
+  return hasher.hex();
+}
 
-  AssembledModel model = run.time("read", [&] { return assembleModel(description, folder, options.assemble, keys); });
-  model.solver.inputHash = run.key();
+/// The key of chunk K's model part: its chunk's stage keys; the other chunks' tables it reads (their
+/// tile and sliding-node counts) are made from the same inputs.
+std::string partKey(const StageKeys& chunkKeys, const nlohmann::json& params) {
+  Hasher hasher;
+  hasher.text("assemble part").text(kVersion).text(params.dump());
+  for (const std::string* key : {&chunkKeys.voxelise, &chunkKeys.layers, &chunkKeys.fibres, &chunkKeys.boundary})
+    hasher.text(*key);
+  return hasher.hex();
+}
+
+std::vector<std::string> assembledStages(const ModelDescription& description, const StageKeys& keys) {
+  std::vector<std::string> stages = {"voxelise"};
+  if (!keys.layers.empty()) stages.push_back("layers");
+  if (!keys.fibres.empty()) stages.push_back("fibres");
+  if (description.boundary) stages.push_back("boundary");
+  stages.push_back("bind");
+  stages.push_back("assemble");
+  return stages;
+}
+
+/// What a whole and a joined run do after model.h5: model.inp (beside `writeH5`, if given, on another
+/// thread), model.xdmf, the report with `fields` and the counts, the summary.
+void finishModel(StageRun& run, const ModelDescription& description, const AssembleOptions& options,
+                 const AssembledModel& model, const nlohmann::json& params, const std::function<void()>& writeH5,
+                 nlohmann::json fields) {
   const solver::TimeStepEstimate step = solver::estimateCriticalTimeStep(model.solver);
-
-  const std::filesystem::path h5 = run.output("model.h5"), inp = run.output("model.inp");
+  const std::filesystem::path inp = run.output("model.inp");
   // model.h5 (HDF5, one thread, mostly deflate) and model.inp (text, formatted in parallel blocks) go
   // to disk side by side.
   InpStatistics inpStats;
   double h5Seconds = 0, inpSeconds = 0;
   tbb::task_group writers;
-  writers.run([&] {
-    Stopwatch clock;
-    writeAssembledModel(h5, model, run.provenance(), params.dump());
-    h5Seconds = clock.seconds();
-  });
+  if (writeH5)
+    writers.run([&] {
+      Stopwatch clock;
+      writeH5();
+      h5Seconds = clock.seconds();
+    });
   {
     Stopwatch clock;
     inpStats =
-        writeModelInp(inp, model, options.assemble.gravity,
+        writeModelInp(inp, model, options.gravity,
                       fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), run.key()));
     inpSeconds = clock.seconds();
   }
   writers.wait();
-  run.recordSeconds("write_h5", h5Seconds);
+  if (writeH5) run.recordSeconds("write_h5", h5Seconds);
   run.recordSeconds("write_inp", inpSeconds);
   writeModelXdmf(run.output("model.xdmf"), "model.h5", model);
 
@@ -91,35 +117,29 @@ int runAssemble(const AssembleStageOptions& options) {
     sliding += kind == solver::NodeKindCode::Sliding;
   }
   for (const auto& surface : s.boundSurfaces) vertices += std::int64_t(surface.element.size());
-  nlohmann::json fields = {{"stage_keys",
-                            {{"voxelise", keys.voxelise},
-                             {"layers", keys.layers},
-                             {"fibres", keys.fibres},
-                             {"boundary", keys.boundary},
-                             {"bind", keys.bind}}},
-                           {"parameters", params},
-                           {"counts",
-                            {{"nodes", s.nodeCount()},
-                             {"elements", s.elementCount()},
-                             {"materials", model.materialNames.size()},
-                             {"inp_materials", inpStats.materials},
-                             {"muscles", s.muscles.size()},
-                             {"fibres", s.fibres.size()},
-                             {"fibres_without_direction", model.fibresWithoutDirection},
-                             {"rigid_nodes", rigid},
-                             {"sliding_nodes", sliding},
-                             {"sliding_surfaces", s.slidingSurfaces.size()},
-                             {"bound_surfaces", s.boundSurfaces.size()},
-                             {"bound_vertices", vertices}}},
-                           {"critical_time_step_ms", step.criticalStep},
-                           {"inp_bytes", inpStats.bytes}};
+  const StageKeys& keys = model.keys;
+  fields["stage_keys"] = {{"voxelise", keys.voxelise},
+                          {"layers", keys.layers},
+                          {"fibres", keys.fibres},
+                          {"boundary", keys.boundary},
+                          {"bind", keys.bind}};
+  fields["parameters"] = params;
+  fields["counts"] = {{"nodes", s.nodeCount()},
+                      {"elements", s.elementCount()},
+                      {"materials", model.materialNames.size()},
+                      {"inp_materials", inpStats.materials},
+                      {"muscles", s.muscles.size()},
+                      {"fibres", s.fibres.size()},
+                      {"fibres_without_direction", model.fibresWithoutDirection},
+                      {"rigid_nodes", rigid},
+                      {"sliding_nodes", sliding},
+                      {"sliding_surfaces", s.slidingSurfaces.size()},
+                      {"bound_surfaces", s.boundSurfaces.size()},
+                      {"bound_vertices", vertices}};
+  fields["critical_time_step_ms"] = step.criticalStep;
+  fields["inp_bytes"] = inpStats.bytes;
 
-  std::vector<std::string> stages = {"voxelise"};
-  if (!keys.layers.empty()) stages.push_back("layers");
-  if (!keys.fibres.empty()) stages.push_back("fibres");
-  if (description.boundary) stages.push_back("boundary");
-  stages.push_back("bind");
-  stages.push_back("assemble");
+  const std::filesystem::path& folder = run.folder();
   const ModelFigures figures{std::filesystem::absolute(folder).lexically_normal().filename().string(),
                              std::int64_t(s.nodeCount()),
                              std::int64_t(s.elementCount()),
@@ -129,7 +149,7 @@ int runAssemble(const AssembleStageOptions& options) {
   // The summary's assemble row is this run's report itself.
   std::string table;
   run.finish(std::move(fields), [&](const nlohmann::json& report) {
-    const nlohmann::json summary = summariseStages(folder, stages, figures, report);
+    const nlohmann::json summary = summariseStages(folder, assembledStages(description, keys), figures, report);
     table = summaryMarkdown(summary);
     writeTextFile(run.output("summary.json"), summary.dump(2) + "\n");
     writeTextFile(run.output("summary.md"), table);
@@ -140,7 +160,167 @@ int runAssemble(const AssembleStageOptions& options) {
       s.nodeCount(), rigid, sliding, s.elementCount(), s.fibres.size(), vertices, run.seconds(),
       peakResidentBytes() / 1e6, folder.string());
   fmt::print("{}", table);
+}
+
+int runWhole(const AssembleStageOptions& options) {
+  StageRun run("assemble", options);
+  const ModelDescription description = loadModelDescription(options.model);
+  const nlohmann::json params = parameters(options.assemble);
+  const StageKeys keys = currentStageKeys(description, options.assemble);
+  if (run.skip(assembleKey(keys, params))) return 0;
+  const std::filesystem::path& folder = run.folder();
+
+  AssembledModel model = run.time("read", [&] { return assembleModel(description, folder, options.assemble, keys); });
+  model.solver.inputHash = run.key();
+  const std::filesystem::path h5 = run.output("model.h5");
+  finishModel(
+      run, description, options.assemble, model, params,
+      [&] { writeAssembledModel(h5, model, run.provenance(), params.dump()); }, nlohmann::json::object());
   return 0;
+}
+
+/// The folder of chunk k of n in the work folder.
+std::filesystem::path chunkFolder(const AssembleStageOptions& options, int k, int n) {
+  return std::filesystem::path(options.work) / ChunkSpec{k, n}.name();
+}
+
+/// Which restricting surfaces hold sliding nodes in any of the n chunks (slidingSurfaceIndices).
+std::vector<std::int32_t> chunksSlidingSurfaces(const AssembleStageOptions& options,
+                                                const ModelDescription& description, int n) {
+  if (!description.boundary) return {};
+  std::vector<std::int64_t> total(description.boundary->restrictions.size(), 0);
+  for (int k = 0; k < n; ++k) {
+    const auto counts = readCurrentSlidingNodeCounts(chunkFolder(options, k, n),
+                                                     hashBoundaryInputs(description, ChunkSpec{k, n}), total.size());
+    for (std::size_t r = 0; r < total.size(); ++r) total[r] += counts[r];
+  }
+  return slidingSurfaceIndices(total);
+}
+
+int runPart(const AssembleStageOptions& options) {
+  StageRun run("assemble", options);
+  const ChunkSpec chunk = run.chunk();
+  const ModelDescription description = loadModelDescription(options.model);
+  const nlohmann::json params = parameters(options.assemble);
+  const StageKeys keys = currentStageKeys(description, options.assemble, chunk);
+  if (run.skip(partKey(keys, params))) return 0;
+  const std::filesystem::path& folder = run.folder();
+
+  const VoxelModel voxels = run.time(
+      "read_elements", [&] { return readCurrentVoxelModel(folder, keys.voxelise, assembledVoxelTables(description)); });
+  const TileNumbering numbering = run.time("number", [&] {
+    std::vector<TileCounts> counts;
+    GridFrame frame;
+    for (int k = 0; k < chunk.count; ++k) {
+      try {
+        counts.push_back(readCurrentTileCounts(chunkFolder(options, k, chunk.count),
+                                               hashVoxeliseInputs(description, ChunkSpec{k, chunk.count}), frame));
+      } catch (const Error& error) {
+        throw Error(fmt::format("chunk {}/{}: {} (run hexflesh-voxelise --chunk {}/{} first)", k, chunk.count,
+                                error.what(), k, chunk.count));
+      }
+    }
+    return TileNumbering(voxels.frame, counts);
+  });
+  const std::vector<std::int32_t> sliding = chunksSlidingSurfaces(options, description, chunk.count);
+  const AssembledModel model = run.time(
+      "read", [&] { return assembleChunkModel(description, folder, options.assemble, keys, voxels, sliding); });
+  const ModelPart part = run.time("extract", [&] { return extractModelPart(model, voxels, numbering); });
+  run.time("write_part", [&] {
+    writeModelPart(run.output(kModelPartFile), part, run.provenance(), params.dump());
+    return 0;
+  });
+  run.finish({{"parameters", params},
+              {"counts",
+               {{"part_elements", part.rows.solver.elementCount()},
+                {"part_nodes", part.rows.solver.nodeCount()},
+                {"part_fibres", part.rows.solver.fibres.size()},
+                {"element_runs", part.elementRuns.size()},
+                {"node_runs", part.nodeRuns.size()},
+                {"model_elements", part.modelElements},
+                {"model_nodes", part.modelNodes}}}});
+  logInfo("chunk {}: {} of the model's {} elements and {} of its {} nodes in {} + {} runs, in {:.3f} s; wrote {}",
+          options.chunk, part.rows.solver.elementCount(), part.modelElements, part.rows.solver.nodeCount(),
+          part.modelNodes, part.elementRuns.size(), part.nodeRuns.size(), run.seconds(),
+          (folder / kModelPartFile).string());
+  return 0;
+}
+
+int runJoin(const AssembleStageOptions& options) {
+  const int n = options.join;
+  if (n < 2) throw Error(fmt::format("--join must be at least 2 (the chunk count), not {}", n));
+  StageRun run("assemble", options);
+  const ModelDescription description = loadModelDescription(options.model);
+  const nlohmann::json params = parameters(options.assemble);
+  const StageKeys keys = currentStageKeys(description, options.assemble);
+  if (run.skip(assembleKey(keys, params))) return 0;
+  const std::filesystem::path& folder = run.folder();
+
+  std::vector<std::string> parts;
+  for (int k = 0; k < n; ++k) {
+    const ChunkSpec chunk{k, n};
+    const std::filesystem::path chunkDir = chunkFolder(options, k, n);
+    const StageKeys chunkKeys = currentStageKeys(description, options.assemble, chunk);
+    std::string changed;
+    if (!StageCache(chunkDir, "assemble", partKey(chunkKeys, params)).upToDate(&changed))
+      throw Error(fmt::format("chunk {}/{} ({}): {}; run hexflesh-assemble --chunk {}/{} first", k, n,
+                              chunkDir.string(), changed.empty() ? "no model part of these inputs" : changed, k, n));
+    if (description.boundary && !StageCache(chunkDir, "boundary", chunkKeys.boundary).upToDate(&changed))
+      throw Error(
+          fmt::format("chunk {}/{} ({}): no current run of hexflesh-boundary{}; run hexflesh-boundary "
+                      "--chunk {}/{} again",
+                      k, n, chunkDir.string(), changed.empty() ? "" : " (" + changed + ")", k, n));
+    parts.push_back((std::filesystem::path(chunk.name()) / kModelPartFile).string());
+  }
+
+  JoinedModelGlobals globals;
+  globals.keys = keys;
+  globals.inputHash = run.key();
+  globals.provenance = run.provenance();
+  globals.parametersJson = params.dump();
+  run.time("read_globals", [&] {
+    GridFrame frame;
+    readCurrentTileCounts(chunkFolder(options, 0, n), hashVoxeliseInputs(description, ChunkSpec{0, n}), frame);
+    globals.frame = frame;
+    const std::vector<std::int32_t> sliding = chunksSlidingSurfaces(options, description, n);
+    std::vector<std::string> names;
+    for (std::size_t r = 0; r < sliding.size(); ++r)
+      if (sliding[r] >= 0) names.push_back(description.boundary->restrictions[r].surface);
+    const std::vector<PointBounds> bounds = joinedSlidingBounds(folder, parts, names);
+    const double edge = std::min({frame.voxelSize[0], frame.voxelSize[1], frame.voxelSize[2]});
+    for (std::size_t s = 0; s < names.size(); ++s) {
+      std::vector<std::filesystem::path> files;
+      std::vector<std::string> labels;
+      for (int k = 0; k < n; ++k) {
+        files.push_back(chunkFolder(options, k, n) / (names[s] + ".sdf.vdb"));
+        labels.push_back(fmt::format("chunk {}/{} of stage boundary ({})", k, n, chunkFolder(options, k, n).string()));
+      }
+      globals.slidingSurfaces.push_back(
+          mergedSlidingField(files, labels, keys.boundary, names[s], bounds[s], options.assemble.slidingMargin * edge));
+    }
+    const TableFile first(folder / parts.front(), TableFile::Mode::Read);
+    globals.boundSurfaces =
+        readBoundSurfaces(description, folder, keys.bind, frame, std::size_t(readModelPartIndex(first).modelElements));
+    return 0;
+  });
+  const std::filesystem::path h5 = run.output("model.h5");
+  const JoinedModelCounts joined = run.time("write_h5", [&] { return writeJoinedModel(h5, folder, parts, globals); });
+  // Read back whole through the mapping: the model is checked as the solver will take it, and its
+  // exports are written from it.
+  AssembledModel model = run.time("read_back", [&] { return readJoinedModel(h5); });
+  model.keys = keys;
+  model.fibresWithoutDirection = joined.fibresWithoutDirection;
+  finishModel(run, description, options.assemble, model, params, {},
+              {{"joined", {{"chunks", n}, {"mapped_datasets", joined.mappedDatasets}, {"mappings", joined.mappings}}}});
+  return 0;
+}
+
+int runAssemble(const AssembleStageOptions& options) {
+  options.assemble.check();
+  if (options.join != 0 && !options.chunk.empty()) throw Error("--join and --chunk exclude each other");
+  if (options.join != 0) return runJoin(options);
+  if (!options.chunk.empty()) return runPart(options);
+  return runWhole(options);
 }
 
 }  // namespace
@@ -156,7 +336,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "The simulation model from the generation stages' tables (model.h5, docs/solver.md), the same model\n"
       "for ParaView (model.xdmf) and CalculiX/Abaqus (model.inp), and the Table 2 summary.\n"
-      "Reads elements.h5, materials.h5, fibres.h5, boundary.h5 (+ <surface>.sdf.vdb) and binding.h5."};
+      "Reads elements.h5, materials.h5, fibres.h5, boundary.h5 (+ <surface>.sdf.vdb) and binding.h5.\n"
+      "Chunked: --chunk K/N writes chunk K's part of the model (model.part.h5) from its own tables,\n"
+      "then --join N writes model.h5 mapping the parts, the exports and the summary."};
   options.addTo(app);
   auto& a = options.assemble;
   app.add_option("--fibres-tolerance", a.fibresTolerance, "the --tolerance hexflesh-fibres ran with, mm")
@@ -165,6 +347,9 @@ int main(int argc, char** argv) {
                  "margin around the sliding nodes within which their surface's distance field is kept, in voxel edges")
       ->capture_default_str();
   app.add_option("--gravity", a.gravity, "gravity of model.inp's step, mm/ms^2 (x y z)")->capture_default_str();
+  app.add_option("--join", options.join,
+                 "join the model parts of N chunks (each made by --chunk K/N) into model.h5, mapping their rows "
+                 "(HDF5 virtual datasets), and write its exports");
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-assemble", [&] { return hexflesh::runAssemble(options); });
 }

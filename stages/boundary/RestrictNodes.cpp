@@ -11,6 +11,7 @@
 #include "hexflesh/boundary/NodeNormals.h"
 #include "hexflesh/sampling/IntersectedVoxels.h"
 #include "hexflesh/scene/RayScene.h"
+#include "hexflesh/voxel/TileNumbering.h"
 #include "hexflesh/winding/WindingNumberTree.h"
 
 namespace hexflesh {
@@ -20,11 +21,19 @@ Eigen::Vector3d nodePosition(const GridFrame& frame, const std::array<std::int32
   return {frame.planeCoordinate(0, node[0]), frame.planeCoordinate(1, node[1]), frame.planeCoordinate(2, node[2])};
 }
 
+/// The nodes of the owned elements, and those of the owned node tiles: a chunk's model part holds the
+/// latter (assemble --chunk), whose elements around may all lie in the halo. The box holds every element
+/// around either kind, so their rows are what the unchunked run computes.
 std::vector<std::uint8_t> ownedNodes(const VoxelModel& model) {
   std::vector<std::uint8_t> owned(model.nodeIndex.size(), 0);
   for (std::size_t e = 0; e < model.elements.nodes.size(); ++e)
     if (model.elements.owned[e])
       for (const std::int32_t n : model.elements.nodes[e]) owned[std::size_t(n)] = 1;
+  const TileBox nodeTiles = ownedNodeTiles(model.frame, model.owned);
+  for (std::size_t n = 0; n < model.nodeIndex.size(); ++n) {
+    const auto& v = model.nodeIndex[n];
+    if (nodeTiles.containsTile(v[0] / kTileSize, v[1] / kTileSize, v[2] / kTileSize)) owned[n] = 1;
+  }
   return owned;
 }
 

@@ -23,6 +23,7 @@
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/StageLock.h"
+#include "hexflesh/vdb/MergeGridFiles.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
 #include "hexflesh/vdb/WriteGridFile.h"
 
@@ -114,55 +115,12 @@ auto readChunkTable(const ChunkInput& chunk, const std::string& name, Read read)
   }
 }
 
-/// Merges the chunks' versions of one float grid file: a leaf only one chunk holds is taken whole
-/// (its inactive values too), a leaf several hold gets every chunk's active values, which agree where
-/// chunks overlap because each value is a function of its voxel alone. Metadata comes from chunk 0,
-/// with `input_hash` replaced by the whole-grid key.
+/// The chunks' versions of one grid file, merged (mergeFloatGridFiles).
 openvdb::GridPtrVec mergeFloatGrids(const std::vector<ChunkInput>& chunks, const std::string& name,
                                     const std::string& key) {
-  initialiseOpenVdb();
-  std::vector<openvdb::FloatGrid::Ptr> merged;
-  for (const ChunkInput& chunk : chunks) {
-    const std::filesystem::path path = chunk.folder / name;
-    openvdb::GridPtrVecPtr grids;
-    try {
-      openvdb::io::File file(path.string());
-      file.open(/*delayLoad=*/false);  // leaves are copied and changed after the file is closed
-      grids = file.getGrids();
-      file.close();
-    } catch (const openvdb::Exception& error) {
-      throw Error(fmt::format("{}: cannot read {}: {}", chunk.label, name, error.what()));
-    }
-    if (merged.empty()) {
-      for (const auto& base : *grids) {
-        auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
-        if (!grid)
-          throw Error(fmt::format("{}: {}: grid '{}' is not a float grid", chunk.label, name, base->getName()));
-        grid->insertMeta("input_hash", openvdb::StringMetadata(key));
-        merged.push_back(grid);
-      }
-      continue;
-    }
-    if (grids->size() != merged.size())
-      throw Error(
-          fmt::format("{}: {} holds {} grids, chunk 0 holds {}", chunk.label, name, grids->size(), merged.size()));
-    for (std::size_t g = 0; g < merged.size(); ++g) {
-      auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>((*grids)[g]);
-      if (!grid || grid->getName() != merged[g]->getName())
-        throw Error(fmt::format("{}: {}: grid {} is not the float grid '{}' of chunk 0", chunk.label, name, g,
-                                merged[g]->getName()));
-      openvdb::FloatTree& target = merged[g]->tree();
-      for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
-        openvdb::FloatTree::LeafNodeType* existing = target.probeLeaf(leaf->origin());
-        if (!existing) {
-          target.addLeaf(new openvdb::FloatTree::LeafNodeType(*leaf));
-          continue;
-        }
-        for (auto value = leaf->cbeginValueOn(); value; ++value) existing->setValueOn(value.pos(), *value);
-      }
-    }
-  }
-  return openvdb::GridPtrVec(merged.begin(), merged.end());
+  std::vector<GridFileVersion> versions;
+  for (const ChunkInput& chunk : chunks) versions.push_back({chunk.folder / name, chunk.label});
+  return mergeFloatGridFiles(versions, key);
 }
 
 /// The merged elements.h5 the later stages' merges map their rows through.

@@ -839,14 +839,16 @@ TEST_F(AssembleSkinBlock, RefusesTablesOfOtherElementOrNodeRows) {
   }
 }
 
-TEST(AssembleStage, RefusesAChunkAndShowsHelp) {
+TEST(AssembleStage, RefusesAChunkWithoutItsTablesAndShowsHelp) {
   const auto work = test::scratchFolder();
   const auto run = runCommand(stageCommand("assemble", work, "--chunk 0/2"));
   EXPECT_EQ(run.exitCode, 1);
-  EXPECT_NE(run.output.find("--chunk"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("run hexflesh-voxelise"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(work / "chunk-0-of-2" / "model.part.h5"));
   const auto help = runCommand(test::executable("assemble", "hexflesh-assemble") + " --help");
   EXPECT_EQ(help.exitCode, 0);
   EXPECT_NE(help.output.find("model.inp"), std::string::npos);
+  EXPECT_NE(help.output.find("--join"), std::string::npos);
 }
 
 /// A 2 mm shell of soft tissue (a level-0 volume between a skin sphere of radius 6 and a skull sphere of

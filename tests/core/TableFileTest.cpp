@@ -90,13 +90,15 @@ TEST(TableFile, DeflatedChunksReadBackAndKeepTheirBytesForAnyThreadCount) {
   const std::vector<float> frames = file.read<float>("frames");
   ASSERT_EQ(frames.size(), 3 * frame.size());
   for (std::size_t f = 0; f < 3; ++f)
-    for (std::size_t i = 0; i < frame.size(); i += 997) ASSERT_EQ(frames[f * frame.size() + i], frame[i] + float(f + 1)) << f << " " << i;
+    for (std::size_t i = 0; i < frame.size(); i += 997)
+      ASSERT_EQ(frames[f * frame.size() + i], frame[i] + float(f + 1)) << f << " " << i;
   EXPECT_EQ(frames.back(), frame.back() + 3.0f);
 
   // HDF5's own tool sees chunks of about 256 KiB (a table) and 64 KiB (a frame, which is written while
   // the solver steps on) under its shuffle and deflate filters.
   const auto listing = scratch("chunks.txt");
-  ASSERT_EQ(std::system(("h5ls -v " + one.string() + "/table " + one.string() + "/frames > " + listing.string()).c_str()), 0);
+  ASSERT_EQ(
+      std::system(("h5ls -v " + one.string() + "/table " + one.string() + "/frames > " + listing.string()).c_str()), 0);
   const std::string text = fileBytes(listing);
   EXPECT_NE(text.find("Chunks:    {21845, 3}"), std::string::npos) << text;
   EXPECT_NE(text.find("Chunks:    {1, 5461, 3}"), std::string::npos) << text;
@@ -128,6 +130,49 @@ TEST(TableFile, ErrorsNameTheFileAndDataset) {
   }
   EXPECT_THROW(file.read<double>("missing/table"), Error);
   EXPECT_THROW(TableFile(scratch("does-not-exist.h5"), TableFile::Mode::Read), Error);
+}
+
+TEST(TableFile, VirtualRowsReadTheSourcesRowsAndCopiesCarryGroups) {
+  const auto folder = scratch("virtual");
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder / "parts");
+  // Two parts of a 5 x 2 table: rows 0, 3, 4 in the first, rows 1, 2 in the second.
+  {
+    TableFile a(folder / "parts" / "a.h5", TableFile::Mode::Create);
+    a.write("rows", std::vector<std::int32_t>{0, 1, 30, 31, 40, 41}, {3, 2}, true);
+    a.writeStrings("names/list", {"x", "y"});
+    a.setAttribute("names/list", "note", std::string("kept"));
+    a.close();
+    TableFile b(folder / "parts" / "b.h5", TableFile::Mode::Create);
+    b.write("rows", std::vector<std::int32_t>{10, 11, 20, 21}, {2, 2});
+    b.close();
+  }
+  {
+    const TableFile a(folder / "parts" / "a.h5", TableFile::Mode::Read);
+    const TableFile b(folder / "parts" / "b.h5", TableFile::Mode::Read);
+    TableFile joined(folder / "joined.h5", TableFile::Mode::Create);
+    joined.writeVirtualRows(
+        "rows", 5, a,
+        {{"parts/a.h5", "rows", 3, 0, 0, 1}, {"parts/b.h5", "rows", 2, 0, 1, 2}, {"parts/a.h5", "rows", 3, 1, 3, 2}});
+    joined.copyFrom(a, "names");
+    EXPECT_EQ(joined.datasetNames(), (std::vector<std::string>{"names/list", "rows"}));
+    joined.close();
+  }
+  // Read from another folder: the sources are found relative to the joined file.
+  const auto previous = std::filesystem::current_path();
+  std::filesystem::current_path(folder / "parts");
+  const TableFile joined(folder / "joined.h5", TableFile::Mode::Read);
+  std::vector<std::uint64_t> shape;
+  EXPECT_EQ(joined.read<std::int32_t>("rows", &shape),
+            (std::vector<std::int32_t>{0, 1, 10, 11, 20, 21, 30, 31, 40, 41}));
+  std::filesystem::current_path(previous);
+  EXPECT_EQ(shape, (std::vector<std::uint64_t>{5, 2}));
+  EXPECT_EQ(joined.readStrings("names/list"), (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(joined.stringAttribute("names/list", "note"), "kept");
+  // A mapping past the end of its source is refused before anything is created.
+  TableFile bad(folder / "bad.h5", TableFile::Mode::Create);
+  const TableFile a(folder / "parts" / "a.h5", TableFile::Mode::Read);
+  EXPECT_THROW(bad.writeVirtualRows("rows", 5, a, {{"parts/a.h5", "rows", 3, 2, 0, 2}}), Error);
 }
 
 }  // namespace

@@ -118,10 +118,10 @@ class Pipeline : public ::testing::Test {
 TEST_F(Pipeline, DryRunListsEveryStageAndChunk) {
   const CommandResult result = runCommand(run(model(), folder_ / "work", "--chunks 4 --dry-run"));
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  const std::map<std::string, int> expected = {{"voxelise_chunk", 4}, {"layers_chunk", 4},   {"fibres_chunk", 4},
-                                               {"boundary_chunk", 4}, {"merge_voxelise", 1}, {"merge_layers", 1},
-                                               {"merge_fibres", 1},   {"merge_boundary", 1}, {"bind", 1},
-                                               {"assemble", 1},       {"simulate", 1},       {"all", 1}};
+  const std::map<std::string, int> expected = {
+      {"voxelise_chunk", 4}, {"layers_chunk", 4}, {"fibres_chunk", 4}, {"boundary_chunk", 4}, {"assemble_part", 4},
+      {"merge_voxelise", 1}, {"merge_layers", 1}, {"merge_fibres", 1}, {"merge_boundary", 1}, {"bind", 1},
+      {"assemble", 1},       {"simulate", 1},     {"all", 1}};
   EXPECT_EQ(jobCounts(result.output), withReport(expected)) << result.output;
   EXPECT_FALSE(fs::exists(folder_ / "work" / "elements.h5"));
 }
@@ -257,10 +257,14 @@ TEST_F(Pipeline, FailedChunkStopsTheRunIsNamedAndResumesFromThere) {
   }
   const CommandResult dry = runCommand(run(model(), work, "--chunks 2 --dry-run"));
   ASSERT_EQ(dry.exitCode, 0) << dry.output;
-  const std::map<std::string, int> expected = {
-      {"layers_chunk", 1}, {"merge_layers", 1}, {"assemble", 1}, {"simulate", 1}, {"all", 1}};
-  EXPECT_EQ(jobCounts(dry.output), withReport(expected)) << dry.output;
-  EXPECT_EQ(dry.output.find("k=0"), std::string::npos) << dry.output;
+  // Chunk 0's layers ran in the failed run: only chunk 1's reruns. The parts follow their chunk's
+  // tables: chunk 1's reruns, chunk 0's only if the failed run stopped before it.
+  std::map<std::string, int> expected = {{"layers_chunk", 1}, {"merge_layers", 1}, {"assemble_part", 1},
+                                         {"assemble", 1},     {"simulate", 1},     {"all", 1}};
+  const std::map<std::string, int> planned = jobCounts(dry.output);
+  if (planned.count("assemble_part") && planned.at("assemble_part") == 2) expected["assemble_part"] = 2;
+  EXPECT_EQ(planned, withReport(expected)) << dry.output;
+  EXPECT_EQ(dry.output.find("output: " + (chunk0 / "materials.h5").string()), std::string::npos) << dry.output;
   const CommandResult resumed = runCommand(run(model(), work, "--chunks 2"));
   ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
 }
@@ -425,7 +429,12 @@ TEST_F(Pipeline, ADamagedChunkTableIsMadeAgainInThatChunkOnly) {
       << rerun.output;
   EXPECT_NE(rerun.output.find("rule voxelise_chunk:"), std::string::npos) << rerun.output;
   EXPECT_NE(rerun.output.find("rule merge_voxelise:"), std::string::npos) << rerun.output;
-  EXPECT_EQ(rerun.output.find("k=0"), std::string::npos) << rerun.output;
+  // Chunk 1's stages run again; of chunk 0 only its model part, which numbers its rows by every
+  // chunk's elements.h5.
+  const std::map<std::string, int> jobs = jobCounts(rerun.output);
+  for (const char* stage : {"voxelise_chunk", "layers_chunk", "fibres_chunk", "boundary_chunk"})
+    EXPECT_EQ(jobs.count(stage) ? jobs.at(stage) : 0, 1) << stage << "\n" << rerun.output;
+  EXPECT_EQ(jobs.count("assemble_part") ? jobs.at("assemble_part") : 0, 2) << rerun.output;
   EXPECT_TRUE(sameBytes(chunk / "elements.h5", first / "elements.h5"))
       << "chunk 1's elements.h5 is not the first run's";
   EXPECT_TRUE(sameBytes(work / "model.h5", first / "model.h5")) << "model.h5 is not the first run's";
