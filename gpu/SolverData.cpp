@@ -63,9 +63,6 @@ double dilatationalWaveSpeed(double mu, double kappa, double density) {
   return std::sqrt((kappa + 4.0 * mu / 3.0) / density);
 }
 
-namespace {
-
-/// Lumped (row-sum) node masses, g.
 std::vector<double> lumpedNodeMasses(const SolverModel& model, const std::vector<double>& densityFactor) {
   std::vector<double> mass(model.nodeCount(), 0.0);
   const double volume = model.frame.voxelSize[0] * model.frame.voxelSize[1] * model.frame.voxelSize[2];
@@ -76,7 +73,9 @@ std::vector<double> lumpedNodeMasses(const SolverModel& model, const std::vector
   return mass;
 }
 
-}  // namespace
+double anchoredCriticalStep(double elementStep, double largestAnchorRate) {
+  return elementStep / std::sqrt(1.0 + largestAnchorRate * elementStep * elementStep / 4.0);
+}
 
 TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::vector<double>& densityFactor) {
   const double length = characteristicLength(model.frame.voxelSize);
@@ -96,8 +95,7 @@ TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::v
   for (std::size_t n = 0; n < mass.size(); ++n)
     if (model.nodeKind[n] != NodeKindCode::Rigid)
       estimate.largestAnchorRate = std::max(estimate.largestAnchorRate, model.elasticAnchorStiffness[n] / mass[n]);
-  const double step = estimate.criticalStep;
-  estimate.criticalStep = step / std::sqrt(1.0 + estimate.largestAnchorRate * step * step / 4.0);
+  estimate.criticalStep = anchoredCriticalStep(estimate.criticalStep, estimate.largestAnchorRate);
   return estimate;
 }
 

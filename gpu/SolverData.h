@@ -31,6 +31,13 @@ struct TimeStepEstimate {
 /// ω² of M⁻¹(K + K_s) is at most (2/Δt_e)² + r (Weyl), and Δt = 2/ω stays stable.
 /// `densityFactor` (E values, or empty for none) scales each element's density (mass scaling).
 TimeStepEstimate estimateCriticalTimeStep(const SolverModel& model, const std::vector<double>& densityFactor = {});
+/// estimateCriticalTimeStep's last step, for a model estimated in parts (a model joined from chunks):
+/// the critical step of the elements' step Δt_e (the parts' smallest) and the anchors' largest k/m r
+/// (the parts' largest; 0 without anchors), Δt_e / sqrt(1 + r Δt_e²/4).
+double anchoredCriticalStep(double elementStep, double largestAnchorRate);
+/// Each node's lumped mass, g: an eighth of each element around it (density × volume, times its
+/// `densityFactor` if given), summed in element order.
+std::vector<double> lumpedNodeMasses(const SolverModel& model, const std::vector<double>& densityFactor = {});
 
 /// Density factors ≥ 1 that make every element's critical step at least timeStep / safetyFactor.
 std::vector<double> massScalingFactors(const SolverModel& model, double timeStep, double safetyFactor);
@@ -49,10 +56,11 @@ struct SolverData {
   std::vector<double> nodeMass;  ///< g
   std::vector<float> nodeInverseMass;
   std::vector<std::int32_t> nodeConstraint;
-  std::vector<float> elasticAnchorRate;  ///< N k/m of each node's elastic anchor (0: none), 1/ms²; empty without anchors
+  std::vector<float>
+      elasticAnchorRate;               ///< N k/m of each node's elastic anchor (0: none), 1/ms²; empty without anchors
   std::vector<Vec4> slidingReference;  ///< offset of the reference position in its anchor cell, target distance
   std::vector<SlidingAnchor> slidingAnchor;
-  std::vector<std::int32_t> slidingNodes;       ///< node id of each sliding record
+  std::vector<std::int32_t> slidingNodes;  ///< node id of each sliding record
   /// per sliding surface: its view with the pointers left null, and the brick table and samples
   /// that a backend copies and points the view at
   std::vector<DistanceFieldView> surfaceFrames;

@@ -8,8 +8,10 @@
 #   before: the four merges (hexflesh-merge --stage S --force) and one assemble of the whole grid from
 #           the merged tables (in a copy of the folder), as the pipeline ran them before the parts;
 #   after:  each chunk's part (hexflesh-assemble --chunk K/N --force; they run side by side, one per
-#           node on a cluster: the largest counts) and the join (hexflesh-assemble --join N --force),
-#           with merge-voxelise and bind, which the join waits for beside the parts.
+#           node on a cluster: the largest counts) and bind from the chunks' elements (--chunks N),
+#           which the join waits for beside the parts; then the join (hexflesh-assemble --join N
+#           --force). model.inp (--export-inp) is timed too; the pipeline writes it beside the
+#           simulation, off the critical path.
 # And what reading and writing the model's bytes costs at disk speed (the parts and model.h5 read with
 # cat, written with cp). Prints the medians and the join's phases.
 set -euo pipefail
@@ -36,7 +38,9 @@ rm -rf "$work"
 mkdir -p "$work"
 echo "join benchmark; $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(date -u '+%Y-%m-%d %H:%M UTC')"
 
-"$build_dir/bench/pipeline/bench_write_scene" --scene face --output "$work/face" > /dev/null
+"$build_dir/bench/pipeline/bench_write_scene" --scene face --output "$work/face" > /dev/null 2>&1
+# The pipeline wants a scenario beside model.yaml, though only model.h5 is asked for here.
+echo '{"duration": 1.0, "frameInterval": 1.0, "damping": 0.5, "gravity": [0, 0, -9.81e-3]}' > "$work/face/gravity.json"
 model="$work/face/model.yaml"
 run="$work/run"
 "$source_dir/pipelines/hexflesh" run "$model" --work "$run" --stages "$stages" --chunks "$chunks" --cores 2 \
@@ -46,13 +50,13 @@ ms() { local start=$(date +%s%N); "$@" > /dev/null 2>&1 || { echo "failed: $*" >
 median() { tr ' ' '\n' | sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 args=(--model "$model" --threads "$threads")
 whole="$work/whole"
-before=(); after=(); parts_max=(); join=(); merges=(); assemble=(); voxelise_bind=()
+before=(); after=(); parts_max=(); join=(); merges=(); assemble=(); chunk_bind=(); inp=()
 for r in $(seq "$runs"); do
   # before
   m=0
   for stage in voxelise layers fibres boundary; do
     t=$(ms "$stages/merge/hexflesh-merge" --model "$model" --work "$run" --chunks "$chunks" --stage "$stage" --force)
-    m=$((m + t)); [ "$stage" = voxelise ] && mv_ms=$t
+    m=$((m + t))
   done
   b=$(ms "$stages/bind/hexflesh-bind" "${args[@]}" --work "$run" --force)
   rm -rf "$whole"; mkdir -p "$whole"
@@ -68,10 +72,11 @@ for r in $(seq "$runs"); do
     t=$(ms "$stages/assemble/hexflesh-assemble" "${args[@]}" --work "$run" --chunk "$k/$chunks" --force)
     [ "$t" -gt "$pm" ] && pm=$t
   done
+  cb=$(ms "$stages/bind/hexflesh-bind" "${args[@]}" --work "$run" --chunks "$chunks" --force)
   j=$(ms "$stages/assemble/hexflesh-assemble" "${args[@]}" --work "$run" --join "$chunks" --force)
-  vb=$((mv_ms + b))
-  parts_max+=("$pm"); join+=("$j"); voxelise_bind+=("$vb")
-  after+=($(( (pm > vb ? pm : vb) + j )))
+  i=$(ms "$stages/assemble/hexflesh-assemble" "${args[@]}" --work "$run" --export-inp --force)
+  parts_max+=("$pm"); join+=("$j"); chunk_bind+=("$cb"); inp+=("$i")
+  after+=($(( (pm > cb ? pm : cb) + j )))
 done
 bytes=$(cat "$run"/chunk-*/model.part.h5 "$run/model.h5" | wc -c)
 read_ms=$(ms bash -c "cat '$run'/chunk-*/model.part.h5 '$run/model.h5' > /dev/null")
@@ -87,11 +92,14 @@ echo "| before: 4 merges (sum) | $(echo "${merges[*]}" | median) | ${merges[*]} 
 echo "| before: assemble of the whole grid | $(echo "${assemble[*]}" | median) | ${assemble[*]} |"
 echo "| **before: merges + bind + assemble, serial** | **$(echo "${before[*]}" | median)** | ${before[*]} |"
 echo "| after: largest chunk part (side by side) | $(echo "${parts_max[*]}" | median) | ${parts_max[*]} |"
-echo "| after: merge-voxelise + bind (beside the parts) | $(echo "${voxelise_bind[*]}" | median) | ${voxelise_bind[*]} |"
+echo "| after: bind from the chunks (beside the parts) | $(echo "${chunk_bind[*]}" | median) | ${chunk_bind[*]} |"
 echo "| after: join | $(echo "${join[*]}" | median) | ${join[*]} |"
-echo "| **after: max(part, merge-voxelise + bind) + join** | **$(echo "${after[*]}" | median)** | ${after[*]} |"
+echo "| **after: max(part, bind) + join** | **$(echo "${after[*]}" | median)** | ${after[*]} |"
+echo "| off the path: model.inp from model.h5 | $(echo "${inp[*]}" | median) | ${inp[*]} |"
 echo "| reading the parts and model.h5 ($((bytes / 1000000)) MB, warm cache) | $read_ms | |"
 echo "| writing them (cat > file, sync) | $write_ms | |"
 echo
 echo "The join's phases (assemble.report.json, last run):"
 python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print(", ".join(f"{k} {v:.3f} s" for k, v in r["seconds"].items())); print("mappings:", r["joined"])' "$run/assemble.report.json"
+echo "The largest part's phases:"
+python3 -c 'import json,sys; r=max((json.load(open(p)) for p in sys.argv[1:]), key=lambda r: r["seconds"]["total"]); print(", ".join(f"{k} {v:.3f} s" for k, v in r["seconds"].items()))' "$run"/chunk-*/assemble.report.json

@@ -229,14 +229,15 @@ print("Per chunked stage, one-thread cost = fixed + rate x elements, fitted thro
 print("8 chunks' mean: " + "; ".join(f"{s} {a:.2f} s + {b * 1e6:.2f} s/M elements, {am:.0f} MB + {bm * 1e6:.0f} MB/M"
                                   for s, (a, b, am, bm) in fits.items()))
 print(f"Each chunk's model part: {part_rate.intercept:.2f} s + {part_rate.slope * 1e6:.2f} s/M elements (fitted over the 8 parts).")
-print("The join (assemble --join) and merge-voxelise and bind run once; their measured times are scaled by the")
-print("element ratio (the join's mapping grows with the runs, its read-back and model.inp with the elements).")
+print("The join (assemble --join) and bind run once; their measured times are scaled by the element ratio")
+print("(an upper bound: the join maps runs and merges the sliding surface's level set, bind reads the chunks'")
+print("element indices).")
 print("Join phases measured: " + ", ".join(f"{k} {v:.2f} s" for k, v in join_phases.items()))
 print("The critical path follows the DAG: a chunk's stages are one group job; then side by side each chunk's")
-print("model part, and merge-voxelise followed by bind; then the join. The layers, fibres and boundary merges")
-print("are off it (they make the merged tables beside model.h5). Every job level adds Slurm's job start: the")
-print(f"local cluster's median queue wait ({statistics.median(waits):.0f} s) plus Snakemake's start in the job (about 2 s).\n")
-print("| nodes | chunks | elements per chunk | voxelise chunk s | layers + fibres + boundary chunk s | model part s | merge-voxelise + bind s | join s | Slurm starts s | projected wall | chunk peak MB |")
+print("model part and bind (from the chunks' elements); then the join. The merges and model.inp are off it")
+print("(they make the merged tables and the CalculiX deck beside the simulation). Every job level adds Slurm's")
+print(f"job start: the local cluster's median queue wait ({statistics.median(waits):.0f} s) plus Snakemake's start in the job (about 2 s).\n")
+print("| nodes | chunks | elements per chunk | voxelise chunk s | layers + fibres + boundary chunk s | model part s | bind s | join s | Slurm starts s | projected wall | chunk peak MB |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for nodes in (16, 64):
     e = target / nodes
@@ -245,11 +246,10 @@ for nodes in (16, 64):
     # One chunk per node; a node runs its chunk's layers, fibres and boundary jobs one after another.
     later = cost["layers"] + cost["fibres"] + cost["boundary"]
     part = part_rate.intercept + part_rate.slope * e
-    voxelise_then_bind = scale * (serial["merge-voxelise"][0] + serial["bind"][0])
+    bind = scale * serial["bind"][0]
     join = scale * serial["assemble"][0]
-    branch_part, branch_bind = part + start_s, voxelise_then_bind + 2 * start_s
-    starts = 2 * start_s + (start_s if branch_part >= branch_bind else 2 * start_s)
-    wall = cost["voxelise"] + later + max(branch_part, branch_bind) + join + 2 * start_s
-    print(f"| {nodes} | {nodes} | {e:,.0f} | {cost['voxelise']:.1f} | {later:.1f} | {part:.1f} | {voxelise_then_bind:.1f} | "
+    starts = 3 * start_s
+    wall = cost["voxelise"] + later + max(part, bind) + join + starts
+    print(f"| {nodes} | {nodes} | {e:,.0f} | {cost['voxelise']:.1f} | {later:.1f} | {part:.1f} | {bind:.1f} | "
           f"{join:.1f} | {starts:.0f} | {wall:.0f} s ({wall / 60:.1f} min) | {memory:.0f} |")
 PY

@@ -108,13 +108,22 @@ std::int64_t TileNumbering::firstNode(std::int32_t ti, std::int32_t tj, std::int
 }
 
 std::vector<std::int32_t> TileNumbering::elementIds(const VoxelModel& model) const {
-  const std::size_t count = model.elements.voxel.size();
+  std::vector<std::int32_t> index;
+  index.reserve(model.elements.voxel.size() * 3);
+  for (const std::int32_t row : model.elements.voxel)
+    for (const std::int32_t v : model.voxels.index[std::size_t(row)]) index.push_back(v);
+  return elementIds(index, model.owned);
+}
+
+std::vector<std::int32_t> TileNumbering::elementIds(const std::vector<std::int32_t>& index,
+                                                    const TileBox& owned) const {
+  const std::size_t count = index.size() / 3;
   std::vector<std::int32_t> ids(count, -1);
   std::int64_t next = 0;
   std::size_t tile = std::size_t(-1);
   for (std::size_t e = 0; e < count; ++e) {
-    if (!model.elements.owned[e]) continue;
-    const auto t = tileOf(model.voxels.index[std::size_t(model.elements.voxel[e])]);
+    const std::array<std::int32_t, 3> t = tileOf({index[3 * e], index[3 * e + 1], index[3 * e + 2]});
+    if (!owned.containsTile(t[0], t[1], t[2])) continue;
     const std::size_t here = linearTile(tiles_, t[0], t[1], t[2]);
     if (here != tile) {
       tile = here;

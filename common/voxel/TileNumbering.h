@@ -45,6 +45,9 @@ class TileNumbering {
 
   /// The global id of each element of `model` in its owned tiles, −1 for the others.
   std::vector<std::int32_t> elementIds(const VoxelModel& model) const;
+  /// The same for a run's element grid indices alone (`index`: #E × 3, flat, in tile order) and its
+  /// owned tiles.
+  std::vector<std::int32_t> elementIds(const std::vector<std::int32_t>& index, const TileBox& owned) const;
   /// The global id of each node of `model` in the node tiles from model.owned.lo to model.owned.hi
   /// (inclusive) per axis, which hold every corner of the owned elements and whose nodes the run's box
   /// holds completely; −1 for the others. Throws Error where the run holds another number of nodes in

@@ -2,10 +2,12 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "hexflesh/hdf5/TableFile.h"
+#include "hexflesh/solver/SolverData.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh {
@@ -96,6 +98,13 @@ ModelPart extractModelPart(const AssembledModel& chunk, const VoxelModel& voxels
     ++part.elementRuns[std::size_t(runOfElement[e])].musclePairs;
   }
   p.fibresWithoutDirection = std::int64_t(p.musclePairs.size() - s.fibres.size());
+  const double length = solver::characteristicLength(c.frame.voxelSize);
+  part.elementStep = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < s.mu.size(); ++e)
+    part.elementStep =
+        std::min(part.elementStep, length / solver::dilatationalWaveSpeed(s.mu[e], s.kappa[e], s.density[e]));
+  const std::vector<double> mass =
+      c.elasticAnchorStiffness.empty() ? std::vector<double>{} : solver::lumpedNodeMasses(c);
 
   // Nodes of the owned node tiles.
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -123,6 +132,10 @@ ModelPart extractModelPart(const AssembledModel& chunk, const VoxelModel& voxels
       }
     }
     p.nodeRestriction.push_back(chunk.nodeRestriction[n]);
+    part.rigidNodes += s.nodeKind.back() == solver::NodeKindCode::Rigid;
+    part.slidingNodes += s.nodeKind.back() == solver::NodeKindCode::Sliding;
+    if (!mass.empty() && s.nodeKind.back() != solver::NodeKindCode::Rigid)
+      part.largestAnchorRate = std::max(part.largestAnchorRate, c.elasticAnchorStiffness[n] / mass[n]);
     if (!c.elasticAnchorStiffness.empty() && c.elasticAnchorStiffness[n] > 0) {
       part.anchorNode.push_back(nodeId[n]);
       part.anchorStiffness.push_back(c.elasticAnchorStiffness[n]);
@@ -153,6 +166,10 @@ void writeModelPart(const std::filesystem::path& path, const ModelPart& part, co
   file.setAttribute("part", "model_elements", part.modelElements);
   file.setAttribute("part", "model_nodes", part.modelNodes);
   file.setAttribute("part", "fibres_without_direction", part.rows.fibresWithoutDirection);
+  file.setAttribute("part", "rigid_nodes", part.rigidNodes);
+  file.setAttribute("part", "sliding_nodes", part.slidingNodes);
+  file.setAttribute("part", "element_step_ms", part.elementStep);
+  file.setAttribute("part", "largest_anchor_rate", part.largestAnchorRate);
   file.close();
 }
 
@@ -193,6 +210,14 @@ ModelPartIndex readModelPartIndex(const TableFile& file) {
   index.modelElements = file.intAttribute("part", "model_elements").at(0);
   index.modelNodes = file.intAttribute("part", "model_nodes").at(0);
   index.fibresWithoutDirection = file.intAttribute("part", "fibres_without_direction").at(0);
+  index.rigidNodes = file.intAttribute("part", "rigid_nodes").at(0);
+  index.slidingNodes = file.intAttribute("part", "sliding_nodes").at(0);
+  index.elementStep = file.doubleAttribute("part", "element_step_ms").at(0);
+  index.largestAnchorRate = file.doubleAttribute("part", "largest_anchor_rate").at(0);
+  if (!(index.elementStep > 0) || !(index.largestAnchorRate >= 0))
+    throw Error(
+        fmt::format("{}: part attributes element_step_ms {} and largest_anchor_rate {} are not a step and a rate",
+                    source, index.elementStep, index.largestAnchorRate));
   return index;
 }
 

@@ -37,6 +37,11 @@ struct ModelPart {
   /// per sliding surface, the bounds (lo, hi) of the part's nodes that slide on it; NaN where none does
   std::vector<std::array<double, 6>> slidingBounds;
   std::int64_t modelElements = 0, modelNodes = 0;  ///< the joined model's counts
+  std::int64_t rigidNodes = 0, slidingNodes = 0;   ///< of the part's nodes
+  /// The part's share of solver::estimateCriticalTimeStep: the smallest L_e / c_e of its elements, ms,
+  /// and the largest k/m of its anchored nodes that are not rigid, 1/ms² (masses from the chunk's
+  /// elements, which hold every element around them).
+  double elementStep = 0, largestAnchorRate = 0;
 };
 
 /// Takes the part of `chunk` (assembleChunkModel of the chunk's tables and `voxels`) that the chunk owns,
@@ -56,7 +61,8 @@ struct ModelPartIndex {
   std::vector<PartRun> elementRuns, nodeRuns;
   std::vector<std::array<double, 6>> slidingBounds;
   std::int64_t modelElements = 0, modelNodes = 0, partElements = 0, partNodes = 0;
-  std::int64_t fibresWithoutDirection = 0;
+  std::int64_t fibresWithoutDirection = 0, rigidNodes = 0, slidingNodes = 0;
+  double elementStep = 0, largestAnchorRate = 0;
 };
 /// Reads the part index of an open model.part.h5; throws Error naming the file and the dataset when it
 /// is not one or its runs do not add up.

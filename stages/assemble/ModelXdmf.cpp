@@ -77,16 +77,15 @@ std::string columnAttribute(const std::string& h5, const std::string& name, cons
 /// an XDMF function of the columns of /nodes/ijk. The indices are declared Float 8 (HDF5 converts the
 /// stored int32 as it reads): ParaView's XDMF Reader evaluates a function in its operand's type, and
 /// in integers 0.5 · ijk would be truncated.
-std::string nodePositions(const std::string& h5, const solver::SolverModel& s) {
-  const std::uint64_t n = s.nodeCount();
+std::string nodePositions(const std::string& h5, const GridFrame& frame, std::uint64_t n) {
   const Dataset ijk{"/nodes/ijk", fmt::format("{} 3", n), "Float", 8};
   std::string items;
   for (int axis = 0; axis < 3; ++axis) {
-    const double origin = s.frame.origin[axis];
+    const double origin = frame.origin[axis];
     items += fmt::format(
         "        <DataItem ItemType=\"Function\" Function=\"$0 * {} {} {}\" Dimensions=\"{}\">\n{}        "
         "</DataItem>\n",
-        plainDecimal(s.frame.voxelSize[axis]), origin < 0 ? '-' : '+', plainDecimal(std::abs(origin)), n,
+        plainDecimal(frame.voxelSize[axis]), origin < 0 ? '-' : '+', plainDecimal(std::abs(origin)), n,
         columnItem(h5, ijk, n, std::uint64_t(axis), "          "));
   }
   return "      <Geometry GeometryType=\"X_Y_Z\">\n" + items + "      </Geometry>\n";
@@ -96,7 +95,13 @@ std::string nodePositions(const std::string& h5, const solver::SolverModel& s) {
 
 void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name, const AssembledModel& model) {
   const solver::SolverModel& s = model.solver;
-  const std::uint64_t e = s.elementCount(), n = s.nodeCount(), m = model.materialNames.size(), u = s.muscles.size();
+  writeModelXdmf(path, h5Name,
+                 XdmfModel{s.frame, s.elementCount(), s.nodeCount(), s.muscles.size(), model.materialNames,
+                           model.layerNames, model.layerMaterial});
+}
+
+void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name, const XdmfModel& model) {
+  const std::uint64_t e = model.elements, n = model.nodes, m = model.materialNames.size(), u = model.muscles;
   const std::string h5 = escaped(h5Name);
   const auto rows = [](std::uint64_t r) { return fmt::format("{}", r); };
   const auto table = [](std::uint64_t r, std::uint64_t c) { return fmt::format("{} {}", r, c); };
@@ -107,7 +112,7 @@ void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name
   xml += fmt::format("      <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"{}\">\n", e);
   xml += dataItem(h5, {"/elements/nodes", table(e, 8), "Int", 4}, "        ");
   xml += "      </Topology>\n";
-  xml += nodePositions(h5, s);
+  xml += nodePositions(h5, model.frame, n);
 
   xml += attribute(h5, "mu", "Scalar", "Cell", {"/elements/mu", rows(e), "Float", 8});
   xml += attribute(h5, "kappa", "Scalar", "Cell", {"/elements/kappa", rows(e), "Float", 8});

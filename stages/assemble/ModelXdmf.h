@@ -14,4 +14,14 @@ namespace hexflesh {
 /// selected by hyperslabs, so nothing is stored twice. Throws Error naming the file if it cannot be written.
 void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name, const AssembledModel& model);
 
+/// What model.xdmf says of a model: its grid frame, sizes and names, not its rows (a model joined from
+/// chunks has them in its parts).
+struct XdmfModel {
+  GridFrame frame;
+  std::uint64_t elements = 0, nodes = 0, muscles = 0;
+  std::vector<std::string> materialNames, layerNames;
+  std::vector<std::int32_t> layerMaterial;
+};
+void writeModelXdmf(const std::filesystem::path& path, const std::string& h5Name, const XdmfModel& model);
+
 }  // namespace hexflesh

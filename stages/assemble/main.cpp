@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "hexflesh/Version.h"
@@ -41,7 +42,8 @@ namespace {
 
 struct AssembleStageOptions : StageOptions {
   AssembleOptions assemble;
-  int join = 0;  ///< --join N: join the N chunks' model parts
+  int join = 0;            ///< --join N: join the N chunks' model parts
+  bool exportInp = false;  ///< --export-inp: model.inp from model.h5
 };
 
 nlohmann::json parameters(const AssembleOptions& options) {
@@ -80,72 +82,66 @@ std::vector<std::string> assembledStages(const ModelDescription& description, co
   return stages;
 }
 
-/// What a whole and a joined run do after model.h5: model.inp (beside `writeH5`, if given, on another
-/// thread), model.xdmf, the report with `fields` and the counts, the summary.
-void finishModel(StageRun& run, const ModelDescription& description, const AssembleOptions& options,
-                 const AssembledModel& model, const nlohmann::json& params, const std::function<void()>& writeH5,
-                 nlohmann::json fields) {
-  const solver::TimeStepEstimate step = solver::estimateCriticalTimeStep(model.solver);
-  const std::filesystem::path inp = run.output("model.inp");
-  // model.h5 (HDF5, one thread, mostly deflate) and model.inp (text, formatted in parallel blocks) go
-  // to disk side by side.
-  InpStatistics inpStats;
-  double h5Seconds = 0, inpSeconds = 0;
-  tbb::task_group writers;
-  if (writeH5)
-    writers.run([&] {
-      Stopwatch clock;
-      writeH5();
-      h5Seconds = clock.seconds();
-    });
-  {
-    Stopwatch clock;
-    inpStats =
-        writeModelInp(inp, model, options.gravity,
-                      fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), run.key()));
-    inpSeconds = clock.seconds();
-  }
-  writers.wait();
-  if (writeH5) run.recordSeconds("write_h5", h5Seconds);
-  run.recordSeconds("write_inp", inpSeconds);
-  writeModelXdmf(run.output("model.xdmf"), "model.h5", model);
+/// What the report and the summary say of a model.
+struct ModelCounts {
+  GridFrame frame;
+  std::int64_t nodes = 0, elements = 0, materials = 0, muscles = 0, fibres = 0, fibresWithoutDirection = 0;
+  std::int64_t rigidNodes = 0, slidingNodes = 0, slidingSurfaces = 0, boundSurfaces = 0, boundVertices = 0;
+  double criticalStep = 0;  ///< ms, solver::estimateCriticalTimeStep
+};
 
+ModelCounts countsOf(const AssembledModel& model) {
   const solver::SolverModel& s = model.solver;
-  std::int64_t rigid = 0, sliding = 0, vertices = 0;
+  ModelCounts counts;
+  counts.frame = s.frame;
+  counts.nodes = std::int64_t(s.nodeCount());
+  counts.elements = std::int64_t(s.elementCount());
+  counts.materials = std::int64_t(model.materialNames.size());
+  counts.muscles = std::int64_t(s.muscles.size());
+  counts.fibres = std::int64_t(s.fibres.size());
+  counts.fibresWithoutDirection = model.fibresWithoutDirection;
   for (const auto kind : s.nodeKind) {
-    rigid += kind == solver::NodeKindCode::Rigid;
-    sliding += kind == solver::NodeKindCode::Sliding;
+    counts.rigidNodes += kind == solver::NodeKindCode::Rigid;
+    counts.slidingNodes += kind == solver::NodeKindCode::Sliding;
   }
-  for (const auto& surface : s.boundSurfaces) vertices += std::int64_t(surface.element.size());
-  const StageKeys& keys = model.keys;
+  counts.slidingSurfaces = std::int64_t(s.slidingSurfaces.size());
+  counts.boundSurfaces = std::int64_t(s.boundSurfaces.size());
+  for (const auto& surface : s.boundSurfaces) counts.boundVertices += std::int64_t(surface.element.size());
+  counts.criticalStep = solver::estimateCriticalTimeStep(s).criticalStep;
+  return counts;
+}
+
+/// Ends a whole or a joined run: the report with `fields`, the stage keys, the parameters and the
+/// counts, and the summary (Table 2).
+void finishModel(StageRun& run, const ModelDescription& description, const StageKeys& keys,
+                 const nlohmann::json& params, const ModelCounts& counts, nlohmann::json fields) {
   fields["stage_keys"] = {{"voxelise", keys.voxelise},
                           {"layers", keys.layers},
                           {"fibres", keys.fibres},
                           {"boundary", keys.boundary},
                           {"bind", keys.bind}};
   fields["parameters"] = params;
-  fields["counts"] = {{"nodes", s.nodeCount()},
-                      {"elements", s.elementCount()},
-                      {"materials", model.materialNames.size()},
-                      {"inp_materials", inpStats.materials},
-                      {"muscles", s.muscles.size()},
-                      {"fibres", s.fibres.size()},
-                      {"fibres_without_direction", model.fibresWithoutDirection},
-                      {"rigid_nodes", rigid},
-                      {"sliding_nodes", sliding},
-                      {"sliding_surfaces", s.slidingSurfaces.size()},
-                      {"bound_surfaces", s.boundSurfaces.size()},
-                      {"bound_vertices", vertices}};
-  fields["critical_time_step_ms"] = step.criticalStep;
-  fields["inp_bytes"] = inpStats.bytes;
+  nlohmann::json& c = fields["counts"];
+  c["nodes"] = counts.nodes;
+  c["elements"] = counts.elements;
+  c["materials"] = counts.materials;
+  c["muscles"] = counts.muscles;
+  c["fibres"] = counts.fibres;
+  c["fibres_without_direction"] = counts.fibresWithoutDirection;
+  c["rigid_nodes"] = counts.rigidNodes;
+  c["sliding_nodes"] = counts.slidingNodes;
+  c["sliding_surfaces"] = counts.slidingSurfaces;
+  c["bound_surfaces"] = counts.boundSurfaces;
+  c["bound_vertices"] = counts.boundVertices;
+  fields["critical_time_step_ms"] = counts.criticalStep;
 
   const std::filesystem::path& folder = run.folder();
   const ModelFigures figures{std::filesystem::absolute(folder).lexically_normal().filename().string(),
-                             std::int64_t(s.nodeCount()),
-                             std::int64_t(s.elementCount()),
-                             s.frame.voxelSize,
-                             s.frame.samplesPerAxis,
-                             step.criticalStep};
+                             counts.nodes,
+                             counts.elements,
+                             counts.frame.voxelSize,
+                             counts.frame.samplesPerAxis,
+                             counts.criticalStep};
   // The summary's assemble row is this run's report itself.
   std::string table;
   run.finish(std::move(fields), [&](const nlohmann::json& report) {
@@ -157,9 +153,14 @@ void finishModel(StageRun& run, const ModelDescription& description, const Assem
   logInfo(
       "{} nodes ({} rigid, {} sliding), {} elements, {} fibres, {} bound vertices in {:.3f} s; peak memory {:.0f} MB; "
       "wrote {}",
-      s.nodeCount(), rigid, sliding, s.elementCount(), s.fibres.size(), vertices, run.seconds(),
-      peakResidentBytes() / 1e6, folder.string());
+      counts.nodes, counts.rigidNodes, counts.slidingNodes, counts.elements, counts.fibres, counts.boundVertices,
+      run.seconds(), peakResidentBytes() / 1e6, folder.string());
   fmt::print("{}", table);
+}
+
+/// model.inp's heading: the model description and model.h5's key.
+std::string inpHeading(const ModelDescription& description, const std::string& modelKey) {
+  return fmt::format("hexflesh model {}, input hash {}", description.file.filename().string(), modelKey);
 }
 
 int runWhole(const AssembleStageOptions& options) {
@@ -172,10 +173,28 @@ int runWhole(const AssembleStageOptions& options) {
 
   AssembledModel model = run.time("read", [&] { return assembleModel(description, folder, options.assemble, keys); });
   model.solver.inputHash = run.key();
-  const std::filesystem::path h5 = run.output("model.h5");
-  finishModel(
-      run, description, options.assemble, model, params,
-      [&] { writeAssembledModel(h5, model, run.provenance(), params.dump()); }, nlohmann::json::object());
+  const std::filesystem::path h5 = run.output("model.h5"), inp = run.output("model.inp");
+  // model.h5 (HDF5, one thread, mostly deflate) and model.inp (text, formatted in parallel blocks) go
+  // to disk side by side.
+  InpStatistics inpStats;
+  double h5Seconds = 0, inpSeconds = 0;
+  tbb::task_group writers;
+  writers.run([&] {
+    Stopwatch clock;
+    writeAssembledModel(h5, model, run.provenance(), params.dump());
+    h5Seconds = clock.seconds();
+  });
+  {
+    Stopwatch clock;
+    inpStats = writeModelInp(inp, model, options.assemble.gravity, inpHeading(description, run.key()));
+    inpSeconds = clock.seconds();
+  }
+  writers.wait();
+  run.recordSeconds("write_h5", h5Seconds);
+  run.recordSeconds("write_inp", inpSeconds);
+  writeModelXdmf(run.output("model.xdmf"), "model.h5", model);
+  finishModel(run, description, keys, params, countsOf(model),
+              {{"counts", {{"inp_materials", inpStats.materials}}}, {"inp_bytes", inpStats.bytes}});
   return 0;
 }
 
@@ -278,10 +297,14 @@ int runJoin(const AssembleStageOptions& options) {
   globals.inputHash = run.key();
   globals.provenance = run.provenance();
   globals.parametersJson = params.dump();
+  std::vector<ModelPartIndex> indices;
+  XdmfModel xdmf;
   run.time("read_globals", [&] {
     GridFrame frame;
     readCurrentTileCounts(chunkFolder(options, 0, n), hashVoxeliseInputs(description, ChunkSpec{0, n}), frame);
     globals.frame = frame;
+    for (const std::string& part : parts)
+      indices.push_back(readModelPartIndex(TableFile(folder / part, TableFile::Mode::Read)));
     const std::vector<std::int32_t> sliding = chunksSlidingSurfaces(options, description, n);
     std::vector<std::string> names;
     for (std::size_t r = 0; r < sliding.size(); ++r)
@@ -298,26 +321,79 @@ int runJoin(const AssembleStageOptions& options) {
       globals.slidingSurfaces.push_back(
           mergedSlidingField(files, labels, keys.boundary, names[s], bounds[s], options.assemble.slidingMargin * edge));
     }
-    const TableFile first(folder / parts.front(), TableFile::Mode::Read);
     globals.boundSurfaces =
-        readBoundSurfaces(description, folder, keys.bind, frame, std::size_t(readModelPartIndex(first).modelElements));
+        readBoundSurfaces(description, folder, keys.bind, frame, std::size_t(indices.front().modelElements));
+    const TableFile first(folder / parts.front(), TableFile::Mode::Read);
+    xdmf.frame = frame;
+    xdmf.elements = std::uint64_t(indices.front().modelElements);
+    xdmf.nodes = std::uint64_t(indices.front().modelNodes);
+    xdmf.materialNames = first.readStrings("display/materials/names");
+    xdmf.layerNames = first.readStrings("display/layers/names");
+    xdmf.layerMaterial = first.read<std::int32_t>("display/layers/material");
+    xdmf.muscles = first.exists("muscles/names") ? first.readStrings("muscles/names").size() : 0;
     return 0;
   });
-  const std::filesystem::path h5 = run.output("model.h5");
-  const JoinedModelCounts joined = run.time("write_h5", [&] { return writeJoinedModel(h5, folder, parts, globals); });
-  // Read back whole through the mapping: the model is checked as the solver will take it, and its
-  // exports are written from it.
-  AssembledModel model = run.time("read_back", [&] { return readJoinedModel(h5); });
-  model.keys = keys;
-  model.fibresWithoutDirection = joined.fibresWithoutDirection;
-  finishModel(run, description, options.assemble, model, params, {},
+  const JoinedModelCounts joined =
+      run.time("write_h5", [&] { return writeJoinedModel(run.output("model.h5"), folder, parts, globals); });
+  writeModelXdmf(run.output("model.xdmf"), "model.h5", xdmf);
+
+  // The model's figures from the parts' own: no row is read again.
+  ModelCounts counts;
+  counts.frame = globals.frame;
+  counts.nodes = joined.nodes;
+  counts.elements = joined.elements;
+  counts.materials = std::int64_t(xdmf.materialNames.size());
+  counts.muscles = std::int64_t(xdmf.muscles);
+  counts.fibres = joined.fibres;
+  counts.fibresWithoutDirection = joined.fibresWithoutDirection;
+  double elementStep = std::numeric_limits<double>::infinity(), anchorRate = 0;
+  for (const ModelPartIndex& index : indices) {
+    counts.rigidNodes += index.rigidNodes;
+    counts.slidingNodes += index.slidingNodes;
+    elementStep = std::min(elementStep, index.elementStep);
+    anchorRate = std::max(anchorRate, index.largestAnchorRate);
+  }
+  counts.slidingSurfaces = std::int64_t(globals.slidingSurfaces.size());
+  counts.boundSurfaces = std::int64_t(globals.boundSurfaces.size());
+  for (const auto& surface : globals.boundSurfaces) counts.boundVertices += std::int64_t(surface.element.size());
+  counts.criticalStep = solver::anchoredCriticalStep(elementStep, anchorRate);
+  if (counts.fibresWithoutDirection > 0)
+    logWarning(
+        "{} (element, muscle) pairs of the chunks' fibres.h5 have no fibre direction (source 2); they stay passive",
+        counts.fibresWithoutDirection);
+  finishModel(run, description, keys, params, counts,
               {{"joined", {{"chunks", n}, {"mapped_datasets", joined.mappedDatasets}, {"mappings", joined.mappings}}}});
+  return 0;
+}
+
+/// model.inp from the work folder's model.h5, for a model joined from chunks: the deck reads every
+/// row, so the pipeline writes it beside the simulation rather than before it (the whole assemble
+/// writes it itself).
+int runExportInp(const AssembleStageOptions& options) {
+  StageRun run("export-inp", options);
+  const ModelDescription description = loadModelDescription(options.model);
+  const std::filesystem::path modelPath = std::filesystem::path(options.work) / "model.h5";
+  if (!std::filesystem::exists(modelPath))
+    throw Error(fmt::format("{}: missing; run hexflesh-assemble (--join N) first", modelPath.string()));
+  const std::string modelKey = TableFile(modelPath, TableFile::Mode::Read).stringAttribute("/", "inputHash");
+  Hasher hasher;
+  hasher.text("export-inp").text(kVersion).text(modelKey).text(nlohmann::json(options.assemble.gravity).dump());
+  if (run.skip(hasher.hex())) return 0;
+  const AssembledModel model = run.time("read", [&] { return readJoinedModel(modelPath); });
+  const InpStatistics stats = run.time("write_inp", [&] {
+    return writeModelInp(run.output("model.inp"), model, options.assemble.gravity, inpHeading(description, modelKey));
+  });
+  run.finish({{"counts", {{"inp_materials", stats.materials}}}, {"inp_bytes", stats.bytes}});
+  logInfo("model.inp: {} nodes, {} elements, {} materials, {} bytes in {:.3f} s", model.solver.nodeCount(),
+          model.solver.elementCount(), stats.materials, stats.bytes, run.seconds());
   return 0;
 }
 
 int runAssemble(const AssembleStageOptions& options) {
   options.assemble.check();
-  if (options.join != 0 && !options.chunk.empty()) throw Error("--join and --chunk exclude each other");
+  if (int(options.join != 0) + int(!options.chunk.empty()) + int(options.exportInp) > 1)
+    throw Error("--join, --chunk and --export-inp exclude each other");
+  if (options.exportInp) return runExportInp(options);
   if (options.join != 0) return runJoin(options);
   if (!options.chunk.empty()) return runPart(options);
   return runWhole(options);
@@ -338,7 +414,8 @@ int main(int argc, char** argv) {
       "for ParaView (model.xdmf) and CalculiX/Abaqus (model.inp), and the Table 2 summary.\n"
       "Reads elements.h5, materials.h5, fibres.h5, boundary.h5 (+ <surface>.sdf.vdb) and binding.h5.\n"
       "Chunked: --chunk K/N writes chunk K's part of the model (model.part.h5) from its own tables,\n"
-      "then --join N writes model.h5 mapping the parts, the exports and the summary."};
+      "then --join N writes model.h5 mapping the parts, model.xdmf and the summary, and\n"
+      "--export-inp writes model.inp from model.h5."};
   options.addTo(app);
   auto& a = options.assemble;
   app.add_option("--fibres-tolerance", a.fibresTolerance, "the --tolerance hexflesh-fibres ran with, mm")
@@ -349,7 +426,9 @@ int main(int argc, char** argv) {
   app.add_option("--gravity", a.gravity, "gravity of model.inp's step, mm/ms^2 (x y z)")->capture_default_str();
   app.add_option("--join", options.join,
                  "join the model parts of N chunks (each made by --chunk K/N) into model.h5, mapping their rows "
-                 "(HDF5 virtual datasets), and write its exports");
+                 "(HDF5 virtual datasets), model.xdmf and the summary");
+  app.add_flag("--export-inp", options.exportInp,
+               "write model.inp from the work folder's model.h5 (after --join; a whole run writes it itself)");
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-assemble", [&] { return hexflesh::runAssemble(options); });
 }

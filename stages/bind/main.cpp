@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -26,16 +27,52 @@
 #include "hexflesh/util/Error.h"
 #include "hexflesh/util/Log.h"
 #include "hexflesh/util/RunMain.h"
+#include "hexflesh/voxel/TileNumbering.h"
 
 namespace hexflesh {
 namespace {
 
-int runBind(const StageOptions& options) {
+struct BindStageOptions : StageOptions {
+  int chunks = 0;  ///< --chunks N: the elements from the N chunks' elements.h5
+};
+
+/// The whole model's element grid indices (#E × 3, flat, in element order) from the chunks' elements.h5,
+/// each row placed by its global id (TileNumbering), as the voxelise merge would order them.
+std::vector<std::int32_t> chunksElementIndex(const ModelDescription& description, const std::filesystem::path& work,
+                                             int chunks, GridFrame& frame) {
+  std::vector<TileCounts> counts;
+  std::vector<std::vector<std::int32_t>> indices;
+  for (int k = 0; k < chunks; ++k) {
+    const ChunkSpec chunk{k, chunks};
+    const std::filesystem::path folder = work / chunk.name();
+    try {
+      const std::string key = hashVoxeliseInputs(description, chunk);
+      counts.push_back(readCurrentTileCounts(folder, key, frame));
+      indices.push_back(readCurrentElementIndex(folder, key, frame));
+    } catch (const Error& error) {
+      throw Error(fmt::format("chunk {}/{}: {} (run hexflesh-voxelise --chunk {}/{} first)", k, chunks, error.what(), k,
+                              chunks));
+    }
+  }
+  const TileNumbering numbering(frame, counts);
+  std::vector<std::int32_t> whole(std::size_t(numbering.elementCount()) * 3, 0);
+  for (int k = 0; k < chunks; ++k) {
+    const std::vector<std::int32_t> ids =
+        numbering.elementIds(indices[std::size_t(k)], counts[std::size_t(k)].elementTiles);
+    for (std::size_t e = 0; e < ids.size(); ++e)
+      if (ids[e] >= 0) std::copy_n(&indices[std::size_t(k)][3 * e], 3, &whole[3 * std::size_t(ids[e])]);
+  }
+  return whole;
+}
+
+int runBind(const BindStageOptions& options) {
   if (!options.chunk.empty())
     throw Error(
-        fmt::format("--chunk {}: hexflesh-bind binds to the whole model; merge the chunks first and run it "
-                    "without --chunk",
+        fmt::format("--chunk {}: hexflesh-bind binds to the whole model; give --chunks N to read the chunks' "
+                    "elements, or merge them first",
                     options.chunk));
+  if (options.chunks < 0 || options.chunks == 1)
+    throw Error(fmt::format("--chunks must be at least 2 (the chunk count), not {}", options.chunks));
   StageRun run("bind", options);
   const ModelDescription description = loadModelDescription(options.model);
   if (run.skip(hashBindInputs(description))) return 0;
@@ -50,8 +87,10 @@ int runBind(const StageOptions& options) {
   tbb::parallel_invoke(
       [&] {
         Stopwatch readClock;
+        // Chunked, the chunks' own tables give the elements: bind need not wait for the voxelise merge.
         const std::vector<std::int32_t> index =
-            readCurrentElementIndex(folder, hashVoxeliseInputs(description, ChunkSpec{}), frame);
+            options.chunks > 1 ? chunksElementIndex(description, folder, options.chunks, frame)
+                               : readCurrentElementIndex(folder, hashVoxeliseInputs(description, ChunkSpec{}), frame);
         readSeconds = readClock.seconds();
         Stopwatch indexClock;
         nearest.emplace(frame, index);
@@ -108,12 +147,14 @@ int runBind(const StageOptions& options) {
 }  // namespace hexflesh
 
 int main(int argc, char** argv) {
-  hexflesh::StageOptions options;
+  hexflesh::BindStageOptions options;
   CLI::App app{
       "Binds the vertices of the visual surfaces to the hex mesh (paper section 4.5, equation 6).\n"
-      "Reads elements.h5 of hexflesh-voxelise; writes binding.h5 and bind.report.json.\n"
-      "Works on the whole model: --chunk is refused (merge the chunks first)."};
+      "Reads elements.h5 of hexflesh-voxelise (with --chunks N, the N chunks' own); writes binding.h5\n"
+      "and bind.report.json. Works on the whole model: --chunk is refused."};
   options.addTo(app);
+  app.add_option("--chunks", options.chunks,
+                 "read the elements from the N chunks' elements.h5 (chunk-K-of-N/) rather than the merged one");
   CLI11_PARSE(app, argc, argv);
   return hexflesh::runMain("hexflesh-bind", [&] { return hexflesh::runBind(options); });
 }

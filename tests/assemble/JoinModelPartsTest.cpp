@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "Scratch.h"
@@ -27,7 +28,8 @@ void runOrFail(const std::string& command) {
 }
 
 /// The skin block's stages run whole in `whole_` and in four chunks in `chunked_` (each chunk's four
-/// generation stages, the voxelise merge that bind reads, bind, each chunk's part, the join).
+/// generation stages, bind from the chunks' elements, each chunk's part, the join, model.inp). No table
+/// is merged.
 class JoinSkinBlock : public ::testing::Test {
  protected:
   static constexpr int kChunks = 4;
@@ -45,10 +47,10 @@ class JoinSkinBlock : public ::testing::Test {
     for (int k = 0; k < kChunks; ++k)
       for (const char* stage : {"voxelise", "layers", "fibres", "boundary"})
         runOrFail(stageCommand(stage, work, chunkOption(k)));
-    runOrFail(stageCommand("merge", work, "--chunks 4 --stage voxelise"));
-    runOrFail(stageCommand("bind", work));
+    runOrFail(stageCommand("bind", work, "--chunks 4"));
     for (int k = 0; k < kChunks; ++k) runOrFail(stageCommand("assemble", work, chunkOption(k)));
     runOrFail(stageCommand("assemble", work, "--join 4"));
+    runOrFail(stageCommand("assemble", work, "--export-inp"));
   }
   static std::string chunkOption(int k) { return "--chunk " + std::to_string(k) + "/" + std::to_string(kChunks); }
   static void TearDownTestSuite() { fs::remove_all(root_); }
@@ -62,6 +64,11 @@ TEST_F(JoinSkinBlock, JoinedModelHoldsTheWholeGridsDataAndExportsByteForByte) {
   const auto listing = [](const fs::path& file) { return runCommand("h5ls -r " + file.string()).output; };
   EXPECT_EQ(listing(whole_ / "model.h5"), listing(chunked_ / "model.h5"));
   EXPECT_EQ(test::readText(whole_ / "model.inp"), test::readText(chunked_ / "model.inp"));
+  // Bound to the chunks' elements, the surfaces are bound as to the whole grid's.
+  const auto bindingDiff =
+      runCommand("h5diff " + (whole_ / "binding.h5").string() + " " + (chunked_ / "binding.h5").string());
+  EXPECT_EQ(bindingDiff.exitCode, 0) << bindingDiff.output;
+  EXPECT_FALSE(fs::exists(chunked_ / "elements.h5")) << "nothing was to be merged";
   EXPECT_EQ(test::readText(whole_ / "model.xdmf"), test::readText(chunked_ / "model.xdmf"));
   const solver::SolverModel whole = solver::readModel(whole_ / "model.h5");
   const solver::SolverModel joined = solver::readModel(chunked_ / "model.h5");
@@ -71,6 +78,15 @@ TEST_F(JoinSkinBlock, JoinedModelHoldsTheWholeGridsDataAndExportsByteForByte) {
   ASSERT_EQ(joined.slidingSurfaces.size(), 1u);
   EXPECT_EQ(joined.slidingSurfaces[0].brickOrigin, whole.slidingSurfaces[0].brickOrigin);
   EXPECT_EQ(joined.slidingSurfaces[0].values, whole.slidingSurfaces[0].values);
+  // The join's figures come from the parts' own; they are the whole assemble's.
+  const auto report = [](const fs::path& folder) {
+    return nlohmann::json::parse(test::readText(folder / "assemble.report.json"));
+  };
+  const nlohmann::json wholeReport = report(whole_), joinedReport = report(chunked_);
+  for (const char* count : {"nodes", "elements", "materials", "muscles", "fibres", "fibres_without_direction",
+                            "rigid_nodes", "sliding_nodes", "sliding_surfaces", "bound_surfaces", "bound_vertices"})
+    EXPECT_EQ(joinedReport["counts"][count], wholeReport["counts"][count]) << count;
+  EXPECT_EQ(joinedReport["critical_time_step_ms"], wholeReport["critical_time_step_ms"]);
 }
 
 TEST_F(JoinSkinBlock, RowDatasetsAreMappedFromThePartsNotCopied) {

@@ -294,6 +294,9 @@ TEST(BindStage, BadInputsAreClearErrorsAndWriteNothing) {
   expectError(model, "", "elements.h5: missing; run hexflesh-voxelise");
   // Chunks: bind needs the whole model.
   expectError(model, "--chunk 0/2", "--chunk 0/2: hexflesh-bind binds to the whole model");
+  expectError(model, "--chunks 1", "--chunks must be at least 2");
+  expectError(model, "--chunks 3", "chunk 0/3: ");
+  expectError(model, "--chunks 3", "(run hexflesh-voxelise --chunk 0/3 first)");
   // elements.h5 made from other inputs (a grid of 1 mm voxels).
   const auto coarse = folder / "coarse";
   std::filesystem::create_directories(coarse);

@@ -118,10 +118,13 @@ class Pipeline : public ::testing::Test {
 TEST_F(Pipeline, DryRunListsEveryStageAndChunk) {
   const CommandResult result = runCommand(run(model(), folder_ / "work", "--chunks 4 --dry-run"));
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  const std::map<std::string, int> expected = {
-      {"voxelise_chunk", 4}, {"layers_chunk", 4}, {"fibres_chunk", 4}, {"boundary_chunk", 4}, {"assemble_part", 4},
-      {"merge_voxelise", 1}, {"merge_layers", 1}, {"merge_fibres", 1}, {"merge_boundary", 1}, {"bind", 1},
-      {"assemble", 1},       {"simulate", 1},     {"all", 1}};
+  const std::map<std::string, int> expected = {{"voxelise_chunk", 4}, {"layers_chunk", 4},
+                                               {"fibres_chunk", 4},   {"boundary_chunk", 4},
+                                               {"assemble_part", 4},  {"merge_voxelise", 1},
+                                               {"merge_layers", 1},   {"merge_fibres", 1},
+                                               {"merge_boundary", 1}, {"bind", 1},
+                                               {"assemble", 1},       {"export_inp", 1},
+                                               {"simulate", 1},       {"all", 1}};
   EXPECT_EQ(jobCounts(result.output), withReport(expected)) << result.output;
   EXPECT_FALSE(fs::exists(folder_ / "work" / "elements.h5"));
 }
@@ -260,7 +263,8 @@ TEST_F(Pipeline, FailedChunkStopsTheRunIsNamedAndResumesFromThere) {
   // Chunk 0's layers ran in the failed run: only chunk 1's reruns. The parts follow their chunk's
   // tables: chunk 1's reruns, chunk 0's only if the failed run stopped before it.
   std::map<std::string, int> expected = {{"layers_chunk", 1}, {"merge_layers", 1}, {"assemble_part", 1},
-                                         {"assemble", 1},     {"simulate", 1},     {"all", 1}};
+                                         {"assemble", 1},     {"export_inp", 1},   {"simulate", 1},
+                                         {"all", 1}};
   const std::map<std::string, int> planned = jobCounts(dry.output);
   if (planned.count("assemble_part") && planned.at("assemble_part") == 2) expected["assemble_part"] = 2;
   EXPECT_EQ(planned, withReport(expected)) << dry.output;

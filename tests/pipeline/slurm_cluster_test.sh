@@ -39,10 +39,10 @@ logs="$scratch/slurm/.snakemake/slurm-logs"
 jobs=$(ls "$logs" | wc -l)
 echo "local unchunked: ${local_ms} ms; Slurm, 4 chunks: ${slurm_ms} ms in ${jobs} batch jobs"
 # A chunk's four stages run as one group job (pipelines/Snakefile, group "chunk"): 4 of them, then
-# 4 model parts, 4 merges, bind, the join (assemble), simulate and, where hexflesh-report is built,
-# the report.
+# 4 model parts, 4 merges, bind, the join (assemble), model.inp, simulate and, where hexflesh-report
+# is built, the report.
 groups=$(ls "$logs" | grep -c '^GROUP-' || true)
-expected=$((4 + 4 + 4 + 3 + $(ls "$logs" | grep -c '^report-' || true)))
+expected=$((4 + 4 + 4 + 4 + $(ls "$logs" | grep -c '^report-' || true)))
 [ "$groups" -eq 4 ] && [ "$jobs" -eq "$expected" ] ||
   { echo "expected $expected Slurm jobs of which 4 group jobs of a chunk's stages, saw $jobs: $(ls "$logs" | tr '\n' ' ')"; exit 1; }
 for table in elements.h5 materials.h5 fibres.h5 boundary.h5 binding.h5 model.h5; do
