@@ -71,6 +71,9 @@ bool cudaDeviceAvailable(std::string* name = nullptr);
 std::unique_ptr<Backend> makeBackend(BackendKind kind, const SolverData& data);
 
 std::unique_ptr<Backend> makeCpuBackend(const SolverData& data);
+/// The threads the CPU backend steps on: the arena's concurrency, or a lower tbb::global_control limit
+/// (hexflesh-bench-simulate --threads).
+std::size_t cpuBackendThreads();
 #if defined(HEXFLESH_WITH_CUDA)
 std::unique_ptr<Backend> makeCudaBackend(const SolverData& data);
 bool cudaBackendDeviceAvailable(std::string* name);

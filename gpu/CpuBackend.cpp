@@ -45,10 +45,7 @@ class CpuBackend final : public Backend {
   DeviceMemory deviceMemory() const override { return {}; }
 
   std::string description() const override {
-    // A tbb::global_control limit (hexflesh-bench-simulate --threads) is below the arena's concurrency.
-    const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    const auto threads =
-        std::min<std::size_t>(limit, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+    const std::size_t threads = cpuBackendThreads();
     return simd_ == SimdPath::Scalar ? fmt::format("cpu (TBB, {} threads)", threads)
                                      : fmt::format("cpu (TBB, {} threads, {})", threads, simdPathName(simd_));
   }
@@ -120,6 +117,11 @@ class CpuBackend final : public Backend {
 };
 
 }  // namespace
+
+std::size_t cpuBackendThreads() {
+  const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return std::min<std::size_t>(limit, static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+}
 
 std::unique_ptr<Backend> makeCpuBackend(const SolverData& data) { return std::make_unique<CpuBackend>(data); }
 

@@ -15,7 +15,6 @@
 #include <fmt/core.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -170,12 +169,6 @@ double measureHostCopyBandwidth() {
   }
   std::sort(rates.begin(), rates.end());
   return rates[rates.size() / 2];
-}
-
-/// The TBB backend's threads: the arena's, or fewer under a tbb::global_control limit (--threads).
-std::size_t cpuThreads() {
-  const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-  return std::min<std::size_t>(limit, std::size_t(tbb::this_task_arena::max_concurrency()));
 }
 
 /// Device-to-device copy bandwidth in GB/s (bytes read + written), median of 20 copies of 1 GiB.
@@ -333,7 +326,7 @@ int main(int argc, char** argv) {
     if (haveGpu) fmt::print("device-to-device copy: {:.0f} GB/s (read + write, median of 20 x 1 GiB)\n", copyBandwidth);
     if (cpuRuns)
       fmt::print("host copy on {} threads: {:.1f} GB/s (read + write, STREAM-like, median of 10 x 512 MiB)\n",
-                 cpuThreads(), hostCopyBandwidth);
+                 cpuBackendThreads(), hostCopyBandwidth);
 
     std::vector<std::string> lines;
     if (!scenarioFile.empty() && modelFile.empty())
