@@ -109,15 +109,15 @@ void placeRuns(const std::vector<PartFile>& parts, bool nodes, std::int64_t coun
 
 }  // namespace
 
-std::vector<PointBounds> joinedSlidingBounds(const std::filesystem::path& folder, const std::vector<std::string>& parts,
+std::vector<PointBounds> joinedSlidingBounds(const std::vector<ModelPartIndex>& parts,
+                                             const std::vector<std::string>& partNames,
                                              const std::vector<std::string>& surfaceNames) {
   std::vector<PointBounds> bounds(surfaceNames.size());
   std::vector<bool> seen(surfaceNames.size(), false);
-  for (const std::string& name : parts) {
-    const TableFile file(folder / name, TableFile::Mode::Read);
-    const ModelPartIndex index = readModelPartIndex(file);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const ModelPartIndex& index = parts[p];
     if (index.slidingBounds.size() != surfaceNames.size())
-      throw Error(fmt::format("{}: bounds of {} sliding surfaces, the model has {}", file.path().string(),
+      throw Error(fmt::format("{}: bounds of {} sliding surfaces, the model has {}", partNames[p],
                               index.slidingBounds.size(), surfaceNames.size()));
     for (std::size_t s = 0; s < surfaceNames.size(); ++s) {
       const auto& b = index.slidingBounds[s];

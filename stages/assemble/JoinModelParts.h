@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hexflesh/assemble/AssembleModel.h"
+#include "hexflesh/assemble/ModelPart.h"
 #include "hexflesh/assemble/ReadSlidingField.h"
 
 namespace hexflesh {
@@ -38,9 +39,10 @@ struct JoinedModelCounts {
 JoinedModelCounts writeJoinedModel(const std::filesystem::path& path, const std::filesystem::path& folder,
                                    const std::vector<std::string>& parts, const JoinedModelGlobals& globals);
 
-/// Reads every part's sliding bounds (ModelPartIndex) and returns, per sliding surface, the union of
-/// the parts' bounds of its nodes. Throws Error if no part's nodes slide on a surface.
-std::vector<PointBounds> joinedSlidingBounds(const std::filesystem::path& folder, const std::vector<std::string>& parts,
+/// Per sliding surface, the union of the parts' bounds of its nodes (`parts`: the parts' indices, named
+/// by `partNames` in messages). Throws Error if no part's nodes slide on a surface.
+std::vector<PointBounds> joinedSlidingBounds(const std::vector<ModelPartIndex>& parts,
+                                             const std::vector<std::string>& partNames,
                                              const std::vector<std::string>& surfaceNames);
 
 /// The joined model read back through its mapping (solver::readModel, which validates it) with the

@@ -309,7 +309,7 @@ int runJoin(const AssembleStageOptions& options) {
     std::vector<std::string> names;
     for (std::size_t r = 0; r < sliding.size(); ++r)
       if (sliding[r] >= 0) names.push_back(description.boundary->restrictions[r].surface);
-    const std::vector<PointBounds> bounds = joinedSlidingBounds(folder, parts, names);
+    const std::vector<PointBounds> bounds = joinedSlidingBounds(indices, parts, names);
     const double edge = std::min({frame.voxelSize[0], frame.voxelSize[1], frame.voxelSize[2]});
     for (std::size_t s = 0; s < names.size(); ++s) {
       std::vector<std::filesystem::path> files;
