@@ -23,10 +23,14 @@ double slidingBandWidth(const GridFrame& frame);
 /// surface, over the voxels whose centres lie within `bandWidth` of the nodes of `box`. Inactive
 /// voxels read +bandWidth.
 ///
-/// Work goes per OpenVDB leaf (8³ voxels): a leaf whose centre lies farther from the surface than
-/// the band plus its half-diagonal is skipped, and each voxel's query is bounded by the leaf
-/// centre's distance plus its offset from it. Each value depends on its voxel index alone, so any
-/// thread count, and any chunk where its box reaches, gives the same value.
+/// A voxel's closest surface point lies on a triangle whose prism holds the voxel's centre: the
+/// slab of the band about the triangle's plane, inside its edges pushed out by the band times
+/// SurfaceProximity::closestPointSpread (a few hundredths of the band on a smooth surface). So each
+/// triangle is scan-converted into the voxels of its prism and each voxel takes the smallest
+/// distance, by (distance, triangle), of the triangles that reach it: closestPoint's answer, at
+/// about two triangle distances a voxel rather than a BVH query. Work goes per OpenVDB leaf
+/// (8³ voxels) over the triangles whose prisms meet it, so each value depends on its voxel index
+/// alone: any thread count, and any chunk where its box reaches, gives the same value.
 /// @param[in] surface    the sliding surface
 /// @param[in] frame      the grid frame (origin and voxel size)
 /// @param[in] box        the tiles of this run

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 #include <fmt/core.h>
 #include <openvdb/math/Proximity.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,17 @@ void throwOnEmbreeError(void*, RTCError code, const char* message) {
 Eigen::Vector3d normalisedOrZero(const Eigen::Vector3d& v) {
   const double length = v.norm();
   return length > 0 ? Eigen::Vector3d(v / length) : Eigen::Vector3d::Zero();
+}
+
+openvdb::Vec3d vdb(const Eigen::Vector3d& p) { return openvdb::Vec3d(p.x(), p.y(), p.z()); }
+
+/// The point of triangle t closest to `query`, and its barycentric weights.
+openvdb::Vec3d closestPointOfTriangle(const SurfaceMesh& mesh, std::size_t t, const Eigen::Vector3d& query,
+                                      openvdb::Vec3d& uvw) {
+  const auto& corners = mesh.triangles[t];
+  return openvdb::math::closestPointOnTriangleToPoint(vdb(mesh.vertices[std::size_t(corners[0])]),
+                                                      vdb(mesh.vertices[std::size_t(corners[1])]),
+                                                      vdb(mesh.vertices[std::size_t(corners[2])]), vdb(query), uvw);
 }
 
 }  // namespace
@@ -72,7 +84,10 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
     }
   }
   for (auto& n : impl_->vertexNormal) n = normalisedOrZero(n);
-  std::sort(edges.begin(), edges.end());
+  // A corner is open when an edge at it does not join exactly two triangles or a triangle at it is
+  // degenerate: no bound on where a point's closest point can lie holds there but the distance.
+  std::vector<char> openCorner(mesh.vertices.size(), 0);
+  tbb::parallel_sort(edges.begin(), edges.end());  // the pairs are distinct: one order for any threads
   for (std::size_t first = 0; first < edges.size();) {
     std::size_t end = first;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -80,8 +95,10 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
       sum += impl_->faceNormal[edges[end].second / 3];
     const Eigen::Vector3d normal = normalisedOrZero(sum);
     for (std::size_t e = first; e < end; ++e) impl_->edgeNormal[edges[e].second] = normal;
+    if (end - first != 2) openCorner[edges[first].first >> 32] = openCorner[edges[first].first & 0xffffffffu] = 1;
     first = end;
   }
+  computeSpread(openCorner);
 
   // No "threads=N": Embree (built on TBB) would then cap the parallelism of the whole process.
   impl_->device = rtcNewDevice(nullptr);
@@ -104,6 +121,32 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
 }
 
 SurfaceProximity::~SurfaceProximity() = default;
+
+void SurfaceProximity::computeSpread(std::vector<char>& openCorner) {
+  const std::size_t triangles = mesh_.triangles.size();
+  std::vector<std::uint32_t> firstFace(mesh_.vertices.size() + 1, 0), faces(3 * triangles);
+  for (std::size_t t = 0; t < triangles; ++t)
+    for (const std::int32_t v : mesh_.triangles[t]) {
+      ++firstFace[std::size_t(v) + 1];
+      if (impl_->faceNormal[t].isZero()) openCorner[std::size_t(v)] = 1;
+    }
+  for (std::size_t v = 0; v < mesh_.vertices.size(); ++v) firstFace[v + 1] += firstFace[v];
+  std::vector<std::uint32_t> fill(firstFace.begin(), firstFace.end() - 1);
+  for (std::size_t t = 0; t < triangles; ++t)
+    for (const std::int32_t v : mesh_.triangles[t]) faces[fill[std::size_t(v)]++] = std::uint32_t(t);
+  spread_.assign(triangles, 1.0);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    double smallestCosine = 1;
+    bool open = false;
+    for (const std::int32_t v : mesh_.triangles[t]) {
+      open |= openCorner[std::size_t(v)] != 0;
+      for (std::uint32_t f = firstFace[std::size_t(v)]; f < firstFace[std::size_t(v) + 1]; ++f)
+        smallestCosine = std::min(smallestCosine, impl_->faceNormal[t].dot(impl_->faceNormal[faces[f]]));
+    }
+    // The normals' rounding is far below the margin (1e-9) that keeps the sine an upper bound.
+    if (!open && smallestCosine > 0) spread_[t] = std::min(1.0, std::sqrt(1 - smallestCosine * smallestCosine) + 1e-9);
+  }
+}
 
 namespace {
 
@@ -132,7 +175,6 @@ struct ClosestQuery {
   double padding;
   double bestSquared;
   std::uint32_t triangle = std::numeric_limits<std::uint32_t>::max();
-  openvdb::Vec3d point, uvw;
 };
 
 bool testClosest(RTCPointQueryFunctionArguments* args) {
@@ -142,16 +184,11 @@ bool testClosest(RTCPointQueryFunctionArguments* args) {
   // The distance to the triangle's plane bounds the distance to the triangle from below.
   const double plane = (q->query - v[std::size_t(t[0])]).dot((*q->faceNormal)[args->primID]);
   if (plane * plane > q->bestSquared) return false;
-  const auto vdb = [](const Eigen::Vector3d& p) { return openvdb::Vec3d(p.x(), p.y(), p.z()); };
   openvdb::Vec3d uvw;
-  const openvdb::Vec3d point = openvdb::math::closestPointOnTriangleToPoint(
-      vdb(v[std::size_t(t[0])]), vdb(v[std::size_t(t[1])]), vdb(v[std::size_t(t[2])]), vdb(q->query), uvw);
-  const double squared = (point - vdb(q->query)).lengthSqr();
+  const double squared = (closestPointOfTriangle(*q->mesh, args->primID, q->query, uvw) - vdb(q->query)).lengthSqr();
   if (squared > q->bestSquared || (squared == q->bestSquared && args->primID > q->triangle)) return false;
   q->bestSquared = squared;
   q->triangle = args->primID;
-  q->point = point;
-  q->uvw = uvw;
   const float radius = float(std::sqrt(squared) + q->padding);
   if (radius >= args->query->radius) return false;
   args->query->radius = radius;
@@ -160,14 +197,39 @@ bool testClosest(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
-double SurfaceProximity::triangleDistance(const Eigen::Vector3d& query, std::int32_t triangle) const {
-  const auto& t = mesh_.triangles[std::size_t(triangle)];
-  const auto vdb = [](const Eigen::Vector3d& p) { return openvdb::Vec3d(p.x(), p.y(), p.z()); };
+double SurfaceProximity::triangleSquaredDistance(const Eigen::Vector3d& query, std::int32_t triangle) const {
   openvdb::Vec3d uvw;
-  const openvdb::Vec3d point = openvdb::math::closestPointOnTriangleToPoint(
-      vdb(mesh_.vertices[std::size_t(t[0])]), vdb(mesh_.vertices[std::size_t(t[1])]),
-      vdb(mesh_.vertices[std::size_t(t[2])]), vdb(query), uvw);
-  return (point - vdb(query)).length();
+  return (closestPointOfTriangle(mesh_, std::size_t(triangle), query, uvw) - vdb(query)).lengthSqr();
+}
+
+double SurfaceProximity::triangleDistance(const Eigen::Vector3d& query, std::int32_t triangle) const {
+  return std::sqrt(triangleSquaredDistance(query, triangle));
+}
+
+const Eigen::Vector3d& SurfaceProximity::faceNormal(std::int32_t triangle) const {
+  return impl_->faceNormal[std::size_t(triangle)];
+}
+
+SurfacePoint SurfaceProximity::closestPointOnTriangle(const Eigen::Vector3d& query, std::int32_t triangle) const {
+  const auto t = std::size_t(triangle);
+  openvdb::Vec3d uvw;
+  const openvdb::Vec3d point = closestPointOfTriangle(mesh_, t, query, uvw);
+  // The feature that holds the point: the corners whose barycentric weight is not zero.
+  int corners[3], count = 0;
+  for (int c = 0; c < 3; ++c)
+    if (uvw[c] != 0) corners[count++] = c;
+  SurfacePoint out;
+  if (count == 2)
+    out.normal = impl_->edgeNormal[3 * t + std::size_t(corners[1] - corners[0] == 2 ? 2 : corners[0])];
+  else if (count == 1)
+    out.normal = impl_->vertexNormal[std::size_t(mesh_.triangles[t][std::size_t(corners[0])])];
+  else
+    out.normal = impl_->faceNormal[t];
+  out.point = Eigen::Vector3d(point[0], point[1], point[2]);
+  out.distance = std::sqrt((point - vdb(query)).lengthSqr());
+  out.signedDistance = (query - out.point).dot(out.normal) < 0 ? -out.distance : out.distance;
+  out.triangle = triangle;
+  return out;
 }
 
 bool SurfaceProximity::overlapsBox(const Eigen::Vector3d& centre, const Eigen::Vector3d& halfSize) const {
@@ -185,14 +247,8 @@ bool SurfaceProximity::overlapsBox(const Eigen::Vector3d& centre, const Eigen::V
 }
 
 bool SurfaceProximity::closestPoint(const Eigen::Vector3d& query, double maxDistance, SurfacePoint& out) const {
-  ClosestQuery closest{&mesh_,
-                       &impl_->faceNormal,
-                       query,
-                       padding_,
-                       maxDistance * maxDistance,
-                       std::numeric_limits<std::uint32_t>::max(),
-                       {},
-                       {}};
+  ClosestQuery closest{&mesh_,   &impl_->faceNormal,        query,
+                       padding_, maxDistance * maxDistance, std::numeric_limits<std::uint32_t>::max()};
   RTCPointQuery point;
   point.x = float(query.x());
   point.y = float(query.y());
@@ -203,22 +259,7 @@ bool SurfaceProximity::closestPoint(const Eigen::Vector3d& query, double maxDist
   rtcInitPointQueryContext(&context);
   rtcPointQuery(impl_->scene, &point, &context, testClosest, &closest);
   if (closest.triangle == std::numeric_limits<std::uint32_t>::max()) return false;
-
-  // The feature that holds the point: the corners whose barycentric weight is not zero.
-  const std::size_t t = closest.triangle;
-  int corners[3], count = 0;
-  for (int c = 0; c < 3; ++c)
-    if (closest.uvw[c] != 0) corners[count++] = c;
-  if (count == 2)
-    out.normal = impl_->edgeNormal[3 * t + std::size_t(corners[1] - corners[0] == 2 ? 2 : corners[0])];
-  else if (count == 1)
-    out.normal = impl_->vertexNormal[std::size_t(mesh_.triangles[t][std::size_t(corners[0])])];
-  else
-    out.normal = impl_->faceNormal[t];
-  out.point = Eigen::Vector3d(closest.point[0], closest.point[1], closest.point[2]);
-  out.distance = std::sqrt(closest.bestSquared);
-  out.signedDistance = (query - out.point).dot(out.normal) < 0 ? -out.distance : out.distance;
-  out.triangle = std::int32_t(t);
+  out = closestPointOnTriangle(query, std::int32_t(closest.triangle));
   return true;
 }
 

@@ -1,0 +1,188 @@
+// The sliding distance grid, scan-converted from the triangles' prisms, against SurfaceProximity's
+// closest point (an Embree search over every triangle) at every voxel centre the grid may hold: the
+// same activity and the same bits, on smooth, sharp, noisy, open and degenerate surfaces, for any
+// thread count and chunk.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <random>
+
+#include "TestMeshes.h"
+#include "hexflesh/boundary/SlidingDistanceGrid.h"
+#include "voxelise/VoxeliseHarness.h"
+
+namespace hexflesh {
+namespace {
+
+using Eigen::Vector3d;
+
+// The block [0, 10] × [0, 8] × [0, 4] at 0.5 mm, whole or one of its chunks.
+VoxelModel block(ChunkSpec chunk = {}) {
+  return test::voxelise({{test::makeBox({0, 0, 0}, {10, 8, 4}, "tissue"), 0}}, test::cubes(0.5), chunk);
+}
+
+/// Every voxel of the grid's range (centres within the band of the box's nodes) holds exactly
+/// closestPoint's signed distance where that lies within the band, and nothing elsewhere.
+/// Returns how many voxels are active.
+std::int64_t expectClosestPointValues(const SurfaceProximity& surface, const VoxelModel& model,
+                                      const openvdb::FloatGrid& grid) {
+  const double band = slidingBandWidth(model.frame), edge = 0.5;
+  std::array<int, 3> first, last;
+  for (int a = 0; a < 3; ++a) {
+    first[a] = int(std::ceil((model.frame.planeCoordinate(a, model.box.firstVoxel(a)) - band) / edge - 0.5));
+    last[a] = int(std::floor((model.frame.planeCoordinate(a, model.box.endVoxel(a, model.frame)) + band) / edge - 0.5));
+  }
+  auto accessor = grid.getConstAccessor();
+  std::int64_t active = 0;
+  for (int i = first[0]; i <= last[0]; ++i)
+    for (int j = first[1]; j <= last[1]; ++j)
+      for (int k = first[2]; k <= last[2]; ++k) {
+        const Vector3d c((i + 0.5) * edge, (j + 0.5) * edge, (k + 0.5) * edge);
+        SurfacePoint closest;
+        const bool within = surface.closestPoint(c, band, closest);
+        float value = 0;
+        const bool on = accessor.probeValue(openvdb::Coord(i, j, k), value);
+        EXPECT_EQ(on, within) << surface.mesh().name << " at " << c.transpose();
+        if (!on || !within) continue;
+        ++active;
+        EXPECT_EQ(value, float(closest.signedDistance)) << surface.mesh().name << " at " << c.transpose();
+      }
+  EXPECT_EQ(std::int64_t(grid.activeVoxelCount()), active) << surface.mesh().name;
+  return active;
+}
+
+/// A height field z = height(x, y) over [x0, x1] × [y0, y1], `cells` squares a side, facing +z:
+/// an open surface.
+template <class Height>
+SurfaceMesh makeSheet(double x0, double x1, double y0, double y1, int cells, Height height, const std::string& name) {
+  SurfaceMesh mesh;
+  mesh.name = name;
+  for (int r = 0; r <= cells; ++r)
+    for (int c = 0; c <= cells; ++c) {
+      const double x = x0 + (x1 - x0) * c / cells, y = y0 + (y1 - y0) * r / cells;
+      mesh.vertices.emplace_back(x, y, height(x, y));
+    }
+  const auto at = [&](int r, int c) { return std::int32_t(r * (cells + 1) + c); };
+  for (int r = 0; r < cells; ++r)
+    for (int c = 0; c < cells; ++c) {
+      mesh.triangles.push_back({at(r, c), at(r, c + 1), at(r + 1, c + 1)});
+      mesh.triangles.push_back({at(r, c), at(r + 1, c + 1), at(r + 1, c)});
+    }
+  return mesh;
+}
+
+/// A sphere whose vertices are moved along their radius by up to ± `jitter` of it: concave, convex
+/// and saddle corners at every scale.
+SurfaceMesh makeNoisySphere(double jitter, unsigned seed) {
+  SurfaceMesh mesh = test::makeSphere({5, 4, 2}, 3.0, 4, "noisy sphere");
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> scale(1 - jitter, 1 + jitter);
+  for (auto& v : mesh.vertices) v = Vector3d(5, 4, 2) + scale(random) * (v - Vector3d(5, 4, 2));
+  return mesh;
+}
+
+TEST(SlidingDistanceGrid, EveryVoxelHoldsTheClosestPointsDistanceOnSmoothSharpNoisyAndOpenSurfaces) {
+  const VoxelModel model = block();
+  const double band = slidingBandWidth(model.frame);
+  std::vector<SurfaceMesh> meshes;
+  meshes.push_back(test::makeSphere({5, 4, 2}, 3.0, 3, "coarse sphere"));
+  meshes.push_back(test::makeSphere({5, 4, 2}, 3.0, 5, "fine sphere"));
+  meshes.push_back(test::makeBox({1, 1, 1}, {9, 7, 3}, "box"));
+  meshes.push_back(makeNoisySphere(0.08, 3));
+  // Open, with its rim inside the band: the wave's crests and troughs, then its cut edges.
+  SurfaceMesh wave = makeSheet(
+      -1, 11, -1, 9, 40, [](double x, double y) { return 2 + 0.8 * std::sin(x) * std::cos(1.3 * y); }, "wave");
+  // A degenerate triangle (collinear corners) and a needle, which the prisms must still bound.
+  const auto corner = std::int32_t(wave.vertices.size());
+  wave.vertices.push_back({4.0, 4.0, 1.0});
+  wave.vertices.push_back({6.0, 4.0, 1.0});
+  wave.vertices.push_back({5.0, 4.0, 1.0});
+  wave.vertices.push_back({5.0, 4.001, 1.2});
+  wave.triangles.push_back({corner, corner + 1, corner + 2});
+  wave.triangles.push_back({corner, corner + 1, corner + 3});
+  meshes.push_back(wave);
+  // A roof folded by 150° along x = 5, and a zigzag of sharp folds (concave and convex ridges).
+  meshes.push_back(makeSheet(
+      -1, 11, -1, 9, 24, [](double x, double) { return 1 + 3.7 * std::abs(x - 5); }, "roof"));
+  meshes.push_back(makeSheet(
+      -1, 11, -1, 9, 24, [](double x, double y) { return 2 + (int(std::floor(x + y)) % 2 ? 0.4 : -0.4); }, "zigzag"));
+
+  for (const SurfaceMesh& mesh : meshes) {
+    const SurfaceProximity surface(mesh);
+    const auto grid = computeSlidingDistanceGrid(surface, model.frame, model.box, band);
+    EXPECT_GT(expectClosestPointValues(surface, model, *grid), 2000) << mesh.name;
+  }
+}
+
+TEST(SlidingDistanceGrid, ClosestPointSpreadIsTheSineOfTheNormalsAngleOrOneAtOpenAndSharpCorners) {
+  // A box: every triangle shares a corner with triangles at 90° to it: one.
+  const SurfaceMesh box = test::makeBox({0, 0, 0}, {1, 1, 1});
+  const SurfaceProximity boxSurface(box);
+  for (std::int32_t t = 0; t < std::int32_t(box.triangles.size()); ++t)
+    EXPECT_EQ(boxSurface.closestPointSpread(t), 1.0);
+  // A flat open sheet: every corner of the border is open, and inner triangles far from it see
+  // only coplanar normals: spread zero (up to its margin).
+  const SurfaceMesh flat = makeSheet(
+      0, 4, 0, 4, 4, [](double, double) { return 0.0; }, "flat");
+  const SurfaceProximity flatSurface(flat);
+  int inner = 0;
+  for (std::int32_t t = 0; t < std::int32_t(flat.triangles.size()); ++t) {
+    bool touchesRim = false;
+    for (const std::int32_t v : flat.triangles[std::size_t(t)]) {
+      const Vector3d& p = flat.vertices[std::size_t(v)];
+      touchesRim |= p.x() == 0 || p.x() == 4 || p.y() == 0 || p.y() == 4;
+    }
+    EXPECT_NEAR(flatSurface.closestPointSpread(t), touchesRim ? 1.0 : 0.0, 1e-8);
+    inner += !touchesRim;
+  }
+  EXPECT_GT(inner, 0);
+  // A closed sphere: the sine of the largest angle between a triangle's normal and those around its
+  // corners, by brute force over every pair of triangles that share a corner.
+  const SurfaceMesh sphere = test::makeSphere({0, 0, 0}, 1.0, 2);
+  const SurfaceProximity sphereSurface(sphere);
+  for (std::int32_t t = 0; t < std::int32_t(sphere.triangles.size()); ++t) {
+    double smallestCosine = 1;
+    for (std::int32_t f = 0; f < std::int32_t(sphere.triangles.size()); ++f) {
+      bool shares = false;
+      for (const std::int32_t a : sphere.triangles[std::size_t(t)])
+        for (const std::int32_t b : sphere.triangles[std::size_t(f)]) shares |= a == b;
+      if (shares)
+        smallestCosine = std::min(smallestCosine, sphereSurface.faceNormal(t).dot(sphereSurface.faceNormal(f)));
+    }
+    EXPECT_NEAR(sphereSurface.closestPointSpread(t), std::sqrt(1 - smallestCosine * smallestCosine), 1e-8);
+    EXPECT_LT(sphereSurface.closestPointSpread(t), 0.5);
+  }
+}
+
+TEST(SlidingDistanceGrid, NoisySurfaceGivesTheSameBitsForAnyThreadCountAndChunk) {
+  const VoxelModel model = block();
+  const SurfaceMesh mesh = makeNoisySphere(0.12, 11);
+  const SurfaceProximity surface(mesh);
+  const double band = slidingBandWidth(model.frame);
+  const auto grid = computeSlidingDistanceGrid(surface, model.frame, model.box, band);
+  openvdb::FloatGrid::Ptr single;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    single = computeSlidingDistanceGrid(surface, model.frame, model.box, band);
+  }
+  EXPECT_EQ(single->activeVoxelCount(), grid->activeVoxelCount());
+  auto accessor = grid->getConstAccessor();
+  for (auto v = single->cbeginValueOn(); v; ++v) {
+    float value = 0;
+    ASSERT_TRUE(accessor.probeValue(v.getCoord(), value));
+    ASSERT_EQ(value, *v);
+  }
+  for (std::int32_t k = 0; k < 3; ++k) {
+    const VoxelModel chunk = block({k, 3});
+    const auto part = computeSlidingDistanceGrid(surface, chunk.frame, chunk.box, band);
+    EXPECT_GT(expectClosestPointValues(surface, chunk, *part), 1000);
+    for (auto v = part->cbeginValueOn(); v; ++v) {
+      float value = 0;
+      ASSERT_TRUE(accessor.probeValue(v.getCoord(), value));
+      ASSERT_EQ(value, *v);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hexflesh
