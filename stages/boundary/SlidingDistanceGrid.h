@@ -23,14 +23,13 @@ double slidingBandWidth(const GridFrame& frame);
 /// surface, over the voxels whose centres lie within `bandWidth` of the nodes of `box`. Inactive
 /// voxels read +bandWidth.
 ///
-/// A voxel's closest surface point lies on a triangle whose prism holds the voxel's centre: the
-/// slab of the band about the triangle's plane, inside its edges pushed out by the band times
-/// SurfaceProximity::closestPointSpread (a few hundredths of the band on a smooth surface). So each
-/// triangle is scan-converted into the voxels of its prism and each voxel takes the smallest
-/// distance, by (distance, triangle), of the triangles that reach it: closestPoint's answer, at
-/// about two triangle distances a voxel rather than a BVH query. Work goes per OpenVDB leaf
-/// (8³ voxels) over the triangles whose prisms meet it, so each value depends on its voxel index
-/// alone: any thread count, and any chunk where its box reaches, gives the same value.
+/// Each voxel's closest surface point lies on a triangle that a region holding the voxel names
+/// (ClosestPointRegions: the triangles' prisms, the sharp edges' wedges, the sharp corners' cones).
+/// So the regions are scan-converted into voxels, and each voxel takes the smallest distance, by
+/// (distance, triangle), over the triangles its regions name: closestPoint's answer, at a few
+/// triangle distances a voxel rather than a BVH query. Work goes per OpenVDB leaf (8³ voxels) over
+/// the regions that meet it, so each value depends on its voxel index alone: any thread count, and
+/// any chunk where its box reaches, gives the same value.
 /// @param[in] surface    the sliding surface
 /// @param[in] frame      the grid frame (origin and voxel size)
 /// @param[in] box        the tiles of this run

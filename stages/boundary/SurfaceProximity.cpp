@@ -84,9 +84,6 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
     }
   }
   for (auto& n : impl_->vertexNormal) n = normalisedOrZero(n);
-  // A corner is open when an edge at it does not join exactly two triangles or a triangle at it is
-  // degenerate: no bound on where a point's closest point can lie holds there but the distance.
-  std::vector<char> openCorner(mesh.vertices.size(), 0);
   tbb::parallel_sort(edges.begin(), edges.end());  // the pairs are distinct: one order for any threads
   for (std::size_t first = 0; first < edges.size();) {
     std::size_t end = first;
@@ -95,10 +92,8 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
       sum += impl_->faceNormal[edges[end].second / 3];
     const Eigen::Vector3d normal = normalisedOrZero(sum);
     for (std::size_t e = first; e < end; ++e) impl_->edgeNormal[edges[e].second] = normal;
-    if (end - first != 2) openCorner[edges[first].first >> 32] = openCorner[edges[first].first & 0xffffffffu] = 1;
     first = end;
   }
-  computeSpread(openCorner);
 
   // No "threads=N": Embree (built on TBB) would then cap the parallelism of the whole process.
   impl_->device = rtcNewDevice(nullptr);
@@ -121,32 +116,6 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
 }
 
 SurfaceProximity::~SurfaceProximity() = default;
-
-void SurfaceProximity::computeSpread(std::vector<char>& openCorner) {
-  const std::size_t triangles = mesh_.triangles.size();
-  std::vector<std::uint32_t> firstFace(mesh_.vertices.size() + 1, 0), faces(3 * triangles);
-  for (std::size_t t = 0; t < triangles; ++t)
-    for (const std::int32_t v : mesh_.triangles[t]) {
-      ++firstFace[std::size_t(v) + 1];
-      if (impl_->faceNormal[t].isZero()) openCorner[std::size_t(v)] = 1;
-    }
-  for (std::size_t v = 0; v < mesh_.vertices.size(); ++v) firstFace[v + 1] += firstFace[v];
-  std::vector<std::uint32_t> fill(firstFace.begin(), firstFace.end() - 1);
-  for (std::size_t t = 0; t < triangles; ++t)
-    for (const std::int32_t v : mesh_.triangles[t]) faces[fill[std::size_t(v)]++] = std::uint32_t(t);
-  spread_.assign(triangles, 1.0);
-  for (std::size_t t = 0; t < triangles; ++t) {
-    double smallestCosine = 1;
-    bool open = false;
-    for (const std::int32_t v : mesh_.triangles[t]) {
-      open |= openCorner[std::size_t(v)] != 0;
-      for (std::uint32_t f = firstFace[std::size_t(v)]; f < firstFace[std::size_t(v) + 1]; ++f)
-        smallestCosine = std::min(smallestCosine, impl_->faceNormal[t].dot(impl_->faceNormal[faces[f]]));
-    }
-    // The normals' rounding is far below the margin (1e-9) that keeps the sine an upper bound.
-    if (!open && smallestCosine > 0) spread_[t] = std::min(1.0, std::sqrt(1 - smallestCosine * smallestCosine) + 1e-9);
-  }
-}
 
 namespace {
 
@@ -200,10 +169,6 @@ bool testClosest(RTCPointQueryFunctionArguments* args) {
 double SurfaceProximity::triangleSquaredDistance(const Eigen::Vector3d& query, std::int32_t triangle) const {
   openvdb::Vec3d uvw;
   return (closestPointOfTriangle(mesh_, std::size_t(triangle), query, uvw) - vdb(query)).lengthSqr();
-}
-
-double SurfaceProximity::triangleDistance(const Eigen::Vector3d& query, std::int32_t triangle) const {
-  return std::sqrt(triangleSquaredDistance(query, triangle));
 }
 
 const Eigen::Vector3d& SurfaceProximity::faceNormal(std::int32_t triangle) const {

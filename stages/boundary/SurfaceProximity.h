@@ -55,22 +55,8 @@ class SurfaceProximity {
   /// Squared distance from `query` to triangle `triangle`, mm², rounded as closestPoint compares them.
   double triangleSquaredDistance(const Eigen::Vector3d& query, std::int32_t triangle) const;
 
-  /// Distance from `query` to triangle `triangle`, mm.
-  double triangleDistance(const Eigen::Vector3d& query, std::int32_t triangle) const;
-
   /// Unit normal of triangle `triangle`, following its winding; zero for a degenerate triangle.
   const Eigen::Vector3d& faceNormal(std::int32_t triangle) const;
-
-  /// How far sideways of triangle `triangle` a point may lie, per mm of its distance to the
-  /// surface, and still have its closest surface point on that triangle: a point p whose closest
-  /// point q lies on the triangle projects onto the triangle's plane within |p − q| · spread of q.
-  /// It is sin θ, θ the largest angle between the triangle's normal and the normal of a triangle
-  /// that shares a vertex with it, where θ < 90° and every edge at its corners joins exactly two
-  /// triangles: around such a corner the surface is a graph over the triangle's plane with slopes
-  /// below tan θ, so a point whose direction from q leans more than θ off the normal has a surface
-  /// point nearer than q. Elsewhere (open or non-manifold corners, folds, degenerate neighbours)
-  /// it is 1, which holds for any point.
-  double closestPointSpread(std::int32_t triangle) const { return spread_[std::size_t(triangle)]; }
 
   /// Signed volume enclosed by the surface (divergence theorem), mm³: positive when a closed
   /// surface's normals point out of it. Meaningless for an open surface.
@@ -80,10 +66,8 @@ class SurfaceProximity {
 
  private:
   struct Impl;
-  void computeSpread(std::vector<char>& openCorner);
   const SurfaceMesh& mesh_;
   std::unique_ptr<Impl> impl_;
-  std::vector<double> spread_;  // #F closestPointSpread
   double signedVolume_ = 0;
   double padding_ = 0;  // mm added to query radii for the BVH's float rounding
 };

@@ -72,7 +72,9 @@ int runBoundary(const StageOptions& options) {
   const BoundarySpec& spec = *description.boundary;
 
   const VoxelModel model = run.time("read_elements", [&] {
-    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, run.chunk()));
+    // Nodes are restricted by position alone: the voxels' volume weights are not read.
+    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, run.chunk()),
+                                 VoxelTables::WithoutVolumeWeights);
   });
 
   const BoundaryInputs inputs = run.time("prepare", [&] { return loadBoundaryInputs(description); });
@@ -148,9 +150,10 @@ int runBoundary(const StageOptions& options) {
     const AnchorCounts& c = stats.anchors[a];
     std::vector<std::string> warnings;
     if (c.nodes == 0)
-      warnings.push_back(fmt::format("elastic anchor '{}' holds no node: no exposed element face has all its corners "
-                                     "in its region",
-                                     anchor.region.name));
+      warnings.push_back(
+          fmt::format("elastic anchor '{}' holds no node: no exposed element face has all its corners "
+                      "in its region",
+                      anchor.region.name));
     for (const auto& warning : warnings) logWarning("{}", warning);
     anchors.push_back({{"name", anchor.region.name},
                        {"shape", shapeName(anchor.region.shape)},
@@ -182,8 +185,9 @@ int runBoundary(const StageOptions& options) {
   for (std::size_t g = 0; g < spec.rigidRegions.size(); ++g)
     logInfo("rigid region '{}': {} nodes", spec.rigidRegions[g].name, stats.regions[g].held);
   for (std::size_t a = 0; a < spec.elasticAnchors.size(); ++a)
-    logInfo("elastic anchor '{}': {} nodes, {:.4g} mm² of faces, {:.4g} N/mm in all", spec.elasticAnchors[a].region.name,
-            stats.anchors[a].nodes, stats.anchors[a].area, stats.anchors[a].stiffness);
+    logInfo("elastic anchor '{}': {} nodes, {:.4g} mm² of faces, {:.4g} N/mm in all",
+            spec.elasticAnchors[a].region.name, stats.anchors[a].nodes, stats.anchors[a].area,
+            stats.anchors[a].stiffness);
   logInfo("{} owned nodes: {} free, {} rigid, {} sliding, in {:.3f} s; peak memory {:.0f} MB; wrote {}",
           stats.ownedNodes, stats.freeNodes, stats.rigidNodes, stats.slidingNodes, run.seconds(),
           peakResidentBytes() / 1e6, run.folder().string());
@@ -197,7 +201,8 @@ int main(int argc, char** argv) {
   hexflesh::StageOptions options;
   CLI::App app{
       "Rigid, sliding and anchored nodes from the restricting surfaces, rigid regions and elastic anchors\n"
-      "of model.yaml's boundary: section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes boundary.h5, one\n"
+      "of model.yaml's boundary: section (paper section 4.4). Reads elements.h5 of hexflesh-voxelise; writes "
+      "boundary.h5, one\n"
       "<surface>.sdf.vdb per sliding surface and boundary.report.json."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);

@@ -1,13 +1,14 @@
-// The sliding distance grid, scan-converted from the triangles' prisms, against SurfaceProximity's
-// closest point (an Embree search over every triangle) at every voxel centre the grid may hold: the
-// same activity and the same bits, on smooth, sharp, noisy, open and degenerate surfaces, for any
-// thread count and chunk.
+// The sliding distance grid, scan-converted from the surface's closest-point regions, against
+// SurfaceProximity's closest point (an Embree search over every triangle) at every voxel centre the
+// grid may hold: the same activity and the same bits, on smooth, sharp, noisy, open and degenerate
+// surfaces, for any thread count and chunk; and which edges and corners the regions make sharp.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <random>
 
 #include "TestMeshes.h"
+#include "hexflesh/boundary/ClosestPointRegions.h"
 #include "hexflesh/boundary/SlidingDistanceGrid.h"
 #include "voxelise/VoxeliseHarness.h"
 
@@ -114,44 +115,57 @@ TEST(SlidingDistanceGrid, EveryVoxelHoldsTheClosestPointsDistanceOnSmoothSharpNo
   }
 }
 
-TEST(SlidingDistanceGrid, ClosestPointSpreadIsTheSineOfTheNormalsAngleOrOneAtOpenAndSharpCorners) {
-  // A box: every triangle shares a corner with triangles at 90° to it: one.
+double angleDegrees(const Vector3d& a, const Vector3d& b) {
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / M_PI;
+}
+
+TEST(ClosestPointRegions, SharpEdgesAndCornersBecomeWedgesAndConesAndSmoothOnesWidenThePrisms) {
+  const double reach = 2.0;
+  // A box: its 12 edges meet at 90°, its 8 corners too; its faces' diagonals are flat. Nothing
+  // widens a prism.
   const SurfaceMesh box = test::makeBox({0, 0, 0}, {1, 1, 1});
   const SurfaceProximity boxSurface(box);
+  const ClosestPointRegions boxRegions(boxSurface, reach, 0);
+  EXPECT_EQ(boxRegions.sharpEdges(), 12u);
+  EXPECT_EQ(boxRegions.sharpCorners(), 8u);
+  EXPECT_EQ(boxRegions.size(), box.triangles.size() + 20);
   for (std::int32_t t = 0; t < std::int32_t(box.triangles.size()); ++t)
-    EXPECT_EQ(boxSurface.closestPointSpread(t), 1.0);
-  // A flat open sheet: every corner of the border is open, and inner triangles far from it see
-  // only coplanar normals: spread zero (up to its margin).
+    for (int k = 0; k < 3; ++k) EXPECT_LT(boxRegions.edgeSpread(t, k), 1e-8);
+
+  // A flat open sheet of 4 × 4 squares: its 16 border edges (of one triangle) and 16 border corners
+  // are sharp, the rest flat.
   const SurfaceMesh flat = makeSheet(
       0, 4, 0, 4, 4, [](double, double) { return 0.0; }, "flat");
   const SurfaceProximity flatSurface(flat);
-  int inner = 0;
-  for (std::int32_t t = 0; t < std::int32_t(flat.triangles.size()); ++t) {
-    bool touchesRim = false;
-    for (const std::int32_t v : flat.triangles[std::size_t(t)]) {
-      const Vector3d& p = flat.vertices[std::size_t(v)];
-      touchesRim |= p.x() == 0 || p.x() == 4 || p.y() == 0 || p.y() == 4;
+  const ClosestPointRegions flatRegions(flatSurface, reach, 0);
+  EXPECT_EQ(flatRegions.sharpEdges(), 16u);
+  EXPECT_EQ(flatRegions.sharpCorners(), 16u);
+
+  // A coarse sphere (normals about 20° apart) is all edges and corners; a fine one (about 2.5°) is
+  // smooth everywhere, each prism widened across edge k by the sine of the largest angle between
+  // its normal and those of the triangles at that edge's corners, by brute force.
+  const SurfaceMesh coarse = test::makeSphere({0, 0, 0}, 1.0, 1);
+  const SurfaceProximity coarseSurface(coarse);
+  const ClosestPointRegions coarseRegions(coarseSurface, reach, 0);
+  EXPECT_EQ(coarseRegions.sharpEdges(), 120u);
+  EXPECT_EQ(coarseRegions.sharpCorners(), 42u);
+  const SurfaceMesh fine = test::makeSphere({0, 0, 0}, 1.0, 4);
+  const SurfaceProximity fineSurface(fine);
+  const ClosestPointRegions fineRegions(fineSurface, reach, 0);
+  EXPECT_EQ(fineRegions.sharpEdges(), 0u);
+  EXPECT_EQ(fineRegions.sharpCorners(), 0u);
+  std::vector<std::vector<std::int32_t>> around(fine.vertices.size());
+  for (std::int32_t t = 0; t < std::int32_t(fine.triangles.size()); ++t)
+    for (const std::int32_t v : fine.triangles[std::size_t(t)]) around[std::size_t(v)].push_back(t);
+  for (std::int32_t t = 0; t < std::int32_t(fine.triangles.size()); ++t)
+    for (int k = 0; k < 3; ++k) {
+      double largest = 0;
+      for (const int c : {k, (k + 1) % 3})
+        for (const std::int32_t f : around[std::size_t(fine.triangles[std::size_t(t)][std::size_t(c)])])
+          largest = std::max(largest, angleDegrees(fineSurface.faceNormal(t), fineSurface.faceNormal(f)));
+      EXPECT_GT(largest, 0.5);
+      EXPECT_NEAR(fineRegions.edgeSpread(t, k), std::sin(largest * M_PI / 180), 1e-7);
     }
-    EXPECT_NEAR(flatSurface.closestPointSpread(t), touchesRim ? 1.0 : 0.0, 1e-8);
-    inner += !touchesRim;
-  }
-  EXPECT_GT(inner, 0);
-  // A closed sphere: the sine of the largest angle between a triangle's normal and those around its
-  // corners, by brute force over every pair of triangles that share a corner.
-  const SurfaceMesh sphere = test::makeSphere({0, 0, 0}, 1.0, 2);
-  const SurfaceProximity sphereSurface(sphere);
-  for (std::int32_t t = 0; t < std::int32_t(sphere.triangles.size()); ++t) {
-    double smallestCosine = 1;
-    for (std::int32_t f = 0; f < std::int32_t(sphere.triangles.size()); ++f) {
-      bool shares = false;
-      for (const std::int32_t a : sphere.triangles[std::size_t(t)])
-        for (const std::int32_t b : sphere.triangles[std::size_t(f)]) shares |= a == b;
-      if (shares)
-        smallestCosine = std::min(smallestCosine, sphereSurface.faceNormal(t).dot(sphereSurface.faceNormal(f)));
-    }
-    EXPECT_NEAR(sphereSurface.closestPointSpread(t), std::sqrt(1 - smallestCosine * smallestCosine), 1e-8);
-    EXPECT_LT(sphereSurface.closestPointSpread(t), 0.5);
-  }
 }
 
 TEST(SlidingDistanceGrid, NoisySurfaceGivesTheSameBitsForAnyThreadCountAndChunk) {
