@@ -56,17 +56,17 @@ std::filesystem::path writeFaceBindScene(const std::filesystem::path& folder) {
   return model;
 }
 
-int runBenchmark(int runs, const std::filesystem::path& work) {
+int runBenchmark(const BenchOptions& options) {
   const std::vector<BenchScene> scenes = {{"skin block top", skinBlockModel()},
-                                          {"face-scale fine skin", writeFaceBindScene(work / "face-bind")}};
-  fmt::print("bind stage, median of {} runs; {}\n\n", runs, machineDescription());
+                                          {"face-scale fine skin", writeFaceBindScene(options.work / "face-bind")}};
+  fmt::print("bind stage, median of {} runs; {}\n\n", options.runs, machineDescription());
   fmt::print(
       "| scene | threads | elements | vertices | outside | wall s | stage total s | read s | load s | index s | bind s "
       "| "
       "write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   benchStageOnScenes(
-      "bind", {"voxelise"}, scenes, runs, work,
+      "bind", {"voxelise"}, scenes, options,
       [](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
         const nlohmann::json& last = run.lastReport();
         const bool face = scene.name.rfind("face", 0) == 0;
@@ -89,5 +89,5 @@ int main(int argc, char** argv) {
   CLI::App app{"Benchmark of the bind stage on the skin block and a 100,000-vertex skin on the face-scale scene."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_bind", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
+  return hexflesh::runMain("bench_bind", [&] { return hexflesh::bench::runBenchmark(options); });
 }

@@ -13,15 +13,15 @@
 namespace hexflesh::bench {
 namespace {
 
-int runBenchmark(int runs, const std::filesystem::path& work) {
+int runBenchmark(const BenchOptions& options) {
   const std::vector<BenchScene> scenes = {{"skin block 0.5 mm", skinBlockModel()},
-                                          {"face-scale 0.5 mm", writeFaceScene(work / "face")}};
-  fmt::print("boundary stage, median of {} runs; {}\n\n", runs, machineDescription());
+                                          {"face-scale 0.5 mm", writeFaceScene(options.work / "face")}};
+  fmt::print("boundary stage, median of {} runs; {}\n\n", options.runs, machineDescription());
   fmt::print(
       "| scene | threads | nodes | outermost | sliding | rigid | sdf voxels | wall s | read s | prepare s | "
       "restrict s | distance grids s | write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  benchStageOnScenes("boundary", {"voxelise"}, scenes, runs, work,
+  benchStageOnScenes("boundary", {"voxelise"}, scenes, options,
                      [](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
                        const nlohmann::json& last = run.lastReport();
                        long voxels = 0;
@@ -50,5 +50,5 @@ int main(int argc, char** argv) {
   CLI::App app{"Benchmark of the boundary stage on the skin block and the face-scale scene."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_boundary", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
+  return hexflesh::runMain("bench_boundary", [&] { return hexflesh::bench::runBenchmark(options); });
 }

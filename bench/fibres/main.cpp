@@ -13,16 +13,16 @@
 namespace hexflesh::bench {
 namespace {
 
-int runBenchmark(int runs, const std::filesystem::path& work) {
+int runBenchmark(const BenchOptions& options) {
   const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
-                                          {"face-scale 0.5 mm n=4, 3 muscles", writeFaceScene(work / "face")}};
-  fmt::print("fibres stage, median of {} runs; {}\n\n", runs, machineDescription());
+                                          {"face-scale 0.5 mm n=4, 3 muscles", writeFaceScene(options.work / "face")}};
+  fmt::print("fibres stage, median of {} runs; {}\n\n", options.runs, machineDescription());
   fmt::print(
       "| scene | threads | muscle elements | inversions | wall s | fibres s | inversions/s | Newton iterations | "
       "outside | not converged | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   benchStageOnScenes(
-      "fibres", {"voxelise"}, scenes, runs, work,
+      "fibres", {"voxelise"}, scenes, options,
       [](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
         const nlohmann::json& last = run.lastReport();
         long elements = 0, inversions = 0, outside = 0, failed = 0;
@@ -50,5 +50,5 @@ int main(int argc, char** argv) {
   CLI::App app{"Benchmark of the fibres stage on the skin block and the face-scale scene."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_fibres", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
+  return hexflesh::runMain("bench_fibres", [&] { return hexflesh::bench::runBenchmark(options); });
 }

@@ -13,16 +13,16 @@
 namespace hexflesh::bench {
 namespace {
 
-int runBenchmark(int runs, const std::filesystem::path& work) {
+int runBenchmark(const BenchOptions& options) {
   const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
-                                          {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
-  fmt::print("layers stage, median of {} runs; {}\n\n", runs, machineDescription());
+                                          {"face-scale 0.5 mm n=4", writeFaceScene(options.work / "face")}};
+  fmt::print("layers stage, median of {} runs; {}\n\n", options.runs, machineDescription());
   fmt::print(
       "| scene | threads | elements | outer triangles | depth queries | type 1 | type 3 | wall s | distance s | "
       "intersect s | layers s | write s | peak MB | target |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   benchStageOnScenes(
-      "layers", {"voxelise"}, scenes, runs, work,
+      "layers", {"voxelise"}, scenes, options,
       [](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
         const nlohmann::json& last = run.lastReport();
         const bool face = scene.name.rfind("face", 0) == 0;
@@ -44,5 +44,5 @@ int main(int argc, char** argv) {
   CLI::App app{"Benchmark of the layers stage on the skin block and the face-scale scene."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_layers", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
+  return hexflesh::runMain("bench_layers", [&] { return hexflesh::bench::runBenchmark(options); });
 }

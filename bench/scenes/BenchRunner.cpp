@@ -37,6 +37,15 @@ RepeatedStageRuns::RepeatedStageRuns(const std::string& command, const std::file
   for (int r = 0; r < std::max(1, runs); ++r) runs_.push_back(runStage(command, reportPath));
 }
 
+std::vector<RepeatedStageRuns> RepeatedStageRuns::interleaved(const std::vector<std::string>& commands,
+                                                              const std::filesystem::path& reportPath, int runs) {
+  std::vector<RepeatedStageRuns> repeated;
+  for (std::size_t c = 0; c < commands.size(); ++c) repeated.push_back(RepeatedStageRuns());
+  for (int r = 0; r < std::max(1, runs); ++r)
+    for (std::size_t c = 0; c < commands.size(); ++c) repeated[c].runs_.push_back(runStage(commands[c], reportPath));
+  return repeated;
+}
+
 double RepeatedStageRuns::wallSeconds() const {
   std::vector<double> values;
   for (const auto& run : runs_) values.push_back(run.wallSeconds);
@@ -73,21 +82,30 @@ std::string stageExecutable(const std::string& stage) {
 }
 
 void benchStageOnScenes(
-    const std::string& stage, const std::vector<std::string>& before, const std::vector<BenchScene>& scenes, int runs,
-    const std::filesystem::path& work,
+    const std::string& stage, const std::vector<std::string>& before, const std::vector<BenchScene>& scenes,
+    const BenchOptions& options,
     const std::function<void(const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run)>& row) {
   const int cores = int(std::thread::hardware_concurrency());
+  std::vector<std::string> executables;
+  if (!options.baseline.empty()) executables.push_back(options.baseline.string());
+  executables.push_back(stageExecutable(stage));
   for (const BenchScene& scene : scenes) {
-    const std::filesystem::path out = work / ("out-" + stage) / scene.name;
+    const std::filesystem::path out = options.work / ("out-" + stage) / scene.name;
     for (const std::string& earlier : before)
       runStage(fmt::format("{} --model '{}' --work '{}' --force", stageExecutable(earlier), scene.model.string(),
                            out.string()),
                out / (earlier + ".report.json"));
     for (const int threads : {1, cores}) {
-      const RepeatedStageRuns run(fmt::format("{} --model '{}' --work '{}' --threads {} --force",
-                                              stageExecutable(stage), scene.model.string(), out.string(), threads),
-                                  out / (stage + ".report.json"), runs);
-      row(scene, threads, threads == cores, run);
+      std::vector<std::string> commands;
+      for (const std::string& executable : executables)
+        commands.push_back(fmt::format("{} --model '{}' --work '{}' --threads {} --force", executable,
+                                       scene.model.string(), out.string(), threads));
+      const auto runs = RepeatedStageRuns::interleaved(commands, out / (stage + ".report.json"), options.runs);
+      for (std::size_t e = 0; e < runs.size(); ++e) {
+        BenchScene named = scene;
+        if (e + 1 < runs.size()) named.name += " (before)";
+        row(named, threads, threads == cores, runs[e]);
+      }
       std::fflush(stdout);
     }
   }

@@ -25,6 +25,10 @@ double median(std::vector<double> values);
 class RepeatedStageRuns {
  public:
   RepeatedStageRuns(const std::string& command, const std::filesystem::path& reportPath, int runs);
+  /// `runs` runs of each command, interleaved run by run (A, B, A, B, …), so that a machine whose
+  /// speed drifts slows both alike: before and after in the same run.
+  static std::vector<RepeatedStageRuns> interleaved(const std::vector<std::string>& commands,
+                                                    const std::filesystem::path& reportPath, int runs);
   /// Median wall time seen from outside, s.
   double wallSeconds() const;
   /// Median of a number in the reports, named by a JSON pointer ("/seconds/trace").
@@ -35,6 +39,7 @@ class RepeatedStageRuns {
   const nlohmann::json& lastReport() const { return runs_.back().report; }
 
  private:
+  RepeatedStageRuns() = default;
   std::vector<StageRun> runs_;
 };
 
@@ -44,23 +49,29 @@ struct BenchScene {
   std::filesystem::path model;
 };
 
-/// The rows of a stage benchmark: for each scene, the stages in `before` run once on it (into
-/// `work`/out-<stage>/<scene>), then `stage` `runs` times on 1 thread and `runs` times on every core;
-/// `row(scene, threads, allCores, runs)` prints the row of each.
-void benchStageOnScenes(
-    const std::string& stage, const std::vector<std::string>& before, const std::vector<BenchScene>& scenes, int runs,
-    const std::filesystem::path& work,
-    const std::function<void(const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run)>& row);
-
-/// The options every stage benchmark takes: --runs and --work.
+/// The options every stage benchmark takes: --runs, --work and --baseline.
 struct BenchOptions {
   int runs = 5;
   std::filesystem::path work = std::filesystem::temp_directory_path() / "hexflesh-bench";
+  std::filesystem::path baseline;  ///< another build's executable of the benchmarked stage, or empty
   void addTo(CLI::App& app) {
     app.add_option("--runs", runs, "runs per scene and thread count (median reported)")->check(CLI::PositiveNumber);
     app.add_option("--work", work, "scratch folder for scenes and outputs");
+    app.add_option("--baseline", baseline,
+                   "another build's executable of the same stage (before a change): every row is timed for it "
+                   "too, run for run with this build's, and printed first, its scene marked 'before'")
+        ->check(CLI::ExistingFile);
   }
 };
+
+/// The rows of a stage benchmark: for each scene, the stages in `before` run once on it (into
+/// `work`/out-<stage>/<scene>), then `stage` `options.runs` times on 1 thread and as often on every
+/// core; `row(scene, threads, allCores, runs)` prints the row of each. With a baseline, its runs
+/// alternate with this build's and its row comes first, the scene's name ending in " (before)".
+void benchStageOnScenes(
+    const std::string& stage, const std::vector<std::string>& before, const std::vector<BenchScene>& scenes,
+    const BenchOptions& options,
+    const std::function<void(const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run)>& row);
 
 /// "CPU model, N cores, M GiB, date" of this machine, for the figures' header.
 std::string machineDescription();

@@ -17,19 +17,19 @@ struct Targets {
   std::string paper;          ///< the paper's whole-generation figure, single-threaded
 };
 
-int runBenchmark(int runs, const std::filesystem::path& work) {
+int runBenchmark(const BenchOptions& options) {
   const std::vector<BenchScene> scenes = {{"skin block 0.5 mm n=4", skinBlockModel()},
-                                          {"armadillo 2.5 mm n=10", writeArmadilloScene(work / "armadillo")},
-                                          {"face-scale 0.5 mm n=4", writeFaceScene(work / "face")}};
+                                          {"armadillo 2.5 mm n=10", writeArmadilloScene(options.work / "armadillo")},
+                                          {"face-scale 0.5 mm n=4", writeFaceScene(options.work / "face")}};
   const std::vector<Targets> targets = {
       {0.3, 0, "0:23, 496 MB"}, {0.3, 0, "0:41, 148 MB"}, {1.5, 300, "6:00, 3250 MB"}};
-  fmt::print("voxelise stage, median of {} runs; {}\n\n", runs, machineDescription());
+  fmt::print("voxelise stage, median of {} runs; {}\n\n", options.runs, machineDescription());
   fmt::print(
       "| scene | threads | elements | nodes | wall s | trace s | number s | write s | samples/s | peak MB | target | "
       "paper (whole generation) |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   benchStageOnScenes(
-      "voxelise", {}, scenes, runs, work,
+      "voxelise", {}, scenes, options,
       [&](const BenchScene& scene, int threads, bool allCores, const RepeatedStageRuns& run) {
         const Targets& aim = targets[std::size_t(&scene - scenes.data())];
         const nlohmann::json& last = run.lastReport();
@@ -54,5 +54,5 @@ int main(int argc, char** argv) {
   CLI::App app{"Benchmark of the voxelise stage on the skin block, the armadillo and the face-scale scene."};
   options.addTo(app);
   CLI11_PARSE(app, argc, argv);
-  return hexflesh::runMain("bench_voxelise", [&] { return hexflesh::bench::runBenchmark(options.runs, options.work); });
+  return hexflesh::runMain("bench_voxelise", [&] { return hexflesh::bench::runBenchmark(options); });
 }

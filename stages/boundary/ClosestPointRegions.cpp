@@ -41,46 +41,65 @@ ClosestPointRegions::ClosestPointRegions(const SurfaceProximity& surface, double
   }
 
   // Each edge's triangles, from its first corner's: smooth edges give their triangles' prisms
-  // sin γ across them; the others become wedges, listed from their first triangle in triangle order.
-  // A corner with an edge of other than two consistently wound triangles is sharp.
+  // sin γ across them; the others become wedges.
   std::vector<double> acrossEdge(3 * triangles_, 0.0);
   std::vector<char> sharpCorner(mesh.vertices.size(), 0);
-  std::vector<std::uint32_t> faces;
-  for (std::size_t t = 0; t < triangles_; ++t)
+  // The triangles along edge k of triangle t, in triangle order, and whether exactly two traverse it
+  // in opposite directions.
+  const auto edgeFaces = [&](std::size_t t, int k, std::vector<std::uint32_t>& faces) {
+    const std::int32_t from = mesh.triangles[t][std::size_t(k)], to = mesh.triangles[t][std::size_t((k + 1) % 3)];
+    faces.clear();
+    bool reversed = false;
+    for (std::uint32_t i = cornerStart_[std::size_t(from)]; i < cornerStart_[std::size_t(from) + 1]; ++i) {
+      const auto& corners = mesh.triangles[cornerFaces_[i]];
+      for (int c = 0; c < 3; ++c)
+        if (corners[std::size_t(c)] == to) {
+          if (faces.empty() || faces.back() != cornerFaces_[i]) faces.push_back(cornerFaces_[i]);
+          if (cornerFaces_[i] != t) reversed = corners[std::size_t((c + 1) % 3)] == from;
+        }
+    }
+    return faces.size() == 2 && reversed;
+  };
+  // Per use of an edge: kSmooth (or no edge: a repeated corner), kSharp, or kWedge (sharp, and the
+  // use its wedge is made from: its first triangle's first use of it); with kInconsistent where it is
+  // not two triangles traversing it in opposite directions.
+  enum : char { kSmooth = 0, kSharp = 1, kWedge = 2, kInconsistent = 4 };
+  std::vector<char> use(3 * triangles_, kSmooth);
+  tbb::parallel_for(std::size_t{0}, triangles_, [&](std::size_t t) {
+    std::vector<std::uint32_t> faces;
     for (int k = 0; k < 3; ++k) {
       const std::int32_t from = mesh.triangles[t][std::size_t(k)], to = mesh.triangles[t][std::size_t((k + 1) % 3)];
-      if (from == to) continue;  // not an edge: the triangle is degenerate, its corner sharp
-      faces.clear();
-      bool reversed = false;  // whether the other triangle traverses it the other way
-      for (std::uint32_t i = cornerStart_[std::size_t(from)]; i < cornerStart_[std::size_t(from) + 1]; ++i) {
-        const auto& corners = mesh.triangles[cornerFaces_[i]];
-        for (int c = 0; c < 3; ++c)
-          if (corners[std::size_t(c)] == to) {
-            if (faces.empty() || faces.back() != cornerFaces_[i]) faces.push_back(cornerFaces_[i]);
-            if (cornerFaces_[i] != t) reversed = corners[std::size_t((c + 1) % 3)] == from;
-          }
-      }
-      const std::uint32_t other = faces.size() == 2 ? faces[faces[0] == t ? 1 : 0] : std::uint32_t(t);
-      const double cosine = surface.faceNormal(std::int32_t(t)).dot(surface.faceNormal(std::int32_t(other)));
+      if (from == to) continue;  // not an edge: the triangle is degenerate, its corners sharp
       // Two triangles wound consistently traverse their edge in opposite directions; a sheet folded
       // back onto itself does not, whatever its normals.
-      const bool consistent = faces.size() == 2 && reversed;
+      const bool consistent = edgeFaces(t, k, faces);
+      const std::uint32_t other = faces.size() == 2 ? faces[faces[0] == t ? 1 : 0] : std::uint32_t(t);
+      const double cosine = surface.faceNormal(std::int32_t(t)).dot(surface.faceNormal(std::int32_t(other)));
       if (consistent && !degenerate(std::uint32_t(t)) && !degenerate(other) && cosine >= smoothCosine) {
         acrossEdge[3 * t + std::size_t(k)] = sineOf(cosine);
         continue;
       }
-      if (!consistent) sharpCorner[std::size_t(from)] = sharpCorner[std::size_t(to)] = 1;
-      // The edge's wedge, once: from its first triangle, at the first of that triangle's uses of it.
       bool first = faces.front() == t;
       for (int j = 0; j < k && first; ++j) {
         const std::int32_t a = mesh.triangles[t][std::size_t(j)], b = mesh.triangles[t][std::size_t((j + 1) % 3)];
         first = std::minmax(a, b) != std::minmax(from, to);
       }
       const bool proper = std::any_of(faces.begin(), faces.end(), [&](std::uint32_t f) { return !degenerate(f); });
-      if (first && proper) {
-        sharpEdges_.push_back({from, to, std::uint32_t(edgeFaces_.size()), std::uint32_t(faces.size())});
-        edgeFaces_.insert(edgeFaces_.end(), faces.begin(), faces.end());
-      }
+      use[3 * t + std::size_t(k)] = char((first && proper ? kWedge : kSharp) | (consistent ? 0 : kInconsistent));
+    }
+  });
+  // The wedges in triangle order; a corner with an edge of other than two consistently wound
+  // triangles is sharp.
+  std::vector<std::uint32_t> faces;
+  for (std::size_t t = 0; t < triangles_; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const char kind = use[3 * t + std::size_t(k)];
+      const std::int32_t from = mesh.triangles[t][std::size_t(k)], to = mesh.triangles[t][std::size_t((k + 1) % 3)];
+      if (kind & kInconsistent) sharpCorner[std::size_t(from)] = sharpCorner[std::size_t(to)] = 1;
+      if (!(kind & kWedge)) continue;
+      edgeFaces(t, k, faces);
+      sharpEdges_.push_back({from, to, std::uint32_t(edgeFaces_.size()), std::uint32_t(faces.size())});
+      edgeFaces_.insert(edgeFaces_.end(), faces.begin(), faces.end());
     }
 
   // Corners: smooth when every pair of their triangles' normals is less than kSmoothAngle apart

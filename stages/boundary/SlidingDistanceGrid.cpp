@@ -32,17 +32,20 @@ struct VoxelBox {
 
 /// Cheap lower bounds of a point's distance to a triangle: to its plane (zero normal for a
 /// degenerate triangle) and to its bounding sphere.
+/// (Inside a triangle's own prism the plane's bound is nearly the distance: the sphere is left out
+/// there, as a sphere of no radius about the point itself.)
 struct TriangleBounds {
   Eigen::Vector3d normal, sphereCentre;
-  double planeOffset = 0, sphereRadius = 0;
-  TriangleBounds(const SurfaceProximity& surface, std::uint32_t t) {
+  double planeOffset = 0, sphereRadius = -1;
+  TriangleBounds(const SurfaceProximity& surface, std::uint32_t t, bool sphere) {
     const auto& corners = surface.mesh().triangles[t];
     const Eigen::Vector3d* p[3];
     for (int c = 0; c < 3; ++c) p[c] = &surface.mesh().vertices[std::size_t(corners[std::size_t(c)])];
-    sphereCentre = (*p[0] + *p[1] + *p[2]) / 3;
-    for (int c = 0; c < 3; ++c) sphereRadius = std::max(sphereRadius, (*p[c] - sphereCentre).norm());
     normal = surface.faceNormal(std::int32_t(t));
     planeOffset = normal.dot(*p[0]);
+    if (!sphere) return;
+    sphereCentre = (*p[0] + *p[1] + *p[2]) / 3;
+    for (int c = 0; c < 3; ++c) sphereRadius = std::max(sphereRadius, (*p[c] - sphereCentre).norm());
   }
 };
 
@@ -134,7 +137,7 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
       if (range.empty()) return;
       const ClosestPointRegions::Region region = regions.region(r);
       bounds.clear();
-      for (const std::uint32_t t : region) bounds.emplace_back(surface, t);
+      for (const std::uint32_t t : region) bounds.emplace_back(surface, t, !regions.isTriangle(r));
       const int along = region.lineAxis, u = (along + 1) % 3, v = (along + 2) % 3;
       // Plane h holds the line's voxels i with i ≤ rest · scale[h] − shift (step +1), i ≥ … (step
       // −1), or all or none of them (step 0: the plane lies along the line).
@@ -173,8 +176,10 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
               // for rounding, so that ties still meet the exact comparison).
               const double plane = bounds[i].normal.dot(c) - bounds[i].planeOffset;
               if (plane * plane > bestSquared[slot] * (1 + 1e-9)) continue;
-              const double sphere = bounds[i].sphereRadius + bestDistance[slot];
-              if ((c - bounds[i].sphereCentre).squaredNorm() > sphere * sphere * (1 + 1e-9)) continue;
+              if (bounds[i].sphereRadius >= 0) {
+                const double sphere = bounds[i].sphereRadius + bestDistance[slot];
+                if ((c - bounds[i].sphereCentre).squaredNorm() > sphere * sphere * (1 + 1e-9)) continue;
+              }
               const double squared = surface.triangleSquaredDistance(c, std::int32_t(t));
               if (squared < bestSquared[slot] || (squared == bestSquared[slot] && t < bestTriangle[slot])) {
                 bestSquared[slot] = squared;

@@ -85,13 +85,22 @@ SurfaceProximity::SurfaceProximity(const SurfaceMesh& mesh) : mesh_(mesh), impl_
   }
   for (auto& n : impl_->vertexNormal) n = normalisedOrZero(n);
   tbb::parallel_sort(edges.begin(), edges.end());  // the pairs are distinct: one order for any threads
+  // Closed as analyseTopology counts it: every edge of the triangles without a repeated corner
+  // joins two of them.
+  const auto repeated = [&](std::size_t t) {
+    const auto& c = mesh.triangles[t];
+    return c[0] == c[1] || c[1] == c[2] || c[0] == c[2];
+  };
   for (std::size_t first = 0; first < edges.size();) {
-    std::size_t end = first;
+    std::size_t end = first, uses = 0;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (; end < edges.size() && edges[end].first == edges[first].first; ++end)
+    for (; end < edges.size() && edges[end].first == edges[first].first; ++end) {
       sum += impl_->faceNormal[edges[end].second / 3];
+      uses += !repeated(edges[end].second / 3);
+    }
     const Eigen::Vector3d normal = normalisedOrZero(sum);
     for (std::size_t e = first; e < end; ++e) impl_->edgeNormal[edges[e].second] = normal;
+    closed_ = closed_ && (uses == 0 || uses == 2);
     first = end;
   }
 

@@ -62,6 +62,9 @@ class SurfaceProximity {
   /// surface's normals point out of it. Meaningless for an open surface.
   double signedVolume() const { return signedVolume_; }
 
+  /// Whether every edge joins exactly two triangles (analyseTopology's MeshTopology::closed()).
+  bool closed() const { return closed_; }
+
   const SurfaceMesh& mesh() const { return mesh_; }
 
  private:
@@ -69,6 +72,7 @@ class SurfaceProximity {
   const SurfaceMesh& mesh_;
   std::unique_ptr<Impl> impl_;
   double signedVolume_ = 0;
+  bool closed_ = true;
   double padding_ = 0;  // mm added to query radii for the BVH's float rounding
 };
 

@@ -8,7 +8,10 @@
 // it; does nothing if they are up to date.
 #include <CLI/CLI.hpp>
 
+#include <tbb/task_group.h>
 #include <nlohmann/json.hpp>
+
+#include <optional>
 
 #include "hexflesh/Version.h"
 #include "hexflesh/boundary/RestrictNodes.h"
@@ -52,7 +55,7 @@ std::vector<std::string> restrictionWarnings(const RestrictionSpec& spec, const 
     warnings.push_back(
         fmt::format("surface '{}' restricts no node ({} candidate nodes, {} box hits): it misses the model",
                     spec.surface, counts.candidates, counts.boxHits));
-  if (analyseTopology(proximity.mesh()).closed() && proximity.signedVolume() < 0)
+  if (proximity.closed() && proximity.signedVolume() < 0)
     warnings.push_back(
         fmt::format("surface '{}' ({}) is closed but encloses a negative volume ({:.6g} mm³): its "
                     "normals point inward; reverse its triangles",
@@ -71,33 +74,58 @@ int runBoundary(const StageOptions& options) {
   if (run.skip(hashBoundaryInputs(description, run.chunk()))) return 0;
   const BoundarySpec& spec = *description.boundary;
 
-  const VoxelModel model = run.time("read_elements", [&] {
-    // Nodes are restricted by position alone: the voxels' volume weights are not read.
-    return readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, run.chunk()),
-                                 VoxelTables::WithoutVolumeWeights);
-  });
-
-  const BoundaryInputs inputs = run.time("prepare", [&] { return loadBoundaryInputs(description); });
+  // elements.h5 is read while the restricting surfaces load and their searches are built, and the
+  // sliding distance grids are computed while the nodes are restricted: neither of a pair needs the
+  // other, and each leaves cores idle (HDF5's reading and assimp's parsing are serial).
+  std::optional<VoxelModel> read;
+  std::optional<BoundaryInputs> loaded;
   std::vector<std::unique_ptr<SurfaceProximity>> proximity;
   std::vector<const SurfaceProximity*> proximityPointers;
-  run.time("prepare", [&] {
-    for (const auto& mesh : inputs.restrictions) {
+  tbb::task_group overlapped;
+  double readSeconds = 0, prepareSeconds = 0;
+  overlapped.run([&] {
+    const Stopwatch clock;
+    // Nodes are restricted by position alone: the voxels' volume weights are not read.
+    read.emplace(readCurrentVoxelModel(run.folder(), hashVoxeliseInputs(description, run.chunk()),
+                                       VoxelTables::WithoutVolumeWeights));
+    readSeconds = clock.seconds();
+  });
+  overlapped.run_and_wait([&] {
+    const Stopwatch clock;
+    loaded.emplace(loadBoundaryInputs(description));
+    for (const auto& mesh : loaded->restrictions) {
       proximity.push_back(std::make_unique<SurfaceProximity>(mesh));
       proximityPointers.push_back(proximity.back().get());
     }
+    prepareSeconds = clock.seconds();
   });
+  overlapped.wait();
+  run.recordSeconds("read_elements", readSeconds);
+  run.recordSeconds("prepare", prepareSeconds);
+  const VoxelModel& model = *read;
+  const BoundaryInputs& inputs = *loaded;
 
   BoundaryStatistics stats;
-  const BoundaryNodes nodes =
-      run.time("restrict", [&] { return restrictNodes(model, spec, inputs, proximityPointers, &stats); });
-
+  std::optional<BoundaryNodes> restricted;
   const double band = slidingBandWidth(model.frame);
   std::vector<std::pair<std::size_t, openvdb::FloatGrid::Ptr>> grids;
-  run.time("distance_grids", [&] {
+  double restrictSeconds = 0, gridSeconds = 0;
+  overlapped.run([&] {
+    const Stopwatch clock;
     for (std::size_t r = 0; r < spec.restrictions.size(); ++r)
       if (spec.restrictions[r].kind == RestrictionKind::Sliding)
         grids.emplace_back(r, computeSlidingDistanceGrid(*proximity[r], model.frame, model.box, band));
+    gridSeconds = clock.seconds();
   });
+  overlapped.run_and_wait([&] {
+    const Stopwatch clock;
+    restricted.emplace(restrictNodes(model, spec, inputs, proximityPointers, &stats));
+    restrictSeconds = clock.seconds();
+  });
+  overlapped.wait();
+  run.recordSeconds("restrict", restrictSeconds);
+  run.recordSeconds("distance_grids", gridSeconds);
+  const BoundaryNodes& nodes = *restricted;
 
   nlohmann::json surfaces = nlohmann::json::array();
   for (std::size_t r = 0; r < spec.restrictions.size(); ++r) {

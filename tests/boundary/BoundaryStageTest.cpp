@@ -261,8 +261,8 @@ TEST(BoundaryStage, ARigidRegionOfAnOpenSurfaceHoldsTheNodesOfTheClosedOne) {
   for (const char* region : {"closed", "lidless"}) {
     const auto work = folder / region;
     std::filesystem::create_directories(work);
-    const auto model =
-        writeModel(work, std::string("boundary:\n  rigid_regions:\n    - {name: r, surface: ") + region + "}\n", surfaces);
+    const auto model = writeModel(
+        work, std::string("boundary:\n  rigid_regions:\n    - {name: r, surface: ") + region + "}\n", surfaces);
     ASSERT_EQ(runCommand(stageCommand("voxelise", work, "", model.string())).exitCode, 0);
     const auto run = runCommand(stageCommand("boundary", work, "", model.string()));
     ASSERT_EQ(run.exitCode, 0) << run.output;

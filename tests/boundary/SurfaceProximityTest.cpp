@@ -109,5 +109,23 @@ TEST(SurfaceProximity, BoxOverlapMatchesTestingEveryTriangle) {
   EXPECT_GT(hits, 100);
 }
 
+TEST(SurfaceProximity, ClosedAsTheMeshTopologyCountsIt) {
+  const SurfaceMesh box = test::makeBox({0, 0, 0}, {2, 1, 1});
+  SurfaceMesh open = box, doubled = box, withRepeatedCorner = box;
+  open.triangles.pop_back();
+  doubled.triangles.push_back(box.triangles.front());
+  withRepeatedCorner.triangles.push_back({0, 0, 1});  // skipped by the count, as by analyseTopology
+  for (const SurfaceMesh* mesh :
+       {&box, static_cast<const SurfaceMesh*>(&open), static_cast<const SurfaceMesh*>(&doubled),
+        static_cast<const SurfaceMesh*>(&withRepeatedCorner)}) {
+    const SurfaceProximity proximity(*mesh);
+    EXPECT_EQ(proximity.closed(), analyseTopology(*mesh).closed()) << mesh->triangles.size();
+  }
+  EXPECT_TRUE(SurfaceProximity(box).closed());
+  EXPECT_FALSE(SurfaceProximity(open).closed());
+  EXPECT_FALSE(SurfaceProximity(doubled).closed());
+  EXPECT_TRUE(SurfaceProximity(withRepeatedCorner).closed());
+}
+
 }  // namespace
 }  // namespace hexflesh
