@@ -1,8 +1,8 @@
 // Restricted nodes of voxelised blocks and spheres against analytic references: a block on a flat
 // skull, a tilted plane beside a side face at thresholds on either side of its tilt, an internal
-// attachment plane, a surface that misses, precedence, rigid regions, node normals, the sliding
-// distance grid, elastic anchors' springs against the lumped face areas, and the same bits for any
-// thread count and any chunking.
+// attachment plane, a surface that misses, precedence, rigid regions, node normals, elastic
+// anchors' springs against the lumped face areas, and the same bits for any thread count and any
+// chunking.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -11,7 +11,6 @@
 #include "TestMeshes.h"
 #include "hexflesh/boundary/NodeNormals.h"
 #include "hexflesh/boundary/RestrictNodes.h"
-#include "hexflesh/boundary/SlidingDistanceGrid.h"
 #include "voxelise/VoxeliseHarness.h"
 
 namespace hexflesh {
@@ -453,64 +452,6 @@ TEST(RestrictNodes, ThreadsAndChunksGiveTheSameNodes) {
     }
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), true), std::int64_t(seen.size()));
-}
-
-TEST(SlidingDistanceGrid, ValuesAreTheAnalyticDistanceToTheSkullOverTheWholeBand) {
-  const VoxelModel model = block();
-  const Vector3d low(-5, -5, -3), high(15, 13, -0.2);
-  const SurfaceMesh skull = test::makeBox(low, high, "skull");
-  const SurfaceProximity proximity(skull);
-  const double band = slidingBandWidth(model.frame);
-  EXPECT_NEAR(band, std::sqrt(0.75) + 2.0, 1e-12);
-  const auto grid = computeSlidingDistanceGrid(proximity, model.frame, model.box, band);
-  EXPECT_EQ(grid->getName(), "distance");
-  const auto analytic = [&](const Vector3d& p) {
-    const Vector3d centre = (low + high) / 2, half = (high - low) / 2;
-    const Vector3d q = (p - centre).cwiseAbs() - half;
-    const double outside = q.cwiseMax(0.0).norm();
-    return outside > 0 ? outside : q.maxCoeff();
-  };
-  // Every voxel centre within the band of the box's nodes: active iff within the band of the skull.
-  auto accessor = grid->getConstAccessor();
-  std::int64_t active = 0;
-  for (int i = -6; i <= 26; ++i)
-    for (int j = -6; j <= 22; ++j)
-      for (int k = -8; k <= 14; ++k) {
-        const Vector3d c((i + 0.5) * 0.5, (j + 0.5) * 0.5, (k + 0.5) * 0.5);
-        bool within = true;
-        for (int a = 0; a < 3; ++a) within &= c[a] >= -band && c[a] <= (a == 0 ? 10 : a == 1 ? 8 : 4) + band;
-        if (!within) continue;
-        const double d = analytic(c);
-        float value = 0;
-        const bool on = accessor.probeValue(openvdb::Coord(i, j, k), value);
-        ASSERT_EQ(on, std::abs(d) <= band) << i << " " << j << " " << k;
-        if (!on) continue;
-        ++active;
-        ASSERT_NEAR(value, d, 1e-6);
-      }
-  EXPECT_EQ(std::int64_t(grid->activeVoxelCount()), active);
-  EXPECT_GT(active, 1000);
-
-  // Threads and chunks: the same values.
-  openvdb::FloatGrid::Ptr single;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    single = computeSlidingDistanceGrid(proximity, model.frame, model.box, band);
-  }
-  auto singleAccessor = single->getConstAccessor();
-  for (auto v = grid->cbeginValueOn(); v; ++v) {
-    float value = 0;
-    ASSERT_TRUE(singleAccessor.probeValue(v.getCoord(), value));
-    ASSERT_EQ(value, *v);
-  }
-  EXPECT_EQ(single->activeVoxelCount(), grid->activeVoxelCount());
-  const VoxelModel chunk = block({1, 2});
-  const auto part = computeSlidingDistanceGrid(proximity, chunk.frame, chunk.box, band);
-  for (auto v = part->cbeginValueOn(); v; ++v) {
-    float value = 0;
-    ASSERT_TRUE(accessor.probeValue(v.getCoord(), value));
-    ASSERT_EQ(value, *v);
-  }
 }
 
 }  // namespace

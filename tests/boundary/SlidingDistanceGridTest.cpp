@@ -1,7 +1,7 @@
-// The sliding distance grid, scan-converted from the surface's closest-point regions, against
-// SurfaceProximity's closest point (an Embree search over every triangle) at every voxel centre the
-// grid may hold: the same activity and the same bits, on smooth, sharp, noisy, open and degenerate
-// surfaces, for any thread count and chunk; and which edges and corners the regions make sharp.
+// The sliding distance grid, scan-converted from the surface's closest-point regions, against the
+// analytic distance to a box and against SurfaceProximity's closest point (an Embree search over every triangle) at
+// every voxel centre the grid may hold: the same activity and the same bits, on smooth, sharp, noisy, open and
+// degenerate surfaces, for any thread count and chunk; and which edges and corners the regions make sharp.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -52,6 +52,16 @@ std::int64_t expectClosestPointValues(const SurfaceProximity& surface, const Vox
   return active;
 }
 
+/// Every value of `part` (a chunk's grid, or one made on fewer threads) is `whole`'s, bit for bit.
+void expectValuesOf(const openvdb::FloatGrid& part, const openvdb::FloatGrid& whole) {
+  auto accessor = whole.getConstAccessor();
+  for (auto v = part.cbeginValueOn(); v; ++v) {
+    float value = 0;
+    ASSERT_TRUE(accessor.probeValue(v.getCoord(), value)) << v.getCoord();
+    ASSERT_EQ(value, *v) << v.getCoord();
+  }
+}
+
 /// A height field z = height(x, y) over [x0, x1] × [y0, y1], `cells` squares a side, facing +z:
 /// an open surface.
 template <class Height>
@@ -80,6 +90,54 @@ SurfaceMesh makeNoisySphere(double jitter, unsigned seed) {
   std::uniform_real_distribution<double> scale(1 - jitter, 1 + jitter);
   for (auto& v : mesh.vertices) v = Vector3d(5, 4, 2) + scale(random) * (v - Vector3d(5, 4, 2));
   return mesh;
+}
+
+TEST(SlidingDistanceGrid, ValuesAreTheAnalyticDistanceToTheSkullOverTheWholeBand) {
+  const VoxelModel model = block();
+  const Vector3d low(-5, -5, -3), high(15, 13, -0.2);
+  const SurfaceMesh skull = test::makeBox(low, high, "skull");
+  const SurfaceProximity proximity(skull);
+  const double band = slidingBandWidth(model.frame);
+  EXPECT_NEAR(band, std::sqrt(0.75) + 2.0, 1e-12);
+  const auto grid = computeSlidingDistanceGrid(proximity, model.frame, model.box, band);
+  EXPECT_EQ(grid->getName(), "distance");
+  const auto analytic = [&](const Vector3d& p) {
+    const Vector3d centre = (low + high) / 2, half = (high - low) / 2;
+    const Vector3d q = (p - centre).cwiseAbs() - half;
+    const double outside = q.cwiseMax(0.0).norm();
+    return outside > 0 ? outside : q.maxCoeff();
+  };
+  // Every voxel centre within the band of the box's nodes: active iff within the band of the skull.
+  auto accessor = grid->getConstAccessor();
+  std::int64_t active = 0;
+  for (int i = -6; i <= 26; ++i)
+    for (int j = -6; j <= 22; ++j)
+      for (int k = -8; k <= 14; ++k) {
+        const Vector3d c((i + 0.5) * 0.5, (j + 0.5) * 0.5, (k + 0.5) * 0.5);
+        bool within = true;
+        for (int a = 0; a < 3; ++a) within &= c[a] >= -band && c[a] <= (a == 0 ? 10 : a == 1 ? 8 : 4) + band;
+        if (!within) continue;
+        const double d = analytic(c);
+        float value = 0;
+        const bool on = accessor.probeValue(openvdb::Coord(i, j, k), value);
+        ASSERT_EQ(on, std::abs(d) <= band) << i << " " << j << " " << k;
+        if (!on) continue;
+        ++active;
+        ASSERT_NEAR(value, d, 1e-6);
+      }
+  EXPECT_EQ(std::int64_t(grid->activeVoxelCount()), active);
+  EXPECT_GT(active, 1000);
+
+  // Threads and chunks: the same values.
+  openvdb::FloatGrid::Ptr single;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    single = computeSlidingDistanceGrid(proximity, model.frame, model.box, band);
+  }
+  EXPECT_EQ(single->activeVoxelCount(), grid->activeVoxelCount());
+  expectValuesOf(*single, *grid);
+  const VoxelModel chunk = block({1, 2});
+  expectValuesOf(*computeSlidingDistanceGrid(proximity, chunk.frame, chunk.box, band), *grid);
 }
 
 TEST(SlidingDistanceGrid, EveryVoxelHoldsTheClosestPointsDistanceOnSmoothSharpNoisyAndOpenSurfaces) {
@@ -180,21 +238,12 @@ TEST(SlidingDistanceGrid, NoisySurfaceGivesTheSameBitsForAnyThreadCountAndChunk)
     single = computeSlidingDistanceGrid(surface, model.frame, model.box, band);
   }
   EXPECT_EQ(single->activeVoxelCount(), grid->activeVoxelCount());
-  auto accessor = grid->getConstAccessor();
-  for (auto v = single->cbeginValueOn(); v; ++v) {
-    float value = 0;
-    ASSERT_TRUE(accessor.probeValue(v.getCoord(), value));
-    ASSERT_EQ(value, *v);
-  }
+  expectValuesOf(*single, *grid);
   for (std::int32_t k = 0; k < 3; ++k) {
     const VoxelModel chunk = block({k, 3});
     const auto part = computeSlidingDistanceGrid(surface, chunk.frame, chunk.box, band);
     EXPECT_GT(expectClosestPointValues(surface, chunk, *part), 1000);
-    for (auto v = part->cbeginValueOn(); v; ++v) {
-      float value = 0;
-      ASSERT_TRUE(accessor.probeValue(v.getCoord(), value));
-      ASSERT_EQ(value, *v);
-    }
+    expectValuesOf(*part, *grid);
   }
 }
 
