@@ -17,19 +17,15 @@ namespace hexflesh {
 ///
 /// The grid's voxels are cubes of edge `spacing`, placed so that their centres are the points
 /// origin + (i + ½) · spacing (with spacing equal to the element edge, the element centres). Each
-/// value is the exact distance to the closest of the triangles that the voxel's neighbours found
-/// closest (the band grows outward from the voxels within one edge of the surface, which take the
-/// closest of all triangles within that reach), signed by the side of that triangle (negative on the
-/// side the triangle's normal points away from, the tissue side of an outward-facing surface), so
-/// that the field is smooth across the surface and trilinear interpolation does not round off the
-/// kink |d| has there. The band is one-sided: it reaches `bandWidth` into the tissue and
-/// `outsideWidth` out of it, where only interpolation cells of points next to the surface need it.
-/// The surface may be open (e.g. only the top face of a block). Values beyond the band are
-/// ±bandWidth; the same grid for any thread count.
-///
-/// The band grows at most maxGrowthRounds() rounds, so a voxel's value depends only on the voxels
-/// within that many voxels of it: a chunk computes the band in the voxels it needs (`region`) widened
-/// by that reach, keeps `region` alone, and holds there exactly the values of the whole band.
+/// value is the exact distance to the closest triangle (the smallest (distance, triangle index),
+/// found from the surface's closest-point regions: ClosestTriangles.h), signed by the side of that
+/// triangle (negative on the side the triangle's normal points away from, the tissue side of an
+/// outward-facing surface), so that the field is smooth across the surface and trilinear
+/// interpolation does not round off the kink |d| has there. The band is one-sided: it reaches
+/// `bandWidth` into the tissue and `outsideWidth` out of it, where only interpolation cells of
+/// points next to the surface need it. The surface may be open (e.g. only the top face of a block).
+/// Values beyond the band are ±bandWidth. A voxel's value depends on its index alone: the same grid
+/// for any thread count, and a chunk's `region` holds exactly the whole band's values there.
 class SkinDistance {
  public:
   /// Distance voxels (i, j, k) with lo ≤ (i, j, k) ≤ hi per axis.
@@ -48,10 +44,6 @@ class SkinDistance {
   /// @param[in] region     the voxels to keep (a chunk's); the others are beyond the band
   SkinDistance(const SurfaceMesh& surface, const std::array<double, 3>& origin, double spacing, double bandWidth,
                double outsideWidth = 0, const Region& region = Region::everywhere());
-
-  /// The rounds of growth after the seeds: the band's widest side in voxels, and four more, which the
-  /// band of every shipped and test surface stays within.
-  static int maxGrowthRounds(double spacing, double bandWidth, double outsideWidth);
 
   /// Reads depths for one thread: an accessor and the eight values of the last cell it read, so that
   /// consecutive samples along a line read the grid once per cell.

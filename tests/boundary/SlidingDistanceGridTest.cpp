@@ -8,8 +8,8 @@
 #include <random>
 
 #include "TestMeshes.h"
-#include "hexflesh/boundary/ClosestPointRegions.h"
 #include "hexflesh/boundary/SlidingDistanceGrid.h"
+#include "hexflesh/mesh/ClosestPointRegions.h"
 #include "voxelise/VoxeliseHarness.h"
 
 namespace hexflesh {
@@ -182,8 +182,7 @@ TEST(ClosestPointRegions, SharpEdgesAndCornersBecomeWedgesAndConesAndSmoothOnesW
   // A box: its 12 edges meet at 90°, its 8 corners too; its faces' diagonals are flat. Nothing
   // widens a prism.
   const SurfaceMesh box = test::makeBox({0, 0, 0}, {1, 1, 1});
-  const SurfaceProximity boxSurface(box);
-  const ClosestPointRegions boxRegions(boxSurface, reach, 0);
+  const ClosestPointRegions boxRegions(box, reach, 0);
   EXPECT_EQ(boxRegions.sharpEdges(), 12u);
   EXPECT_EQ(boxRegions.sharpCorners(), 8u);
   EXPECT_EQ(boxRegions.size(), box.triangles.size() + 20);
@@ -194,8 +193,7 @@ TEST(ClosestPointRegions, SharpEdgesAndCornersBecomeWedgesAndConesAndSmoothOnesW
   // are sharp, the rest flat.
   const SurfaceMesh flat = makeSheet(
       0, 4, 0, 4, 4, [](double, double) { return 0.0; }, "flat");
-  const SurfaceProximity flatSurface(flat);
-  const ClosestPointRegions flatRegions(flatSurface, reach, 0);
+  const ClosestPointRegions flatRegions(flat, reach, 0);
   EXPECT_EQ(flatRegions.sharpEdges(), 16u);
   EXPECT_EQ(flatRegions.sharpCorners(), 16u);
 
@@ -203,13 +201,11 @@ TEST(ClosestPointRegions, SharpEdgesAndCornersBecomeWedgesAndConesAndSmoothOnesW
   // smooth everywhere, each prism widened across edge k by the sine of the largest angle between
   // its normal and those of the triangles at that edge's corners, by brute force.
   const SurfaceMesh coarse = test::makeSphere({0, 0, 0}, 1.0, 1);
-  const SurfaceProximity coarseSurface(coarse);
-  const ClosestPointRegions coarseRegions(coarseSurface, reach, 0);
+  const ClosestPointRegions coarseRegions(coarse, reach, 0);
   EXPECT_EQ(coarseRegions.sharpEdges(), 120u);
   EXPECT_EQ(coarseRegions.sharpCorners(), 42u);
   const SurfaceMesh fine = test::makeSphere({0, 0, 0}, 1.0, 4);
-  const SurfaceProximity fineSurface(fine);
-  const ClosestPointRegions fineRegions(fineSurface, reach, 0);
+  const ClosestPointRegions fineRegions(fine, reach, 0);
   EXPECT_EQ(fineRegions.sharpEdges(), 0u);
   EXPECT_EQ(fineRegions.sharpCorners(), 0u);
   std::vector<std::vector<std::int32_t>> around(fine.vertices.size());
@@ -220,7 +216,7 @@ TEST(ClosestPointRegions, SharpEdgesAndCornersBecomeWedgesAndConesAndSmoothOnesW
       double largest = 0;
       for (const int c : {k, (k + 1) % 3})
         for (const std::int32_t f : around[std::size_t(fine.triangles[std::size_t(t)][std::size_t(c)])])
-          largest = std::max(largest, angleDegrees(fineSurface.faceNormal(t), fineSurface.faceNormal(f)));
+          largest = std::max(largest, angleDegrees(fineRegions.faceNormal(t), fineRegions.faceNormal(f)));
       EXPECT_GT(largest, 0.5);
       EXPECT_NEAR(fineRegions.edgeSpread(t, k), std::sin(largest * M_PI / 180), 1e-7);
     }

@@ -1,4 +1,4 @@
-#include "hexflesh/boundary/ClosestPointRegions.h"
+#include "hexflesh/mesh/ClosestPointRegions.h"
 
 #include <tbb/parallel_for.h>
 
@@ -22,11 +22,18 @@ int longestAxis(const Eigen::Vector3d& direction) {
 
 }  // namespace
 
-ClosestPointRegions::ClosestPointRegions(const SurfaceProximity& surface, double reach, double margin)
-    : surface_(surface), reach_(reach), margin_(margin), triangles_(surface.mesh().triangles.size()) {
-  const SurfaceMesh& mesh = surface.mesh();
+ClosestPointRegions::ClosestPointRegions(const SurfaceMesh& mesh, double reach, double margin)
+    : mesh_(mesh), reach_(reach), margin_(margin), triangles_(mesh.triangles.size()) {
+  faceNormal_.resize(triangles_);
+  tbb::parallel_for(std::size_t{0}, triangles_, [&](std::size_t t) {
+    const Eigen::Vector3d& a = mesh.vertices[std::size_t(mesh.triangles[t][0])];
+    const Eigen::Vector3d normal = (mesh.vertices[std::size_t(mesh.triangles[t][1])] - a)
+                                       .cross(mesh.vertices[std::size_t(mesh.triangles[t][2])] - a);
+    const double length = normal.norm();
+    faceNormal_[t] = length > 0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::Zero();
+  });
   const double smoothCosine = std::cos(kSmoothAngleDegrees * M_PI / 180);
-  const auto degenerate = [&](std::uint32_t t) { return surface.faceNormal(std::int32_t(t)).isZero(); };
+  const auto degenerate = [&](std::uint32_t t) { return faceNormal(std::int32_t(t)).isZero(); };
 
   // Every corner's triangles.
   cornerStart_.assign(mesh.vertices.size() + 1, 0);
@@ -74,7 +81,7 @@ ClosestPointRegions::ClosestPointRegions(const SurfaceProximity& surface, double
       // back onto itself does not, whatever its normals.
       const bool consistent = edgeFaces(t, k, faces);
       const std::uint32_t other = faces.size() == 2 ? faces[faces[0] == t ? 1 : 0] : std::uint32_t(t);
-      const double cosine = surface.faceNormal(std::int32_t(t)).dot(surface.faceNormal(std::int32_t(other)));
+      const double cosine = faceNormal(std::int32_t(t)).dot(faceNormal(std::int32_t(other)));
       if (consistent && !degenerate(std::uint32_t(t)) && !degenerate(other) && cosine >= smoothCosine) {
         acrossEdge[3 * t + std::size_t(k)] = sineOf(cosine);
         continue;
@@ -117,8 +124,7 @@ ClosestPointRegions::ClosestPointRegions(const SurfaceProximity& surface, double
         return;
       }
       for (std::uint32_t j = i + 1; j < count; ++j) {
-        const double cosine =
-            surface.faceNormal(std::int32_t(around[i])).dot(surface.faceNormal(std::int32_t(around[j])));
+        const double cosine = faceNormal(std::int32_t(around[i])).dot(faceNormal(std::int32_t(around[j])));
         smallest[i] = std::min(smallest[i], cosine);
         smallest[j] = std::min(smallest[j], cosine);
       }
@@ -143,7 +149,7 @@ ClosestPointRegions::ClosestPointRegions(const SurfaceProximity& surface, double
 }
 
 void ClosestPointRegions::box(std::size_t region, Eigen::Vector3d& low, Eigen::Vector3d& high) const {
-  const SurfaceMesh& mesh = surface_.mesh();
+  const SurfaceMesh& mesh = mesh_;
   const double ball = reach_ + margin_;
   if (region < triangles_) {
     const auto& corners = mesh.triangles[region];
@@ -152,7 +158,7 @@ void ClosestPointRegions::box(std::size_t region, Eigen::Vector3d& low, Eigen::V
       low = low.cwiseMin(mesh.vertices[std::size_t(corners[std::size_t(c)])]);
       high = high.cwiseMax(mesh.vertices[std::size_t(corners[std::size_t(c)])]);
     }
-    const Eigen::Vector3d& n = surface_.faceNormal(std::int32_t(region));
+    const Eigen::Vector3d& n = faceNormal(std::int32_t(region));
     const double sideways =
         reach_ * std::max({edgeSpread_[3 * region], edgeSpread_[3 * region + 1], edgeSpread_[3 * region + 2]}) +
         margin_;
@@ -177,7 +183,7 @@ void ClosestPointRegions::box(std::size_t region, Eigen::Vector3d& low, Eigen::V
 }
 
 ClosestPointRegions::Region ClosestPointRegions::region(std::size_t index) const {
-  const SurfaceMesh& mesh = surface_.mesh();
+  const SurfaceMesh& mesh = mesh_;
   Region region;
   box(index, region.boxLow, region.boxHigh);
   const auto add = [&](const Eigen::Vector3d& normal, double offset) {
@@ -185,7 +191,7 @@ ClosestPointRegions::Region ClosestPointRegions::region(std::size_t index) const
   };
   if (index < triangles_) {
     region.triangle = std::uint32_t(index);
-    const Eigen::Vector3d& n = surface_.faceNormal(std::int32_t(index));
+    const Eigen::Vector3d& n = faceNormal(std::int32_t(index));
     if (n.isZero()) return region;  // its box alone
     const auto& corners = mesh.triangles[index];
     const Eigen::Vector3d* p[3];
@@ -215,7 +221,7 @@ ClosestPointRegions::Region ClosestPointRegions::region(std::size_t index) const
     add(-along, -along.dot(a) + margin_);
     for (std::uint32_t f = 0; f < edge.faceCount; ++f) {
       const std::uint32_t t = region.triangles[f];
-      const Eigen::Vector3d& n = surface_.faceNormal(std::int32_t(t));
+      const Eigen::Vector3d& n = faceNormal(std::int32_t(t));
       if (n.isZero()) continue;
       // Into the triangle, across the edge: towards its third corner.
       Eigen::Vector3d inward = n.cross(along);
@@ -233,7 +239,7 @@ ClosestPointRegions::Region ClosestPointRegions::region(std::size_t index) const
   Eigen::Vector3d normals = Eigen::Vector3d::Zero();
   std::array<std::int32_t, kMaxPlanes> seen;
   for (std::uint32_t f = 0; f < region.triangleCount; ++f) {
-    normals += surface_.faceNormal(std::int32_t(region.triangles[f]));
+    normals += faceNormal(std::int32_t(region.triangles[f]));
     for (const std::int32_t w : mesh.triangles[region.triangles[f]]) {
       const double length = (mesh.vertices[std::size_t(w)] - p).norm();
       if (w == v || !(length > 0) ||

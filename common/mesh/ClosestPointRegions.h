@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexflesh/boundary/SurfaceProximity.h"
+#include "hexflesh/mesh/SurfaceMesh.h"
 
 namespace hexflesh {
 
@@ -60,10 +60,15 @@ class ClosestPointRegions {
     const std::uint32_t* end() const { return triangles ? triangles + triangleCount : &triangle + 1; }
   };
 
-  /// @param[in] surface  the surface; it must outlive this object
-  /// @param[in] reach    mm, how far from the surface the regions must hold the points (> 0)
-  /// @param[in] margin   mm added to every region's bounds, for rounding (≥ 0)
-  ClosestPointRegions(const SurfaceProximity& surface, double reach, double margin);
+  /// @param[in] mesh    the surface; it must outlive this object
+  /// @param[in] reach   mm, how far from the surface the regions must hold the points (> 0)
+  /// @param[in] margin  mm added to every region's bounds, for rounding (≥ 0)
+  ClosestPointRegions(const SurfaceMesh& mesh, double reach, double margin);
+
+  const SurfaceMesh& mesh() const { return mesh_; }
+  double reach() const { return reach_; }
+  /// Unit normal of triangle t, (b − a) × (c − a) normalised; zero for a degenerate triangle.
+  const Eigen::Vector3d& faceNormal(std::int32_t t) const { return faceNormal_[std::size_t(t)]; }
 
   /// Triangles, then sharp edges, then sharp corners.
   std::size_t size() const { return triangles_ + sharpEdges_.size() + sharpCorners_.size(); }
@@ -86,7 +91,8 @@ class ClosestPointRegions {
     std::int32_t from, to;
     std::uint32_t firstFace, faceCount;  // into edgeFaces_
   };
-  const SurfaceProximity& surface_;
+  const SurfaceMesh& mesh_;
+  std::vector<Eigen::Vector3d> faceNormal_;
   double reach_, margin_;
   std::size_t triangles_ = 0;
   std::vector<double> edgeSpread_;  // 3 per triangle
