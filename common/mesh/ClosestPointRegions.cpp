@@ -185,7 +185,6 @@ void ClosestPointRegions::box(std::size_t region, Eigen::Vector3d& low, Eigen::V
 ClosestPointRegions::Region ClosestPointRegions::region(std::size_t index) const {
   const SurfaceMesh& mesh = mesh_;
   Region region;
-  box(index, region.boxLow, region.boxHigh);
   const auto add = [&](const Eigen::Vector3d& normal, double offset) {
     if (region.planeCount < kMaxPlanes) region.planes[std::size_t(region.planeCount++)] = {normal, offset};
   };

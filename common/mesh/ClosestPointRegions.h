@@ -32,8 +32,9 @@ namespace hexflesh {
 /// surface, for any mesh: open, non-manifold, folded or degenerate.
 class ClosestPointRegions {
  public:
-  /// Normals less than this apart make an edge or a corner smooth. Smaller angles push prisms out
-  /// less but scan more wedges and cones; 10° is the cheaper side on the skulls measured.
+  /// Normals less than this apart make an edge or a corner smooth. A smaller angle pushes prisms out
+  /// less but scans more wedges and cones. 10° folds every edge of the face-scale skull but its rims
+  /// into the prisms; it was not tuned further.
   static constexpr double kSmoothAngleDegrees = 10;
 
   /// A half-space normal · x ≤ offset.
@@ -46,10 +47,9 @@ class ClosestPointRegions {
   /// ones, which bound a larger region that still holds its own.
   static constexpr int kMaxPlanes = 16;
 
-  /// One region: the half-spaces that bound it inside its box (mm), and the triangles to measure
-  /// the distance to for the points it holds.
+  /// One region: the half-spaces that bound it inside its box (box()), and the triangles to
+  /// measure the distance to for the points it holds.
   struct Region {
-    Eigen::Vector3d boxLow, boxHigh;
     std::array<Plane, kMaxPlanes> planes;
     int planeCount = 0;
     int lineAxis = 2;                          // the axis to scan lines of voxels along: the region is long along it

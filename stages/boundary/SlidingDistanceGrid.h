@@ -27,9 +27,9 @@ double slidingBandWidth(const GridFrame& frame);
 /// (ClosestPointRegions: the triangles' prisms, the sharp edges' wedges, the sharp corners' cones).
 /// So the regions are scan-converted into voxels, and each voxel takes the smallest distance, by
 /// (distance, triangle), over the triangles its regions name: closestPoint's answer, at a few
-/// triangle distances a voxel rather than a BVH query. Work goes per OpenVDB leaf (8³ voxels) over
-/// the regions that meet it, so each value depends on its voxel index alone: any thread count, and
-/// any chunk where its box reaches, gives the same value.
+/// triangle distances a voxel rather than a BVH query (findClosestTriangles, per block of 16³ voxels
+/// over the regions that meet it). Each value depends on its voxel index alone: any thread count,
+/// and any chunk where its box reaches, gives the same value.
 /// @param[in] surface    the sliding surface
 /// @param[in] frame      the grid frame (origin and voxel size)
 /// @param[in] box        the tiles of this run

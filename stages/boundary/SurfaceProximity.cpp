@@ -180,10 +180,6 @@ double SurfaceProximity::triangleSquaredDistance(const Eigen::Vector3d& query, s
   return (closestPointOfTriangle(mesh_, std::size_t(triangle), query, uvw) - vdb(query)).lengthSqr();
 }
 
-const Eigen::Vector3d& SurfaceProximity::faceNormal(std::int32_t triangle) const {
-  return impl_->faceNormal[std::size_t(triangle)];
-}
-
 SurfacePoint SurfaceProximity::closestPointOnTriangle(const Eigen::Vector3d& query, std::int32_t triangle) const {
   const auto t = std::size_t(triangle);
   openvdb::Vec3d uvw;

@@ -55,9 +55,6 @@ class SurfaceProximity {
   /// Squared distance from `query` to triangle `triangle`, mm², rounded as closestPoint compares them.
   double triangleSquaredDistance(const Eigen::Vector3d& query, std::int32_t triangle) const;
 
-  /// Unit normal of triangle `triangle`, following its winding; zero for a degenerate triangle.
-  const Eigen::Vector3d& faceNormal(std::int32_t triangle) const;
-
   /// Signed volume enclosed by the surface (divergence theorem), mm³: positive when a closed
   /// surface's normals point out of it. Meaningless for an open surface.
   double signedVolume() const { return signedVolume_; }
