@@ -8,12 +8,12 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <vector>
 
 #include "hexflesh/mesh/ClosestPointRegions.h"
 #include "hexflesh/mesh/ClosestTriangles.h"
 #include "hexflesh/util/Error.h"
+#include "hexflesh/vdb/BlockLeaves.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
 #include "hexflesh/vdb/WriteGridFile.h"
 
@@ -27,7 +27,6 @@ double slidingBandWidth(const GridFrame& frame) {
 openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surface, const GridFrame& frame,
                                                    const TileBox& box, double bandWidth) {
   initialiseOpenVdb();
-  using Leaf = openvdb::FloatTree::LeafNodeType;
   BandVoxels voxels;
   voxels.origin = frame.origin;
   voxels.spacing = std::min({frame.voxelSize[0], frame.voxelSize[1], frame.voxelSize[2]});
@@ -46,33 +45,21 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
 
   // Each voxel's value is the distance to its closest triangle, signed by the pseudo-normal there:
   // closestPoint's answer, depending on the voxel's index alone, whatever the threads or the chunk.
-  std::mutex builtMutex;
-  std::vector<std::unique_ptr<Leaf>> built;
+  BlockLeaves leaves;
   findClosestTriangles(
       regions, voxels,
       [&](const Eigen::Vector3d& point, std::uint32_t t) {
         return surface.triangleSquaredDistance(point, std::int32_t(t));
       },
       [&](const ClosestTriangleBlock& block) {
-        // The block's 2³ leaves, those that hold a value.
-        std::vector<std::unique_ptr<Leaf>> leaves;
-        for (int child = 0; child < 8; ++child) {
-          const openvdb::Coord leafOrigin(block.origin[0] + 8 * (child >> 2), block.origin[1] + 8 * ((child >> 1) & 1),
-                                          block.origin[2] + 8 * (child & 1));
-          auto leaf = std::make_unique<Leaf>(leafOrigin, float(bandWidth), false);
-          bool any = false;
-          for (openvdb::Index offset = 0; offset < Leaf::SIZE; ++offset) {
-            const openvdb::Coord xyz = leaf->offsetToGlobalCoord(offset);
-            const std::uint32_t best = block.triangle[ClosestTriangleBlock::slot(xyz.x(), xyz.y(), xyz.z())];
-            if (best == ClosestTriangleBlock::kNone) continue;
-            const Eigen::Vector3d c(voxels.centre(0, xyz.x()), voxels.centre(1, xyz.y()), voxels.centre(2, xyz.z()));
-            leaf->setValueOn(offset, float(surface.closestPointOnTriangle(c, std::int32_t(best)).signedDistance));
-            any = true;
-          }
-          if (any) leaves.push_back(std::move(leaf));
-        }
-        const std::lock_guard<std::mutex> lock(builtMutex);
-        for (auto& leaf : leaves) built.push_back(std::move(leaf));
+        leaves.add(
+            block.origin, ClosestTriangleBlock::kSide, float(bandWidth), [&](const openvdb::Coord& xyz, float& value) {
+              const std::uint32_t best = block.triangle[ClosestTriangleBlock::slot(xyz.x(), xyz.y(), xyz.z())];
+              if (best == ClosestTriangleBlock::kNone) return false;
+              const Eigen::Vector3d c(voxels.centre(0, xyz.x()), voxels.centre(1, xyz.y()), voxels.centre(2, xyz.z()));
+              value = float(surface.closestPointOnTriangle(c, std::int32_t(best)).signedDistance);
+              return true;
+            });
       });
 
   auto grid = openvdb::FloatGrid::create(float(bandWidth));
@@ -82,7 +69,7 @@ openvdb::FloatGrid::Ptr computeSlidingDistanceGrid(const SurfaceProximity& surfa
   grid->setTransform(transform);
   grid->setName("distance");
   grid->setGridClass(openvdb::GRID_UNKNOWN);
-  for (auto& leaf : built) grid->tree().addLeaf(leaf.release());
+  leaves.moveInto(grid->tree());
   return grid;
 }
 

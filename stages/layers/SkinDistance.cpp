@@ -8,13 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
-#include <mutex>
 #include <vector>
 
 #include "hexflesh/mesh/ClosestPointRegions.h"
 #include "hexflesh/mesh/ClosestTriangles.h"
 #include "hexflesh/util/Error.h"
+#include "hexflesh/vdb/BlockLeaves.h"
 #include "hexflesh/vdb/VoxelGridFile.h"
 #include "hexflesh/vdb/WriteGridFile.h"
 
@@ -89,38 +88,26 @@ SkinDistance::SkinDistance(const SurfaceMesh& surface, const std::array<double, 
 
   // Each voxel takes the distance to its closest triangle, signed by that triangle's side, where it
   // lies within the band on that side.
-  using Leaf = openvdb::FloatTree::LeafNodeType;
-  std::mutex builtMutex;
-  std::vector<std::unique_ptr<Leaf>> built;
+  BlockLeaves leaves;
   findClosestTriangles(
       regions, voxels,
       [&](const Eigen::Vector3d& point, std::uint32_t t) { return squaredDistance(surface, point, t); },
       [&](const ClosestTriangleBlock& block) {
-        std::vector<std::unique_ptr<Leaf>> leaves;
-        for (int child = 0; child < 8; ++child) {
-          const openvdb::Coord leafOrigin(block.origin[0] + 8 * (child >> 2), block.origin[1] + 8 * ((child >> 1) & 1),
-                                          block.origin[2] + 8 * (child & 1));
-          auto leaf = std::make_unique<Leaf>(leafOrigin, float(bandWidth_), false);
-          bool any = false;
-          for (openvdb::Index offset = 0; offset < Leaf::SIZE; ++offset) {
-            const openvdb::Coord xyz = leaf->offsetToGlobalCoord(offset);
-            const std::size_t slot = ClosestTriangleBlock::slot(xyz.x(), xyz.y(), xyz.z());
-            const std::uint32_t best = block.triangle[slot];
-            if (best == ClosestTriangleBlock::kNone) continue;
-            const Eigen::Vector3d point(voxels.centre(0, xyz.x()), voxels.centre(1, xyz.y()),
-                                        voxels.centre(2, xyz.z()));
-            const double sign = side(surface, point, best), width = sign < 0 ? bandWidth_ : outside;
-            if (block.squared[slot] > width * width) continue;
-            leaf->setValueOn(offset, float(sign * std::sqrt(block.squared[slot])));
-            any = true;
-          }
-          if (any) leaves.push_back(std::move(leaf));
-        }
-        const std::lock_guard<std::mutex> lock(builtMutex);
-        for (auto& leaf : leaves) built.push_back(std::move(leaf));
+        leaves.add(block.origin, ClosestTriangleBlock::kSide, float(bandWidth_),
+                   [&](const openvdb::Coord& xyz, float& value) {
+                     const std::size_t slot = ClosestTriangleBlock::slot(xyz.x(), xyz.y(), xyz.z());
+                     const std::uint32_t best = block.triangle[slot];
+                     if (best == ClosestTriangleBlock::kNone) return false;
+                     const Eigen::Vector3d point(voxels.centre(0, xyz.x()), voxels.centre(1, xyz.y()),
+                                                 voxels.centre(2, xyz.z()));
+                     const double sign = side(surface, point, best), width = sign < 0 ? bandWidth_ : outside;
+                     if (block.squared[slot] > width * width) return false;
+                     value = float(sign * std::sqrt(block.squared[slot]));
+                     return true;
+                   });
       });
   grid_ = openvdb::FloatGrid::create(float(bandWidth_));
-  for (auto& leaf : built) grid_->tree().addLeaf(leaf.release());
+  leaves.moveInto(grid_->tree());
   grid_->tree().prune();
   // Index space: distance voxel (i, j, k) is centred at origin + (i + ½) · spacing.
   auto transform = openvdb::math::Transform::createLinearTransform(spacing);
