@@ -39,7 +39,7 @@ find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)  # Debian libhwy-dev: the CPU backend's SIMD element pass
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(ZLIB REQUIRED)  # TableFile deflates chunks itself, several at once
+find_package(Libdeflate REQUIRED)  # Debian libdeflate-dev: TableFile deflates chunks itself, several at once
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TinyGLTF REQUIRED)  # Debian libtinygltf-dev: the simulation's .glb files
 if(NOT HEXFLESH_SOLVER_ONLY)

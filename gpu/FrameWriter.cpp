@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "hexflesh/util/Log.h"
+
 namespace hexflesh::solver {
 
 FrameWriter::FrameWriter(SimulationOutput& output, bool inThread, std::size_t queued)
@@ -25,8 +27,10 @@ void FrameWriter::push(Frame frame) {
     write(frame);
     return;
   }
+  const Stopwatch waiting;
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return error_ || frames_.size() < capacity_; });
+  times_.waited += waiting.seconds();
   if (error_) std::rethrow_exception(error_);
   frames_.push_back(std::move(frame));
   changed_.notify_all();
@@ -45,8 +49,13 @@ void FrameWriter::write(Frame& frame) {
     frame.diagnostics = std::move(recycled_);
     frame.displacement = std::move(recycledDisplacement_);
   }
+  const Stopwatch receiving;
   frame.complete();
+  times_.receiving += receiving.seconds();
+  const Stopwatch writing;
   output_.writeFrame(frame);
+  times_.writing += writing.seconds();
+  ++times_.frames;
   lastMaxDisplacement_ = frame.maxDisplacement;
   recycled_ = std::move(frame.diagnostics);
   recycledDisplacement_ = std::move(frame.displacement);

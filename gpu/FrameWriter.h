@@ -13,6 +13,14 @@
 
 namespace hexflesh::solver {
 
+/// Where a run's frames spent their time, seconds: whether the writer or the solver sets the pace.
+struct FrameWriterTimes {
+  std::size_t frames = 0;
+  double receiving = 0;  ///< waiting for a frame's diagnostics to arrive and summing its energies
+  double writing = 0;    ///< SimulationOutput::writeFrame: sim.h5, the point caches, OBJ frames
+  double waited = 0;     ///< the solver's thread, in push(), waiting for room in the queue
+};
+
 class FrameWriter {
  public:
   /// Writes into `output`, which must outlive the writer; at most `queued` frames wait (each holds the
@@ -30,6 +38,8 @@ class FrameWriter {
   void finish();
   /// The largest displacement of the last frame written, mm (after finish()).
   double lastMaxDisplacement() const { return lastMaxDisplacement_; }
+  /// After finish().
+  const FrameWriterTimes& times() const { return times_; }
 
  private:
   void writeFrames();
@@ -42,6 +52,7 @@ class FrameWriter {
   std::deque<Frame> frames_;
   bool writing_ = false, stopping_ = false;
   double lastMaxDisplacement_ = 0;
+  FrameWriterTimes times_;
   DiagnosticArrays recycled_;  ///< a written frame's arrays, filled again by the next
   std::vector<Vec4> recycledDisplacement_;
   std::exception_ptr error_;

@@ -5,10 +5,10 @@
 # short table last.
 #
 # What the build needs beyond such a machine (HDF5, fmt, Eigen, GoogleTest, nlohmann-json and CLI11 are
-# usually there): TBB, the xxHash header, tinygltf and Highway, as Debian packages unpacked into one folder,
-# default .gpu-deps/root (ignored by git; carry it along with the tree):
+# usually there): TBB, the xxHash header, tinygltf, Highway and libdeflate, as Debian packages unpacked into
+# one folder, default .gpu-deps/root (ignored by git; carry it along with the tree):
 #   mkdir -p .gpu-deps/debs && cd .gpu-deps/debs &&
-#   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev libtinygltf-dev libtinygltf2d libstb0 libhwy-dev libhwy1 &&
+#   apt-get download libtbb-dev libtbb12 libtbbmalloc2 libtbbbind-2-5 libxxhash-dev libtinygltf-dev libtinygltf2d libstb0 libhwy-dev libhwy1 libdeflate-dev libdeflate0 &&
 #   for f in *.deb; do dpkg -x "$f" ../root; done
 #
 # The CPU backend is timed too: scalar and SIMD passes on 1, 2 and all the host's threads, each against
@@ -22,6 +22,10 @@
 # simulated on CUDA, 200 steps of it are checked against the CPU backend, and the first and last frames
 # of its bound surfaces come back in $OUT/<folder name>/. Carry only the folders the call names:
 #   carry [".gpu-deps/root", ".gpu-deps/models/forehead025"]
+#
+# With HEXFLESH_BASELINE_SOURCE set to an older commit's source (a folder, or the .tar.gz of
+# `git archive --format=tar.gz -o .gpu-deps/baseline/REV.tar.gz REV`, carried too), that commit's
+# hexflesh-simulate is built beside this one, and what frames cost is measured on both, run for run.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 deps=$(cd "${1:-$root/.gpu-deps/root}" && pwd)
@@ -47,13 +51,29 @@ export LD_LIBRARY_PATH="$deps/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LI
 tbb_dir=$(dirname "$(find "$deps" -name TBBConfig.cmake | head -1)")
 tinygltf_dir=$(dirname "$(find "$deps" -name TinyGLTFConfig.cmake | head -1)")
 hwy_dir=$(dirname "$(find "$deps" -name hwy-config.cmake | head -1)")
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DHEXFLESH_SOLVER_ONLY=ON -DHEXFLESH_TESTS=ON -DHEXFLESH_CUDA=ON \
-  -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" -DTinyGLTF_DIR="$tinygltf_dir" -Dhwy_DIR="$hwy_dir" \
-  -DCMAKE_CXX_FLAGS="-isystem $deps/usr/include" -DCMAKE_CUDA_FLAGS="-isystem $deps/usr/include" \
-  > "$out/configure.log" 2>&1 || { tail -40 "$out/configure.log"; exit 1; }
+configure() {  # source folder, build folder, log
+  cmake -S "$1" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DHEXFLESH_SOLVER_ONLY=ON -DHEXFLESH_TESTS=ON -DHEXFLESH_CUDA=ON -DCMAKE_PREFIX_PATH="$deps/usr" \
+    -DCMAKE_CUDA_ARCHITECTURES=90 -DTBB_DIR="$tbb_dir" -DTinyGLTF_DIR="$tinygltf_dir" -Dhwy_DIR="$hwy_dir" \
+    -DCMAKE_CXX_FLAGS="-isystem $deps/usr/include" -DCMAKE_CUDA_FLAGS="-isystem $deps/usr/include" \
+    > "$3" 2>&1 || { tail -40 "$3"; exit 1; }
+}
+configure "$root" "$build" "$out/configure.log"
 cmake --build "$build" --target test_solver test_simulate_stage hexflesh-simulate hexflesh-bench-simulate > "$out/build.log" 2>&1 ||
   { grep -E "error|Error" -A3 "$out/build.log" | head -60; exit 1; }
+baseline_simulate=
+if [ -n "${HEXFLESH_BASELINE_SOURCE:-}" ]; then
+  baseline_source=$HEXFLESH_BASELINE_SOURCE
+  if [ -f "$baseline_source" ]; then
+    mkdir -p "$build/baseline-source"
+    tar -xzf "$baseline_source" -C "$build/baseline-source"
+    baseline_source=$build/baseline-source
+  fi
+  configure "$baseline_source" "$build/baseline" "$out/configure-baseline.log"
+  cmake --build "$build/baseline" --target hexflesh-simulate > "$out/build-baseline.log" 2>&1 ||
+    { grep -E "error|Error" -A3 "$out/build-baseline.log" | head -60; exit 1; }
+  baseline_simulate=$build/baseline/stages/simulate/hexflesh-simulate
+fi
 grep -E "spill|stack frame" "$out/build.log" | sort | uniq -c | head -10 || true
 bench=$build/bench/simulate/hexflesh-bench-simulate
 simulate=$build/stages/simulate/hexflesh-simulate
@@ -82,8 +102,16 @@ ls "$build/skin/sim" "$build/skin/sim/surfaces" | head -8
 
 echo "== what frames cost: skin block on CUDA, without frames, on the writer thread, in line"
 set +e
-bash "$root/bench/simulate/bench_frames.sh" "$simulate" "$build/skin/model.h5" "$build/skin/scenario.json" cuda 10 0.5 \
-  "$build/frames/skin" 2>&1 | tee "$out/frames-skin.log"
+for round in 1 2; do
+  for build_name in this ${baseline_simulate:+baseline}; do
+    exe=$simulate
+    [ "$build_name" = baseline ] && exe=$baseline_simulate
+    echo "round $round, $build_name build"
+    bash "$root/bench/simulate/bench_frames.sh" "$exe" "$build/skin/model.h5" "$build/skin/scenario.json" cuda 10 0.5 \
+      "$build/frames/skin-$build_name-$round"
+    grep -h "^hexflesh-simulate: frames:" "$build/frames/skin-$build_name-$round"/{thread,inline}.log || true
+  done
+done 2>&1 | tee "$out/frames-skin.log"
 set -e
 
 if command -v ncu > /dev/null; then

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libtbb-dev libhdf5-dev hdf5-tools
-  libopenvdb-dev libnanovdb-dev libboost-iostreams-dev libblosc-dev zlib1g-dev
+  libopenvdb-dev libnanovdb-dev libboost-iostreams-dev libblosc-dev libdeflate-dev
   libembree-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libxxhash-dev libgtest-dev libgmock-dev libtinygltf-dev libhwy-dev

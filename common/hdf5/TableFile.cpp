@@ -2,12 +2,13 @@
 
 #include <fmt/core.h>
 #include <hdf5.h>
+#include <libdeflate.h>
 #include <tbb/parallel_for.h>
-#include <zlib.h>
 
 #include <cerrno>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <numeric>
 #include <set>
 
@@ -61,16 +62,22 @@ constexpr std::size_t kFrameChunkBytes = std::size_t{1} << 16;
 constexpr int kDeflateLevel = 1;
 
 /// One chunk as HDF5's shuffle and deflate filters store it: the bytes of its elements grouped by
-/// their place in the element (the shuffle), then a zlib stream of them (the deflate filter's compress2).
+/// their place in the element (the shuffle), then a zlib stream of them, which the deflate filter
+/// inflates on reading. libdeflate makes that stream about three times as fast as zlib's compress2 at the
+/// same size (docs/benchmarks.md), and the same bytes for the same chunk on every thread.
 std::vector<unsigned char> shuffleAndDeflate(const unsigned char* chunk, std::size_t bytes, std::size_t elementSize) {
   std::vector<unsigned char> shuffled(bytes);
   const std::size_t elements = bytes / elementSize;
   for (std::size_t e = 0; e < elements; ++e)
     for (std::size_t b = 0; b < elementSize; ++b) shuffled[b * elements + e] = chunk[e * elementSize + b];
-  uLongf size = compressBound(uLong(bytes));
-  std::vector<unsigned char> deflated(size);
-  if (compress2(deflated.data(), &size, shuffled.data(), uLong(bytes), kDeflateLevel) != Z_OK)
-    throw Error("zlib could not compress a chunk");
+  // A compressor holds about 1 MB of tables: one per thread, kept for the thread's life.
+  thread_local const std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> compressor(
+      libdeflate_alloc_compressor(kDeflateLevel), libdeflate_free_compressor);
+  if (!compressor) throw Error("libdeflate could not allocate a compressor (out of memory)");
+  std::vector<unsigned char> deflated(libdeflate_zlib_compress_bound(compressor.get(), bytes));
+  const std::size_t size =
+      libdeflate_zlib_compress(compressor.get(), shuffled.data(), bytes, deflated.data(), deflated.size());
+  if (size == 0) throw Error("libdeflate could not compress a chunk");
   deflated.resize(size);
   return deflated;
 }
