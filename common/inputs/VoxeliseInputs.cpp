@@ -25,7 +25,7 @@ std::vector<std::string> boundingSurfaces(const ModelDescription& model) {
   return names;
 }
 
-/// The meshes of `names`, loaded in parallel, with their defects if `checkDefects`.
+/// The meshes of `names`, loaded in parallel, and their ray scene; with their defects if `checkDefects`.
 VoxeliseInputs loadBoundingMeshes(const ModelDescription& model, const std::vector<std::string>& names,
                                   bool checkDefects) {
   VoxeliseInputs inputs;
@@ -42,8 +42,11 @@ VoxeliseInputs loadBoundingMeshes(const ModelDescription& model, const std::vect
     } catch (const Error& error) {
       throw Error(fmt::format("volume '{}': {}", firstVolume(names[s]), error.what()));
     }
-    if (checkDefects) inputs.defects[s] = findMeshDefects(inputs.meshes[s]);
   });
+  inputs.scene = std::make_unique<RayScene>(inputs.meshPointers());
+  if (checkDefects)
+    tbb::parallel_for(std::size_t{0}, names.size(),
+                      [&](std::size_t s) { inputs.defects[s] = findMeshDefects(inputs.meshes[s], *inputs.scene, s); });
   return inputs;
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include "hexflesh/model/ModelDescription.h"
 #include "hexflesh/sampling/VoxeliseVolumes.h"
 #include "hexflesh/scene/MeshDefects.h"
+#include "hexflesh/scene/RayScene.h"
 #include "hexflesh/voxel/VoxelModel.h"
 #include "hexflesh/winding/SurfaceWindings.h"
 
@@ -20,10 +22,14 @@ struct VoxeliseInputs {
   std::vector<InsideTest> volumeInside;   ///< per volume: parity or winding, `auto` resolved
   std::vector<std::string> insideReason;  ///< per volume: why it got that test, for the log and the report
   std::vector<bool> meshByWinding;        ///< per mesh: its inside is decided by its winding number
+  /// The meshes' ray scene, surface s being meshes[s]: built once, for the defects check and for the
+  /// stage's sample lines. It points into `meshes`, which moving the inputs leaves in place.
+  std::unique_ptr<RayScene> scene;
   std::vector<const SurfaceMesh*> meshPointers() const;
 };
 
-/// Loads (in parallel) every surface that bounds a volume, finds its defects (findMeshDefects) and
+/// Loads (in parallel) every surface that bounds a volume, builds their ray scene, finds each one's
+/// defects in it (findMeshDefects) and
 /// gives each volume its inside test: `parity` requires its surfaces closed; `auto` takes parity where
 /// every surface of the volume is clean and winding numbers otherwise; a surface shared by a winding
 /// volume and a `parity` one is refused. Throws Error naming the volume, the surface and its file.
@@ -31,8 +37,8 @@ VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model);
 
 /// The same meshes and volumes for a stage that walks voxelise's sample lines again: the inside tests
 /// are those voxelise recorded in elements.h5 (`voxelised.volumeByWinding`), so the meshes are loaded
-/// but not checked again, and `defects` stays empty. Throws Error if elements.h5's volumes are not
-/// the model's.
+/// (and their ray scene built) but not checked again, and `defects` stays empty. Throws Error if elements.h5's volumes
+/// are not the model's.
 VoxeliseInputs loadVoxeliseInputs(const ModelDescription& model, const VoxelModel& voxelised);
 
 /// The winding numbers of the meshes that inputs.meshByWinding names (none built where it names none).

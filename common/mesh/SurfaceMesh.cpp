@@ -10,8 +10,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <unordered_map>
 
+#include "hexflesh/mesh/TriangleEdges.h"
 #include "hexflesh/util/Error.h"
 
 namespace hexflesh {
@@ -160,55 +160,7 @@ SurfaceMesh loadSurfaceMesh(const std::filesystem::path& path, const std::string
   return mesh;
 }
 
-MeshTopology analyseTopology(const SurfaceMesh& mesh) {
-  MeshTopology topology;
-  // For each undirected edge: how many triangles use it, and the sum of directions (+1 for a→b with
-  // a < b, −1 otherwise); two consistently oriented triangles traverse a shared edge in opposite
-  // directions, so their sum is 0.
-  struct EdgeUse {
-    int count = 0;
-    int direction = 0;
-  };
-  std::unordered_map<std::uint64_t, EdgeUse> edges;
-  edges.reserve(mesh.triangles.size() * 2);
-  for (const auto& t : mesh.triangles) {
-    const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-    if (repeated) {
-      ++topology.degenerateTriangles;
-      continue;
-    }
-    const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    if ((mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).squaredNorm() == 0.0) ++topology.degenerateTriangles;
-    for (int e = 0; e < 3; ++e) {
-      const std::uint32_t from = static_cast<std::uint32_t>(t[e]), to = static_cast<std::uint32_t>(t[(e + 1) % 3]);
-      const std::uint64_t key = (std::uint64_t(std::min(from, to)) << 32) | std::max(from, to);
-      EdgeUse& use = edges[key];
-      ++use.count;
-      use.direction += from < to ? 1 : -1;
-    }
-  }
-  // Holes: the boundary edges joined at shared vertices (union–find over their vertices).
-  std::unordered_map<std::uint32_t, std::uint32_t> parent;
-  const auto root = [&](std::uint32_t v) {
-    while (parent.at(v) != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const auto& [key, use] : edges) {
-    if (use.count != 1) continue;
-    const std::uint32_t a = std::uint32_t(key >> 32), b = std::uint32_t(key);
-    parent.emplace(a, a);
-    parent.emplace(b, b);
-    const std::uint32_t ra = root(a), rb = root(b);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-  }
-  for (const auto& [vertex, up] : parent) topology.holes += root(vertex) == vertex;
-  for (const auto& [key, use] : edges) {
-    if (use.count == 1) ++topology.boundaryEdges;
-    if (use.count > 2) ++topology.nonManifoldEdges;
-    if (use.count == 2 && use.direction != 0) ++topology.inconsistentEdges;
-  }
-  return topology;
-}
+MeshTopology analyseTopology(const SurfaceMesh& mesh) { return analyseTopology(mesh, sortedTriangleEdges(mesh)); }
 
 void requireClosed(const SurfaceMesh& mesh) {
   const MeshTopology topology = analyseTopology(mesh);

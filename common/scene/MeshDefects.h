@@ -3,6 +3,7 @@
 #include <string>
 
 #include "hexflesh/mesh/SurfaceMesh.h"
+#include "hexflesh/scene/RayScene.h"
 
 namespace hexflesh {
 
@@ -14,9 +15,7 @@ struct MeshDefects {
   std::int64_t selfIntersectingPairs = 0;  ///< pairs of triangles with no vertex in common that meet
   double enclosedVolume = 0;               ///< signed, mm³: negative for a surface oriented inwards
   /// Parity counts its inside right: closed, manifold and free of self-intersections.
-  bool clean() const {
-    return topology.closed() && selfIntersectingPairs == 0 && duplicateTriangles == 0;
-  }
+  bool clean() const { return topology.closed() && selfIntersectingPairs == 0 && duplicateTriangles == 0; }
   /// One line: the counts, or "clean".
   std::string describe() const;
 };
@@ -28,5 +27,9 @@ struct MeshDefects {
 /// overlaps are not found, duplicates are counted apart). Parallel over edges; counts do not depend
 /// on the threads.
 MeshDefects findMeshDefects(const SurfaceMesh& mesh);
+
+/// The same, casting the edges in a ray scene already built over the mesh: surface `surface` of
+/// `scene` must be `mesh`.
+MeshDefects findMeshDefects(const SurfaceMesh& mesh, const RayScene& scene, std::size_t surface);
 
 }  // namespace hexflesh

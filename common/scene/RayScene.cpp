@@ -70,6 +70,27 @@ RayScene::RayScene(const std::vector<const SurfaceMesh*>& surfaces) : impl_(new 
 
 RayScene::~RayScene() = default;
 
+void RayScene::segmentHits(std::size_t surface, const Eigen::Vector3f& from, const Eigen::Vector3f& to,
+                           std::vector<std::uint32_t>& triangles) const {
+  triangles.clear();
+  thread_local std::vector<RawHit> hits;
+  hits.clear();
+  CollectingContext collecting;
+  rtcInitIntersectContext(&collecting.context);
+  collecting.hits = &hits;
+  const Eigen::Vector3f direction = to - from;
+  RTCRayHit query{};
+  query.ray.org_x = from.x(), query.ray.org_y = from.y(), query.ray.org_z = from.z();
+  query.ray.dir_x = direction.x(), query.ray.dir_y = direction.y(), query.ray.dir_z = direction.z();
+  query.ray.tnear = 0.0f;
+  query.ray.tfar = 1.0f;  // the segment itself: the direction is its whole length
+  query.ray.mask = 0xFFFFFFFFu;
+  query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &collecting.context, &query);
+  for (const RawHit& hit : hits)
+    if (hit.geometry == surface) triangles.push_back(hit.triangle);
+}
+
 void RayScene::crossings(const std::array<double, 3>& origin, int axis, std::vector<Crossing>& out) const {
   out.clear();
   thread_local std::vector<RawHit> hits;

@@ -35,6 +35,11 @@ class RayScene {
   /// Thread-safe; `out` is overwritten.
   void crossings(const std::array<double, 3>& origin, int axis, std::vector<Crossing>& out) const;
 
+  /// Every triangle of surface `surface` that the segment from → to touches, ends and edges included
+  /// (robust mode), unordered; `triangles` is overwritten. Thread-safe.
+  void segmentHits(std::size_t surface, const Eigen::Vector3f& from, const Eigen::Vector3f& to,
+                   std::vector<std::uint32_t>& triangles) const;
+
   /// Distance under which hits of one surface are taken to be the same crossing: 1e-6 of the
   /// scene's extent, far above float rounding of hit distances and far below any voxel.
   double mergeDistance() const { return mergeDistance_; }

@@ -116,7 +116,6 @@ int runFibres(const FibresOptions& options) {
   }
   const VoxeliseInputs inputs = run.time("load_meshes", [&] { return loadVoxeliseInputs(description, model); });
   buildHarmonicFields(description, inputs, muscles, run);
-  const RayScene scene(inputs.meshPointers());
   VoxeliseSetup setup = planVoxelise(inputs.meshPointers(), inputs.volumes, description.grid, chunk, options.limits);
   const SurfaceWindings windings = run.time("windings", [&] { return buildSurfaceWindings(inputs); });
   setup.windings = &windings;
@@ -127,7 +126,7 @@ int runFibres(const FibresOptions& options) {
   std::vector<FibreStatistics> stats;
   const Stopwatch fibreClock;
   const std::vector<MuscleFibres> fibres =
-      computeMuscleFibres(scene, LevelRules(levels), setup, model, muscles, inverseOptions, &stats);
+      computeMuscleFibres(*inputs.scene, LevelRules(levels), setup, model, muscles, inverseOptions, &stats);
   const double fibreSeconds = fibreClock.seconds();
   run.recordSeconds("fibres", fibreSeconds);
 

@@ -71,7 +71,6 @@ int runLayers(const StageOptions& options) {
   const double band = layers.deepestLayerEnd() + 1.25 * std::sqrt(3.0) * spacing;
   std::optional<SkinDistance> distance;
   std::optional<VoxeliseInputs> inputs;
-  std::optional<RayScene> scene;
   std::optional<SurfaceWindings> windings;
   VoxeliseSetup setup;
   std::vector<std::array<std::int32_t, 3>> intersected;
@@ -86,7 +85,6 @@ int runLayers(const StageOptions& options) {
   overlapped.run_and_wait([&] {
     const Stopwatch clock;
     inputs.emplace(loadVoxeliseInputs(description, model));
-    scene.emplace(inputs->meshPointers());
     setup = planVoxelise(inputs->meshPointers(), inputs->volumes, description.grid, chunk, options.limits);
     windings.emplace(buildSurfaceWindings(*inputs));
     setup.windings = &*windings;
@@ -104,7 +102,8 @@ int runLayers(const StageOptions& options) {
 
   LayerStatistics stats;
   const LayerMaterials materials = run.time("layers", [&] {
-    return computeLayerMaterials(*scene, LevelRules(levels), setup, model, layers, *distance, intersected, &stats);
+    return computeLayerMaterials(*inputs->scene, LevelRules(levels), setup, model, layers, *distance, intersected,
+                                 &stats);
   });
 
   nlohmann::json layerReport = nlohmann::json::array();

@@ -85,11 +85,8 @@ int runVoxelise(const StageOptions& options) {
   VoxeliseSetup setup;
   logMeshReport(*inputs);
   const nlohmann::json meshes = meshReport(model, *inputs);
-  auto scene = run.time("build_scene", [&] {
-    auto built = std::make_unique<RayScene>(inputs->meshPointers());
-    setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk, options.limits);
-    return built;
-  });
+  run.time("plan",
+           [&] { setup = planVoxelise(inputs->meshPointers(), inputs->volumes, model.grid, chunk, options.limits); });
   auto windings =
       run.time("build_windings", [&] { return std::make_unique<SurfaceWindings>(buildSurfaceWindings(*inputs)); });
   setup.windings = windings.get();
@@ -99,14 +96,13 @@ int runVoxelise(const StageOptions& options) {
           triangles, chunk.whole() ? "" : fmt::format("; chunk {}/{}", chunk.index, chunk.count));
 
   VoxeliseStatistics stats;
-  const VoxelModel voxels = voxeliseVolumes(*scene, LevelRules(levels), setup, &stats);
+  const VoxelModel voxels = voxeliseVolumes(*inputs->scene, LevelRules(levels), setup, &stats);
   run.recordSeconds("trace", stats.traceSeconds);
   run.recordSeconds("number", stats.numberSeconds);
   const std::size_t surfaces = inputs->meshes.size();
   setup.windings = nullptr;
   windings.reset();
-  scene.reset();  // the ray scene and the meshes are done with: free them before the outputs are built
-  inputs.reset();
+  inputs.reset();  // the ray scene and the meshes are done with: free them before the outputs are built
 
   writeVoxelModel(run.output("elements.h5"), voxels, run.provenance());
   writeVoxelGrids(run.output("voxels.vdb"), voxels, run.key());

@@ -81,7 +81,7 @@ TEST(VoxeliseStage, SkinBlockGivesThePapersCountsAndACompleteReport) {
   EXPECT_EQ(report["counts"]["elements"], 129600);
   EXPECT_EQ(report["input_hash"], provenance.inputHash);
   EXPECT_GT(report["peak_rss_bytes"].get<double>(), 0);
-  for (const char* phase : {"load_meshes", "build_scene", "trace", "number", "write", "total"})
+  for (const char* phase : {"load_meshes", "plan", "trace", "number", "write", "total"})
     EXPECT_TRUE(report["seconds"].contains(phase)) << phase;
   const auto grids = gridValues(work / "voxels.vdb");
   EXPECT_EQ(grids.at("fraction").size(), 129600u);

@@ -4,6 +4,8 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <functional>
+#include <map>
 #include <random>
 
 #include "TestMeshes.h"
@@ -40,7 +42,8 @@ SurfaceMesh withCapCut(SurfaceMesh mesh, double zCut) {
 
 /// Every `every`-th triangle turned round.
 SurfaceMesh withFlipped(SurfaceMesh mesh, int every) {
-  for (std::size_t t = 0; t < mesh.triangles.size(); t += std::size_t(every)) std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+  for (std::size_t t = 0; t < mesh.triangles.size(); t += std::size_t(every))
+    std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
   return mesh;
 }
 
@@ -157,7 +160,8 @@ SurfaceMesh makeTorus(const Eigen::Vector3d& centre, double major, double minor,
     for (int j = 0; j < tube; ++j) {
       const double u = 2 * M_PI * i / around, v = 2 * M_PI * j / tube;
       mesh.vertices.push_back(centre + Eigen::Vector3d((major + minor * std::cos(v)) * std::cos(u),
-                                                       (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)));
+                                                       (major + minor * std::cos(v)) * std::sin(u),
+                                                       minor * std::sin(v)));
     }
   const auto at = [&](int i, int j) { return std::int32_t((i % around) * tube + j % tube); };
   for (int i = 0; i < around; ++i)
@@ -199,7 +203,8 @@ TEST(WindingNumbers, OneOrTwoThreadsAndWholeOrFourChunksGiveTheSameBits) {
   EXPECT_EQ(one.voxels.volumeWeights, two.voxels.volumeWeights);
   // Each chunk's owned voxels are the whole model's there.
   std::map<std::array<std::int32_t, 3>, std::uint32_t> whole;
-  for (std::size_t row = 0; row < one.voxels.index.size(); ++row) whole[one.voxels.index[row]] = one.voxels.insideSamples[row];
+  for (std::size_t row = 0; row < one.voxels.index.size(); ++row)
+    whole[one.voxels.index[row]] = one.voxels.insideSamples[row];
   std::size_t seen = 0;
   for (int k = 0; k < 4; ++k) {
     const VoxelModel part = run(2, ChunkSpec{k, 4});
@@ -222,7 +227,8 @@ TEST(MeshDefects, CountsKnownHolesFlipsAndCrossings) {
   EXPECT_NEAR(clean.enclosedVolume, test::enclosedVolume(sphere), 1e-9);
   // k = 3 holes: three triangles apart from each other removed.
   SurfaceMesh holed = sphere;
-  for (std::size_t t : {std::size_t{700}, std::size_t{300}, std::size_t{5}}) holed.triangles.erase(holed.triangles.begin() + t);
+  for (std::size_t t : {std::size_t{700}, std::size_t{300}, std::size_t{5}})
+    holed.triangles.erase(holed.triangles.begin() + t);
   const MeshDefects holes = findMeshDefects(holed);
   EXPECT_EQ(holes.topology.holes, 3);
   EXPECT_EQ(holes.topology.boundaryEdges, 9);
@@ -246,6 +252,81 @@ TEST(MeshDefects, CountsKnownHolesFlipsAndCrossings) {
   const MeshDefects boxes = findMeshDefects(joined(makeBox({0, 0, 0}, {4, 4, 4}), makeBox({2, 1, 1}, {6, 3, 3})));
   EXPECT_GT(boxes.selfIntersectingPairs, 0);
   EXPECT_EQ(findMeshDefects(makeBox({0, 0, 0}, {4, 4, 4})).selfIntersectingPairs, 0);
+}
+
+/// The defects' edge counts and duplicates, counted the slow way: a map of every edge's uses, a
+/// union–find of the boundary edges, and each triangle compared with every earlier one.
+MeshDefects bruteForceDefects(const SurfaceMesh& mesh) {
+  MeshDefects counted;
+  std::map<std::pair<int, int>, std::pair<int, int>> uses;  // edge -> (triangles, sum of directions)
+  std::vector<std::array<std::int32_t, 3>> seen;
+  for (const auto& t : mesh.triangles) {
+    std::array<std::int32_t, 3> corners = t;
+    std::sort(corners.begin(), corners.end());
+    counted.duplicateTriangles += std::count(seen.begin(), seen.end(), corners) > 0;
+    seen.push_back(corners);
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      auto& use = uses[{std::min(a, b), std::max(a, b)}];
+      ++use.first;
+      use.second += a < b ? 1 : -1;
+    }
+  }
+  std::map<int, int> parent;
+  const std::function<int(int)> root = [&](int v) { return parent[v] == v ? v : root(parent[v]); };
+  for (const auto& [edge, use] : uses) {
+    counted.topology.boundaryEdges += use.first == 1;
+    counted.topology.nonManifoldEdges += use.first > 2;
+    counted.topology.inconsistentEdges += use.first == 2 && use.second != 0;
+    if (use.first != 1) continue;
+    for (int v : {edge.first, edge.second}) parent.emplace(v, v);
+    parent[root(edge.first)] = root(edge.second);
+  }
+  for (const auto& [vertex, up] : parent) counted.topology.holes += root(vertex) == vertex;
+  return counted;
+}
+
+TEST(MeshDefects, EdgeCountsAndDuplicatesEqualABruteForceCountOnAScrambledMesh) {
+  const SurfaceMesh sphere = makeSphere({0, 0, 0}, 5.0, 2);
+  std::mt19937 random(20261225);
+  for (int trial = 0; trial < 20; ++trial) {
+    SurfaceMesh mesh = sphere;
+    std::uniform_int_distribution<std::size_t> pick(0, sphere.triangles.size() - 1);
+    std::uniform_int_distribution<int> vertex(0, int(sphere.vertices.size()) - 1);
+    for (int k = 0; k < 6; ++k) mesh.triangles.erase(mesh.triangles.begin() + std::ptrdiff_t(pick(random)));
+    for (int k = 0; k < 8; ++k) {  // duplicates: either way round, from any corner
+      auto t = sphere.triangles[pick(random)];
+      std::rotate(t.begin(), t.begin() + std::ptrdiff_t(random() % 3), t.end());
+      if (random() % 2) std::swap(t[1], t[2]);
+      mesh.triangles.push_back(t);
+    }
+    for (int k = 0; k < 5; ++k) {  // non-manifold fins, and triangles with a repeated corner (some twice)
+      const auto& t = sphere.triangles[pick(random)];
+      mesh.triangles.push_back({t[0], t[1], vertex(random)});
+      const std::array<std::int32_t, 3> repeated{t[0], t[0], t[2]};
+      mesh.triangles.push_back(repeated);
+      if (k % 2) mesh.triangles.push_back({t[2], t[0], t[0]});
+    }
+    std::shuffle(mesh.triangles.begin(), mesh.triangles.end(), random);
+    const MeshDefects found = findMeshDefects(mesh), expected = bruteForceDefects(mesh);
+    EXPECT_EQ(found.duplicateTriangles, expected.duplicateTriangles) << "trial " << trial;
+    EXPECT_EQ(found.topology.boundaryEdges, expected.topology.boundaryEdges) << "trial " << trial;
+    EXPECT_EQ(found.topology.nonManifoldEdges, expected.topology.nonManifoldEdges) << "trial " << trial;
+    EXPECT_EQ(found.topology.inconsistentEdges, expected.topology.inconsistentEdges) << "trial " << trial;
+    EXPECT_EQ(found.topology.holes, expected.topology.holes) << "trial " << trial;
+    EXPECT_GT(found.duplicateTriangles, 0);
+  }
+}
+
+TEST(MeshDefects, InASceneOfSeveralSurfacesOnlyTheSurfacesOwnTrianglesCount) {
+  const SurfaceMesh box = makeBox({0, 0, 0}, {4, 4, 4}), crossing = makeBox({2, 1, 1}, {6, 3, 3});
+  const SurfaceMesh both = joined(box, crossing);
+  const RayScene scene({&box, &crossing, &both});
+  EXPECT_EQ(findMeshDefects(box, scene, 0).selfIntersectingPairs, 0);
+  EXPECT_EQ(findMeshDefects(crossing, scene, 1).selfIntersectingPairs, 0);
+  EXPECT_EQ(findMeshDefects(both, scene, 2).selfIntersectingPairs, findMeshDefects(both).selfIntersectingPairs);
+  EXPECT_GT(findMeshDefects(both, scene, 2).selfIntersectingPairs, 0);
 }
 
 TEST(WindingNumbers, TheShippedSkinBlockIsCleanSoAutoTakesParityAndWindingAgrees) {
