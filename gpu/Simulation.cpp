@@ -156,13 +156,14 @@ SimulationSummary runSimulation(const SimulateOptions& options) {
       summary.simulatedTime, steps, dt, summary.wallSeconds, (steps + 1) / summary.wallSeconds,
       1e3 * summary.wallSeconds / (steps + 1), summary.backend, summary.frames, options.work.string(),
       summary.maxDisplacement);
-  if (const FrameWriterTimes& times = frames.times(); times.frames > 0)
+  if (const FrameWriterTimes& times = frames.times(); times.frames > 0) {
+    const double each = 1e3 / double(times.frames);
     logInfo(
-        "frames: {} written {} in {:.3f} s ({:.2f} ms each: {:.2f} receiving, {:.2f} writing); the steps waited "
-        "{:.3f} s for room in the writer's queue",
-        times.frames, options.writeFramesInline ? "in line" : "on the writer thread", times.receiving + times.writing,
-        1e3 * (times.receiving + times.writing) / times.frames, 1e3 * times.receiving / times.frames,
-        1e3 * times.writing / times.frames, times.waited);
+        "frames: {} written {}; per frame {:.2f} ms receiving, {:.2f} ms preparing, {:.2f} ms storing; the steps "
+        "waited {:.3f} s for room in the writer's queue",
+        times.frames, options.writeFramesInline ? "in line" : "on the writer threads", each * times.receiving,
+        each * times.preparing, each * times.storing, times.waited);
+  }
   if (const DeviceMemory& memory = summary.deviceMemory; memory.total > 0)
     logInfo(
         "GPU memory: {:.0f} MB of model and step arrays; {:.0f} MB of the device's {:.0f} MB in use (the CUDA "

@@ -155,14 +155,14 @@ SimulationOutput::~SimulationOutput() {
     if (stream.pointCache) std::fclose(stream.pointCache);
 }
 
-void SimulationOutput::writeFrame(const Frame& frame) {
-  TableFile& table = *table_;
-  table.append("frames/time", &frame.time, 1);
-  table.append("frames/step", &frame.step, 1);
-  table.append("frames/kineticEnergy", &frame.kineticEnergy, 1);
-  table.append("frames/strainEnergy", &frame.strainEnergy, 1);
-  table.append("frames/hourglassEnergy", &frame.hourglassEnergy, 1);
-  table.append("frames/maxDisplacement", &frame.maxDisplacement, 1);
+SimulationOutput::PreparedFrame SimulationOutput::prepareFrame(const Frame& frame) const {
+  PreparedFrame prepared;
+  prepared.step = frame.step;
+  prepared.time = frame.time;
+  prepared.kineticEnergy = frame.kineticEnergy;
+  prepared.strainEnergy = frame.strainEnergy;
+  prepared.hourglassEnergy = frame.hourglassEnergy;
+  prepared.maxDisplacement = frame.maxDisplacement;
   std::vector<float> displacement;
   displacement.reserve(frame.displacement.size() * 3);
   for (const Vec4& u : frame.displacement) {
@@ -170,27 +170,39 @@ void SimulationOutput::writeFrame(const Frame& frame) {
     displacement.push_back(u.y);
     displacement.push_back(u.z);
   }
-  table.append("frames/displacement", displacement.data(), 1);
-  table.append("frames/vonMises", frame.diagnostics.vonMises.data(), 1);
-  if (exports_.gltfStressColours) lastVonMises_ = frame.diagnostics.vonMises;
+  prepared.displacement = table_->compressRow("frames/displacement", displacement.data());
+  prepared.vonMises = table_->compressRow("frames/vonMises", frame.diagnostics.vonMises.data());
+  if (exports_.gltfStressColours) prepared.vonMisesValues = frame.diagnostics.vonMises;
+  for (const BoundSurface& surface : model_.boundSurfaces)
+    prepared.surfacePositions.push_back(deformBoundSurface(model_, surface, frame.displacement));
+  return prepared;
+}
+
+void SimulationOutput::storeFrame(const PreparedFrame& frame) {
+  TableFile& table = *table_;
+  table.append("frames/time", &frame.time, 1);
+  table.append("frames/step", &frame.step, 1);
+  table.append("frames/kineticEnergy", &frame.kineticEnergy, 1);
+  table.append("frames/strainEnergy", &frame.strainEnergy, 1);
+  table.append("frames/hourglassEnergy", &frame.hourglassEnergy, 1);
+  table.append("frames/maxDisplacement", &frame.maxDisplacement, 1);
+  table.appendCompressed(frame.displacement);
+  table.appendCompressed(frame.vonMises);
+  if (exports_.gltfStressColours) lastVonMises_ = frame.vonMisesValues;
 
   for (std::size_t s = 0; s < model_.boundSurfaces.size(); ++s) {
     const BoundSurface& surface = model_.boundSurfaces[s];
-    const auto positions = deformBoundSurface(model_, surface, frame.displacement);
+    const auto& positions = frame.surfacePositions[s];
     if (exports_.objFrames)
       writeSurfaceObj(output_.add(surfaces_[s].folder / fmt::format("{}_{:05d}.obj", surface.name, frames_)),
                       fmt::format("hexflesh-simulate: surface {}, frame {}, step {}, time {} ms", surface.name, frames_,
                                   frame.step, frame.time),
                       surface, positions);
-    std::vector<float> samples;
-    samples.reserve(positions.size() * 3);
-    for (const auto& p : positions)
-      for (double value : p) samples.push_back(static_cast<float>(value));
-    writeBytes(surfaces_[s].pointCache, samples.data(), samples.size() * sizeof(float), surfaces_[s].folder);
-    if (exports_.gltf) {
-      auto& kept = surfaces_[s].frames.emplace_back(positions.size());
-      std::memcpy(kept.data(), samples.data(), samples.size() * sizeof(float));
-    }
+    std::vector<std::array<float, 3>> samples(positions.size());
+    for (std::size_t v = 0; v < positions.size(); ++v)
+      for (std::size_t a = 0; a < 3; ++a) samples[v][a] = static_cast<float>(positions[v][a]);
+    writeBytes(surfaces_[s].pointCache, samples.data(), samples.size() * sizeof(samples[0]), surfaces_[s].folder);
+    if (exports_.gltf) surfaces_[s].frames.push_back(std::move(samples));
   }
   frameTimes_.push_back(frame.time);
   ++frames_;

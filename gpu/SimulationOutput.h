@@ -4,6 +4,7 @@
 // (Blender, Maya, Houdini) with the OBJ of the surface at rest that gives it its triangles; on request
 // an OBJ per frame, and a glTF binary with the frames as morph targets (web pages, Unreal, game
 // engines). Layout: docs/solver.md, "Outputs".
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -37,7 +38,20 @@ class SimulationOutput {
   SimulationOutput(const SimulationOutput&) = delete;
   SimulationOutput& operator=(const SimulationOutput&) = delete;
 
-  void writeFrame(const Frame& frame);
+  /// A frame made ready to store: its sim.h5 rows compressed and its bound surfaces deformed.
+  struct PreparedFrame {
+    std::int64_t step = 0;
+    double time = 0, kineticEnergy = 0, strainEnergy = 0, hourglassEnergy = 0, maxDisplacement = 0;
+    TableFile::CompressedRow displacement, vonMises;
+    std::vector<std::vector<std::array<double, 3>>> surfacePositions;  ///< per bound surface, deformBoundSurface
+    std::vector<float> vonMisesValues;                                 ///< for the glTF stress colours only
+  };
+  /// The work of a frame that touches no file: may run on one thread while storeFrame stores the frame
+  /// before it on another.
+  PreparedFrame prepareFrame(const Frame& frame) const;
+  /// Stores frames in the order prepareFrame made them.
+  void storeFrame(const PreparedFrame& frame);
+  void writeFrame(const Frame& frame) { storeFrame(prepareFrame(frame)); }
   /// Closes sim.h5, completes the PC2 headers and writes sim.xdmf (and the glTF files) for the frames
   /// written so far.
   void finish();

@@ -100,13 +100,12 @@ class Handle {
   herr_t (*closer_)(hid_t);
 };
 
-/// Writes `slices` consecutive chunks of a chunked dataset whose filters are shuffle and deflate: slice
-/// k is the `sliceElements` values of `data` from k · sliceElements on (the last may be short and is
-/// padded with zeros to the whole chunk), stored at chunk offset `offsetOf(k)`. The chunks are
-/// compressed in parallel, then written in order with H5Dwrite_chunk: the same bytes for any thread count.
-void writeDeflatedChunks(hid_t dataset, const void* data, std::size_t elementSize, std::size_t count,
-                         std::size_t sliceElements, const std::function<std::vector<hsize_t>(std::size_t)>& offsetOf,
-                         const std::filesystem::path& path, const std::string& name) {
+/// The `slices` consecutive chunks of `count` values of `elementSize` bytes, `sliceElements` each, as the
+/// shuffle and deflate filters store them: slice k holds the values from k · sliceElements on (the
+/// last may be short and is padded with zeros to the whole chunk). Compressed in parallel: the same
+/// bytes for any thread count.
+std::vector<std::vector<unsigned char>> deflateSlices(const void* data, std::size_t elementSize, std::size_t count,
+                                                      std::size_t sliceElements) {
   const std::size_t slices = (count + sliceElements - 1) / sliceElements, sliceBytes = sliceElements * elementSize;
   const auto* bytes = static_cast<const unsigned char*>(data);
   std::vector<std::vector<unsigned char>> deflated(slices);
@@ -120,7 +119,15 @@ void writeDeflatedChunks(hid_t dataset, const void* data, std::size_t elementSiz
       deflated[k] = shuffleAndDeflate(padded.data(), sliceBytes, elementSize);
     }
   });
-  for (std::size_t k = 0; k < slices; ++k)
+  return deflated;
+}
+
+/// Stores compressed chunks (deflateSlices) of a chunked dataset whose filters are shuffle and deflate,
+/// chunk k at chunk offset `offsetOf(k)`, in order with H5Dwrite_chunk.
+void writeDeflatedChunks(hid_t dataset, const std::vector<std::vector<unsigned char>>& deflated,
+                         const std::function<std::vector<hsize_t>(std::size_t)>& offsetOf,
+                         const std::filesystem::path& path, const std::string& name) {
+  for (std::size_t k = 0; k < deflated.size(); ++k)
     if (H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offsetOf(k).data(), deflated[k].size(), deflated[k].data()) < 0)
       throw Error(describeWriteFailure(path, 0, fmt::format("dataset '{}' (chunk {})", name, k)));
 }
@@ -178,7 +185,8 @@ TableFile::~TableFile() {
   if (file_ >= 0) H5Fclose(file_);
 }
 
-TableFile::TableFile(TableFile&& other) noexcept : path_(std::move(other.path_)), file_(other.file_) {
+TableFile::TableFile(TableFile&& other) noexcept
+    : path_(std::move(other.path_)), file_(other.file_), rowLayouts_(std::move(other.rowLayouts_)) {
   other.file_ = -1;
 }
 
@@ -238,7 +246,7 @@ void TableFile::write(const std::string& name, const T* data, std::size_t count,
   if (!dataset.valid()) throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (creating it)", name)));
   if (chunked) {
     writeDeflatedChunks(
-        dataset, data, sizeof(T), count, std::size_t(chunk[0] * rowValues),
+        dataset, deflateSlices(data, sizeof(T), count, std::size_t(chunk[0] * rowValues)),
         [&](std::size_t k) {
           std::vector<hsize_t> offset(dims.size(), 0);
           offset[0] = hsize_t(k) * chunk[0];
@@ -418,6 +426,7 @@ void TableFile::createAppendable(const std::string& name, const std::vector<std:
     const hsize_t rest = product(std::vector<std::uint64_t>(rowShape.begin() + 1, rowShape.end()));
     chunk[1] =
         std::max<hsize_t>(1, std::min<hsize_t>(rowShape[0], kFrameChunkBytes / sizeof(T) / std::max<hsize_t>(rest, 1)));
+    rowLayouts_[name] = {sizeof(T), std::size_t(product(rowShape)), std::size_t(chunk[1] * rest)};
   }
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxDims.data()), H5Sclose);
   Handle datasetList = untimedCreationList(H5P_DATASET_CREATE);
@@ -431,6 +440,10 @@ void TableFile::createAppendable(const std::string& name, const std::vector<std:
 
 template <typename T>
 void TableFile::append(const std::string& name, const T* data, std::uint64_t rows) {
+  if (rows == 1 && rowLayouts_.count(name)) {  // a frame: its chunks along the first axis of a row
+    appendCompressed(compressRow(name, data));
+    return;
+  }
   std::vector<std::uint64_t> dims = shape(name);
   Handle dataset(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
   std::vector<hsize_t> newDims(dims.begin(), dims.end()), start(dims.size(), 0), count(newDims);
@@ -439,27 +452,41 @@ void TableFile::append(const std::string& name, const T* data, std::uint64_t row
   newDims[0] += rows;
   if (H5Dset_extent(dataset, newDims.data()) < 0)
     throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (extending it)", name)));
-  Handle creation(H5Dget_create_plist(dataset), H5Pclose);
-  std::vector<hsize_t> chunk(dims.size());
-  H5Pget_chunk(creation, int(chunk.size()), chunk.data());
-  if (rows == 1 && chunk.size() > 1 && chunk[0] == 1) {  // a frame: its chunks along the first axis of a row
-    const std::size_t rest = std::size_t(product(std::vector<std::uint64_t>(dims.begin() + 2, dims.end())));
-    writeDeflatedChunks(
-        dataset, data, sizeof(T), std::size_t(dims[1]) * rest, std::size_t(chunk[1]) * rest,
-        [&](std::size_t k) {
-          std::vector<hsize_t> offset(dims.size(), 0);
-          offset[0] = dims[0];
-          offset[1] = hsize_t(k) * chunk[1];
-          return offset;
-        },
-        path_, name);
-    return;
-  }
   Handle fileSpace(H5Dget_space(dataset), H5Sclose);
   H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle memorySpace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
   if (H5Dwrite(dataset, nativeType<T>(), memorySpace, fileSpace, H5P_DEFAULT, data) < 0)
     throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (appending)", name)));
+}
+
+template <typename T>
+TableFile::CompressedRow TableFile::compressRow(const std::string& name, const T* data) const {
+  const auto layout = rowLayouts_.find(name);
+  if (layout == rowLayouts_.end() || layout->second.elementSize != sizeof(T))
+    throw Error(fmt::format("{}: dataset '{}' is not an appendable dataset of one row per chunk of {}-byte values",
+                            path_.string(), name, sizeof(T)));
+  return {name, deflateSlices(data, sizeof(T), layout->second.rowValues, layout->second.chunkValues)};
+}
+
+void TableFile::appendCompressed(const CompressedRow& row) {
+  std::vector<std::uint64_t> dims = shape(row.name);
+  Handle dataset(H5Dopen2(file_, row.name.c_str(), H5P_DEFAULT), H5Dclose);
+  std::vector<hsize_t> newDims(dims.begin(), dims.end());
+  newDims[0] += 1;
+  if (H5Dset_extent(dataset, newDims.data()) < 0)
+    throw Error(describeWriteFailure(path_, 0, fmt::format("dataset '{}' (extending it)", row.name)));
+  Handle creation(H5Dget_create_plist(dataset), H5Pclose);
+  std::vector<hsize_t> chunk(dims.size());
+  H5Pget_chunk(creation, int(chunk.size()), chunk.data());
+  writeDeflatedChunks(
+      dataset, row.chunks,
+      [&](std::size_t k) {
+        std::vector<hsize_t> offset(dims.size(), 0);
+        offset[0] = dims[0];
+        offset[1] = hsize_t(k) * chunk[1];
+        return offset;
+      },
+      path_, row.name);
 }
 
 namespace {
@@ -550,7 +577,8 @@ std::vector<std::int64_t> TableFile::intAttribute(const std::string& object, con
   template std::vector<T> TableFile::read<T>(const std::string&, std::vector<std::uint64_t>*) const;                  \
   template void TableFile::readInto<T>(const std::string&, T*, std::size_t) const;                                    \
   template void TableFile::createAppendable<T>(const std::string&, const std::vector<std::uint64_t>&, std::uint64_t); \
-  template void TableFile::append<T>(const std::string&, const T*, std::uint64_t);
+  template void TableFile::append<T>(const std::string&, const T*, std::uint64_t);                                    \
+  template TableFile::CompressedRow TableFile::compressRow<T>(const std::string&, const T*) const;
 HEXFLESH_TABLE_TYPE(float)
 HEXFLESH_TABLE_TYPE(double)
 HEXFLESH_TABLE_TYPE(std::int8_t)

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,20 @@ class TableFile {
   template <typename T>
   void append(const std::string& name, const T* data, std::uint64_t rows);
 
+  /// One row of an appendable dataset of one row per chunk along its first axis (chunkRows 1: a
+  /// frame), compressed: made by compressRow, stored by appendCompressed.
+  struct CompressedRow {
+    std::string name;
+    std::vector<std::vector<unsigned char>> chunks;  ///< the row's chunks in order, as the filters store them
+  };
+  /// Compresses one row of `name` (product(rowShape) values), its chunks side by side. It reads only
+  /// the layout createAppendable recorded, not the file, so it may run on one thread while another
+  /// appends: a frame is compressed while the one before it is stored. The same bytes as append.
+  template <typename T>
+  CompressedRow compressRow(const std::string& name, const T* data) const;
+  /// Appends a row compressRow made, in the order of the calls.
+  void appendCompressed(const CompressedRow& row);
+
   /// Rows [sourceRow, sourceRow + rows) of dataset `dataset` in the file `file` (a path relative to the
   /// folder of the file that maps them, or absolute), which holds `sourceRows` rows, placed at rows
   /// [row, row + rows) of a virtual dataset.
@@ -95,8 +110,13 @@ class TableFile {
   void close();
 
  private:
+  /// How createAppendable cut a one-row-per-chunk dataset's rows into chunks.
+  struct RowLayout {
+    std::size_t elementSize = 0, rowValues = 0, chunkValues = 0;  ///< chunkValues: values per chunk of a row
+  };
   std::filesystem::path path_;
   std::int64_t file_ = -1;  // hid_t
+  std::map<std::string, RowLayout> rowLayouts_;
 };
 
 }  // namespace hexflesh
