@@ -4,6 +4,7 @@
 // launch back to back without waiting. A frame's diagnostics go to page-locked host memory on a copy
 // stream of their own, so the steps after it run while they travel.
 #include <cuda_runtime.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <climits>
@@ -263,12 +264,14 @@ class CudaBackend final : public Backend {
     }
     void receive(DiagnosticArrays& out) override {
       HEXFLESH_CUDA_CHECK(cudaEventSynchronize(slot_->copied));
-      slot_->strainEnergy.copyTo(out.strainEnergy);
-      slot_->hourglassEnergy.copyTo(out.hourglassEnergy);
-      slot_->vonMises.copyTo(out.vonMises);
-      slot_->kineticEnergy.copyTo(out.kineticEnergy);
-      slot_->internalForce.copyTo(out.internalForce);
-      slot_->displacement.copyTo(out.displacement);
+      // Side by side: the skin block's 7 MB took 1.5–2 ms on one core of the H200's host, a third of
+      // the 4.9 ms in which the solver makes its next frame.
+      tbb::parallel_invoke([&] { slot_->strainEnergy.copyTo(out.strainEnergy); },
+                           [&] { slot_->hourglassEnergy.copyTo(out.hourglassEnergy); },
+                           [&] { slot_->vonMises.copyTo(out.vonMises); },
+                           [&] { slot_->kineticEnergy.copyTo(out.kineticEnergy); },
+                           [&] { slot_->internalForce.copyTo(out.internalForce); },
+                           [&] { slot_->displacement.copyTo(out.displacement); });
       backend_.releasePinnedSlot(*slot_);
       slot_ = nullptr;
     }
