@@ -70,23 +70,35 @@ RayScene::RayScene(const std::vector<const SurfaceMesh*>& surfaces) : impl_(new 
 
 RayScene::~RayScene() = default;
 
-void RayScene::segmentHits(std::size_t surface, const Eigen::Vector3f& from, const Eigen::Vector3f& to,
-                           std::vector<std::uint32_t>& triangles) const {
-  triangles.clear();
-  thread_local std::vector<RawHit> hits;
+namespace {
+
+/// Every hit of the ray origin + t · direction, 0 ≤ t ≤ tfar, into `hits` (overwritten), in the order of
+/// the BVH traversal.
+void traceAllHits(RTCScene scene, const std::array<float, 3>& origin, const std::array<float, 3>& direction, float tfar,
+                  std::vector<RawHit>& hits) {
   hits.clear();
   CollectingContext collecting;
   rtcInitIntersectContext(&collecting.context);
   collecting.hits = &hits;
-  const Eigen::Vector3f direction = to - from;
   RTCRayHit query{};
-  query.ray.org_x = from.x(), query.ray.org_y = from.y(), query.ray.org_z = from.z();
-  query.ray.dir_x = direction.x(), query.ray.dir_y = direction.y(), query.ray.dir_z = direction.z();
+  query.ray.org_x = origin[0], query.ray.org_y = origin[1], query.ray.org_z = origin[2];
+  query.ray.dir_x = direction[0], query.ray.dir_y = direction[1], query.ray.dir_z = direction[2];
   query.ray.tnear = 0.0f;
-  query.ray.tfar = 1.0f;  // the segment itself: the direction is its whole length
+  query.ray.tfar = tfar;
   query.ray.mask = 0xFFFFFFFFu;
   query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &collecting.context, &query);
+  rtcIntersect1(scene, &collecting.context, &query);
+}
+
+}  // namespace
+
+void RayScene::segmentHits(std::size_t surface, const Eigen::Vector3f& from, const Eigen::Vector3f& to,
+                           std::vector<std::uint32_t>& triangles) const {
+  thread_local std::vector<RawHit> hits;
+  const Eigen::Vector3f direction = to - from;
+  // t from 0 to 1: the direction is the segment's whole length.
+  traceAllHits(impl_->scene, {from.x(), from.y(), from.z()}, {direction.x(), direction.y(), direction.z()}, 1.0f, hits);
+  triangles.clear();
   for (const RawHit& hit : hits)
     if (hit.geometry == surface) triangles.push_back(hit.triangle);
 }
@@ -94,22 +106,11 @@ void RayScene::segmentHits(std::size_t surface, const Eigen::Vector3f& from, con
 void RayScene::crossings(const std::array<double, 3>& origin, int axis, std::vector<Crossing>& out) const {
   out.clear();
   thread_local std::vector<RawHit> hits;
-  hits.clear();
-  CollectingContext collecting;
-  rtcInitIntersectContext(&collecting.context);
-  collecting.hits = &hits;
-
-  RTCRayHit query{};
-  query.ray.org_x = static_cast<float>(origin[0]);
-  query.ray.org_y = static_cast<float>(origin[1]);
-  query.ray.org_z = static_cast<float>(origin[2]);
-  float* direction[3] = {&query.ray.dir_x, &query.ray.dir_y, &query.ray.dir_z};
-  *direction[axis] = 1.0f;
-  query.ray.tnear = 0.0f;
-  query.ray.tfar = std::numeric_limits<float>::infinity();
-  query.ray.mask = 0xFFFFFFFFu;
-  query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &collecting.context, &query);
+  std::array<float, 3> direction{0.0f, 0.0f, 0.0f};
+  direction[std::size_t(axis)] = 1.0f;
+  traceAllHits(impl_->scene,
+               {static_cast<float>(origin[0]), static_cast<float>(origin[1]), static_cast<float>(origin[2])}, direction,
+               std::numeric_limits<float>::infinity(), hits);
 
   // Sort by (surface, t, triangle) so that each surface's hits are contiguous and the order does not
   // depend on the order of BVH traversal.
