@@ -1,6 +1,6 @@
 #include "hexflesh/solver/FrameWriter.h"
 
-#include <utility>
+#include <optional>
 
 #include "hexflesh/util/Log.h"
 
@@ -9,12 +9,12 @@ namespace hexflesh::solver {
 FrameWriter::FrameWriter(SimulationOutput& output, bool inThreads, std::size_t queued)
     : output_(output), capacity_(queued < 1 ? 1 : queued) {
   if (!inThreads) return;
-  preparer_ = std::thread([this] { prepareFrames(); });
+  for (std::size_t k = 0; k < kPreparedAhead; ++k) preparers_.emplace_back([this] { prepareFrames(); });
   storer_ = std::thread([this] { storeFrames(); });
 }
 
 FrameWriter::~FrameWriter() {
-  if (!preparer_.joinable()) return;
+  if (!storer_.joinable()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -22,13 +22,13 @@ FrameWriter::~FrameWriter() {
     prepared_.clear();
   }
   changed_.notify_all();
-  preparer_.join();
+  for (auto& preparer : preparers_) preparer.join();
   storer_.join();
 }
 
 void FrameWriter::push(Frame frame) {
-  if (!preparer_.joinable()) {
-    store(prepare(frame));
+  if (!storer_.joinable()) {
+    store(prepare(frame, inLine_, times_));
     return;
   }
   const Stopwatch waiting;
@@ -36,31 +36,31 @@ void FrameWriter::push(Frame frame) {
   changed_.wait(lock, [&] { return error_ || frames_.size() < capacity_; });
   times_.waited += waiting.seconds();
   if (error_) std::rethrow_exception(error_);
-  frames_.push_back(std::move(frame));
+  frames_.emplace_back(pushed_++, std::move(frame));
   changed_.notify_all();
 }
 
 void FrameWriter::finish() {
-  if (!preparer_.joinable()) return;
+  if (!storer_.joinable()) return;
   std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [&] { return error_ || (frames_.empty() && prepared_.empty() && !preparing_ && !storing_); });
+  changed_.wait(lock, [&] { return error_ || stored_ == pushed_; });
   if (error_) std::rethrow_exception(error_);
 }
 
-FrameWriter::PreparedFrame FrameWriter::prepare(Frame& frame) {
+FrameWriter::PreparedFrame FrameWriter::prepare(Frame& frame, Recycled& recycled, FrameWriterTimes& times) {
   if (frame.pending) {
     // The last frame's arrays take this one's values: no fresh pages to fault in for every frame.
-    frame.diagnostics = std::move(recycled_);
-    frame.displacement = std::move(recycledDisplacement_);
+    frame.diagnostics = std::move(recycled.diagnostics);
+    frame.displacement = std::move(recycled.displacement);
   }
   const Stopwatch receiving;
   frame.complete();
-  times_.receiving += receiving.seconds();
+  times.receiving += receiving.seconds();
   const Stopwatch preparing;
   PreparedFrame prepared = output_.prepareFrame(frame);
-  times_.preparing += preparing.seconds();
-  recycled_ = std::move(frame.diagnostics);
-  recycledDisplacement_ = std::move(frame.displacement);
+  times.preparing += preparing.seconds();
+  recycled.diagnostics = std::move(frame.diagnostics);
+  recycled.displacement = std::move(frame.displacement);
   return prepared;
 }
 
@@ -86,21 +86,24 @@ void FrameWriter::recordingFailure(std::unique_lock<std::mutex>& lock, Work&& wo
 }
 
 void FrameWriter::prepareFrames() {
+  Recycled recycled;
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    // One prepared frame waits for the store at most: the next is prepared while it is stored.
-    changed_.wait(lock, [&] { return stopping_ || error_ || (!frames_.empty() && prepared_.empty()); });
-    if (stopping_ || error_) return;
-    Frame frame = std::move(frames_.front());
-    frames_.pop_front();
-    preparing_ = true;
-    changed_.notify_all();  // room in the queue for the solver
-    recordingFailure(lock, [&] {
-      PreparedFrame prepared = prepare(frame);
-      const std::lock_guard<std::mutex> queue(mutex_);
-      prepared_.push_back(std::move(prepared));
+    changed_.wait(lock, [&] {
+      return stopping_ || error_ || (!frames_.empty() && preparing_ + prepared_.size() < kPreparedAhead);
     });
-    preparing_ = false;
+    if (stopping_ || error_) return;
+    auto [place, frame] = std::move(frames_.front());
+    frames_.pop_front();
+    ++preparing_;
+    changed_.notify_all();  // room in the queue for the solver
+    FrameWriterTimes times;
+    std::optional<PreparedFrame> prepared;
+    recordingFailure(lock, [&] { prepared.emplace(prepare(frame, recycled, times)); });
+    if (prepared) prepared_.emplace(place, std::move(*prepared));
+    times_.receiving += times.receiving;
+    times_.preparing += times.preparing;
+    --preparing_;
     changed_.notify_all();
   }
 }
@@ -108,14 +111,14 @@ void FrameWriter::prepareFrames() {
 void FrameWriter::storeFrames() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    changed_.wait(lock, [&] { return stopping_ || error_ || !prepared_.empty(); });
+    changed_.wait(lock, [&] { return stopping_ || error_ || prepared_.count(stored_) > 0; });
     if (stopping_ || error_) return;
-    PreparedFrame frame = std::move(prepared_.front());
-    prepared_.pop_front();
-    storing_ = true;
-    changed_.notify_all();  // room for the next prepared frame
+    const auto next = prepared_.find(stored_);
+    PreparedFrame frame = std::move(next->second);
+    prepared_.erase(next);
+    changed_.notify_all();  // room for the next frame to prepare
     recordingFailure(lock, [&] { store(frame); });
-    storing_ = false;
+    ++stored_;
     changed_.notify_all();
   }
 }

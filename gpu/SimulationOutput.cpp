@@ -1,6 +1,8 @@
 #include "hexflesh/solver/SimulationOutput.h"
 
 #include <fmt/core.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cstring>
@@ -71,11 +73,12 @@ void writeSurfaceObj(const std::filesystem::path& path, const std::string& comme
 std::vector<std::array<double, 3>> deformBoundSurface(const SolverModel& model, const BoundSurface& surface,
                                                       const std::vector<Vec4>& displacement) {
   std::vector<std::array<double, 3>> positions(surface.element.size());
-  for (std::size_t v = 0; v < surface.element.size(); ++v) {
+  // Each vertex on its own: the same positions for any thread count.
+  tbb::parallel_for(std::size_t{0}, surface.element.size(), [&](std::size_t v) {
     const bool blended = !surface.blend.empty() && surface.blend.elements[v][0] >= 0;
     if (!blended) {
       positions[v] = deformedElementPoint(model, surface.element[v], surface.weights[v], displacement);
-      continue;
+      return;
     }
     // Each blended element moves the rest position as equation 6 would with the vertex bound to it.
     const std::array<double, 3> rest = boundVertexRestPosition(model, surface, v);
@@ -90,7 +93,7 @@ std::vector<std::array<double, 3>> deformBoundSurface(const SolverModel& model, 
       for (int axis = 0; axis < 3; ++axis) p[axis] += surface.blend.weights[v][s] * q[axis];
     }
     positions[v] = p;
-  }
+  });
   return positions;
 }
 
@@ -163,18 +166,25 @@ SimulationOutput::PreparedFrame SimulationOutput::prepareFrame(const Frame& fram
   prepared.strainEnergy = frame.strainEnergy;
   prepared.hourglassEnergy = frame.hourglassEnergy;
   prepared.maxDisplacement = frame.maxDisplacement;
-  std::vector<float> displacement;
-  displacement.reserve(frame.displacement.size() * 3);
-  for (const Vec4& u : frame.displacement) {
-    displacement.push_back(u.x);
-    displacement.push_back(u.y);
-    displacement.push_back(u.z);
-  }
-  prepared.displacement = table_->compressRow("frames/displacement", displacement.data());
-  prepared.vonMises = table_->compressRow("frames/vonMises", frame.diagnostics.vonMises.data());
   if (exports_.gltfStressColours) prepared.vonMisesValues = frame.diagnostics.vonMises;
-  for (const BoundSurface& surface : model_.boundSurfaces)
-    prepared.surfacePositions.push_back(deformBoundSurface(model_, surface, frame.displacement));
+  prepared.surfacePositions.resize(model_.boundSurfaces.size());
+  // Three pieces of work side by side, each parallel inside: no thread waits at the end of one.
+  tbb::parallel_invoke(
+      [&] {
+        std::vector<float> displacement;
+        displacement.reserve(frame.displacement.size() * 3);
+        for (const Vec4& u : frame.displacement) {
+          displacement.push_back(u.x);
+          displacement.push_back(u.y);
+          displacement.push_back(u.z);
+        }
+        prepared.displacement = table_->compressRow("frames/displacement", displacement.data());
+      },
+      [&] { prepared.vonMises = table_->compressRow("frames/vonMises", frame.diagnostics.vonMises.data()); },
+      [&] {
+        for (std::size_t s = 0; s < model_.boundSurfaces.size(); ++s)
+          prepared.surfacePositions[s] = deformBoundSurface(model_, model_.boundSurfaces[s], frame.displacement);
+      });
   return prepared;
 }
 

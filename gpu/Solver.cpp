@@ -1,6 +1,8 @@
 #include "hexflesh/solver/Solver.h"
 
 #include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 #include <limits>
@@ -186,8 +188,17 @@ void Frame::complete() {
   for (float value : diagnostics.strainEnergy) strainEnergy += value;
   for (float value : diagnostics.hourglassEnergy) hourglassEnergy += value;
   for (float value : diagnostics.kineticEnergy) kineticEnergy += value;
-  for (const Vec4& u : displacement)
-    maxDisplacement = std::max(maxDisplacement, std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z));
+  // The largest is the same found in any order, so the nodes are searched side by side.
+  maxDisplacement = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, displacement.size(), 4096), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& range, double largest) {
+        for (std::size_t n = range.begin(); n < range.end(); ++n) {
+          const Vec4& u = displacement[n];
+          largest = std::max(largest, std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z));
+        }
+        return largest;
+      },
+      [](double a, double b) { return std::max(a, b); });
 }
 
 std::vector<std::array<double, 3>> Solver::displacements() {
