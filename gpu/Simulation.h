@@ -23,7 +23,7 @@ struct SimulateOptions {
   bool massScaling = false;                 ///< turns mass scaling on (in addition to the scenario's)
   SurfaceExports exports;                   ///< OBJ frames and glTF files beside the PC2 ones
   std::int64_t blowupCheckInterval = 100;   ///< steps between checks for NaN / blow-up
-  /// Writes each frame before the next step, instead of on a writer thread while the solver steps on
+  /// Writes each frame before the next step, instead of on the writer threads while the solver steps on
   /// (the same files either way; for comparing the two and for debugging).
   bool writeFramesInline = false;
   /// Throws Error naming the bad option.

@@ -100,7 +100,7 @@ echo "== end to end: skin block contraction on CUDA"
   --backend cuda --duration 10 --frame-every 0.5 2>&1 | tee "$out/simulate.log"
 ls "$build/skin/sim" "$build/skin/sim/surfaces" | head -8
 
-echo "== what frames cost: skin block on CUDA, without frames, on the writer thread, in line"
+echo "== what frames cost: skin block on CUDA, without frames, on the writer threads, in line"
 set +e
 for round in 1 2; do
   for build_name in this ${baseline_simulate:+baseline}; do

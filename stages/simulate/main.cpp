@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
         ->needs("--gltf")
         ->check(CLI::PositiveNumber);
     app.add_flag("--write-frames-inline", options.writeFramesInline,
-                 "write each frame before the next step instead of on a writer thread while the solver steps on "
+                 "write each frame before the next step instead of on the writer threads while the solver steps on "
                  "(the same files; for comparison and debugging)");
     try {
       app.parse(argc, argv);

@@ -597,7 +597,7 @@ double vonMisesOf(const testing::Matrix& s) {
                    3 * (s[0][1] * s[0][1] + s[1][2] * s[1][2] + s[2][0] * s[2][0]));
 }
 
-// docs/solver.md, "Outputs": frames are written on a writer thread while the solver steps on; the files
+// docs/solver.md, "Outputs": frames are written on writer threads while the solver steps on; the files
 // are byte for byte those of writing each frame before the next step.
 TEST(Simulate, TheWriterThreadWritesTheSameFilesAsWritingEachFrameInLine) {
   const auto folder = freshFolder("writer");
