@@ -3,11 +3,13 @@
 #include <assimp/scene.h>
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -86,27 +88,41 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
   for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, mesh, welder);
 }
 
-/// Assimp 5.2's PLY reader loops for ever on a header that never ends, and on one where end_header
-/// appears inside another line ("property end_header", found by fuzzing): a PLY file must end its
-/// header with an end_header line of its own within its first 64 KiB, the word on no line before it,
-/// before assimp is given it.
+/// Assimp 5.2's PLY reader loops for ever on a header that never ends, on one where end_header
+/// appears inside another line ("property end_header"), and on one with a line of no PLY keyword
+/// whose end_header ends the file ("3 1rtex_indices", all three found by fuzzing): a PLY file must end
+/// its header with an end_header line of its own within its first 64 KiB, ended by a line break, each
+/// line before it blank or opening with a keyword of the header, before assimp is given it.
 void requireEndedPlyHeader(const std::filesystem::path& path, const std::string& name) {
   std::ifstream in(path, std::ios::binary);
   std::string head(64 * 1024, '\0');
   in.read(head.data(), std::streamsize(head.size()));
   head.resize(std::size_t(in.gcount()));
   if (head.compare(0, 3, "ply") != 0) return;
+  const auto fail = [&](const std::string& what) {
+    throw Error(fmt::format("{}: cannot read mesh of surface '{}': {}", path.string(), name, what));
+  };
   std::istringstream lines(head);
   std::string line;
   for (int number = 1; std::getline(lines, line); ++number) {
+    const bool broken = !lines.eof();  // the line ended with a line break
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    if (line == "end_header") return;
+    if (line == "end_header") {
+      if (!broken) fail("its PLY header's end_header line ends the file: no vertices or faces follow it");
+      return;
+    }
     if (line.find("end_header") != std::string::npos)
-      throw Error(fmt::format("{}: cannot read mesh of surface '{}': PLY header line {} '{}' is not an end_header line",
-                              path.string(), name, number, line.substr(0, 80)));
+      fail(fmt::format("PLY header line {} '{}' is not an end_header line", number, line.substr(0, 80)));
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    static const char* const keywords[] = {"ply", "format", "comment", "obj_info", "element", "property"};
+    if (!keyword.empty() &&
+        std::none_of(std::begin(keywords), std::end(keywords), [&](const char* known) { return keyword == known; }))
+      fail(fmt::format("PLY header line {} '{}' opens with no keyword of a PLY header (no end_header line before it)",
+                       number, line.substr(0, 80)));
   }
-  throw Error(
-      fmt::format("{}: cannot read mesh of surface '{}': its PLY header has no end_header line", path.string(), name));
+  fail("its PLY header has no end_header line");
 }
 
 void requireFaceIndicesInRange(const aiScene& scene, const std::filesystem::path& path, const std::string& name) {

@@ -67,6 +67,14 @@ TEST(SurfaceMesh, PlyHeaderWithoutItsEndIsAnErrorNotAHang) {
   EXPECT_NE(message.find("open-header.ply"), std::string::npos) << message;
   EXPECT_NE(message.find("'skin'"), std::string::npos) << message;
   EXPECT_NE(message.find("end_header"), std::string::npos) << message;
+  // Also found by fuzzing: a line of no PLY keyword, and the end_header line ending the file.
+  test::writeText(folder / "stray-line.ply", "ply\nformat ascii 1.0\n3 1rtex_indices\nend_header");
+  const std::string stray = errorOf([&] { loadSurfaceMesh(folder / "stray-line.ply", "skin"); });
+  EXPECT_NE(stray.find("stray-line.ply"), std::string::npos) << stray;
+  EXPECT_NE(stray.find("'3 1rtex_indices'"), std::string::npos) << stray;
+  test::writeText(folder / "header-only.ply", "ply\nformat ascii 1.0\nelement vertex 0\nend_header");
+  const std::string headerOnly = errorOf([&] { loadSurfaceMesh(folder / "header-only.ply", "skin"); });
+  EXPECT_NE(headerOnly.find("ends the file"), std::string::npos) << headerOnly;
 }
 
 TEST(SurfaceMesh, RealClosedMeshIsClosed) {
